@@ -1,0 +1,53 @@
+use crate::env::EnvError;
+use crate::learn::LearnError;
+use crate::rules::RuleError;
+use thiserror::Error;
+
+/// What a command can fail with, and the exit code each gets.
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// Bad usage or bad input (exit 2).
+    #[error("{0}")]
+    Input(String),
+    /// A run that failed (exit 1).
+    #[error("{0}")]
+    Run(String),
+}
+
+impl CliError {
+    /// 2 for bad input, 1 for a failed run.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Run(_) => 1,
+        }
+    }
+}
+
+impl From<LearnError> for CliError {
+    fn from(e: LearnError) -> Self {
+        match e {
+            LearnError::NotFinite { .. } | LearnError::Interpolation { .. } => CliError::Run(e.to_string()),
+            LearnError::Rules(r) => r.into(),
+            other => CliError::Input(other.to_string()),
+        }
+    }
+}
+
+impl From<RuleError> for CliError {
+    fn from(e: RuleError) -> Self {
+        match e {
+            RuleError::Io { ref path, ref source } if source.kind() != std::io::ErrorKind::NotFound || path.exists() => {
+                CliError::Input(e.to_string())
+            }
+            RuleError::Io { path, source } => CliError::Input(format!("{}: {source}", path.display())),
+            other => CliError::Input(other.to_string()),
+        }
+    }
+}
+
+impl From<EnvError> for CliError {
+    fn from(e: EnvError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}

@@ -1,0 +1,50 @@
+//! The `hfriq` command line: each command is a thin call into the library.
+
+mod error;
+mod progress;
+mod show;
+mod train;
+
+pub use error::CliError;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Fuzzy-rule-interpolation-based Q-learning with expert knowledge.
+#[derive(Debug, Parser)]
+#[command(name = "hfriq", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Train an agent (defaults: the friq-reference preset on Mountain car).
+    Train(train::TrainArgs),
+    /// Print a saved rule base as a readable table (or CSV).
+    Show(show::ShowArgs),
+}
+
+/// Parse the arguments, run the command, and turn the outcome into an exit code:
+/// 0 success, 1 a run that failed, 2 bad usage or bad input.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match cli.command {
+        Command::Train(args) => train::run(args),
+        Command::Show(args) => show::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("hfriq: error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

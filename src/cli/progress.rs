@@ -1,0 +1,63 @@
+use crate::learn::{EpisodeRecord, Observer, RunSummary};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// A progress bar on stderr and a short line per episode (on stdout, or stderr when stdout
+/// carries JSONL).
+pub struct ProgressObserver {
+    bar: ProgressBar,
+    lines_to_stderr: bool,
+    quiet: bool,
+}
+
+impl ProgressObserver {
+    pub fn new(max_episodes: usize, lines_to_stderr: bool, quiet: bool) -> Self {
+        let bar = ProgressBar::with_draw_target(Some(max_episodes as u64), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} episode {pos}/{len} {msg} [{elapsed_precise}]")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Self { bar, lines_to_stderr, quiet }
+    }
+
+    fn say(&self, line: &str) {
+        if self.quiet {
+            return;
+        }
+        self.bar.suspend(|| {
+            if self.lines_to_stderr {
+                eprintln!("{line}");
+            } else {
+                println!("{line}");
+            }
+        });
+    }
+}
+
+impl Observer for ProgressObserver {
+    fn on_episode(&mut self, r: &EpisodeRecord) {
+        self.bar.set_position(r.episode as u64);
+        self.bar.set_message(format!("{} rules", r.rules));
+        self.say(&format!(
+            "episode {:>4}: {:>5} steps  reward {:>9}  {:>4} rules  max |Δq| {:.3}{}",
+            r.episode,
+            r.steps,
+            r.reward,
+            r.rules,
+            r.max_q_change,
+            if r.reached_goal { "  goal" } else { "" }
+        ));
+    }
+
+    fn on_end(&mut self, s: &RunSummary) {
+        self.bar.finish_and_clear();
+        self.say(&format!(
+            "{} after {} episodes with {} rules; last episode {} steps, reward {} ({} steps in all)",
+            if s.converged { "converged" } else { "did not converge" },
+            s.episodes,
+            s.rules,
+            s.final_steps,
+            s.final_reward,
+            s.total_steps
+        ));
+    }
+}

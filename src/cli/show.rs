@@ -1,0 +1,19 @@
+use super::CliError;
+use crate::rules::{load_rule_base, render_csv, render_table};
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct ShowArgs {
+    /// A rule-base file written by `hfriq train --save`.
+    path: PathBuf,
+    /// Print `id,kind,<dimensions>,q` with full precision instead of the table.
+    #[arg(long)]
+    csv: bool,
+}
+
+pub fn run(args: ShowArgs) -> Result<(), CliError> {
+    let base = load_rule_base(&args.path)?;
+    print!("{}", if args.csv { render_csv(&base) } else { render_table(&base) });
+    Ok(())
+}

@@ -1,0 +1,99 @@
+use super::CliError;
+use super::progress::ProgressObserver;
+use crate::env;
+use crate::learn::{FriqLearner, JsonlObserver, Observer, Trainer, preset};
+use crate::rules::save_rule_base;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Environment.
+    #[arg(long, default_value = "mountain-car")]
+    env: String,
+    /// Parameter preset (friq-reference, friq-reference-plain, paper, paper-normalised).
+    #[arg(long, default_value = "friq-reference")]
+    preset: String,
+    /// Seed of every random stream of the run.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Episodes at most (overrides the preset).
+    #[arg(long, value_name = "N")]
+    max_episodes: Option<usize>,
+    /// Steps per episode (overrides the preset).
+    #[arg(long, value_name = "N")]
+    max_steps: Option<usize>,
+    /// Write one JSON object per episode and a summary line to PATH (`-` for stdout).
+    #[arg(long, value_name = "PATH")]
+    jsonl: Option<PathBuf>,
+    /// Save the final rule base (JSON, see `hfriq show`).
+    #[arg(long, value_name = "PATH")]
+    save: Option<PathBuf>,
+    /// No per-episode lines (the progress bar and errors still show).
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+pub fn run(args: TrainArgs) -> Result<(), CliError> {
+    let mut environment = env::by_name(&args.env)?;
+    let spec = environment.spec().clone();
+    let mut params = preset(&args.preset, &spec)?;
+    if let Some(n) = args.max_episodes {
+        params.max_episodes = n;
+    }
+    if let Some(n) = args.max_steps {
+        params.max_steps = n;
+    }
+    let max_episodes = params.max_episodes;
+    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let initial = config.corner_rule_base();
+    let mut trainer = Trainer::new(FriqLearner::new(config, initial)?, args.seed);
+
+    let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet);
+    // To stdout the lines stream as they come; to a file they are written whole at the end,
+    // atomically, so a reader never sees a torn log.
+    let mut jsonl = args.jsonl.as_ref().map(|_| {
+        JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
+    });
+    let summary = {
+        let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
+        if let Some(j) = jsonl.as_mut() {
+            observers.push(j);
+        }
+        trainer.run(environment.as_mut(), &mut observers)?
+    };
+    if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
+        let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
+        if let Sink::Buffer(bytes) = out {
+            crate::write_atomic(path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+        }
+    }
+    if let Some(path) = &args.save {
+        save_rule_base(trainer.learner().rule_base(), path)?;
+    }
+    let _ = summary;
+    Ok(())
+}
+
+/// Where JSONL goes: straight to stdout, or into a buffer written atomically at the end.
+enum Sink {
+    Stdout(std::io::Stdout),
+    Buffer(Vec<u8>),
+}
+
+impl std::io::Write for Sink {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Sink::Stdout(s) => s.write(buf),
+            Sink::Buffer(b) => b.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Sink::Stdout(s) => s.flush(),
+            Sink::Buffer(_) => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,36 @@
+use crate::fri::FriError;
+use crate::rules::RuleError;
+use thiserror::Error;
+
+/// Errors of configuring and running a learner.
+#[derive(Debug, Error)]
+#[allow(missing_docs)] // the variant docs name the fields
+pub enum LearnError {
+    /// A parameter outside what it allows; names the field.
+    #[error("parameter {field}: {reason}")]
+    InvalidParameter { field: String, reason: String },
+    /// No preset has that name.
+    #[error("unknown preset '{name}' (available: {available})")]
+    UnknownPreset { name: String, available: String },
+    /// The preset is not defined for the environment.
+    #[error("preset '{preset}' is not defined for environment '{env}'")]
+    PresetNotForEnv { preset: String, env: String },
+    /// A value became NaN or infinite during learning.
+    #[error("numerical failure at episode {episode}, step {step}: {what}")]
+    NotFinite { episode: usize, step: usize, what: String },
+    /// Interpolation failed (an observation outside its universe, an empty rule base).
+    #[error("interpolation at episode {episode}, step {step}: {source}")]
+    Interpolation { episode: usize, step: usize, source: FriError },
+    /// Building the FIVE interpolator from the configuration failed.
+    #[error("interpolator: {0}")]
+    Five(#[from] FriError),
+    /// A rule-base error.
+    #[error(transparent)]
+    Rules(#[from] RuleError),
+}
+
+impl LearnError {
+    pub(crate) fn param(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self::InvalidParameter { field: field.into(), reason: reason.into() }
+    }
+}

@@ -1,0 +1,153 @@
+use super::{ConsequentUpdate, FriqConfig, Insertion, LearnError, QFunction};
+use crate::fri::FriError;
+use crate::rules::{RuleBase, RuleId, RuleKind};
+
+/// What one learner update did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The TD update `dQ = alpha (r + gamma Q(s', a') - Q(s, a))`.
+    pub dq: f64,
+    /// The rule inserted, if one was.
+    pub inserted: Option<RuleId>,
+}
+
+/// The FRIQ learner: a validated configuration and the Q-function it improves.
+///
+/// One update (SPEC §3/§4) computes the TD update `dQ`; when it is large (`dQ > dq_upper` or
+/// `dQ < dq_lower`) a rule is inserted where the [`Insertion`] rule says, and otherwise the
+/// consequents of the rules near `(s, a)` take the update.
+#[derive(Debug, Clone)]
+pub struct FriqLearner {
+    config: FriqConfig,
+    q: QFunction,
+    /// The reference quirk's rule count: consequent updates touch only the first this many.
+    update_limit: usize,
+    point: Vec<f64>,
+    grid_point: Vec<f64>,
+}
+
+impl FriqLearner {
+    /// A learner starting from `initial` (the corner rules, perhaps with expert rules).
+    ///
+    /// # Errors
+    /// [`LearnError::Five`] when a rule of `initial` lies outside the universes.
+    pub fn new(config: FriqConfig, initial: RuleBase) -> Result<Self, LearnError> {
+        let update_limit = initial.len();
+        let q = QFunction::new(initial, config.five().clone())?;
+        let n = config.five().dims().len();
+        Ok(Self { config, q, update_limit, point: vec![0.0; n], grid_point: vec![0.0; n] })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &FriqConfig {
+        &self.config
+    }
+
+    /// The Q-function.
+    pub fn q_function(&self) -> &QFunction {
+        &self.q
+    }
+
+    /// Mutable Q-function (for queries, which use scratch space).
+    pub fn q_function_mut(&mut self) -> &mut QFunction {
+        &mut self.q
+    }
+
+    /// The rule base.
+    pub fn rule_base(&self) -> &RuleBase {
+        self.q.base()
+    }
+
+    /// The reference quirk's current update limit.
+    pub fn update_limit(&self) -> usize {
+        self.update_limit
+    }
+
+    /// The greedy action in `state` and its Q value.
+    ///
+    /// # Errors
+    /// The state outside a universe.
+    pub fn greedy(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        self.q.best_action(state, actions)
+    }
+
+    /// One TD update for the transition `(s, a) -> r, s'` where the greedy value at `s'` is
+    /// `q_next` (`Q(s', a')`, computed by the caller's action selection).
+    ///
+    /// # Errors
+    /// [`FriError`] for a point outside its universe; [`LearnError::Rules`] if an inserted
+    /// rule cannot be built.
+    pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
+        let n = self.point.len();
+        self.point[..n - 1].copy_from_slice(state);
+        self.point[n - 1] = action;
+        let p = &self.config.params;
+        let q_sa = self.q.value_and_weights(&self.point)?;
+        let dq = p.alpha * (reward + p.gamma * q_next - q_sa);
+        let large = dq > p.dq_upper || dq < p.dq_lower;
+        if large {
+            if p.reference_quirk {
+                self.update_limit = self.q.base().len();
+            }
+            if let Some(id) = self.try_insert(q_sa, dq)? {
+                return Ok(StepReport { dq, inserted: Some(id) });
+            }
+        }
+        self.update_consequents(q_sa, dq);
+        Ok(StepReport { dq, inserted: None })
+    }
+
+    /// Insert a rule if the insertion rule allows it.
+    fn try_insert(&mut self, q_sa: f64, dq: f64) -> Result<Option<RuleId>, LearnError> {
+        match &self.config.params.insertion {
+            Insertion::Grid => {
+                let n = self.point.len();
+                if let Some(grids) = &self.config.observation_grid {
+                    for k in 0..n - 1 {
+                        self.grid_point[k] = grids[k].snap(self.point[k]);
+                    }
+                }
+                self.grid_point[n - 1] = self.point[n - 1];
+                if self.q.base().find_exact(&self.grid_point).is_some() {
+                    return Ok(None);
+                }
+                let grid_point = self.grid_point.clone();
+                let q_new = self.q.value(&grid_point)? + dq;
+                let id = self.q.push(RuleKind::Learned, &grid_point, q_new, None)?;
+                Ok(Some(id))
+            }
+            Insertion::Distance { .. } => {
+                let closeness = self.config.closeness.as_deref().unwrap_or(&[]);
+                let base = self.q.base();
+                let close = (0..base.len()).any(|i| {
+                    closeness.iter().enumerate().all(|(k, &c)| (self.point[k] - base.coordinate(i, k)).abs() < c)
+                });
+                if close {
+                    return Ok(None);
+                }
+                let dims = base.dimensions();
+                let clamped: Vec<f64> = self.point.iter().zip(dims).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();
+                let q_new = if clamped == self.point { q_sa } else { self.q.value(&clamped)? } + dq;
+                Ok(Some(self.q.push(RuleKind::Learned, &clamped, q_new, None)?))
+            }
+        }
+    }
+
+    /// Spread `dq` over the rules near `(s, a)` with the weights of the last evaluation there.
+    fn update_consequents(&mut self, q_sa: f64, dq: f64) {
+        let p = &self.config.params;
+        let limit = if p.reference_quirk { self.update_limit.min(self.q.base().len()) } else { self.q.base().len() };
+        let threshold = p.update_weight_threshold;
+        let update = p.update;
+        for i in 0..limit {
+            let w = self.q.weights()[i];
+            if w > threshold {
+                let q = match update {
+                    ConsequentUpdate::Reference => q_sa + dq * w,
+                    ConsequentUpdate::Eq4 => self.q.base().q(i) + dq * w,
+                };
+                self.q.set_q(i, q);
+            }
+        }
+    }
+}

@@ -1,0 +1,29 @@
+//! FRIQ-learning: Q-learning whose Q-function is a sparse fuzzy rule base interpolated by FIVE.
+//!
+//! - [`FriqParams`] (unchecked, serialisable) turn into a validated [`FriqConfig`] by
+//!   [`FriqParams::check`]; [`preset`] gives the named configurations.
+//! - [`QFunction`] keeps a [`crate::rules::RuleBase`] and its scaled coordinates in step.
+//! - [`FriqLearner`] is one learner step (TD error, insertion, consequent update).
+//! - [`Trainer`] runs episodes with any [`crate::env::Environment`], asks the convergence
+//!   test after each, and tells [`Observer`]s what happened. It is written once: FRIQ, HFRIQ
+//!   and the optimised HFRIQ differ only in configuration and initial rule base.
+
+mod errors;
+mod grid;
+mod hyperparams;
+mod learner;
+mod observer;
+mod presets;
+mod qfunction;
+mod trainer;
+
+pub use errors::LearnError;
+pub use grid::GridQuantiser;
+pub use hyperparams::{
+    ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion, UniverseParams,
+};
+pub use learner::{FriqLearner, StepReport};
+pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
+pub use presets::{PRESETS, preset};
+pub use qfunction::QFunction;
+pub use trainer::Trainer;

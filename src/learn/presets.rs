@@ -1,0 +1,133 @@
+//! Named configurations.
+//!
+//! - `friq-reference`: the public FRIQ-learning framework's Mountain car run (SPEC §3), which
+//!   reproduces the paper's Table 1 row I: a 10 × 6 observation grid, grid insertion,
+//!   `q_i = Q(s, a) + dQ w_i` for rules with weight above 0.05, the update-limit quirk,
+//!   alpha 0.5, gamma 1, 1000 steps, sampled FIVE on the reference's grids with `v = 1`.
+//! - `friq-reference-plain`: the same without the quirk.
+//! - `paper`: the paper's text (SPEC §4): alpha 0.5, gamma 0.99, 2000 steps, continuous
+//!   observations, distance insertion with `dR = 40`, eq. 4 updates, exact FIVE with `v = 1`.
+//! - `paper-normalised`: `paper` with scaling `v_k = 1 / length_k`, so every dimension counts
+//!   alike in the rule distance.
+
+use super::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError, UniverseParams};
+use crate::env::EnvSpec;
+use crate::rules::Dimension;
+
+/// The preset names.
+pub const PRESETS: &[&str] = &["friq-reference", "friq-reference-plain", "paper", "paper-normalised"];
+
+const POSITION_GRID: [f64; 10] = [-1.5, -1.295, -1.09, -0.885, -0.68, -0.475, -0.27, -0.065, 0.14, 0.345];
+const POSITION_TERMS: [&str; 10] =
+    ["LEFT8", "LEFT7", "LEFT6", "LEFT5", "LEFT4", "LEFT3", "LEFT2", "LEFT1", "RIGHT1", "RIGHT2"];
+const VELOCITY_GRID: [f64; 6] = [-0.07, -0.042, -0.014, 0.014, 0.042, 0.07];
+const VELOCITY_TERMS: [&str; 6] = ["LEFT3", "LEFT2", "LEFT1", "RIGHT1", "RIGHT2", "RIGHT3"];
+const FORCE_TERMS: [&str; 3] = ["LEFT", "STOPPED", "RIGHT"];
+
+/// The parameters of preset `name` for the environment described by `spec`.
+///
+/// # Errors
+/// [`LearnError::UnknownPreset`] listing the names, or [`LearnError::PresetNotForEnv`].
+///
+/// # Examples
+/// ```
+/// use hfriq::env::{Environment, MountainCar};
+/// let p = hfriq::learn::preset("paper", MountainCar::new().spec()).unwrap();
+/// assert_eq!((p.alpha, p.gamma, p.max_steps), (0.5, 0.99, 2000));
+/// assert!(hfriq::learn::preset("nope", MountainCar::new().spec()).is_err());
+/// ```
+pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
+    if !PRESETS.contains(&name) {
+        return Err(LearnError::UnknownPreset { name: name.into(), available: PRESETS.join(", ") });
+    }
+    if spec.name != "mountain-car" {
+        return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() });
+    }
+    Ok(match name {
+        "friq-reference" => mountain_car_reference(true),
+        "friq-reference-plain" => mountain_car_reference(false),
+        "paper" => mountain_car_paper(false),
+        _ => mountain_car_paper(true),
+    })
+}
+
+fn mountain_car_dimensions() -> Vec<Dimension> {
+    vec![
+        Dimension::new("position", -1.5, 0.5).with_terms(&POSITION_TERMS, &POSITION_GRID),
+        Dimension::new("velocity", -0.07, 0.07).with_terms(&VELOCITY_TERMS, &VELOCITY_GRID),
+        Dimension::new("force", -1.0, 1.0).with_terms(&FORCE_TERMS, &[-1.0, 0.0, 1.0]),
+    ]
+}
+
+/// The reference's FIVE universes: position −2:0.1:2, velocity −0.1:0.005:0.1, action −2:0.1:2.
+fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> {
+    [(-2.0, 2.0, 0.1), (-0.1, 0.1, 0.005), (-2.0, 2.0, 0.1)]
+        .iter()
+        .zip(scaling)
+        .map(|(&(lo, hi, step), v)| UniverseParams {
+            lo,
+            hi,
+            sampled_step: sampled.then_some(step),
+            scaling: vec![(lo, v)],
+        })
+        .collect()
+}
+
+fn convergence() -> ConvergenceParams {
+    ConvergenceParams { min_reward: -5000.0, max_q_change: 500.0 }
+}
+
+fn mountain_car_reference(quirk: bool) -> FriqParams {
+    FriqParams {
+        alpha: 0.5,
+        gamma: 1.0,
+        max_steps: 1000,
+        max_episodes: 2000,
+        epsilon: 0.0,
+        lambda: None,
+        universes: reference_universes(true, [1.0; 3]),
+        dimensions: mountain_car_dimensions(),
+        corners: vec![(-1.5, 0.345), (-0.07, 0.07), (-1.0, 1.0)],
+        observation_grid: Some(vec![
+            GridParams { points: POSITION_GRID.to_vec(), step: 0.205 },
+            GridParams { points: VELOCITY_GRID.to_vec(), step: 0.028 },
+        ]),
+        quantise_start: false,
+        insertion: Insertion::Grid,
+        dq_upper: 1.0,
+        dq_lower: -4.0,
+        update: ConsequentUpdate::Reference,
+        update_weight_threshold: 0.05,
+        reference_quirk: quirk,
+        convergence: convergence(),
+    }
+}
+
+fn mountain_car_paper(normalised: bool) -> FriqParams {
+    let dimensions = mountain_car_dimensions();
+    let scaling = if normalised {
+        [1.0 / dimensions[0].length(), 1.0 / dimensions[1].length(), 1.0 / dimensions[2].length()]
+    } else {
+        [1.0; 3]
+    };
+    FriqParams {
+        alpha: 0.5,
+        gamma: 0.99,
+        max_steps: 2000,
+        max_episodes: 2000,
+        epsilon: 0.0,
+        lambda: None,
+        universes: reference_universes(false, scaling),
+        corners: dimensions.iter().map(|d| (d.lo, d.hi)).collect(),
+        dimensions,
+        observation_grid: None,
+        quantise_start: false,
+        insertion: Insertion::Distance { rates: vec![40.0; 3] },
+        dq_upper: 1.0,
+        dq_lower: -4.0,
+        update: ConsequentUpdate::Eq4,
+        update_weight_threshold: 0.0,
+        reference_quirk: false,
+        convergence: convergence(),
+    }
+}

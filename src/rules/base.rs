@@ -1,0 +1,345 @@
+use super::{Dimension, Rule, RuleError, RuleId, RuleKind};
+
+/// A sparse fuzzy rule base stored as columns (structure of arrays): `column(k)[i]` is
+/// coordinate `k` of rule `i`, so interpolation runs over contiguous memory.
+///
+/// Ids are handed out in increasing order and never reused, also after a rule is removed.
+///
+/// # Examples
+/// ```
+/// use hfriq::rules::{Dimension, RuleBase, RuleKind};
+/// let dims = vec![Dimension::new("position", -1.5, 0.5), Dimension::new("force", -1.0, 1.0)];
+/// let mut base = RuleBase::with_corners(dims).unwrap();
+/// assert_eq!(base.len(), 4);
+/// let id = base.push(RuleKind::Learned, &[0.0, 1.0], 5.0, None).unwrap();
+/// assert_eq!(base.index_of(id), Some(4));
+/// base.remove(0);
+/// let next = base.push(RuleKind::Learned, &[0.1, 1.0], 1.0, None).unwrap();
+/// assert!(next > id, "ids are never reused");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RuleBase {
+    dimensions: Vec<Dimension>,
+    ids: Vec<RuleId>,
+    kinds: Vec<RuleKind>,
+    columns: Vec<Vec<f64>>,
+    consequents: Vec<f64>,
+    injected: Vec<Option<Vec<f64>>>,
+    next_id: u64,
+}
+
+impl RuleBase {
+    /// An empty rule base over `dimensions` (states first, the action last).
+    ///
+    /// # Errors
+    /// [`RuleError::Invalid`] when there are no dimensions or a range is not finite with
+    /// `lo < hi`.
+    pub fn new(dimensions: Vec<Dimension>) -> Result<Self, RuleError> {
+        if dimensions.is_empty() {
+            return Err(RuleError::invalid("dimensions", "a rule base needs at least one dimension"));
+        }
+        for (k, d) in dimensions.iter().enumerate() {
+            if !(d.lo.is_finite() && d.hi.is_finite() && d.lo < d.hi) {
+                return Err(RuleError::invalid(
+                    format!("dimensions[{k}] ({})", d.name),
+                    format!("range [{}, {}] must be finite with lo < hi", d.lo, d.hi),
+                ));
+            }
+        }
+        let n = dimensions.len();
+        Ok(Self {
+            dimensions,
+            ids: Vec::new(),
+            kinds: Vec::new(),
+            columns: vec![Vec::new(); n],
+            consequents: Vec::new(),
+            injected: Vec::new(),
+            next_id: 1,
+        })
+    }
+
+    /// The corner rule base of eq. 3: every combination of each dimension's `lo` and `hi`,
+    /// with `q = 0`. The first dimension varies slowest, the last (the action) fastest.
+    ///
+    /// # Errors
+    /// As [`RuleBase::new`].
+    pub fn with_corners(dimensions: Vec<Dimension>) -> Result<Self, RuleError> {
+        let corners: Vec<(f64, f64)> = dimensions.iter().map(|d| (d.lo, d.hi)).collect();
+        Self::with_corners_at(dimensions, &corners)
+    }
+
+    /// Corner rules at given per-dimension extremes (the reference takes them from the state
+    /// grid and the action set, which may lie inside the ranges).
+    ///
+    /// # Errors
+    /// As [`RuleBase::new`], and [`RuleError::Invalid`] when `corners` has the wrong length or
+    /// a corner lies outside its range.
+    pub fn with_corners_at(dimensions: Vec<Dimension>, corners: &[(f64, f64)]) -> Result<Self, RuleError> {
+        let mut base = Self::new(dimensions)?;
+        let n = base.dimensions.len();
+        if corners.len() != n {
+            return Err(RuleError::invalid("corners", format!("{} pairs for {n} dimensions", corners.len())));
+        }
+        let mut point = vec![0.0; n];
+        for combination in 0..(1usize << n) {
+            for (k, p) in point.iter_mut().enumerate() {
+                let upper = combination >> (n - 1 - k) & 1 == 1;
+                *p = if upper { corners[k].1 } else { corners[k].0 };
+            }
+            base.push(RuleKind::Corner, &point, 0.0, None)?;
+        }
+        Ok(base)
+    }
+
+    /// Rebuild a rule base from owned rules (as read from a file), keeping their ids.
+    ///
+    /// # Errors
+    /// [`RuleError::Invalid`] naming the rule and field for a wrong length, a value that is not
+    /// finite or lies outside its dimension's range, a duplicate id, or a `next_id` that is not
+    /// above every id.
+    pub fn from_rules(dimensions: Vec<Dimension>, rules: Vec<Rule>, next_id: u64) -> Result<Self, RuleError> {
+        let mut base = Self::new(dimensions)?;
+        let mut seen = std::collections::BTreeSet::new();
+        for (i, rule) in rules.into_iter().enumerate() {
+            base.check_point(&format!("rules[{i}].antecedent"), &rule.antecedent)?;
+            if let Some(injected) = &rule.injected {
+                base.check_point(&format!("rules[{i}].injected"), injected)?;
+            }
+            if !rule.q.is_finite() {
+                return Err(RuleError::invalid(format!("rules[{i}].q"), format!("{} is not finite", rule.q)));
+            }
+            if !seen.insert(rule.id) {
+                return Err(RuleError::invalid(format!("rules[{i}].id"), format!("duplicate id {}", rule.id.0)));
+            }
+            if rule.id.0 >= next_id {
+                return Err(RuleError::invalid(
+                    format!("rules[{i}].id"),
+                    format!("id {} is not below next_id {next_id}", rule.id.0),
+                ));
+            }
+            base.append(rule.id, rule.kind, &rule.antecedent, rule.q, rule.injected);
+        }
+        base.next_id = next_id;
+        Ok(base)
+    }
+
+    /// Append a rule with a fresh id.
+    ///
+    /// # Errors
+    /// [`RuleError::Invalid`] when the point has the wrong length, is not finite or lies
+    /// outside the ranges, or `q` is not finite.
+    pub fn push(
+        &mut self,
+        kind: RuleKind,
+        antecedent: &[f64],
+        q: f64,
+        injected: Option<Vec<f64>>,
+    ) -> Result<RuleId, RuleError> {
+        self.check_point("antecedent", antecedent)?;
+        if !q.is_finite() {
+            return Err(RuleError::invalid("q", format!("{q} is not finite")));
+        }
+        let id = RuleId(self.next_id);
+        self.next_id += 1;
+        self.append(id, kind, antecedent, q, injected);
+        Ok(id)
+    }
+
+    fn append(&mut self, id: RuleId, kind: RuleKind, antecedent: &[f64], q: f64, injected: Option<Vec<f64>>) {
+        self.ids.push(id);
+        self.kinds.push(kind);
+        for (column, &x) in self.columns.iter_mut().zip(antecedent) {
+            column.push(x);
+        }
+        self.consequents.push(q);
+        self.injected.push(injected);
+    }
+
+    fn check_point(&self, field: &str, point: &[f64]) -> Result<(), RuleError> {
+        if point.len() != self.dimensions.len() {
+            return Err(RuleError::invalid(
+                field,
+                format!("has {} coordinates, expected {}", point.len(), self.dimensions.len()),
+            ));
+        }
+        for (k, (&x, d)) in point.iter().zip(&self.dimensions).enumerate() {
+            if !x.is_finite() || x < d.lo || x > d.hi {
+                return Err(RuleError::invalid(
+                    format!("{field}[{k}] ({})", d.name),
+                    format!("{x} is outside [{}, {}]", d.lo, d.hi),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Remove rule `index`, keeping the order of the others.
+    pub fn remove(&mut self, index: usize) -> Rule {
+        let rule = self.rule(index);
+        self.ids.remove(index);
+        self.kinds.remove(index);
+        for column in &mut self.columns {
+            column.remove(index);
+        }
+        self.consequents.remove(index);
+        self.injected.remove(index);
+        rule
+    }
+
+    /// Number of rules.
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Whether there are no rules.
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+
+    /// The dimensions.
+    pub fn dimensions(&self) -> &[Dimension] {
+        &self.dimensions
+    }
+
+    /// The id the next rule will get.
+    pub fn next_id(&self) -> u64 {
+        self.next_id
+    }
+
+    /// Id of rule `index`.
+    pub fn id(&self, index: usize) -> RuleId {
+        self.ids[index]
+    }
+
+    /// All ids, in rule order.
+    pub fn ids(&self) -> &[RuleId] {
+        &self.ids
+    }
+
+    /// Kind of rule `index`.
+    pub fn kind(&self, index: usize) -> RuleKind {
+        self.kinds[index]
+    }
+
+    /// Change the kind of rule `index` (an expert rule replacing a corner, a merge result).
+    pub fn set_kind(&mut self, index: usize, kind: RuleKind) {
+        self.kinds[index] = kind;
+    }
+
+    /// Coordinate columns, one per dimension.
+    pub fn columns(&self) -> &[Vec<f64>] {
+        &self.columns
+    }
+
+    /// Coordinate `k` of rule `index`.
+    pub fn coordinate(&self, index: usize, k: usize) -> f64 {
+        self.columns[k][index]
+    }
+
+    /// Set coordinate `k` of rule `index`, clamped into the dimension's range.
+    pub fn set_coordinate(&mut self, index: usize, k: usize, x: f64) {
+        let d = &self.dimensions[k];
+        self.columns[k][index] = x.clamp(d.lo, d.hi);
+    }
+
+    /// The antecedent point of rule `index`.
+    pub fn antecedent(&self, index: usize) -> Vec<f64> {
+        self.columns.iter().map(|c| c[index]).collect()
+    }
+
+    /// Consequents, in rule order.
+    pub fn consequents(&self) -> &[f64] {
+        &self.consequents
+    }
+
+    /// Consequent of rule `index`.
+    pub fn q(&self, index: usize) -> f64 {
+        self.consequents[index]
+    }
+
+    /// Set the consequent of rule `index`.
+    pub fn set_q(&mut self, index: usize, q: f64) {
+        self.consequents[index] = q;
+    }
+
+    /// The injected antecedent of an expert rule.
+    pub fn injected(&self, index: usize) -> Option<&[f64]> {
+        self.injected[index].as_deref()
+    }
+
+    /// Set the injected antecedent of rule `index`.
+    pub fn set_injected(&mut self, index: usize, injected: Option<Vec<f64>>) {
+        self.injected[index] = injected;
+    }
+
+    /// Index of the rule with `id`.
+    pub fn index_of(&self, id: RuleId) -> Option<usize> {
+        self.ids.iter().position(|&i| i == id)
+    }
+
+    /// Index of the first rule whose antecedent is exactly `point`.
+    pub fn find_exact(&self, point: &[f64]) -> Option<usize> {
+        (0..self.len()).find(|&i| self.columns.iter().zip(point).all(|(c, &x)| c[i] == x))
+    }
+
+    /// Rule `index` as an owned [`Rule`].
+    pub fn rule(&self, index: usize) -> Rule {
+        Rule {
+            id: self.ids[index],
+            kind: self.kinds[index],
+            antecedent: self.antecedent(index),
+            q: self.consequents[index],
+            injected: self.injected[index].clone(),
+        }
+    }
+
+    /// All rules, owned, in order.
+    pub fn rules(&self) -> Vec<Rule> {
+        (0..self.len()).map(|i| self.rule(i)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dims() -> Vec<Dimension> {
+        vec![
+            Dimension::new("position", -1.5, 0.345),
+            Dimension::new("velocity", -0.07, 0.07),
+            Dimension::new("force", -1.0, 1.0),
+        ]
+    }
+
+    #[test]
+    fn corners_are_all_combinations() {
+        let base = RuleBase::with_corners(dims()).unwrap();
+        assert_eq!(base.len(), 8);
+        assert_eq!(base.antecedent(0), vec![-1.5, -0.07, -1.0]);
+        assert_eq!(base.antecedent(1), vec![-1.5, -0.07, 1.0]);
+        assert_eq!(base.antecedent(7), vec![0.345, 0.07, 1.0]);
+        assert!(base.consequents().iter().all(|&q| q == 0.0));
+        assert!((0..8).all(|i| base.kind(i) == RuleKind::Corner));
+        let ids: Vec<u64> = base.ids().iter().map(|i| i.0).collect();
+        assert_eq!(ids, (1..=8).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn push_rejects_out_of_range_and_nan() {
+        let mut base = RuleBase::with_corners(dims()).unwrap();
+        assert!(base.push(RuleKind::Learned, &[0.4, 0.0, 0.0], 0.0, None).is_err());
+        assert!(base.push(RuleKind::Learned, &[0.0, 0.0], 0.0, None).is_err());
+        assert!(base.push(RuleKind::Learned, &[0.0, 0.0, 0.0], f64::NAN, None).is_err());
+        assert_eq!(base.len(), 8);
+    }
+
+    #[test]
+    fn from_rules_checks_ids() {
+        let base = RuleBase::with_corners(dims()).unwrap();
+        let mut rules = base.rules();
+        assert!(RuleBase::from_rules(dims(), rules.clone(), 9).is_ok());
+        assert!(RuleBase::from_rules(dims(), rules.clone(), 8).is_err());
+        rules[1].id = rules[0].id;
+        assert!(RuleBase::from_rules(dims(), rules, 9).is_err());
+    }
+}

@@ -1,0 +1,150 @@
+//! The rule-base file: JSON, self-describing and versioned.
+//!
+//! ```json
+//! {
+//!   "format": "hfriq-rule-base",
+//!   "version": 1,
+//!   "dimensions": [{"name": "position", "lo": -1.5, "hi": 0.5, "terms": [{"name": "LEFT8", "value": -1.5}]}],
+//!   "next_id": 111,
+//!   "rules": [{"id": 1, "kind": "corner", "antecedent": [-1.5, -0.07, -1.0], "q": 0.0}]
+//! }
+//! ```
+//! Numbers are written with round-trip precision; unknown fields are rejected.
+
+use super::{Dimension, Rule, RuleBase, RuleError};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The value of the `format` field.
+pub const FORMAT_NAME: &str = "hfriq-rule-base";
+/// The version this build writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RuleBaseFile {
+    format: String,
+    version: u32,
+    dimensions: Vec<Dimension>,
+    next_id: u64,
+    rules: Vec<Rule>,
+}
+
+/// The rule base as pretty JSON text.
+pub fn rule_base_to_json(base: &RuleBase) -> String {
+    let file = RuleBaseFile {
+        format: FORMAT_NAME.into(),
+        version: FORMAT_VERSION,
+        dimensions: base.dimensions().to_vec(),
+        next_id: base.next_id(),
+        rules: base.rules(),
+    };
+    // Serialising plain data with finite numbers cannot fail.
+    let mut text = serde_json::to_string_pretty(&file).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// Save atomically to `path`.
+///
+/// # Errors
+/// [`RuleError::Io`] when the file cannot be written.
+pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
+    crate::atomic::write_atomic(path, rule_base_to_json(base).as_bytes())
+        .map_err(|source| RuleError::Io { path: path.to_path_buf(), source })
+}
+
+/// Load a rule base from `path`.
+///
+/// # Errors
+/// [`RuleError::Io`] when it cannot be read, [`RuleError::Syntax`] with line and column when
+/// it is not valid JSON of this format, [`RuleError::Content`] naming the field when a value is
+/// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …).
+pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
+    let bytes = std::fs::read(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let prefix = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        RuleError::Syntax { path: path.to_path_buf(), line, column, message: "the file is not UTF-8 text".into() }
+    })?;
+    parse_rule_base(&text, path)
+}
+
+/// Parse rule-base JSON text; `path` names the source in errors.
+///
+/// # Errors
+/// As [`load_rule_base`].
+pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
+    let content = |field: &str, reason: String| RuleError::Content {
+        path: path.to_path_buf(),
+        field: field.to_string(),
+        reason,
+    };
+    if text.trim().is_empty() {
+        return Err(content("(file)", "the file is empty".into()));
+    }
+    // Look at the header first, so a foreign or newer file is named as such rather than
+    // failing on some field deep inside.
+    if let Ok(serde_json::Value::Object(map)) = serde_json::from_str::<serde_json::Value>(text) {
+        match map.get("format").and_then(|v| v.as_str()) {
+            Some(FORMAT_NAME) => {}
+            Some(other) => return Err(content("format", format!("'{other}' is not '{FORMAT_NAME}'"))),
+            None => return Err(content("format", format!("missing; this is not an {FORMAT_NAME} file"))),
+        }
+        match map.get("version").and_then(|v| v.as_u64()) {
+            Some(v) if v == u64::from(FORMAT_VERSION) => {}
+            Some(v) => {
+                return Err(content("version", format!("version {v} is not supported (this build reads {FORMAT_VERSION})")));
+            }
+            None => return Err(content("version", "missing or not a whole number".into())),
+        }
+    }
+    let file: RuleBaseFile = serde_json::from_str(text).map_err(|e| RuleError::Syntax {
+        path: path.to_path_buf(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
+    })?;
+    RuleBase::from_rules(file.dimensions, file.rules, file.next_id).map_err(|e| match e {
+        RuleError::Invalid { field, reason } => RuleError::Content { path: path.to_path_buf(), field, reason },
+        other => other,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rules::RuleKind;
+
+    fn base() -> RuleBase {
+        let dims = vec![Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-1.0, 1.0]), Dimension::new("a", -1.0, 1.0)];
+        let mut b = RuleBase::with_corners(dims).unwrap();
+        b.push(RuleKind::Expert, &[0.1, 1.0], 1.0 / 3.0, Some(vec![0.2, 1.0])).unwrap();
+        b
+    }
+
+    #[test]
+    fn round_trip_is_identical() {
+        let b = base();
+        let text = rule_base_to_json(&b);
+        let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
+        assert_eq!(back, b);
+        assert_eq!(rule_base_to_json(&back), text);
+    }
+
+    #[test]
+    fn errors_name_the_place() {
+        let p = Path::new("bad.json");
+        let e = parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 1,\n \"dimensions\": 3", p).unwrap_err();
+        assert!(matches!(e, RuleError::Syntax { line: 2, .. }), "{e}");
+        let e = parse_rule_base("{\"format\": \"other\"}", p).unwrap_err();
+        assert!(e.to_string().contains("format"), "{e}");
+        let e = parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 9}", p).unwrap_err();
+        assert!(e.to_string().contains("version 9"), "{e}");
+        let text = rule_base_to_json(&base()).replace("0.1,", "7.0,");
+        let e = parse_rule_base(&text, p).unwrap_err();
+        assert!(e.to_string().contains("rules[4].antecedent[0]"), "{e}");
+        assert!(parse_rule_base("", p).unwrap_err().to_string().contains("empty"));
+    }
+}
