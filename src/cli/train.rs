@@ -15,13 +15,13 @@ pub struct TrainArgs {
     #[arg(long, default_value = "friq-reference")]
     preset: String,
     /// Seed of every random stream of the run.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     seed: u64,
     /// Episodes at most (overrides the preset).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     max_episodes: Option<usize>,
     /// Steps per episode (overrides the preset).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     max_steps: Option<usize>,
     /// Write one JSON object per episode and a summary line to PATH (`-` for stdout).
     #[arg(long, value_name = "PATH")]
@@ -54,7 +54,11 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     // To stdout the lines stream as they come; to a file they are written whole at the end,
     // atomically, so a reader never sees a torn log.
     let mut jsonl = args.jsonl.as_ref().map(|_| {
-        JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
+        JsonlObserver::new(if jsonl_to_stdout {
+            Sink::Stdout(std::io::stdout())
+        } else {
+            Sink::Buffer(Vec::new())
+        })
     });
     let summary = {
         let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
@@ -64,9 +68,12 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         trainer.run(environment.as_mut(), &mut observers)?
     };
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
-        let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
+        let out = j
+            .finish()
+            .map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
         if let Sink::Buffer(bytes) = out {
-            crate::write_atomic(path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            crate::write_atomic(path, &bytes)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
         }
     }
     if let Some(path) = &args.save {

@@ -52,7 +52,10 @@ impl Five {
     /// and finite.
     pub fn new(dims: Vec<VagueDimension>, lambda: f64) -> Result<Self, FriError> {
         if dims.is_empty() {
-            return Err(FriError::InvalidUniverse { dimension: 0, reason: "no dimensions".into() });
+            return Err(FriError::InvalidUniverse {
+                dimension: 0,
+                reason: "no dimensions".into(),
+            });
         }
         if !lambda.is_finite() || lambda <= 0.0 {
             return Err(FriError::InvalidUniverse {
@@ -75,7 +78,9 @@ impl Five {
 
     /// Whether every dimension is evaluated exactly (so gradients are meaningful).
     pub fn is_exact(&self) -> bool {
-        self.dims.iter().all(|d| matches!(d.mode(), VagueMode::Exact))
+        self.dims
+            .iter()
+            .all(|d| matches!(d.mode(), VagueMode::Exact))
     }
 
     /// Map a point to the vague environment, coordinate by coordinate.
@@ -84,7 +89,10 @@ impl Five {
     /// [`FriError::DimensionMismatch`], or the coordinate's error from [`VagueDimension::scaled`].
     pub fn scale_point(&self, point: &[f64], out: &mut [f64]) -> Result<(), FriError> {
         if point.len() != self.dims.len() || out.len() != self.dims.len() {
-            return Err(FriError::DimensionMismatch { expected: self.dims.len(), found: point.len() });
+            return Err(FriError::DimensionMismatch {
+                expected: self.dims.len(),
+                found: point.len(),
+            });
         }
         for ((dim, &x), o) in self.dims.iter().zip(point).zip(out.iter_mut()) {
             *o = dim.scaled(x)?;
@@ -113,10 +121,16 @@ impl Five {
                 .zip(q)
                 .filter(|(d, _)| **d == 0.0)
                 .fold((0usize, 0.0), |(c, s), (_, &qi)| (c + 1, s + qi));
-            return Ok(Conclusion { value: sum / count as f64, exact_matches: count });
+            return Ok(Conclusion {
+                value: sum / count as f64,
+                exact_matches: count,
+            });
         }
         if sw.is_finite() && sw > 0.0 && swq.is_finite() {
-            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+            return Ok(Conclusion {
+                value: swq / sw,
+                exact_matches: 0,
+            });
         }
         // Weights overflowed or underflowed: measure them relative to the nearest rule.
         let (mut sw, mut swq) = (0.0, 0.0);
@@ -125,7 +139,10 @@ impl Five {
             sw += w;
             swq += w * qi;
         }
-        Ok(Conclusion { value: swq / sw, exact_matches: 0 })
+        Ok(Conclusion {
+            value: swq / sw,
+            exact_matches: 0,
+        })
     }
 
     /// Normalised weights `w_i / sum(w)` into `out`; on an exact match the coinciding rules
@@ -133,7 +150,12 @@ impl Five {
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
-    pub fn normalised_weights(&self, d2: &[f64], q: &[f64], out: &mut [f64]) -> Result<Conclusion, FriError> {
+    pub fn normalised_weights(
+        &self,
+        d2: &[f64],
+        q: &[f64],
+        out: &mut [f64],
+    ) -> Result<Conclusion, FriError> {
         let conclusion = self.conclude(d2, q)?;
         if conclusion.exact_matches > 0 {
             let share = 1.0 / conclusion.exact_matches as f64;
@@ -162,7 +184,12 @@ impl Five {
     }
 
     /// Squared scaled distance between a scaled observation and each rule of scaled columns.
-    pub fn squared_distances(&self, scaled_observation: &[f64], scaled_columns: &[Vec<f64>], out: &mut Vec<f64>) {
+    pub fn squared_distances(
+        &self,
+        scaled_observation: &[f64],
+        scaled_columns: &[Vec<f64>],
+        out: &mut Vec<f64>,
+    ) {
         let m = scaled_columns.first().map_or(0, Vec::len);
         out.clear();
         out.resize(m, 0.0);
@@ -179,7 +206,12 @@ impl Five {
     /// # Errors
     /// As [`Five::scale_point`] (the observation or a rule coordinate outside its universe)
     /// and [`Five::conclude`].
-    pub fn conclusion(&self, observation: &[f64], columns: &[Vec<f64>], q: &[f64]) -> Result<f64, FriError> {
+    pub fn conclusion(
+        &self,
+        observation: &[f64],
+        columns: &[Vec<f64>],
+        q: &[f64],
+    ) -> Result<f64, FriError> {
         let scaled = self.scale_columns(columns)?;
         let mut o = vec![0.0; self.dims.len()];
         self.scale_point(observation, &mut o)?;
@@ -194,7 +226,10 @@ impl Five {
     /// A coordinate outside its universe or not finite.
     pub fn scale_columns(&self, columns: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, FriError> {
         if columns.len() != self.dims.len() {
-            return Err(FriError::DimensionMismatch { expected: self.dims.len(), found: columns.len() });
+            return Err(FriError::DimensionMismatch {
+                expected: self.dims.len(),
+                found: columns.len(),
+            });
         }
         self.dims
             .iter()
@@ -215,7 +250,12 @@ impl Five {
     ///
     /// # Errors
     /// As [`Five::conclusion`].
-    pub fn gradient(&self, observation: &[f64], columns: &[Vec<f64>], q: &[f64]) -> Result<Gradient, FriError> {
+    pub fn gradient(
+        &self,
+        observation: &[f64],
+        columns: &[Vec<f64>],
+        q: &[f64],
+    ) -> Result<Gradient, FriError> {
         let scaled = self.scale_columns(columns)?;
         let mut o = vec![0.0; self.dims.len()];
         self.scale_point(observation, &mut o)?;
@@ -236,12 +276,21 @@ impl Five {
                             return 0.0;
                         }
                         let x = columns[k][i];
-                        self.lambda * (q[i] - value) * weights[i] * (o[k] - scaled[k][i]) * dim.scaling_at(x) / d2[i]
+                        self.lambda
+                            * (q[i] - value)
+                            * weights[i]
+                            * (o[k] - scaled[k][i])
+                            * dim.scaling_at(x)
+                            / d2[i]
                     })
                     .collect()
             })
             .collect();
-        Ok(Gradient { value, d_consequent: weights, d_antecedent })
+        Ok(Gradient {
+            value,
+            d_consequent: weights,
+            d_antecedent,
+        })
     }
 
     /// `1 / delta^lambda`, computed as the reference does (for bit parity).
@@ -264,7 +313,9 @@ mod tests {
 
     fn five(mode: VagueMode, lambda: f64) -> Five {
         let unit = ScalingFunction::constant(1.0).unwrap();
-        let dims = (0..2).map(|k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), mode.clone()).unwrap()).collect();
+        let dims = (0..2)
+            .map(|k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), mode.clone()).unwrap())
+            .collect();
         Five::new(dims, lambda).unwrap()
     }
 
@@ -278,22 +329,32 @@ mod tests {
     fn exact_match_takes_the_mean_of_coinciding_rules() {
         let f = five(VagueMode::Exact, 3.0);
         let c = f.conclude(&[0.0, 0.0, 1.0], &[2.0, 4.0, 100.0]).unwrap();
-        assert_eq!(c, Conclusion { value: 3.0, exact_matches: 2 });
+        assert_eq!(
+            c,
+            Conclusion {
+                value: 3.0,
+                exact_matches: 2
+            }
+        );
         let mut w = [0.0; 3];
-        f.normalised_weights(&[0.0, 0.0, 1.0], &[2.0, 4.0, 100.0], &mut w).unwrap();
+        f.normalised_weights(&[0.0, 0.0, 1.0], &[2.0, 4.0, 100.0], &mut w)
+            .unwrap();
         assert_eq!(w, [0.5, 0.5, 0.0]);
     }
 
     #[test]
     fn huge_exponents_and_tiny_distances_stay_finite() {
         let f = five(VagueMode::Exact, 400.0);
-        let c = f.conclude(&[1e-300, 4e-300, 1.0], &[1.0, 2.0, 3.0]).unwrap();
+        let c = f
+            .conclude(&[1e-300, 4e-300, 1.0], &[1.0, 2.0, 3.0])
+            .unwrap();
         assert!(c.value.is_finite());
         assert!((c.value - 1.0).abs() < 1e-12);
         let c = f.conclude(&[1e10, 4e10], &[1.0, 2.0]).unwrap();
         assert!((c.value - 1.0).abs() < 1e-12);
         let mut w = [0.0; 2];
-        f.normalised_weights(&[1e10, 4e10], &[1.0, 2.0], &mut w).unwrap();
+        f.normalised_weights(&[1e10, 4e10], &[1.0, 2.0], &mut w)
+            .unwrap();
         assert!((w[0] + w[1] - 1.0).abs() < 1e-15);
     }
 }

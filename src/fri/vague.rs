@@ -55,9 +55,14 @@ impl VagueDimension {
         scaling: ScalingFunction,
         mode: VagueMode,
     ) -> Result<Self, FriError> {
-        let invalid = |reason: String| FriError::InvalidUniverse { dimension: index, reason };
+        let invalid = |reason: String| FriError::InvalidUniverse {
+            dimension: index,
+            reason,
+        };
         if !lo.is_finite() || !hi.is_finite() || lo >= hi {
-            return Err(invalid(format!("bounds [{lo}, {hi}] must be finite with lo < hi")));
+            return Err(invalid(format!(
+                "bounds [{lo}, {hi}] must be finite with lo < hi"
+            )));
         }
         let (mut grid, mut grid_v) = (Vec::new(), Vec::new());
         if let VagueMode::Sampled { step } = mode {
@@ -77,7 +82,16 @@ impl VagueDimension {
             }
         }
         let primitive_lo = scaling.primitive(lo);
-        Ok(Self { index, lo, hi, scaling, mode, grid, grid_v, primitive_lo })
+        Ok(Self {
+            index,
+            lo,
+            hi,
+            scaling,
+            mode,
+            grid,
+            grid_v,
+            primitive_lo,
+        })
     }
 
     /// Lower bound of the universe.
@@ -101,10 +115,18 @@ impl VagueDimension {
     /// [`FriError::NotFinite`] or [`FriError::OutsideUniverse`].
     pub fn scaled(&self, x: f64) -> Result<f64, FriError> {
         if !x.is_finite() {
-            return Err(FriError::NotFinite { dimension: self.index, value: x });
+            return Err(FriError::NotFinite {
+                dimension: self.index,
+                value: x,
+            });
         }
         if x < self.lo || x > self.hi {
-            return Err(FriError::OutsideUniverse { dimension: self.index, value: x, lo: self.lo, hi: self.hi });
+            return Err(FriError::OutsideUniverse {
+                dimension: self.index,
+                value: x,
+                lo: self.lo,
+                hi: self.hi,
+            });
         }
         Ok(match self.mode {
             VagueMode::Sampled { step } => self.grid_v[self.nearest_grid_index(x, step)],
@@ -134,9 +156,9 @@ fn colon_grid(lo: f64, hi: f64, step: f64, cells: usize) -> Vec<f64> {
     let half = cells / 2;
     (0..=cells)
         .map(|k| {
-            if cells % 2 == 0 && k == half {
+            if cells.is_multiple_of(2) && k == half {
                 (lo + hi) / 2.0
-            } else if k < half || (cells % 2 == 1 && k == half) {
+            } else if k < half || (!cells.is_multiple_of(2) && k == half) {
                 lo + k as f64 * step
             } else {
                 hi - (cells - k) as f64 * step
@@ -175,13 +197,21 @@ mod tests {
     #[test]
     fn outside_universe_is_an_error() {
         let d = VagueDimension::new(3, 0.0, 1.0, unit(), VagueMode::Exact).unwrap();
-        assert!(matches!(d.scaled(1.5), Err(FriError::OutsideUniverse { dimension: 3, .. })));
-        assert!(matches!(d.scaled(f64::NAN), Err(FriError::NotFinite { .. })));
+        assert!(matches!(
+            d.scaled(1.5),
+            Err(FriError::OutsideUniverse { dimension: 3, .. })
+        ));
+        assert!(matches!(
+            d.scaled(f64::NAN),
+            Err(FriError::NotFinite { .. })
+        ));
     }
 
     #[test]
     fn bad_universe_is_rejected() {
         assert!(VagueDimension::new(0, 1.0, 0.0, unit(), VagueMode::Exact).is_err());
-        assert!(VagueDimension::new(0, 0.0, 1.0, unit(), VagueMode::Sampled { step: 0.0 }).is_err());
+        assert!(
+            VagueDimension::new(0, 0.0, 1.0, unit(), VagueMode::Sampled { step: 0.0 }).is_err()
+        );
     }
 }

@@ -130,7 +130,11 @@ impl FriqParams {
         let p = self;
         let n = state_dims + 1;
         let in_unit = |field: &str, x: f64| {
-            if (0.0..=1.0).contains(&x) { Ok(()) } else { Err(LearnError::param(field, format!("{x} must lie in [0, 1]"))) }
+            if (0.0..=1.0).contains(&x) {
+                Ok(())
+            } else {
+                Err(LearnError::param(field, format!("{x} must lie in [0, 1]")))
+            }
         };
         in_unit("alpha", p.alpha)?;
         in_unit("gamma", p.gamma)?;
@@ -143,17 +147,38 @@ impl FriqParams {
             return Err(LearnError::param("max_episodes", "must be at least 1"));
         }
         if !(p.dq_upper.is_finite() && p.dq_lower.is_finite() && p.dq_lower < p.dq_upper) {
-            return Err(LearnError::param("dq_lower", format!("{} must be finite and below dq_upper {}", p.dq_lower, p.dq_upper)));
+            return Err(LearnError::param(
+                "dq_lower",
+                format!(
+                    "{} must be finite and below dq_upper {}",
+                    p.dq_lower, p.dq_upper
+                ),
+            ));
         }
         if !p.convergence.min_reward.is_finite() {
-            return Err(LearnError::param("convergence.min_reward", "must be finite"));
+            return Err(LearnError::param(
+                "convergence.min_reward",
+                "must be finite",
+            ));
         }
         if !(p.convergence.max_q_change.is_finite() && p.convergence.max_q_change > 0.0) {
-            return Err(LearnError::param("convergence.max_q_change", "must be positive"));
+            return Err(LearnError::param(
+                "convergence.max_q_change",
+                "must be positive",
+            ));
         }
-        for (field, len) in [("universes", p.universes.len()), ("dimensions", p.dimensions.len()), ("corners", p.corners.len())] {
+        for (field, len) in [
+            ("universes", p.universes.len()),
+            ("dimensions", p.dimensions.len()),
+            ("corners", p.corners.len()),
+        ] {
             if len != n {
-                return Err(LearnError::param(field, format!("has {len} entries; the environment needs {n} ({state_dims} states and the action)")));
+                return Err(LearnError::param(
+                    field,
+                    format!(
+                        "has {len} entries; the environment needs {n} ({state_dims} states and the action)"
+                    ),
+                ));
             }
         }
         let lambda = p.lambda.unwrap_or(n as f64);
@@ -171,20 +196,33 @@ impl FriqParams {
             if d.lo < u.lo || d.hi > u.hi {
                 return Err(LearnError::param(
                     format!("dimensions[{k}]"),
-                    format!("range [{}, {}] is not inside the universe [{}, {}]", d.lo, d.hi, u.lo, u.hi),
+                    format!(
+                        "range [{}, {}] is not inside the universe [{}, {}]",
+                        d.lo, d.hi, u.lo, u.hi
+                    ),
                 ));
             }
             dims.push(dim);
         }
-        let five = Five::new(dims, lambda).map_err(|e| LearnError::param("lambda", e.to_string()))?;
+        let five =
+            Five::new(dims, lambda).map_err(|e| LearnError::param("lambda", e.to_string()))?;
         let action_dim = &p.dimensions[state_dims];
-        if let Some(a) = actions.iter().find(|&&a| a < action_dim.lo || a > action_dim.hi) {
-            return Err(LearnError::param(format!("dimensions[{state_dims}]"), format!("action {a} lies outside the range")));
+        if let Some(a) = actions
+            .iter()
+            .find(|&&a| a < action_dim.lo || a > action_dim.hi)
+        {
+            return Err(LearnError::param(
+                format!("dimensions[{state_dims}]"),
+                format!("action {a} lies outside the range"),
+            ));
         }
         let observation_grid = match &p.observation_grid {
             None => None,
             Some(grids) if grids.len() != state_dims => {
-                return Err(LearnError::param("observation_grid", format!("has {} grids for {state_dims} states", grids.len())));
+                return Err(LearnError::param(
+                    "observation_grid",
+                    format!("has {} grids for {state_dims} states", grids.len()),
+                ));
             }
             Some(grids) => Some(
                 grids
@@ -197,23 +235,44 @@ impl FriqParams {
         let closeness = match &p.insertion {
             Insertion::Grid => {
                 if observation_grid.is_none() {
-                    return Err(LearnError::param("insertion", "grid insertion needs an observation_grid"));
+                    return Err(LearnError::param(
+                        "insertion",
+                        "grid insertion needs an observation_grid",
+                    ));
                 }
                 None
             }
             Insertion::Distance { rates } => {
                 if rates.len() != n {
-                    return Err(LearnError::param("insertion.rates", format!("has {} rates for {n} dimensions", rates.len())));
+                    return Err(LearnError::param(
+                        "insertion.rates",
+                        format!("has {} rates for {n} dimensions", rates.len()),
+                    ));
                 }
                 if let Some(r) = rates.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
-                    return Err(LearnError::param("insertion.rates", format!("{r} must be positive")));
+                    return Err(LearnError::param(
+                        "insertion.rates",
+                        format!("{r} must be positive"),
+                    ));
                 }
-                Some(p.dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
+                Some(
+                    p.dimensions
+                        .iter()
+                        .zip(rates)
+                        .map(|(d, r)| d.length() / r)
+                        .collect(),
+                )
             }
         };
         let corner_base = RuleBase::with_corners_at(p.dimensions.clone(), &p.corners)
             .map_err(|e| LearnError::param("corners", e.to_string()))?;
-        Ok(FriqConfig { params: p, five, observation_grid, closeness, corner_base })
+        Ok(FriqConfig {
+            params: p,
+            five,
+            observation_grid,
+            closeness,
+            corner_base,
+        })
     }
 }
 

@@ -35,7 +35,13 @@ impl FriqLearner {
         let update_limit = initial.len();
         let q = QFunction::new(initial, config.five().clone())?;
         let n = config.five().dims().len();
-        Ok(Self { config, q, update_limit, point: vec![0.0; n], grid_point: vec![0.0; n] })
+        Ok(Self {
+            config,
+            q,
+            update_limit,
+            point: vec![0.0; n],
+            grid_point: vec![0.0; n],
+        })
     }
 
     /// The configuration.
@@ -77,7 +83,13 @@ impl FriqLearner {
     /// # Errors
     /// [`FriError`] for a point outside its universe; [`LearnError::Rules`] if an inserted
     /// rule cannot be built.
-    pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
+    pub fn update(
+        &mut self,
+        state: &[f64],
+        action: f64,
+        reward: f64,
+        q_next: f64,
+    ) -> Result<StepReport, LearnError> {
         let n = self.point.len();
         self.point[..n - 1].copy_from_slice(state);
         self.point[n - 1] = action;
@@ -90,7 +102,10 @@ impl FriqLearner {
                 self.update_limit = self.q.base().len();
             }
             if let Some(id) = self.try_insert(q_sa, dq)? {
-                return Ok(StepReport { dq, inserted: Some(id) });
+                return Ok(StepReport {
+                    dq,
+                    inserted: Some(id),
+                });
             }
         }
         self.update_consequents(q_sa, dq);
@@ -103,8 +118,8 @@ impl FriqLearner {
             Insertion::Grid => {
                 let n = self.point.len();
                 if let Some(grids) = &self.config.observation_grid {
-                    for k in 0..n - 1 {
-                        self.grid_point[k] = grids[k].snap(self.point[k]);
+                    for ((g, &x), grid) in self.grid_point.iter_mut().zip(&self.point).zip(grids) {
+                        *g = grid.snap(x);
                     }
                 }
                 self.grid_point[n - 1] = self.point[n - 1];
@@ -120,15 +135,32 @@ impl FriqLearner {
                 let closeness = self.config.closeness.as_deref().unwrap_or(&[]);
                 let base = self.q.base();
                 let close = (0..base.len()).any(|i| {
-                    closeness.iter().enumerate().all(|(k, &c)| (self.point[k] - base.coordinate(i, k)).abs() < c)
+                    closeness
+                        .iter()
+                        .enumerate()
+                        .all(|(k, &c)| (self.point[k] - base.coordinate(i, k)).abs() < c)
                 });
                 if close {
                     return Ok(None);
                 }
                 let dims = base.dimensions();
-                let clamped: Vec<f64> = self.point.iter().zip(dims).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();
-                let q_new = if clamped == self.point { q_sa } else { self.q.value(&clamped)? } + dq;
-                Ok(Some(self.q.push(RuleKind::Learned, &clamped, q_new, None)?))
+                let clamped: Vec<f64> = self
+                    .point
+                    .iter()
+                    .zip(dims)
+                    .map(|(&x, d)| x.clamp(d.lo, d.hi))
+                    .collect();
+                let q_new = if clamped == self.point {
+                    q_sa
+                } else {
+                    self.q.value(&clamped)?
+                } + dq;
+                Ok(Some(self.q.push(
+                    RuleKind::Learned,
+                    &clamped,
+                    q_new,
+                    None,
+                )?))
             }
         }
     }
@@ -136,7 +168,11 @@ impl FriqLearner {
     /// Spread `dq` over the rules near `(s, a)` with the weights of the last evaluation there.
     fn update_consequents(&mut self, q_sa: f64, dq: f64) {
         let p = &self.config.params;
-        let limit = if p.reference_quirk { self.update_limit.min(self.q.base().len()) } else { self.q.base().len() };
+        let limit = if p.reference_quirk {
+            self.update_limit.min(self.q.base().len())
+        } else {
+            self.q.base().len()
+        };
         let threshold = p.update_weight_threshold;
         let update = p.update;
         for i in 0..limit {

@@ -20,7 +20,8 @@ mod trainer;
 pub use errors::LearnError;
 pub use grid::GridQuantiser;
 pub use hyperparams::{
-    ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion, UniverseParams,
+    ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion,
+    UniverseParams,
 };
 pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};

@@ -73,7 +73,11 @@ impl Trainer {
     ///
     /// # Errors
     /// [`LearnError::Interpolation`] or [`LearnError::NotFinite`] naming episode and step.
-    pub fn run(&mut self, env: &mut dyn Environment, observers: &mut [&mut dyn Observer]) -> Result<RunSummary, LearnError> {
+    pub fn run(
+        &mut self,
+        env: &mut dyn Environment,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<RunSummary, LearnError> {
         let max_episodes = self.learner.config().params().max_episodes;
         while !self.converged && self.episode < max_episodes {
             let record = self.run_episode(env)?;
@@ -113,25 +117,46 @@ impl Trainer {
         let n = env.spec().observation.len();
         let mut state = vec![0.0; n];
         let mut next = vec![0.0; n];
-        env.reset(if episode == 1 { Some(self.seed) } else { None }, &mut state);
+        env.reset(
+            if episode == 1 { Some(self.seed) } else { None },
+            &mut state,
+        );
         check_observation(&state, episode, 0)?;
         if params.quantise_start {
             self.learner.config().quantise(&mut state);
         }
-        let interpolation = |step: usize| move |source| LearnError::Interpolation { episode, step, source };
+        let interpolation = |step: usize| {
+            move |source| LearnError::Interpolation {
+                episode,
+                step,
+                source,
+            }
+        };
         let mut action = self.select(&state, &actions).map_err(interpolation(0))?.0;
         let (mut steps, mut reward, mut reached_goal) = (0, 0.0, false);
         for step in 1..=params.max_steps {
             let outcome = env.step(action, &mut next);
             check_observation(&next, episode, step)?;
             self.learner.config().quantise(&mut next);
-            let (next_action, q_next) = self.select(&next, &actions).map_err(interpolation(step))?;
-            let report = self.learner.update(&state, actions[action], outcome.reward, q_next).map_err(|e| match e {
-                LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
-                other => other,
-            })?;
+            let (next_action, q_next) =
+                self.select(&next, &actions).map_err(interpolation(step))?;
+            let report = self
+                .learner
+                .update(&state, actions[action], outcome.reward, q_next)
+                .map_err(|e| match e {
+                    LearnError::Five(source) => LearnError::Interpolation {
+                        episode,
+                        step,
+                        source,
+                    },
+                    other => other,
+                })?;
             if !report.dq.is_finite() {
-                return Err(LearnError::NotFinite { episode, step, what: format!("TD update dQ = {}", report.dq) });
+                return Err(LearnError::NotFinite {
+                    episode,
+                    step,
+                    what: format!("TD update dQ = {}", report.dq),
+                });
             }
             steps = step;
             reward += outcome.reward;
@@ -146,7 +171,14 @@ impl Trainer {
         let now = snapshot(&self.learner);
         let max_q_change = max_change(&self.snapshot, &now);
         self.snapshot = now;
-        let record = EpisodeRecord { episode, steps, reward, rules: self.learner.rule_base().len(), max_q_change, reached_goal };
+        let record = EpisodeRecord {
+            episode,
+            steps,
+            reward,
+            rules: self.learner.rule_base().len(),
+            max_q_change,
+            reached_goal,
+        };
         self.converged = self.previous.as_ref().is_some_and(|prev| {
             prev.rules == record.rules
                 && prev.steps == record.steps
@@ -159,7 +191,11 @@ impl Trainer {
     }
 
     /// Greedy action, or with probability epsilon a uniformly random one.
-    fn select(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), crate::fri::FriError> {
+    fn select(
+        &mut self,
+        state: &[f64],
+        actions: &[f64],
+    ) -> Result<(usize, f64), crate::fri::FriError> {
         let epsilon = self.learner.config().params().epsilon;
         let (greedy, value) = self.learner.greedy(state, actions)?;
         if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
@@ -175,13 +211,22 @@ impl Trainer {
 fn check_observation(obs: &[f64], episode: usize, step: usize) -> Result<(), LearnError> {
     match obs.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
-        Some(k) => Err(LearnError::NotFinite { episode, step, what: format!("observation[{k}] = {}", obs[k]) }),
+        Some(k) => Err(LearnError::NotFinite {
+            episode,
+            step,
+            what: format!("observation[{k}] = {}", obs[k]),
+        }),
     }
 }
 
 fn snapshot(learner: &FriqLearner) -> Vec<(RuleId, f64)> {
     let base = learner.rule_base();
-    let mut v: Vec<(RuleId, f64)> = base.ids().iter().copied().zip(base.consequents().iter().copied()).collect();
+    let mut v: Vec<(RuleId, f64)> = base
+        .ids()
+        .iter()
+        .copied()
+        .zip(base.consequents().iter().copied())
+        .collect();
     v.sort_by_key(|&(id, _)| id);
     v
 }

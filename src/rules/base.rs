@@ -36,7 +36,10 @@ impl RuleBase {
     /// `lo < hi`.
     pub fn new(dimensions: Vec<Dimension>) -> Result<Self, RuleError> {
         if dimensions.is_empty() {
-            return Err(RuleError::invalid("dimensions", "a rule base needs at least one dimension"));
+            return Err(RuleError::invalid(
+                "dimensions",
+                "a rule base needs at least one dimension",
+            ));
         }
         for (k, d) in dimensions.iter().enumerate() {
             if !(d.lo.is_finite() && d.hi.is_finite() && d.lo < d.hi) {
@@ -74,11 +77,17 @@ impl RuleBase {
     /// # Errors
     /// As [`RuleBase::new`], and [`RuleError::Invalid`] when `corners` has the wrong length or
     /// a corner lies outside its range.
-    pub fn with_corners_at(dimensions: Vec<Dimension>, corners: &[(f64, f64)]) -> Result<Self, RuleError> {
+    pub fn with_corners_at(
+        dimensions: Vec<Dimension>,
+        corners: &[(f64, f64)],
+    ) -> Result<Self, RuleError> {
         let mut base = Self::new(dimensions)?;
         let n = base.dimensions.len();
         if corners.len() != n {
-            return Err(RuleError::invalid("corners", format!("{} pairs for {n} dimensions", corners.len())));
+            return Err(RuleError::invalid(
+                "corners",
+                format!("{} pairs for {n} dimensions", corners.len()),
+            ));
         }
         let mut point = vec![0.0; n];
         for combination in 0..(1usize << n) {
@@ -97,7 +106,11 @@ impl RuleBase {
     /// [`RuleError::Invalid`] naming the rule and field for a wrong length, a value that is not
     /// finite or lies outside its dimension's range, a duplicate id, or a `next_id` that is not
     /// above every id.
-    pub fn from_rules(dimensions: Vec<Dimension>, rules: Vec<Rule>, next_id: u64) -> Result<Self, RuleError> {
+    pub fn from_rules(
+        dimensions: Vec<Dimension>,
+        rules: Vec<Rule>,
+        next_id: u64,
+    ) -> Result<Self, RuleError> {
         let mut base = Self::new(dimensions)?;
         let mut seen = std::collections::BTreeSet::new();
         for (i, rule) in rules.into_iter().enumerate() {
@@ -106,10 +119,16 @@ impl RuleBase {
                 base.check_point(&format!("rules[{i}].injected"), injected)?;
             }
             if !rule.q.is_finite() {
-                return Err(RuleError::invalid(format!("rules[{i}].q"), format!("{} is not finite", rule.q)));
+                return Err(RuleError::invalid(
+                    format!("rules[{i}].q"),
+                    format!("{} is not finite", rule.q),
+                ));
             }
             if !seen.insert(rule.id) {
-                return Err(RuleError::invalid(format!("rules[{i}].id"), format!("duplicate id {}", rule.id.0)));
+                return Err(RuleError::invalid(
+                    format!("rules[{i}].id"),
+                    format!("duplicate id {}", rule.id.0),
+                ));
             }
             if rule.id.0 >= next_id {
                 return Err(RuleError::invalid(
@@ -145,7 +164,14 @@ impl RuleBase {
         Ok(id)
     }
 
-    fn append(&mut self, id: RuleId, kind: RuleKind, antecedent: &[f64], q: f64, injected: Option<Vec<f64>>) {
+    fn append(
+        &mut self,
+        id: RuleId,
+        kind: RuleKind,
+        antecedent: &[f64],
+        q: f64,
+        injected: Option<Vec<f64>>,
+    ) {
         self.ids.push(id);
         self.kinds.push(kind);
         for (column, &x) in self.columns.iter_mut().zip(antecedent) {
@@ -159,7 +185,11 @@ impl RuleBase {
         if point.len() != self.dimensions.len() {
             return Err(RuleError::invalid(
                 field,
-                format!("has {} coordinates, expected {}", point.len(), self.dimensions.len()),
+                format!(
+                    "has {} coordinates, expected {}",
+                    point.len(),
+                    self.dimensions.len()
+                ),
             ));
         }
         for (k, (&x, d)) in point.iter().zip(&self.dimensions).enumerate() {
@@ -327,9 +357,18 @@ mod tests {
     #[test]
     fn push_rejects_out_of_range_and_nan() {
         let mut base = RuleBase::with_corners(dims()).unwrap();
-        assert!(base.push(RuleKind::Learned, &[0.4, 0.0, 0.0], 0.0, None).is_err());
-        assert!(base.push(RuleKind::Learned, &[0.0, 0.0], 0.0, None).is_err());
-        assert!(base.push(RuleKind::Learned, &[0.0, 0.0, 0.0], f64::NAN, None).is_err());
+        assert!(
+            base.push(RuleKind::Learned, &[0.4, 0.0, 0.0], 0.0, None)
+                .is_err()
+        );
+        assert!(
+            base.push(RuleKind::Learned, &[0.0, 0.0], 0.0, None)
+                .is_err()
+        );
+        assert!(
+            base.push(RuleKind::Learned, &[0.0, 0.0, 0.0], f64::NAN, None)
+                .is_err()
+        );
         assert_eq!(base.len(), 8);
     }
 

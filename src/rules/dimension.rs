@@ -28,12 +28,24 @@ pub struct Dimension {
 impl Dimension {
     /// A dimension without terms.
     pub fn new(name: impl Into<String>, lo: f64, hi: f64) -> Self {
-        Self { name: name.into(), lo, hi, terms: Vec::new() }
+        Self {
+            name: name.into(),
+            lo,
+            hi,
+            terms: Vec::new(),
+        }
     }
 
     /// Attach terms, one per value, in order.
     pub fn with_terms(mut self, names: &[&str], values: &[f64]) -> Self {
-        self.terms = names.iter().zip(values).map(|(n, &v)| Term { name: (*n).to_string(), value: v }).collect();
+        self.terms = names
+            .iter()
+            .zip(values)
+            .map(|(n, &v)| Term {
+                name: (*n).to_string(),
+                value: v,
+            })
+            .collect();
         self
     }
 
@@ -49,7 +61,9 @@ impl Dimension {
 
     /// The term named `name` (case-insensitive).
     pub fn term_named(&self, name: &str) -> Option<&Term> {
-        self.terms.iter().find(|t| t.name.eq_ignore_ascii_case(name))
+        self.terms
+            .iter()
+            .find(|t| t.name.eq_ignore_ascii_case(name))
     }
 
     /// The width of the range, `hi - lo`.

@@ -50,8 +50,12 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
 /// # Errors
 /// [`RuleError::Io`] when the file cannot be written.
 pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
-    crate::atomic::write_atomic(path, rule_base_to_json(base).as_bytes())
-        .map_err(|source| RuleError::Io { path: path.to_path_buf(), source })
+    crate::atomic::write_atomic(path, rule_base_to_json(base).as_bytes()).map_err(|source| {
+        RuleError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
 }
 
 /// Load a rule base from `path`.
@@ -61,12 +65,20 @@ pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
 /// it is not valid JSON of this format, [`RuleError::Content`] naming the field when a value is
 /// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …).
 pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
-    let bytes = std::fs::read(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| RuleError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let prefix = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
         let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        RuleError::Syntax { path: path.to_path_buf(), line, column, message: "the file is not UTF-8 text".into() }
+        RuleError::Syntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            message: "the file is not UTF-8 text".into(),
+        }
     })?;
     parse_rule_base(&text, path)
 }
@@ -89,13 +101,26 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
     if let Ok(serde_json::Value::Object(map)) = serde_json::from_str::<serde_json::Value>(text) {
         match map.get("format").and_then(|v| v.as_str()) {
             Some(FORMAT_NAME) => {}
-            Some(other) => return Err(content("format", format!("'{other}' is not '{FORMAT_NAME}'"))),
-            None => return Err(content("format", format!("missing; this is not an {FORMAT_NAME} file"))),
+            Some(other) => {
+                return Err(content(
+                    "format",
+                    format!("'{other}' is not '{FORMAT_NAME}'"),
+                ));
+            }
+            None => {
+                return Err(content(
+                    "format",
+                    format!("missing; this is not an {FORMAT_NAME} file"),
+                ));
+            }
         }
         match map.get("version").and_then(|v| v.as_u64()) {
             Some(v) if v == u64::from(FORMAT_VERSION) => {}
             Some(v) => {
-                return Err(content("version", format!("version {v} is not supported (this build reads {FORMAT_VERSION})")));
+                return Err(content(
+                    "version",
+                    format!("version {v} is not supported (this build reads {FORMAT_VERSION})"),
+                ));
             }
             None => return Err(content("version", "missing or not a whole number".into())),
         }
@@ -104,10 +129,19 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         path: path.to_path_buf(),
         line: e.line(),
         column: e.column(),
-        message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
+        message: e
+            .to_string()
+            .split(" at line ")
+            .next()
+            .unwrap_or_default()
+            .to_string(),
     })?;
     RuleBase::from_rules(file.dimensions, file.rules, file.next_id).map_err(|e| match e {
-        RuleError::Invalid { field, reason } => RuleError::Content { path: path.to_path_buf(), field, reason },
+        RuleError::Invalid { field, reason } => RuleError::Content {
+            path: path.to_path_buf(),
+            field,
+            reason,
+        },
         other => other,
     })
 }
@@ -118,9 +152,18 @@ mod tests {
     use crate::rules::RuleKind;
 
     fn base() -> RuleBase {
-        let dims = vec![Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-1.0, 1.0]), Dimension::new("a", -1.0, 1.0)];
+        let dims = vec![
+            Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-1.0, 1.0]),
+            Dimension::new("a", -1.0, 1.0),
+        ];
         let mut b = RuleBase::with_corners(dims).unwrap();
-        b.push(RuleKind::Expert, &[0.1, 1.0], 1.0 / 3.0, Some(vec![0.2, 1.0])).unwrap();
+        b.push(
+            RuleKind::Expert,
+            &[0.1, 1.0],
+            1.0 / 3.0,
+            Some(vec![0.2, 1.0]),
+        )
+        .unwrap();
         b
     }
 
@@ -136,15 +179,25 @@ mod tests {
     #[test]
     fn errors_name_the_place() {
         let p = Path::new("bad.json");
-        let e = parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 1,\n \"dimensions\": 3", p).unwrap_err();
+        let e = parse_rule_base(
+            "{\"format\": \"hfriq-rule-base\", \"version\": 1,\n \"dimensions\": 3",
+            p,
+        )
+        .unwrap_err();
         assert!(matches!(e, RuleError::Syntax { line: 2, .. }), "{e}");
         let e = parse_rule_base("{\"format\": \"other\"}", p).unwrap_err();
         assert!(e.to_string().contains("format"), "{e}");
-        let e = parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 9}", p).unwrap_err();
+        let e =
+            parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 9}", p).unwrap_err();
         assert!(e.to_string().contains("version 9"), "{e}");
         let text = rule_base_to_json(&base()).replace("0.1,", "7.0,");
         let e = parse_rule_base(&text, p).unwrap_err();
         assert!(e.to_string().contains("rules[4].antecedent[0]"), "{e}");
-        assert!(parse_rule_base("", p).unwrap_err().to_string().contains("empty"));
+        assert!(
+            parse_rule_base("", p)
+                .unwrap_err()
+                .to_string()
+                .contains("empty")
+        );
     }
 }

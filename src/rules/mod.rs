@@ -12,6 +12,8 @@ mod table;
 pub use base::RuleBase;
 pub use dimension::{Dimension, Term};
 pub use errors::RuleError;
-pub use format::{FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, rule_base_to_json, save_rule_base};
+pub use format::{
+    FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, rule_base_to_json, save_rule_base,
+};
 pub use rule::{Rule, RuleId, RuleKind};
 pub use table::{render_csv, render_table};

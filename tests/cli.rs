@@ -1,0 +1,143 @@
+//! The `hfriq` command line, run as a user would: outputs, exit codes and error messages.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn hfriq(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A failure with exit code 2, one error line, and no panic.
+fn assert_bad_input(o: &Output, must_contain: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for s in must_contain {
+        assert!(err.contains(s), "'{s}' not in: {err}");
+    }
+}
+
+#[test]
+fn train_on_defaults_prints_jsonl_and_converges() {
+    let o = hfriq(&["train", "--jsonl", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 30);
+    assert_eq!(lines[0]["episode"], 1);
+    assert_eq!(lines[0]["steps"], 1000);
+    assert_eq!(lines[0]["reward"], -10000.0);
+    assert_eq!(lines[0]["rules"], 20);
+    let summary = &lines[29]["summary"];
+    assert_eq!(summary["episodes"], 29);
+    assert_eq!(summary["rules"], 110);
+    assert_eq!(summary["converged"], true);
+}
+
+#[test]
+fn saved_rule_base_loads_and_shows() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("rb.json");
+    let p = path.to_str().unwrap();
+    let o = hfriq(&["train", "--max-episodes", "3", "--save", p, "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = hfriq(&["show", p]);
+    assert!(table.status.success());
+    let table = String::from_utf8(table.stdout).unwrap();
+    assert!(
+        table.contains("(LEFT8)") && table.contains("(RIGHT3)") && table.contains("(STOPPED)"),
+        "{table}"
+    );
+    assert!(table.ends_with("29 rules\n"), "{table}");
+    let csv = String::from_utf8(hfriq(&["show", p, "--csv"]).stdout).unwrap();
+    assert!(csv.starts_with("id,kind,position,velocity,force,q\n"));
+    assert_eq!(csv.lines().count(), 30);
+}
+
+#[test]
+fn unknown_preset_is_bad_input() {
+    assert_bad_input(
+        &hfriq(&["train", "--preset", "nope"]),
+        &["unknown preset 'nope'", "friq-reference"],
+    );
+}
+
+#[test]
+fn unknown_environment_is_bad_input() {
+    assert_bad_input(
+        &hfriq(&["train", "--env", "moon-lander"]),
+        &["unknown environment", "mountain-car"],
+    );
+}
+
+#[test]
+fn negative_or_zero_episode_count_is_bad_input() {
+    assert_bad_input(
+        &hfriq(&["train", "--max-episodes", "-3"]),
+        &["--max-episodes"],
+    );
+    assert_bad_input(&hfriq(&["train", "--max-episodes", "0"]), &["max_episodes"]);
+}
+
+#[test]
+fn missing_rule_base_file_is_bad_input() {
+    assert_bad_input(
+        &hfriq(&["show", "/no/such/rules.json"]),
+        &["/no/such/rules.json"],
+    );
+}
+
+#[test]
+fn malformed_rule_base_file_names_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.json");
+    std::fs::write(
+        &path,
+        "{\n  \"format\": \"hfriq-rule-base\",\n  \"version\": 1,\n  \"dimensions\": [,\n}",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    assert_bad_input(&hfriq(&["show", p]), &[&format!("{p}:4:")]);
+    // A value out of range names the field.
+    let ok = dir.path().join("ok.json");
+    assert!(
+        hfriq(&[
+            "train",
+            "--max-episodes",
+            "1",
+            "--save",
+            ok.to_str().unwrap(),
+            "-q"
+        ])
+        .status
+        .success()
+    );
+    let text = std::fs::read_to_string(&ok)
+        .unwrap()
+        .replacen("\"q\": 0.0", "\"q\": \"NaN\"", 1);
+    std::fs::write(&path, text).unwrap();
+    assert_bad_input(&hfriq(&["show", p]), &[p, "q"]);
+    let text = std::fs::read_to_string(&ok)
+        .unwrap()
+        .replace("\"version\": 1", "\"version\": 7");
+    std::fs::write(&path, text).unwrap();
+    assert_bad_input(&hfriq(&["show", p]), &[p, "version 7"]);
+}
+
+#[test]
+fn errors_are_one_line() {
+    let o = hfriq(&["show", "/no/such/file.json"]);
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(!Path::new("/no/such/file.json").exists());
+}
