@@ -15,7 +15,9 @@
 pub mod cli;
 pub mod env;
 pub mod fri;
+pub mod knowledge;
 pub mod learn;
+pub mod reduce;
 pub mod rules;
 pub mod seeds;
 

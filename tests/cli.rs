@@ -141,3 +141,95 @@ fn errors_are_one_line() {
     assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
     assert!(!Path::new("/no/such/file.json").exists());
 }
+
+#[test]
+fn bad_expert_file_names_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.rules");
+    std::fs::write(
+        &path,
+        "# ok\nif position is LEFT3 and velocity is LEFT9 then force is RIGHT\n",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    assert_bad_input(
+        &hfriq(&["train", "--expert", p]),
+        &[&format!("{p}:2:38:"), "unknown term 'LEFT9'"],
+    );
+    std::fs::write(&path, [0xff, 0xfe, 0x00, 0x01]).unwrap();
+    assert_bad_input(
+        &hfriq(&["train", "--expert", p]),
+        &[&format!("{p}:1:1:"), "not UTF-8"],
+    );
+    assert_bad_input(
+        &hfriq(&["train", "--expert", "/no/such.rules"]),
+        &["/no/such.rules"],
+    );
+}
+
+#[test]
+fn reduce_distill_and_draw_expert_bases() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    assert!(
+        hfriq(&["train", "-q", "--save", &path("case1.json")])
+            .status
+            .success()
+    );
+    let o = hfriq(&[
+        "reduce",
+        &path("case1.json"),
+        "--strategy",
+        "largest-q",
+        "--reference-test",
+        "--out",
+        &path("reduced.json"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(summary.starts_with("110 -> "), "{summary}");
+    let o = hfriq(&[
+        "distill",
+        &path("reduced.json"),
+        "--out",
+        &path("correct.rules"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rules = std::fs::read_to_string(path("correct.rules")).unwrap();
+    let count = rules.lines().filter(|l| l.starts_with("if ")).count();
+    assert!(count > 0, "{rules}");
+    for kind in ["fragment", "partial", "random"] {
+        let o = hfriq(&[
+            "experts",
+            kind,
+            "--from",
+            &path("correct.rules"),
+            "--seed",
+            "4",
+            "--count",
+            "3",
+            "--out",
+            &path("drawn.rules"),
+        ]);
+        assert!(o.status.success(), "{kind}: {}", stderr(&o));
+        let drawn = std::fs::read_to_string(path("drawn.rules")).unwrap();
+        let n = drawn.lines().filter(|l| l.starts_with("if ")).count();
+        assert_eq!(
+            n,
+            if kind == "partial" { count } else { 3 },
+            "{kind}: {drawn}"
+        );
+        assert!(
+            hfriq(&[
+                "train",
+                "-q",
+                "--max-episodes",
+                "2",
+                "--expert",
+                &path("drawn.rules")
+            ])
+            .status
+            .success()
+        );
+    }
+}

@@ -1,7 +1,11 @@
 //! The `hfriq` command line: each command is a thin call into the library.
 
 mod error;
+mod evaluate;
+mod experts;
 mod progress;
+mod reduce;
+mod setup;
 mod show;
 mod train;
 
@@ -24,6 +28,14 @@ enum Command {
     Train(train::TrainArgs),
     /// Print a saved rule base as a readable table (or CSV).
     Show(show::ShowArgs),
+    /// Run one greedy episode with learning off (a rule base, perhaps with expert rules).
+    Evaluate(evaluate::EvaluateArgs),
+    /// Remove rules offline while a greedy episode stays good enough.
+    Reduce(reduce::ReduceArgs),
+    /// Turn a rule base into state -> action expert rules.
+    Distill(experts::DistillArgs),
+    /// Draw expert bases from a correct one: fragment, partial, random.
+    Experts(experts::ExpertsArgs),
 }
 
 /// Parse the arguments, run the command, and turn the outcome into an exit code:
@@ -39,6 +51,10 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Train(args) => train::run(args),
         Command::Show(args) => show::run(args),
+        Command::Evaluate(args) => evaluate::run(args),
+        Command::Reduce(args) => reduce::run(args),
+        Command::Distill(args) => experts::distill_run(args),
+        Command::Experts(args) => experts::experts_run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

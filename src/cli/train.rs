@@ -1,19 +1,22 @@
 use super::CliError;
 use super::progress::ProgressObserver;
-use crate::env;
-use crate::learn::{FriqLearner, JsonlObserver, Observer, Trainer, preset};
+use super::setup::{Setup, load_experts};
+use crate::knowledge::inject;
+use crate::learn::{FriqLearner, JsonlObserver, Observer, Trainer};
 use crate::rules::save_rule_base;
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Environment.
-    #[arg(long, default_value = "mountain-car")]
-    env: String,
-    /// Parameter preset (friq-reference, friq-reference-plain, paper, paper-normalised).
-    #[arg(long, default_value = "friq-reference")]
-    preset: String,
+    #[command(flatten)]
+    setup: Setup,
+    /// Expert rule file to start from (HFRIQ; run case II).
+    #[arg(long, value_name = "FILE.rules")]
+    expert: Option<PathBuf>,
+    /// Initial consequent of expert rules (default: the environment's largest reward).
+    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    q_init: Option<f64>,
     /// Seed of every random stream of the run.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     seed: u64,
@@ -35,9 +38,8 @@ pub struct TrainArgs {
 }
 
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
-    let mut environment = env::by_name(&args.env)?;
+    let (mut environment, mut params) = args.setup.load()?;
     let spec = environment.spec().clone();
-    let mut params = preset(&args.preset, &spec)?;
     if let Some(n) = args.max_episodes {
         params.max_episodes = n;
     }
@@ -46,7 +48,17 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     }
     let max_episodes = params.max_episodes;
     let config = params.check(spec.observation.len(), &spec.actions)?;
-    let initial = config.corner_rule_base();
+    let mut initial = config.corner_rule_base();
+    if let Some(path) = &args.expert {
+        let experts = load_experts(path, config.params(), environment.as_ref())?;
+        let q_init = args.q_init.unwrap_or(spec.max_reward);
+        if !q_init.is_finite() {
+            return Err(CliError::Input(format!(
+                "--q-init {q_init} must be a finite number"
+            )));
+        }
+        inject(&mut initial, &experts, q_init)?;
+    }
     let mut trainer = Trainer::new(FriqLearner::new(config, initial)?, args.seed);
 
     let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");

@@ -8,6 +8,7 @@
 //!   test after each, and tells [`Observer`]s what happened. It is written once: FRIQ, HFRIQ
 //!   and the optimised HFRIQ differ only in configuration and initial rule base.
 
+mod episode;
 mod errors;
 mod grid;
 mod hyperparams;
@@ -17,6 +18,7 @@ mod presets;
 mod qfunction;
 mod trainer;
 
+pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
 pub use grid::GridQuantiser;
 pub use hyperparams::{

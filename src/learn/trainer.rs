@@ -1,5 +1,7 @@
+use super::episode::{Agent, EpisodeProtocol, play_episode};
 use super::{EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
 use crate::env::Environment;
+use crate::fri::FriError;
 use crate::rules::RuleId;
 use rand::RngExt;
 use rand_pcg::Pcg64;
@@ -28,6 +30,7 @@ use rand_pcg::Pcg64;
 /// ```
 pub struct Trainer {
     learner: FriqLearner,
+    protocol: EpisodeProtocol,
     seed: u64,
     exploration: Pcg64,
     episode: usize,
@@ -43,6 +46,7 @@ impl Trainer {
     pub fn new(learner: FriqLearner, seed: u64) -> Self {
         let snapshot = snapshot(&learner);
         Self {
+            protocol: EpisodeProtocol::of(learner.config()),
             learner,
             seed,
             exploration: crate::seeds::stream(seed, "exploration"),
@@ -112,110 +116,59 @@ impl Trainer {
     pub fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
         self.episode += 1;
         let episode = self.episode;
-        let actions = env.spec().actions.clone();
-        let params = self.learner.config().params().clone();
-        let n = env.spec().observation.len();
-        let mut state = vec![0.0; n];
-        let mut next = vec![0.0; n];
-        env.reset(
-            if episode == 1 { Some(self.seed) } else { None },
-            &mut state,
-        );
-        check_observation(&state, episode, 0)?;
-        if params.quantise_start {
-            self.learner.config().quantise(&mut state);
-        }
-        let interpolation = |step: usize| {
-            move |source| LearnError::Interpolation {
-                episode,
-                step,
-                source,
-            }
-        };
-        let mut action = self.select(&state, &actions).map_err(interpolation(0))?.0;
-        let (mut steps, mut reward, mut reached_goal) = (0, 0.0, false);
-        for step in 1..=params.max_steps {
-            let outcome = env.step(action, &mut next);
-            check_observation(&next, episode, step)?;
-            self.learner.config().quantise(&mut next);
-            let (next_action, q_next) =
-                self.select(&next, &actions).map_err(interpolation(step))?;
-            let report = self
-                .learner
-                .update(&state, actions[action], outcome.reward, q_next)
-                .map_err(|e| match e {
-                    LearnError::Five(source) => LearnError::Interpolation {
-                        episode,
-                        step,
-                        source,
-                    },
-                    other => other,
-                })?;
-            if !report.dq.is_finite() {
-                return Err(LearnError::NotFinite {
-                    episode,
-                    step,
-                    what: format!("TD update dQ = {}", report.dq),
-                });
-            }
-            steps = step;
-            reward += outcome.reward;
-            state.copy_from_slice(&next);
-            action = next_action;
-            if outcome.terminated || outcome.truncated {
-                reached_goal = outcome.terminated;
-                break;
-            }
-        }
-        self.total_steps += steps;
+        let reset_seed = if episode == 1 { Some(self.seed) } else { None };
+        let protocol = self.protocol.clone();
+        let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
+        self.total_steps += outcome.steps;
         let now = snapshot(&self.learner);
         let max_q_change = max_change(&self.snapshot, &now);
         self.snapshot = now;
         let record = EpisodeRecord {
             episode,
-            steps,
-            reward,
+            steps: outcome.steps,
+            reward: outcome.reward,
             rules: self.learner.rule_base().len(),
             max_q_change,
-            reached_goal,
+            reached_goal: outcome.reached_goal,
         };
+        let test = &self.learner.config().params().convergence;
         self.converged = self.previous.as_ref().is_some_and(|prev| {
             prev.rules == record.rules
                 && prev.steps == record.steps
                 && prev.reward == record.reward
-                && record.reward > params.convergence.min_reward
-                && record.max_q_change < params.convergence.max_q_change
+                && record.reward > test.min_reward
+                && record.max_q_change < test.max_q_change
         });
         self.previous = Some(record.clone());
         Ok(record)
     }
+}
 
-    /// Greedy action, or with probability epsilon a uniformly random one.
-    fn select(
-        &mut self,
-        state: &[f64],
-        actions: &[f64],
-    ) -> Result<(usize, f64), crate::fri::FriError> {
-        let epsilon = self.learner.config().params().epsilon;
-        let (greedy, value) = self.learner.greedy(state, actions)?;
-        if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
-            let a = self.exploration.random_range(0..actions.len());
+/// The trainer as an episode agent: epsilon-greedy selection, learner updates.
+struct Learning<'a>(&'a mut Trainer);
+
+impl Agent for Learning<'_> {
+    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        let t = &mut *self.0;
+        let epsilon = t.learner.config().params().epsilon;
+        let (greedy, value) = t.learner.greedy(state, actions)?;
+        if epsilon > 0.0 && t.exploration.random::<f64>() < epsilon {
+            let a = t.exploration.random_range(0..actions.len());
             let mut point = state.to_vec();
             point.push(actions[a]);
-            return Ok((a, self.learner.q_function_mut().value(&point)?));
+            return Ok((a, t.learner.q_function_mut().value(&point)?));
         }
         Ok((greedy, value))
     }
-}
 
-fn check_observation(obs: &[f64], episode: usize, step: usize) -> Result<(), LearnError> {
-    match obs.iter().position(|x| !x.is_finite()) {
-        None => Ok(()),
-        Some(k) => Err(LearnError::NotFinite {
-            episode,
-            step,
-            what: format!("observation[{k}] = {}", obs[k]),
-        }),
+    fn learn(
+        &mut self,
+        state: &[f64],
+        action: f64,
+        reward: f64,
+        q_next: f64,
+    ) -> Result<f64, LearnError> {
+        Ok(self.0.learner.update(state, action, reward, q_next)?.dq)
     }
 }
 

@@ -5,6 +5,7 @@
 mod base;
 mod dimension;
 mod errors;
+mod expert_file;
 mod format;
 mod rule;
 mod table;
@@ -12,6 +13,10 @@ mod table;
 pub use base::RuleBase;
 pub use dimension::{Dimension, Term};
 pub use errors::RuleError;
+pub use expert_file::{
+    ExpertBase, ExpertFileError, ExpertRule, ExpertSchema, load_expert_rules, parse_expert_rules,
+    render_expert_rules,
+};
 pub use format::{
     FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, rule_base_to_json, save_rule_base,
 };

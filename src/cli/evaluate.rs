@@ -1,0 +1,61 @@
+use super::CliError;
+use super::setup::{Setup, load_experts};
+use crate::knowledge::inject;
+use crate::learn::{QFunction, evaluate_greedy};
+use crate::rules::load_rule_base;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct EvaluateArgs {
+    /// A rule base to evaluate (default: the preset's corner rules).
+    #[arg(long, value_name = "PATH")]
+    rules: Option<PathBuf>,
+    /// Expert rules injected into it first (q = --q-init).
+    #[arg(long, value_name = "FILE.rules")]
+    expert: Option<PathBuf>,
+    /// Initial consequent of expert rules (default: the environment's largest reward).
+    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    q_init: Option<f64>,
+    /// Seed of the environment's reset.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[command(flatten)]
+    setup: Setup,
+}
+
+/// One greedy episode with learning off; exit 1 when it does not reach the goal.
+pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
+    let (mut environment, params) = args.setup.load()?;
+    let spec = environment.spec().clone();
+    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let mut base = match &args.rules {
+        Some(path) => load_rule_base(path)?,
+        None => config.corner_rule_base(),
+    };
+    if let Some(path) = &args.expert {
+        let experts = load_experts(path, config.params(), environment.as_ref())?;
+        inject(&mut base, &experts, args.q_init.unwrap_or(spec.max_reward))?;
+    }
+    let rules = base.len();
+    let mut q =
+        QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;
+    let outcome = evaluate_greedy(environment.as_mut(), &config, &mut q, args.seed)?;
+    println!(
+        "greedy episode with {rules} rules: {} steps, reward {}, {}",
+        outcome.steps,
+        outcome.reward,
+        if outcome.reached_goal {
+            "reached the goal"
+        } else {
+            "did not reach the goal"
+        }
+    );
+    if outcome.reached_goal {
+        Ok(())
+    } else {
+        Err(CliError::Run(
+            "the greedy episode did not reach the goal".into(),
+        ))
+    }
+}

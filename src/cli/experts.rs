@@ -1,0 +1,135 @@
+use super::CliError;
+use super::setup::{Setup, load_experts};
+use crate::knowledge::{fragment, partial, random_base};
+use crate::learn::QFunction;
+use crate::reduce::{DistillBy, distill};
+use crate::rules::{load_rule_base, render_expert_rules};
+use crate::seeds::stream;
+use clap::{Args, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct DistillArgs {
+    /// A (reduced) rule base.
+    input: PathBuf,
+    /// The expert rule file to write.
+    #[arg(long, value_name = "FILE.rules")]
+    out: PathBuf,
+    /// Let corner rules' states take part.
+    #[arg(long)]
+    include_corners: bool,
+    /// How a state's action is chosen: the interpolated greedy action, or the best rule's.
+    #[arg(long, value_enum, default_value = "greedy")]
+    by: DistillBy,
+    #[command(flatten)]
+    setup: Setup,
+}
+
+pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
+    let (environment, params) = args.setup.load()?;
+    let spec = environment.spec();
+    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let base = load_rule_base(&args.input)?;
+    let mut q = QFunction::new(base.clone(), config.five().clone())
+        .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;
+    let experts = distill(&mut q, &spec.actions, args.by, args.include_corners)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let how = match args.by {
+        DistillBy::Greedy => "the greedy action of the interpolated Q-function",
+        DistillBy::RuleQ => "the action of the rule with the largest q",
+    };
+    let header = format!(
+        "Distilled from {} ({} rules) by `hfriq distill`:\nfor each state of its rules, {how}.",
+        args.input.display(),
+        base.len()
+    );
+    write(
+        &args.out,
+        &render_expert_rules(&experts, base.dimensions(), &header),
+    )?;
+    println!(
+        "{} expert rules from {} rules",
+        experts.rules.len(),
+        base.len()
+    );
+    Ok(())
+}
+
+#[derive(Debug, Args)]
+pub struct ExpertsArgs {
+    #[command(subcommand)]
+    kind: ExpertsKind,
+}
+
+#[derive(Debug, Subcommand)]
+enum ExpertsKind {
+    /// COUNT rules of the base, drawn without replacement (case b).
+    Fragment(DrawArgs),
+    /// The base with COUNT actions changed (case c).
+    Partial(DrawArgs),
+    /// COUNT rules with random states (grid terms) and actions (case d).
+    Random(DrawArgs),
+}
+
+#[derive(Debug, Args)]
+struct DrawArgs {
+    /// The base to draw from (for `random`: gives the default count).
+    #[arg(long, value_name = "FILE.rules")]
+    from: PathBuf,
+    /// Seed of the draw.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// How many rules to draw or change (defaults: fragment 10, partial 6, random the size of --from).
+    #[arg(long)]
+    count: Option<usize>,
+    /// The expert rule file to write.
+    #[arg(long, value_name = "FILE.rules")]
+    out: PathBuf,
+    #[command(flatten)]
+    setup: Setup,
+}
+
+pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
+    let (name, draw) = match &args.kind {
+        ExpertsKind::Fragment(d) => ("fragment", d),
+        ExpertsKind::Partial(d) => ("partial", d),
+        ExpertsKind::Random(d) => ("random", d),
+    };
+    let (environment, params) = draw.setup.load()?;
+    let from = load_experts(&draw.from, &params, environment.as_ref())?;
+    let actions = &environment.spec().actions;
+    let mut rng = stream(draw.seed, &format!("experts-{name}"));
+    let drawn = match &args.kind {
+        ExpertsKind::Fragment(_) => fragment(&from, draw.count.unwrap_or(10), &mut rng),
+        ExpertsKind::Partial(_) => partial(&from, draw.count.unwrap_or(6), actions, &mut rng),
+        ExpertsKind::Random(_) => random_base(
+            draw.count.unwrap_or(from.rules.len()),
+            &params.dimensions,
+            actions,
+            &mut rng,
+        ),
+    };
+    let header = format!(
+        "hfriq experts {name} --from {} --seed {}{}",
+        draw.from.display(),
+        draw.seed,
+        draw.count
+            .map(|c| format!(" --count {c}"))
+            .unwrap_or_default()
+    );
+    write(
+        &draw.out,
+        &render_expert_rules(&drawn, &params.dimensions, &header),
+    )?;
+    println!(
+        "{} rules written to {}",
+        drawn.rules.len(),
+        draw.out.display()
+    );
+    Ok(())
+}
+
+fn write(path: &std::path::Path, text: &str) -> Result<(), CliError> {
+    crate::write_atomic(path, text.as_bytes())
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}

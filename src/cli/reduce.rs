@@ -1,0 +1,76 @@
+use super::CliError;
+use super::setup::Setup;
+use crate::reduce::{Acceptance, ReductionParams, Strategy, reduce};
+use crate::rules::{load_rule_base, save_rule_base};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct ReduceArgs {
+    /// The learned rule base (from `hfriq train --save`).
+    input: PathBuf,
+    /// Removal order.
+    #[arg(long, value_enum, default_value = "smallest-q")]
+    strategy: Strategy,
+    /// Where to write the reduced rule base.
+    #[arg(long, value_name = "PATH")]
+    out: PathBuf,
+    /// Reward tolerance of the acceptance test.
+    #[arg(long, default_value_t = 1500.0)]
+    tolerance: f64,
+    /// Use the reference framework's acceptance test (steps no more than the unreduced base's,
+    /// |reward change| within the tolerance) instead of "no worse than the tolerance".
+    #[arg(long)]
+    reference_test: bool,
+    /// Let corner rules be removed too.
+    #[arg(long)]
+    remove_corners: bool,
+    #[command(flatten)]
+    setup: Setup,
+}
+
+pub fn run(args: ReduceArgs) -> Result<(), CliError> {
+    let (mut environment, params) = args.setup.load()?;
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        return Err(CliError::Input(format!(
+            "--tolerance {} must be a non-negative number",
+            args.tolerance
+        )));
+    }
+    let spec = environment.spec().clone();
+    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let base = load_rule_base(&args.input)?;
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {pos} evaluations [{elapsed_precise}]")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    let reduction = ReductionParams {
+        strategy: args.strategy,
+        tolerance: args.tolerance,
+        acceptance: if args.reference_test {
+            Acceptance::Reference
+        } else {
+            Acceptance::NoWorseThan
+        },
+        remove_corners: args.remove_corners,
+    };
+    let (reduced, report) = reduce(&base, &config, environment.as_mut(), reduction, &mut |n| {
+        bar.set_position(n as u64)
+    })?;
+    bar.finish_and_clear();
+    save_rule_base(&reduced, &args.out)?;
+    println!(
+        "{} -> {} rules; greedy episode {} steps, reward {} -> {} steps, reward {}; same greedy action on {:.1}% of probe states ({} evaluations)",
+        report.rules_before,
+        report.rules_after,
+        report.before.steps,
+        report.before.reward,
+        report.after.steps,
+        report.after.reward,
+        100.0 * report.policy_agreement,
+        report.evaluations
+    );
+    Ok(())
+}

@@ -1,0 +1,41 @@
+//! What several commands share: the environment and preset flags, and loading expert files.
+
+use super::CliError;
+use crate::env::{self, Environment};
+use crate::learn::{FriqParams, preset};
+use crate::rules::{ExpertBase, ExpertSchema, load_expert_rules};
+use clap::Args;
+use std::path::Path;
+
+/// `--env` and `--preset`.
+#[derive(Debug, Clone, Args)]
+pub struct Setup {
+    /// Environment.
+    #[arg(long, default_value = "mountain-car")]
+    pub env: String,
+    /// Parameter preset (friq-reference, friq-reference-plain, paper, paper-normalised).
+    #[arg(long, default_value = "friq-reference")]
+    pub preset: String,
+}
+
+impl Setup {
+    /// The environment and the preset's parameters for it.
+    pub fn load(&self) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
+        let environment = env::by_name(&self.env)?;
+        let params = preset(&self.preset, environment.spec())?;
+        Ok((environment, params))
+    }
+}
+
+/// Read an expert file in the vocabulary of `params` and `environment`.
+pub fn load_experts(
+    path: &Path,
+    params: &FriqParams,
+    environment: &dyn Environment,
+) -> Result<ExpertBase, CliError> {
+    let schema = ExpertSchema {
+        dimensions: &params.dimensions,
+        actions: &environment.spec().actions,
+    };
+    load_expert_rules(path, schema).map_err(|e| CliError::Input(e.to_string()))
+}

@@ -1,0 +1,42 @@
+use crate::rules::{ExpertBase, RuleBase, RuleError, RuleId, RuleKind};
+
+/// Inject expert rules (eq. 2) into `base` as Q rules (SPEC §5): antecedent = state and action,
+/// `q = q_init` (the paper: `g_max`, the largest reward). A corner rule with the same
+/// antecedent is replaced. Each injected rule remembers its injected antecedent.
+///
+/// Returns the ids of the injected rules, in the experts' order.
+///
+/// # Errors
+/// [`RuleError::Invalid`] when a rule lies outside the ranges or `q_init` is not finite.
+///
+/// # Examples
+/// ```
+/// use hfriq::knowledge::inject;
+/// use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
+/// let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
+/// let mut base = RuleBase::with_corners(dims).unwrap();
+/// let experts = ExpertBase { rules: vec![ExpertRule { state: vec![-1.0], action: 1.0, line: 1 }], allow_conflicts: false };
+/// inject(&mut base, &experts, 1000.0).unwrap();
+/// assert_eq!(base.len(), 4, "the expert rule replaced the corner (-1, 1)");
+/// assert_eq!(base.kind(3), RuleKind::Expert);
+/// assert_eq!(base.q(3), 1000.0);
+/// ```
+pub fn inject(
+    base: &mut RuleBase,
+    experts: &ExpertBase,
+    q_init: f64,
+) -> Result<Vec<RuleId>, RuleError> {
+    let mut ids = Vec::with_capacity(experts.rules.len());
+    for rule in &experts.rules {
+        let mut point = rule.state.clone();
+        point.push(rule.action);
+        if let Some(i) = base
+            .find_exact(&point)
+            .filter(|&i| base.kind(i) == RuleKind::Corner)
+        {
+            base.remove(i);
+        }
+        ids.push(base.push(RuleKind::Expert, &point, q_init, Some(point.clone()))?);
+    }
+    Ok(ids)
+}

@@ -1,0 +1,271 @@
+//! Expert rule files: parse errors with their places, round trips, the shipped bases, and
+//! learning from them.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use hfriq::env::{Environment, MountainCar};
+use hfriq::knowledge::inject;
+use hfriq::learn::{FriqLearner, FriqParams, QFunction, Trainer, evaluate_greedy, preset};
+use hfriq::rules::{
+    ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules,
+};
+use proptest::prelude::*;
+use std::path::Path;
+
+fn params() -> FriqParams {
+    preset("friq-reference", MountainCar::new().spec()).unwrap()
+}
+
+fn parse(text: &str) -> Result<ExpertBase, hfriq::rules::ExpertFileError> {
+    let p = params();
+    parse_expert_rules(
+        text,
+        Path::new("my.rules"),
+        ExpertSchema {
+            dimensions: &p.dimensions,
+            actions: &[-1.0, 0.0, 1.0],
+        },
+    )
+}
+
+/// The error's file, line and column, and that its message contains `what`.
+fn assert_error(text: &str, line: usize, column: usize, what: &str) {
+    let e = parse(text).unwrap_err();
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with(&format!("my.rules:{line}:{column}: ")),
+        "{shown}"
+    );
+    assert!(shown.contains(what), "'{what}' not in: {shown}");
+}
+
+#[test]
+fn numbers_and_terms_both_read() {
+    let b = parse("# a comment\n\nif position is -0.475 and velocity is 0.014 then force is 1\nIF velocity IS right1 AND position IS LEFT3 THEN force IS RIGHT # same\n").unwrap_err();
+    assert!(b.message.contains("repeats the rule of line 3"), "{b}");
+    let b = parse("if position is -0.475 and velocity is 0.014 then force is 1\nif velocity is LEFT1 and position is LEFT3 then force is STOPPED\n").unwrap();
+    assert_eq!(b.rules.len(), 2);
+    assert_eq!(
+        (b.rules[1].state.clone(), b.rules[1].action, b.rules[1].line),
+        (vec![-0.475, -0.014], 0.0, 2)
+    );
+}
+
+#[test]
+fn each_error_names_file_line_and_column() {
+    assert_error(
+        "\nif speed is 0 and velocity is 0 then force is 1",
+        2,
+        4,
+        "unknown dimension 'speed'",
+    );
+    assert_error(
+        "if position is LEFT9 and velocity is 0 then force is 1",
+        1,
+        16,
+        "unknown term 'LEFT9'",
+    );
+    assert_error(
+        "if position is 0.885 and velocity is 0 then force is 1",
+        1,
+        16,
+        "outside the range of position [-1.5, 0.5]",
+    );
+    assert_error(
+        "if position is 0 and velocity is 0 then force is 0.5",
+        1,
+        50,
+        "action 0.5 is not in the action set",
+    );
+    assert_error(
+        "if position is 0 then force is 1",
+        1,
+        18,
+        "missing dimension velocity",
+    );
+    assert_error(
+        "if position is 0 and velocity is 0 then force is 1\nif velocity is 0 and position is 0 then force is -1",
+        2,
+        1,
+        "different action",
+    );
+    assert_error(
+        "if position 0 and velocity is 0 then force is 1",
+        1,
+        13,
+        "expected 'is', found '0'",
+    );
+    assert_error(
+        "if position is 0 and position is 0 then force is 1",
+        1,
+        22,
+        "position is given twice",
+    );
+    assert_error(
+        "if position is NaN and velocity is 0 then force is 1",
+        1,
+        16,
+        "not a finite number",
+    );
+    assert_error(
+        "if position is 0 and velocity is 0 then force is 1 please",
+        1,
+        52,
+        "expected end of rule",
+    );
+    assert_error("when position is 0", 1, 1, "expected 'if'");
+    assert_error(
+        "if position is 0 and velocity is",
+        1,
+        33,
+        "found end of line",
+    );
+    assert_error(
+        "if position is 0 and force is 1 then velocity is 0",
+        1,
+        22,
+        "the action comes after 'then'",
+    );
+    let e = parse("# nothing here\n").unwrap_err();
+    assert!(e.to_string().contains("no rules"), "{e}");
+    let long = format!(
+        "if position is 0 and velocity is 0 then force is 1 #{}",
+        "x".repeat(5000)
+    );
+    assert_error(&long, 1, 4097, "longer than 4096");
+}
+
+#[test]
+fn allow_conflicts_keeps_both() {
+    let b = parse("allow conflicts\nif position is 0 and velocity is 0 then force is 1\nif position is 0 and velocity is 0 then force is -1\n").unwrap();
+    assert!(b.allow_conflicts);
+    assert_eq!(b.rules.len(), 2);
+}
+
+#[test]
+fn printed_rules_parse_back_to_the_same() {
+    let p = params();
+    for name in ["correct", "fragment", "partial", "random"] {
+        let path = format!(
+            "{}/experts/mountain_car/{name}.rules",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let base = load_expert_rules(
+            Path::new(&path),
+            ExpertSchema {
+                dimensions: &p.dimensions,
+                actions: &[-1.0, 0.0, 1.0],
+            },
+        )
+        .unwrap();
+        let text = render_expert_rules(&base, &p.dimensions, "round trip");
+        let mut again = parse(&text).unwrap();
+        let lines: Vec<usize> = base.rules.iter().map(|r| r.line).collect();
+        for (r, l) in again.rules.iter_mut().zip(lines) {
+            r.line = l;
+        }
+        assert_eq!(again, base, "{name}");
+    }
+}
+
+#[test]
+fn the_papers_table_2_is_shipped_verbatim() {
+    let p = params();
+    let path = format!(
+        "{}/experts/mountain_car/random.rules",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let base = load_expert_rules(
+        Path::new(&path),
+        ExpertSchema {
+            dimensions: &p.dimensions,
+            actions: &[-1.0, 0.0, 1.0],
+        },
+    )
+    .unwrap();
+    let table: Vec<(f64, f64, f64)> = base
+        .rules
+        .iter()
+        .map(|r| (r.state[0], r.state[1], r.action))
+        .collect();
+    assert_eq!(
+        table,
+        [
+            (-0.475, 0.0, 1.0),
+            (-0.5, 0.0, -1.0),
+            (-0.475, -0.014, -1.0),
+            (-0.475, 0.014, 0.0),
+            (-0.27, 0.0, -1.0),
+            (-0.27, -0.014, 0.0),
+            (-0.27, 0.0, -1.0),
+            (-0.475, -0.042, 1.0),
+            (-0.475, 0.0, 1.0),
+            (-0.475, 0.0, -1.0),
+            (-0.065, 0.0, 0.0),
+            (0.14, -0.014, 1.0),
+            (-0.27, -0.042, -1.0),
+            (-0.885, 0.042, -1.0),
+            (-0.885, 0.042, 1.0),
+            (-0.065, 0.042, 0.0),
+            (-1.09, 0.042, -1.0),
+        ]
+    );
+}
+
+fn experts(name: &str) -> ExpertBase {
+    let p = params();
+    let path = format!(
+        "{}/experts/mountain_car/{name}.rules",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    load_expert_rules(
+        Path::new(&path),
+        ExpertSchema {
+            dimensions: &p.dimensions,
+            actions: &[-1.0, 0.0, 1.0],
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_correct_base_alone_reaches_the_goal() {
+    let mut env = MountainCar::new();
+    let config = params().check(2, &[-1.0, 0.0, 1.0]).unwrap();
+    let mut base = config.corner_rule_base();
+    inject(&mut base, &experts("correct"), 1000.0).unwrap();
+    let mut q = QFunction::new(base, config.five().clone()).unwrap();
+    let outcome = evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
+    assert!(outcome.reached_goal, "{outcome:?}");
+}
+
+#[test]
+fn learning_from_the_correct_base_converges_faster_than_without() {
+    let mut env = MountainCar::new();
+    let config = params().check(2, &env.spec().actions).unwrap();
+    let mut base = config.corner_rule_base();
+    let ids = inject(&mut base, &experts("correct"), 1000.0).unwrap();
+    assert_eq!(ids.len(), 21);
+    let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 0);
+    let summary = trainer.run(&mut env, &mut []).unwrap();
+    assert!(summary.converged);
+    assert!(summary.episodes < 29, "{summary:?}");
+    // Injected rules keep their kind and injected antecedent.
+    let rb = trainer.learner().rule_base();
+    let i = rb.index_of(ids[0]).unwrap();
+    assert_eq!(rb.kind(i), hfriq::rules::RuleKind::Expert);
+    assert_eq!(rb.injected(i), Some(&[-0.475, -0.014, -1.0][..]));
+}
+
+proptest! {
+    #[test]
+    fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+        let _ = parse(&text);
+    }
+
+    #[test]
+    fn rule_shaped_text_never_panics(words in prop::collection::vec(prop::sample::select(vec![
+        "if", "and", "then", "is", "position", "velocity", "force", "LEFT3", "RIGHT", "0", "-0.475", "1e9", "nan", "#", "allow", "conflicts", "\n",
+    ]), 0..30)) {
+        let _ = parse(&words.join(" "));
+    }
+}
