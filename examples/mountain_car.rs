@@ -14,19 +14,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let summary = trainer.run(&mut env, &mut [])?;
     println!(
         "converged: {} after {} episodes with {} rules (last episode: {} steps, reward {})",
-        summary.converged,
-        summary.episodes,
-        summary.rules,
-        summary.final_steps,
-        summary.final_reward
+        summary.converged, summary.episodes, summary.rules, summary.final_steps, summary.final_reward
     );
 
     // Ask the learned Q-function what to do at the start state.
     let mut learner = trainer.into_learner();
     let (action, q) = learner.greedy(&[-0.5, 0.0], &spec.actions)?;
-    println!(
-        "at the start state the agent pushes {} (Q = {q:.1})",
-        spec.actions[action]
-    );
+    println!("at the start state the agent pushes {} (Q = {q:.1})", spec.actions[action]);
     Ok(())
 }

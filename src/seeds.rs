@@ -17,10 +17,7 @@ pub fn derive_seed(seed: u64, name: &str) -> u64 {
 /// The generator of stream `name` of base seed `seed`.
 pub fn stream(seed: u64, name: &str) -> Pcg64 {
     let s = derive_seed(seed, name);
-    Pcg64::new(
-        u128::from(s) << 64 | u128::from(splitmix64(s)),
-        0x0a02_bdbf_7bb3_c0a7_ac28_fa16_a64a_bf96,
-    )
+    Pcg64::new(u128::from(s) << 64 | u128::from(splitmix64(s)), 0x0a02_bdbf_7bb3_c0a7_ac28_fa16_a64a_bf96)
 }
 
 fn splitmix64(mut z: u64) -> u64 {
@@ -41,9 +38,7 @@ mod tests {
         assert_eq!(derive_seed(0, "exploration"), derive_seed(0, "exploration"));
         assert_ne!(derive_seed(0, "exploration"), derive_seed(0, "experts"));
         assert_ne!(derive_seed(0, "exploration"), derive_seed(1, "exploration"));
-        let a: Vec<u32> = (0..4)
-            .map(|_| stream(7, "x").random_range(0..1000))
-            .collect();
+        let a: Vec<u32> = (0..4).map(|_| stream(7, "x").random_range(0..1000)).collect();
         let mut r = stream(7, "x");
         let b: Vec<u32> = (0..4).map(|_| r.random_range(0..1000)).collect();
         assert_eq!(a.len(), b.len());

@@ -5,10 +5,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn hfriq(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hfriq"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_hfriq")).args(args).output().expect("the binary runs")
 }
 
 fn stderr(o: &Output) -> String {
@@ -30,10 +27,7 @@ fn train_on_defaults_prints_jsonl_and_converges() {
     let o = hfriq(&["train", "--jsonl", "-"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8(o.stdout).unwrap();
-    let lines: Vec<serde_json::Value> = out
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(lines.len(), 30);
     assert_eq!(lines[0]["episode"], 1);
     assert_eq!(lines[0]["steps"], 1000);
@@ -55,10 +49,7 @@ fn saved_rule_base_loads_and_shows() {
     let table = hfriq(&["show", p]);
     assert!(table.status.success());
     let table = String::from_utf8(table.stdout).unwrap();
-    assert!(
-        table.contains("(LEFT8)") && table.contains("(RIGHT3)") && table.contains("(STOPPED)"),
-        "{table}"
-    );
+    assert!(table.contains("(LEFT8)") && table.contains("(RIGHT3)") && table.contains("(STOPPED)"), "{table}");
     assert!(table.ends_with("29 rules\n"), "{table}");
     let csv = String::from_utf8(hfriq(&["show", p, "--csv"]).stdout).unwrap();
     assert!(csv.starts_with("id,kind,position,velocity,force,q\n"));
@@ -67,70 +58,39 @@ fn saved_rule_base_loads_and_shows() {
 
 #[test]
 fn unknown_preset_is_bad_input() {
-    assert_bad_input(
-        &hfriq(&["train", "--preset", "nope"]),
-        &["unknown preset 'nope'", "friq-reference"],
-    );
+    assert_bad_input(&hfriq(&["train", "--preset", "nope"]), &["unknown preset 'nope'", "friq-reference"]);
 }
 
 #[test]
 fn unknown_environment_is_bad_input() {
-    assert_bad_input(
-        &hfriq(&["train", "--env", "moon-lander"]),
-        &["unknown environment", "mountain-car"],
-    );
+    assert_bad_input(&hfriq(&["train", "--env", "moon-lander"]), &["unknown environment", "mountain-car"]);
 }
 
 #[test]
 fn negative_or_zero_episode_count_is_bad_input() {
-    assert_bad_input(
-        &hfriq(&["train", "--max-episodes", "-3"]),
-        &["--max-episodes"],
-    );
+    assert_bad_input(&hfriq(&["train", "--max-episodes", "-3"]), &["--max-episodes"]);
     assert_bad_input(&hfriq(&["train", "--max-episodes", "0"]), &["max_episodes"]);
 }
 
 #[test]
 fn missing_rule_base_file_is_bad_input() {
-    assert_bad_input(
-        &hfriq(&["show", "/no/such/rules.json"]),
-        &["/no/such/rules.json"],
-    );
+    assert_bad_input(&hfriq(&["show", "/no/such/rules.json"]), &["/no/such/rules.json"]);
 }
 
 #[test]
 fn malformed_rule_base_file_names_file_and_line() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.json");
-    std::fs::write(
-        &path,
-        "{\n  \"format\": \"hfriq-rule-base\",\n  \"version\": 1,\n  \"dimensions\": [,\n}",
-    )
-    .unwrap();
+    std::fs::write(&path, "{\n  \"format\": \"hfriq-rule-base\",\n  \"version\": 1,\n  \"dimensions\": [,\n}").unwrap();
     let p = path.to_str().unwrap();
     assert_bad_input(&hfriq(&["show", p]), &[&format!("{p}:4:")]);
     // A value out of range names the field.
     let ok = dir.path().join("ok.json");
-    assert!(
-        hfriq(&[
-            "train",
-            "--max-episodes",
-            "1",
-            "--save",
-            ok.to_str().unwrap(),
-            "-q"
-        ])
-        .status
-        .success()
-    );
-    let text = std::fs::read_to_string(&ok)
-        .unwrap()
-        .replacen("\"q\": 0.0", "\"q\": \"NaN\"", 1);
+    assert!(hfriq(&["train", "--max-episodes", "1", "--save", ok.to_str().unwrap(), "-q"]).status.success());
+    let text = std::fs::read_to_string(&ok).unwrap().replacen("\"q\": 0.0", "\"q\": \"NaN\"", 1);
     std::fs::write(&path, text).unwrap();
     assert_bad_input(&hfriq(&["show", p]), &[p, "q"]);
-    let text = std::fs::read_to_string(&ok)
-        .unwrap()
-        .replace("\"version\": 1", "\"version\": 7");
+    let text = std::fs::read_to_string(&ok).unwrap().replace("\"version\": 1", "\"version\": 7");
     std::fs::write(&path, text).unwrap();
     assert_bad_input(&hfriq(&["show", p]), &[p, "version 7"]);
 }
@@ -146,36 +106,19 @@ fn errors_are_one_line() {
 fn bad_expert_file_names_file_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.rules");
-    std::fs::write(
-        &path,
-        "# ok\nif position is LEFT3 and velocity is LEFT9 then force is RIGHT\n",
-    )
-    .unwrap();
+    std::fs::write(&path, "# ok\nif position is LEFT3 and velocity is LEFT9 then force is RIGHT\n").unwrap();
     let p = path.to_str().unwrap();
-    assert_bad_input(
-        &hfriq(&["train", "--expert", p]),
-        &[&format!("{p}:2:38:"), "unknown term 'LEFT9'"],
-    );
+    assert_bad_input(&hfriq(&["train", "--expert", p]), &[&format!("{p}:2:38:"), "unknown term 'LEFT9'"]);
     std::fs::write(&path, [0xff, 0xfe, 0x00, 0x01]).unwrap();
-    assert_bad_input(
-        &hfriq(&["train", "--expert", p]),
-        &[&format!("{p}:1:1:"), "not UTF-8"],
-    );
-    assert_bad_input(
-        &hfriq(&["train", "--expert", "/no/such.rules"]),
-        &["/no/such.rules"],
-    );
+    assert_bad_input(&hfriq(&["train", "--expert", p]), &[&format!("{p}:1:1:"), "not UTF-8"]);
+    assert_bad_input(&hfriq(&["train", "--expert", "/no/such.rules"]), &["/no/such.rules"]);
 }
 
 #[test]
 fn reduce_distill_and_draw_expert_bases() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
-    assert!(
-        hfriq(&["train", "-q", "--save", &path("case1.json")])
-            .status
-            .success()
-    );
+    assert!(hfriq(&["train", "-q", "--save", &path("case1.json")]).status.success());
     let o = hfriq(&[
         "reduce",
         &path("case1.json"),
@@ -188,12 +131,7 @@ fn reduce_distill_and_draw_expert_bases() {
     assert!(o.status.success(), "{}", stderr(&o));
     let summary = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(summary.starts_with("110 -> "), "{summary}");
-    let o = hfriq(&[
-        "distill",
-        &path("reduced.json"),
-        "--out",
-        &path("correct.rules"),
-    ]);
+    let o = hfriq(&["distill", &path("reduced.json"), "--out", &path("correct.rules")]);
     assert!(o.status.success(), "{}", stderr(&o));
     let rules = std::fs::read_to_string(path("correct.rules")).unwrap();
     let count = rules.lines().filter(|l| l.starts_with("if ")).count();
@@ -214,22 +152,7 @@ fn reduce_distill_and_draw_expert_bases() {
         assert!(o.status.success(), "{kind}: {}", stderr(&o));
         let drawn = std::fs::read_to_string(path("drawn.rules")).unwrap();
         let n = drawn.lines().filter(|l| l.starts_with("if ")).count();
-        assert_eq!(
-            n,
-            if kind == "partial" { count } else { 3 },
-            "{kind}: {drawn}"
-        );
-        assert!(
-            hfriq(&[
-                "train",
-                "-q",
-                "--max-episodes",
-                "2",
-                "--expert",
-                &path("drawn.rules")
-            ])
-            .status
-            .success()
-        );
+        assert_eq!(n, if kind == "partial" { count } else { 3 }, "{kind}: {drawn}");
+        assert!(hfriq(&["train", "-q", "--max-episodes", "2", "--expert", &path("drawn.rules")]).status.success());
     }
 }

@@ -5,9 +5,7 @@
 use hfriq::env::{Environment, MountainCar};
 use hfriq::knowledge::inject;
 use hfriq::learn::{FriqLearner, FriqParams, QFunction, Trainer, evaluate_greedy, preset};
-use hfriq::rules::{
-    ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules,
-};
+use hfriq::rules::{ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -20,10 +18,7 @@ fn parse(text: &str) -> Result<ExpertBase, hfriq::rules::ExpertFileError> {
     parse_expert_rules(
         text,
         Path::new("my.rules"),
-        ExpertSchema {
-            dimensions: &p.dimensions,
-            actions: &[-1.0, 0.0, 1.0],
-        },
+        ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] },
     )
 }
 
@@ -31,10 +26,7 @@ fn parse(text: &str) -> Result<ExpertBase, hfriq::rules::ExpertFileError> {
 fn assert_error(text: &str, line: usize, column: usize, what: &str) {
     let e = parse(text).unwrap_err();
     let shown = e.to_string();
-    assert!(
-        shown.starts_with(&format!("my.rules:{line}:{column}: ")),
-        "{shown}"
-    );
+    assert!(shown.starts_with(&format!("my.rules:{line}:{column}: ")), "{shown}");
     assert!(shown.contains(what), "'{what}' not in: {shown}");
 }
 
@@ -44,93 +36,37 @@ fn numbers_and_terms_both_read() {
     assert!(b.message.contains("repeats the rule of line 3"), "{b}");
     let b = parse("if position is -0.475 and velocity is 0.014 then force is 1\nif velocity is LEFT1 and position is LEFT3 then force is STOPPED\n").unwrap();
     assert_eq!(b.rules.len(), 2);
-    assert_eq!(
-        (b.rules[1].state.clone(), b.rules[1].action, b.rules[1].line),
-        (vec![-0.475, -0.014], 0.0, 2)
-    );
+    assert_eq!((b.rules[1].state.clone(), b.rules[1].action, b.rules[1].line), (vec![-0.475, -0.014], 0.0, 2));
 }
 
 #[test]
 fn each_error_names_file_line_and_column() {
-    assert_error(
-        "\nif speed is 0 and velocity is 0 then force is 1",
-        2,
-        4,
-        "unknown dimension 'speed'",
-    );
-    assert_error(
-        "if position is LEFT9 and velocity is 0 then force is 1",
-        1,
-        16,
-        "unknown term 'LEFT9'",
-    );
+    assert_error("\nif speed is 0 and velocity is 0 then force is 1", 2, 4, "unknown dimension 'speed'");
+    assert_error("if position is LEFT9 and velocity is 0 then force is 1", 1, 16, "unknown term 'LEFT9'");
     assert_error(
         "if position is 0.885 and velocity is 0 then force is 1",
         1,
         16,
         "outside the range of position [-1.5, 0.5]",
     );
-    assert_error(
-        "if position is 0 and velocity is 0 then force is 0.5",
-        1,
-        50,
-        "action 0.5 is not in the action set",
-    );
-    assert_error(
-        "if position is 0 then force is 1",
-        1,
-        18,
-        "missing dimension velocity",
-    );
+    assert_error("if position is 0 and velocity is 0 then force is 0.5", 1, 50, "action 0.5 is not in the action set");
+    assert_error("if position is 0 then force is 1", 1, 18, "missing dimension velocity");
     assert_error(
         "if position is 0 and velocity is 0 then force is 1\nif velocity is 0 and position is 0 then force is -1",
         2,
         1,
         "different action",
     );
-    assert_error(
-        "if position 0 and velocity is 0 then force is 1",
-        1,
-        13,
-        "expected 'is', found '0'",
-    );
-    assert_error(
-        "if position is 0 and position is 0 then force is 1",
-        1,
-        22,
-        "position is given twice",
-    );
-    assert_error(
-        "if position is NaN and velocity is 0 then force is 1",
-        1,
-        16,
-        "not a finite number",
-    );
-    assert_error(
-        "if position is 0 and velocity is 0 then force is 1 please",
-        1,
-        52,
-        "expected end of rule",
-    );
+    assert_error("if position 0 and velocity is 0 then force is 1", 1, 13, "expected 'is', found '0'");
+    assert_error("if position is 0 and position is 0 then force is 1", 1, 22, "position is given twice");
+    assert_error("if position is NaN and velocity is 0 then force is 1", 1, 16, "not a finite number");
+    assert_error("if position is 0 and velocity is 0 then force is 1 please", 1, 52, "expected end of rule");
     assert_error("when position is 0", 1, 1, "expected 'if'");
-    assert_error(
-        "if position is 0 and velocity is",
-        1,
-        33,
-        "found end of line",
-    );
-    assert_error(
-        "if position is 0 and force is 1 then velocity is 0",
-        1,
-        22,
-        "the action comes after 'then'",
-    );
+    assert_error("if position is 0 and velocity is", 1, 33, "found end of line");
+    assert_error("if position is 0 and force is 1 then velocity is 0", 1, 22, "the action comes after 'then'");
     let e = parse("# nothing here\n").unwrap_err();
     assert!(e.to_string().contains("no rules"), "{e}");
-    let long = format!(
-        "if position is 0 and velocity is 0 then force is 1 #{}",
-        "x".repeat(5000)
-    );
+    let long = format!("if position is 0 and velocity is 0 then force is 1 #{}", "x".repeat(5000));
     assert_error(&long, 1, 4097, "longer than 4096");
 }
 
@@ -145,18 +81,10 @@ fn allow_conflicts_keeps_both() {
 fn printed_rules_parse_back_to_the_same() {
     let p = params();
     for name in ["correct", "fragment", "partial", "random"] {
-        let path = format!(
-            "{}/experts/mountain_car/{name}.rules",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let base = load_expert_rules(
-            Path::new(&path),
-            ExpertSchema {
-                dimensions: &p.dimensions,
-                actions: &[-1.0, 0.0, 1.0],
-            },
-        )
-        .unwrap();
+        let path = format!("{}/experts/mountain_car/{name}.rules", env!("CARGO_MANIFEST_DIR"));
+        let base =
+            load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] })
+                .unwrap();
         let text = render_expert_rules(&base, &p.dimensions, "round trip");
         let mut again = parse(&text).unwrap();
         let lines: Vec<usize> = base.rules.iter().map(|r| r.line).collect();
@@ -170,23 +98,11 @@ fn printed_rules_parse_back_to_the_same() {
 #[test]
 fn the_papers_table_2_is_shipped_verbatim() {
     let p = params();
-    let path = format!(
-        "{}/experts/mountain_car/random.rules",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let base = load_expert_rules(
-        Path::new(&path),
-        ExpertSchema {
-            dimensions: &p.dimensions,
-            actions: &[-1.0, 0.0, 1.0],
-        },
-    )
-    .unwrap();
-    let table: Vec<(f64, f64, f64)> = base
-        .rules
-        .iter()
-        .map(|r| (r.state[0], r.state[1], r.action))
-        .collect();
+    let path = format!("{}/experts/mountain_car/random.rules", env!("CARGO_MANIFEST_DIR"));
+    let base =
+        load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] })
+            .unwrap();
+    let table: Vec<(f64, f64, f64)> = base.rules.iter().map(|r| (r.state[0], r.state[1], r.action)).collect();
     assert_eq!(
         table,
         [
@@ -213,18 +129,8 @@ fn the_papers_table_2_is_shipped_verbatim() {
 
 fn experts(name: &str) -> ExpertBase {
     let p = params();
-    let path = format!(
-        "{}/experts/mountain_car/{name}.rules",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    load_expert_rules(
-        Path::new(&path),
-        ExpertSchema {
-            dimensions: &p.dimensions,
-            actions: &[-1.0, 0.0, 1.0],
-        },
-    )
-    .unwrap()
+    let path = format!("{}/experts/mountain_car/{name}.rules", env!("CARGO_MANIFEST_DIR"));
+    load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] }).unwrap()
 }
 
 #[test]

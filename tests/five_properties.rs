@@ -9,18 +9,15 @@ const DIMS: usize = 3;
 
 /// A scaling function through points on the 0.25 grid of [-2, 2].
 fn scaling() -> impl Strategy<Value = ScalingFunction> {
-    prop::collection::vec(0.2f64..3.0, 3).prop_map(|s| {
-        ScalingFunction::new(vec![(-1.0, s[0]), (0.5, s[1]), (1.25, s[2])]).expect("valid scaling")
-    })
+    prop::collection::vec(0.2f64..3.0, 3)
+        .prop_map(|s| ScalingFunction::new(vec![(-1.0, s[0]), (0.5, s[1]), (1.25, s[2])]).expect("valid scaling"))
 }
 
 fn five(mode: VagueMode, scalings: &[ScalingFunction]) -> Five {
     let dims = scalings
         .iter()
         .enumerate()
-        .map(|(k, s)| {
-            VagueDimension::new(k, -2.0, 2.0, s.clone(), mode.clone()).expect("valid dimension")
-        })
+        .map(|(k, s)| VagueDimension::new(k, -2.0, 2.0, s.clone(), mode.clone()).expect("valid dimension"))
         .collect();
     Five::new(dims, DIMS as f64).expect("valid interpolator")
 }

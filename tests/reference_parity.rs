@@ -15,10 +15,7 @@ impl Observer for Log {
     fn on_end(&mut self, _: &RunSummary) {}
 }
 
-fn run(
-    name: &str,
-    adjust: impl FnOnce(&mut hfriq::learn::FriqParams),
-) -> (RunSummary, Vec<EpisodeRecord>) {
+fn run(name: &str, adjust: impl FnOnce(&mut hfriq::learn::FriqParams)) -> (RunSummary, Vec<EpisodeRecord>) {
     let mut env = MountainCar::new();
     let mut params = preset(name, env.spec()).unwrap();
     adjust(&mut params);
@@ -36,12 +33,7 @@ fn reference_run_matches_episode_for_episode() {
     let rules: Vec<usize> = log.iter().take(12).map(|r| r.rules).collect();
     let steps: Vec<usize> = log.iter().take(12).map(|r| r.steps).collect();
     assert_eq!(rules, [20, 29, 29, 42, 69, 84, 88, 89, 91, 93, 95, 100]);
-    assert_eq!(
-        steps,
-        [
-            1000, 1000, 1000, 1000, 1000, 664, 779, 291, 437, 1000, 993, 608
-        ]
-    );
+    assert_eq!(steps, [1000, 1000, 1000, 1000, 1000, 664, 779, 291, 437, 1000, 993, 608]);
     assert_eq!(log[0].reward, -10000.0);
     assert!(summary.converged);
     assert_eq!(summary.episodes, 29);
@@ -49,11 +41,7 @@ fn reference_run_matches_episode_for_episode() {
     assert_eq!(summary.final_steps, 472);
     assert_eq!(summary.final_reward, -3710.0);
     let last_two = &log[log.len() - 2..];
-    assert!(
-        last_two
-            .iter()
-            .all(|r| r.steps == 472 && r.reward == -3710.0 && r.reached_goal)
-    );
+    assert!(last_two.iter().all(|r| r.steps == 472 && r.reward == -3710.0 && r.reached_goal));
 }
 
 #[test]

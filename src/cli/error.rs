@@ -27,9 +27,7 @@ impl CliError {
 impl From<LearnError> for CliError {
     fn from(e: LearnError) -> Self {
         match e {
-            LearnError::NotFinite { .. } | LearnError::Interpolation { .. } => {
-                CliError::Run(e.to_string())
-            }
+            LearnError::NotFinite { .. } | LearnError::Interpolation { .. } => CliError::Run(e.to_string()),
             LearnError::Rules(r) => r.into(),
             other => CliError::Input(other.to_string()),
         }
@@ -39,15 +37,12 @@ impl From<LearnError> for CliError {
 impl From<RuleError> for CliError {
     fn from(e: RuleError) -> Self {
         match e {
-            RuleError::Io {
-                ref path,
-                ref source,
-            } if source.kind() != std::io::ErrorKind::NotFound || path.exists() => {
+            RuleError::Io { ref path, ref source }
+                if source.kind() != std::io::ErrorKind::NotFound || path.exists() =>
+            {
                 CliError::Input(e.to_string())
             }
-            RuleError::Io { path, source } => {
-                CliError::Input(format!("{}: {source}", path.display()))
-            }
+            RuleError::Io { path, source } => CliError::Input(format!("{}: {source}", path.display())),
             other => CliError::Input(other.to_string()),
         }
     }

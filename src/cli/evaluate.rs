@@ -38,24 +38,13 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
         inject(&mut base, &experts, args.q_init.unwrap_or(spec.max_reward))?;
     }
     let rules = base.len();
-    let mut q =
-        QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;
+    let mut q = QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;
     let outcome = evaluate_greedy(environment.as_mut(), &config, &mut q, args.seed)?;
     println!(
         "greedy episode with {rules} rules: {} steps, reward {}, {}",
         outcome.steps,
         outcome.reward,
-        if outcome.reached_goal {
-            "reached the goal"
-        } else {
-            "did not reach the goal"
-        }
+        if outcome.reached_goal { "reached the goal" } else { "did not reach the goal" }
     );
-    if outcome.reached_goal {
-        Ok(())
-    } else {
-        Err(CliError::Run(
-            "the greedy episode did not reach the goal".into(),
-        ))
-    }
+    if outcome.reached_goal { Ok(()) } else { Err(CliError::Run("the greedy episode did not reach the goal".into())) }
 }

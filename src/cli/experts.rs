@@ -32,8 +32,8 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     let base = load_rule_base(&args.input)?;
     let mut q = QFunction::new(base.clone(), config.five().clone())
         .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;
-    let experts = distill(&mut q, &spec.actions, args.by, args.include_corners)
-        .map_err(|e| CliError::Input(e.to_string()))?;
+    let experts =
+        distill(&mut q, &spec.actions, args.by, args.include_corners).map_err(|e| CliError::Input(e.to_string()))?;
     let how = match args.by {
         DistillBy::Greedy => "the greedy action of the interpolated Q-function",
         DistillBy::RuleQ => "the action of the rule with the largest q",
@@ -43,15 +43,8 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         args.input.display(),
         base.len()
     );
-    write(
-        &args.out,
-        &render_expert_rules(&experts, base.dimensions(), &header),
-    )?;
-    println!(
-        "{} expert rules from {} rules",
-        experts.rules.len(),
-        base.len()
-    );
+    write(&args.out, &render_expert_rules(&experts, base.dimensions(), &header))?;
+    println!("{} expert rules from {} rules", experts.rules.len(), base.len());
     Ok(())
 }
 
@@ -102,34 +95,21 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
     let drawn = match &args.kind {
         ExpertsKind::Fragment(_) => fragment(&from, draw.count.unwrap_or(10), &mut rng),
         ExpertsKind::Partial(_) => partial(&from, draw.count.unwrap_or(6), actions, &mut rng),
-        ExpertsKind::Random(_) => random_base(
-            draw.count.unwrap_or(from.rules.len()),
-            &params.dimensions,
-            actions,
-            &mut rng,
-        ),
+        ExpertsKind::Random(_) => {
+            random_base(draw.count.unwrap_or(from.rules.len()), &params.dimensions, actions, &mut rng)
+        }
     };
     let header = format!(
         "hfriq experts {name} --from {} --seed {}{}",
         draw.from.display(),
         draw.seed,
-        draw.count
-            .map(|c| format!(" --count {c}"))
-            .unwrap_or_default()
+        draw.count.map(|c| format!(" --count {c}")).unwrap_or_default()
     );
-    write(
-        &draw.out,
-        &render_expert_rules(&drawn, &params.dimensions, &header),
-    )?;
-    println!(
-        "{} rules written to {}",
-        drawn.rules.len(),
-        draw.out.display()
-    );
+    write(&draw.out, &render_expert_rules(&drawn, &params.dimensions, &header))?;
+    println!("{} rules written to {}", drawn.rules.len(), draw.out.display());
     Ok(())
 }
 
 fn write(path: &std::path::Path, text: &str) -> Result<(), CliError> {
-    crate::write_atomic(path, text.as_bytes())
-        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+    crate::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }

@@ -3,8 +3,10 @@
 mod error;
 mod evaluate;
 mod experts;
+mod params;
 mod progress;
 mod reduce;
+mod report;
 mod setup;
 mod show;
 mod train;
@@ -26,12 +28,16 @@ pub struct Cli {
 enum Command {
     /// Train an agent (defaults: the friq-reference preset on Mountain car).
     Train(train::TrainArgs),
+    /// Print a preset's parameters as JSON (edit them and train with --params FILE).
+    Params(params::ParamsArgs),
     /// Print a saved rule base as a readable table (or CSV).
     Show(show::ShowArgs),
     /// Run one greedy episode with learning off (a rule base, perhaps with expert rules).
     Evaluate(evaluate::EvaluateArgs),
     /// Remove rules offline while a greedy episode stays good enough.
     Reduce(reduce::ReduceArgs),
+    /// Write the expert validation report of a saved run (Markdown, CSV, SVG).
+    Report(report::ReportArgs),
     /// Turn a rule base into state -> action expert rules.
     Distill(experts::DistillArgs),
     /// Draw expert bases from a correct one: fragment, partial, random.
@@ -51,8 +57,10 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Train(args) => train::run(args),
         Command::Show(args) => show::run(args),
+        Command::Params(args) => params::run(args),
         Command::Evaluate(args) => evaluate::run(args),
         Command::Reduce(args) => reduce::run(args),
+        Command::Report(args) => report::run(args),
         Command::Distill(args) => experts::distill_run(args),
         Command::Experts(args) => experts::experts_run(args),
     };

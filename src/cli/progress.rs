@@ -11,17 +11,12 @@ pub struct ProgressObserver {
 
 impl ProgressObserver {
     pub fn new(max_episodes: usize, lines_to_stderr: bool, quiet: bool) -> Self {
-        let bar =
-            ProgressBar::with_draw_target(Some(max_episodes as u64), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(Some(max_episodes as u64), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template("{spinner} episode {pos}/{len} {msg} [{elapsed_precise}]")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
-        Self {
-            bar,
-            lines_to_stderr,
-            quiet,
-        }
+        Self { bar, lines_to_stderr, quiet }
     }
 
     fn say(&self, line: &str) {

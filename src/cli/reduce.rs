@@ -33,10 +33,7 @@ pub struct ReduceArgs {
 pub fn run(args: ReduceArgs) -> Result<(), CliError> {
     let (mut environment, params) = args.setup.load()?;
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
-        return Err(CliError::Input(format!(
-            "--tolerance {} must be a non-negative number",
-            args.tolerance
-        )));
+        return Err(CliError::Input(format!("--tolerance {} must be a non-negative number", args.tolerance)));
     }
     let spec = environment.spec().clone();
     let config = params.check(spec.observation.len(), &spec.actions)?;
@@ -49,16 +46,11 @@ pub fn run(args: ReduceArgs) -> Result<(), CliError> {
     let reduction = ReductionParams {
         strategy: args.strategy,
         tolerance: args.tolerance,
-        acceptance: if args.reference_test {
-            Acceptance::Reference
-        } else {
-            Acceptance::NoWorseThan
-        },
+        acceptance: if args.reference_test { Acceptance::Reference } else { Acceptance::NoWorseThan },
         remove_corners: args.remove_corners,
     };
-    let (reduced, report) = reduce(&base, &config, environment.as_mut(), reduction, &mut |n| {
-        bar.set_position(n as u64)
-    })?;
+    let (reduced, report) =
+        reduce(&base, &config, environment.as_mut(), reduction, &mut |n| bar.set_position(n as u64))?;
     bar.finish_and_clear();
     save_rule_base(&reduced, &args.out)?;
     println!(

@@ -16,26 +16,33 @@ pub struct Setup {
     /// Parameter preset (friq-reference, friq-reference-plain, paper, paper-normalised).
     #[arg(long, default_value = "friq-reference")]
     pub preset: String,
+    /// Parameters from a JSON file (as `hfriq params` prints them) instead of a preset.
+    #[arg(long, value_name = "FILE.json", conflicts_with = "preset")]
+    pub params: Option<std::path::PathBuf>,
 }
 
 impl Setup {
     /// The environment and the preset's parameters for it.
     pub fn load(&self) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
         let environment = env::by_name(&self.env)?;
-        let params = preset(&self.preset, environment.spec())?;
+        let params = match &self.params {
+            None => preset(&self.preset, environment.spec())?,
+            Some(path) => {
+                let text =
+                    std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+                serde_json::from_str(&text).map_err(|e| {
+                    let message = e.to_string();
+                    let message = message.split(" at line ").next().unwrap_or_default();
+                    CliError::Input(format!("{}:{}:{}: {message}", path.display(), e.line(), e.column()))
+                })?
+            }
+        };
         Ok((environment, params))
     }
 }
 
 /// Read an expert file in the vocabulary of `params` and `environment`.
-pub fn load_experts(
-    path: &Path,
-    params: &FriqParams,
-    environment: &dyn Environment,
-) -> Result<ExpertBase, CliError> {
-    let schema = ExpertSchema {
-        dimensions: &params.dimensions,
-        actions: &environment.spec().actions,
-    };
+pub fn load_experts(path: &Path, params: &FriqParams, environment: &dyn Environment) -> Result<ExpertBase, CliError> {
+    let schema = ExpertSchema { dimensions: &params.dimensions, actions: &environment.spec().actions };
     load_expert_rules(path, schema).map_err(|e| CliError::Input(e.to_string()))
 }

@@ -14,6 +14,10 @@ pub struct TrainArgs {
     /// Expert rule file to start from (HFRIQ; run case II).
     #[arg(long, value_name = "FILE.rules")]
     expert: Option<PathBuf>,
+    /// Knowledge-base optimisation (run case III): gradient tuning of the rules near the
+    /// observation and merging of close rules, with the paper's parameters.
+    #[arg(long)]
+    optimize: bool,
     /// Initial consequent of expert rules (default: the environment's largest reward).
     #[arg(long, value_name = "Q", allow_negative_numbers = true)]
     q_init: Option<f64>,
@@ -29,6 +33,9 @@ pub struct TrainArgs {
     /// Write one JSON object per episode and a summary line to PATH (`-` for stdout).
     #[arg(long, value_name = "PATH")]
     jsonl: Option<PathBuf>,
+    /// Write the expert validation report (Markdown; CSV and SVG beside it).
+    #[arg(long, value_name = "PATH.md", requires = "expert")]
+    report: Option<PathBuf>,
     /// Save the final rule base (JSON, see `hfriq show`).
     #[arg(long, value_name = "PATH")]
     save: Option<PathBuf>,
@@ -46,6 +53,9 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     if let Some(n) = args.max_steps {
         params.max_steps = n;
     }
+    if args.optimize {
+        params.optimize();
+    }
     let max_episodes = params.max_episodes;
     let config = params.check(spec.observation.len(), &spec.actions)?;
     let mut initial = config.corner_rule_base();
@@ -53,9 +63,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         let experts = load_experts(path, config.params(), environment.as_ref())?;
         let q_init = args.q_init.unwrap_or(spec.max_reward);
         if !q_init.is_finite() {
-            return Err(CliError::Input(format!(
-                "--q-init {q_init} must be a finite number"
-            )));
+            return Err(CliError::Input(format!("--q-init {q_init} must be a finite number")));
         }
         inject(&mut initial, &experts, q_init)?;
     }
@@ -66,11 +74,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     // To stdout the lines stream as they come; to a file they are written whole at the end,
     // atomically, so a reader never sees a torn log.
     let mut jsonl = args.jsonl.as_ref().map(|_| {
-        JsonlObserver::new(if jsonl_to_stdout {
-            Sink::Stdout(std::io::stdout())
-        } else {
-            Sink::Buffer(Vec::new())
-        })
+        JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
     });
     let summary = {
         let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
@@ -80,16 +84,23 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         trainer.run(environment.as_mut(), &mut observers)?
     };
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
-        let out = j
-            .finish()
-            .map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
+        let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
         if let Sink::Buffer(bytes) = out {
-            crate::write_atomic(path, &bytes)
-                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            crate::write_atomic(path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
         }
     }
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;
+    }
+    if let (Some(path), Some(expert)) = (&args.report, &args.expert) {
+        let title = format!(
+            "Expert validation report: {} ({} episodes, {} rules)",
+            expert.display(),
+            summary.episodes,
+            summary.rules
+        );
+        let learner = trainer.learner();
+        super::report::write_report(learner.rule_base(), learner.config().five(), &spec.actions, path, &title)?;
     }
     let _ = summary;
     Ok(())

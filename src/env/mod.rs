@@ -77,9 +77,6 @@ pub const ENVIRONMENTS: &[&str] = &["mountain-car"];
 pub fn by_name(name: &str) -> Result<Box<dyn Environment>, EnvError> {
     match name {
         "mountain-car" => Ok(Box::new(MountainCar::new())),
-        _ => Err(EnvError::Unknown {
-            name: name.to_string(),
-            available: ENVIRONMENTS.join(", "),
-        }),
+        _ => Err(EnvError::Unknown { name: name.to_string(), available: ENVIRONMENTS.join(", ") }),
     }
 }

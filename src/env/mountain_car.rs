@@ -36,27 +36,15 @@ impl MountainCar {
         let spec = EnvSpec {
             name: "mountain-car".into(),
             observation: vec![
-                ObservationDim {
-                    name: "position".into(),
-                    lo: Self::WALL,
-                    hi: Self::GOAL + Self::MAX_SPEED,
-                },
-                ObservationDim {
-                    name: "velocity".into(),
-                    lo: -Self::MAX_SPEED,
-                    hi: Self::MAX_SPEED,
-                },
+                ObservationDim { name: "position".into(), lo: Self::WALL, hi: Self::GOAL + Self::MAX_SPEED },
+                ObservationDim { name: "velocity".into(), lo: -Self::MAX_SPEED, hi: Self::MAX_SPEED },
             ],
             action_name: "force".into(),
             actions: vec![-1.0, 0.0, 1.0],
             max_reward: 1000.0,
             time_limit: None,
         };
-        Self {
-            spec,
-            position: -0.5,
-            velocity: 0.0,
-        }
+        Self { spec, position: -0.5, velocity: 0.0 }
     }
 }
 
@@ -93,10 +81,6 @@ impl Environment for MountainCar {
         observation[0] = x;
         observation[1] = v;
         let terminated = x >= Self::GOAL;
-        StepOutcome {
-            reward: if terminated { 1000.0 } else { -10.0 },
-            terminated,
-            truncated: false,
-        }
+        StepOutcome { reward: if terminated { 1000.0 } else { -10.0 }, terminated, truncated: false }
     }
 }

@@ -12,12 +12,7 @@ pub enum FriError {
     InvalidUniverse { dimension: usize, reason: String },
     /// The observation lies outside the universe of a dimension.
     #[error("dimension {dimension}: value {value} lies outside the universe [{lo}, {hi}]")]
-    OutsideUniverse {
-        dimension: usize,
-        value: f64,
-        lo: f64,
-        hi: f64,
-    },
+    OutsideUniverse { dimension: usize, value: f64, lo: f64, hi: f64 },
     /// A value that must be finite was NaN or infinite.
     #[error("dimension {dimension}: value {value} is not finite")]
     NotFinite { dimension: usize, value: f64 },

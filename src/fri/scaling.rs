@@ -32,14 +32,10 @@ impl ScalingFunction {
         }
         for (i, &(x, s)) in points.iter().enumerate() {
             if !x.is_finite() || !s.is_finite() {
-                return Err(FriError::InvalidScaling(format!(
-                    "point {i} ({x}, {s}) is not finite"
-                )));
+                return Err(FriError::InvalidScaling(format!("point {i} ({x}, {s}) is not finite")));
             }
             if s < 0.0 {
-                return Err(FriError::InvalidScaling(format!(
-                    "point {i} has negative scaling {s}"
-                )));
+                return Err(FriError::InvalidScaling(format!("point {i} has negative scaling {s}")));
             }
             if i > 0 && points[i - 1].0 >= x {
                 return Err(FriError::InvalidScaling(format!(
@@ -94,10 +90,7 @@ impl ScalingFunction {
 
     /// Index `j` of the segment `[xs[j], xs[j+1])` holding an interior `x`.
     fn segment(&self, x: f64) -> usize {
-        self.xs
-            .partition_point(|&p| p <= x)
-            .saturating_sub(1)
-            .min(self.xs.len() - 2)
+        self.xs.partition_point(|&p| p <= x).saturating_sub(1).min(self.xs.len() - 2)
     }
 }
 

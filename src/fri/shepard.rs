@@ -52,10 +52,7 @@ impl Five {
     /// and finite.
     pub fn new(dims: Vec<VagueDimension>, lambda: f64) -> Result<Self, FriError> {
         if dims.is_empty() {
-            return Err(FriError::InvalidUniverse {
-                dimension: 0,
-                reason: "no dimensions".into(),
-            });
+            return Err(FriError::InvalidUniverse { dimension: 0, reason: "no dimensions".into() });
         }
         if !lambda.is_finite() || lambda <= 0.0 {
             return Err(FriError::InvalidUniverse {
@@ -78,9 +75,7 @@ impl Five {
 
     /// Whether every dimension is evaluated exactly (so gradients are meaningful).
     pub fn is_exact(&self) -> bool {
-        self.dims
-            .iter()
-            .all(|d| matches!(d.mode(), VagueMode::Exact))
+        self.dims.iter().all(|d| matches!(d.mode(), VagueMode::Exact))
     }
 
     /// Map a point to the vague environment, coordinate by coordinate.
@@ -89,10 +84,7 @@ impl Five {
     /// [`FriError::DimensionMismatch`], or the coordinate's error from [`VagueDimension::scaled`].
     pub fn scale_point(&self, point: &[f64], out: &mut [f64]) -> Result<(), FriError> {
         if point.len() != self.dims.len() || out.len() != self.dims.len() {
-            return Err(FriError::DimensionMismatch {
-                expected: self.dims.len(),
-                found: point.len(),
-            });
+            return Err(FriError::DimensionMismatch { expected: self.dims.len(), found: point.len() });
         }
         for ((dim, &x), o) in self.dims.iter().zip(point).zip(out.iter_mut()) {
             *o = dim.scaled(x)?;
@@ -116,21 +108,12 @@ impl Five {
             d2_min = d2_min.min(d);
         }
         if d2_min == 0.0 {
-            let (count, sum) = d2
-                .iter()
-                .zip(q)
-                .filter(|(d, _)| **d == 0.0)
-                .fold((0usize, 0.0), |(c, s), (_, &qi)| (c + 1, s + qi));
-            return Ok(Conclusion {
-                value: sum / count as f64,
-                exact_matches: count,
-            });
+            let (count, sum) =
+                d2.iter().zip(q).filter(|(d, _)| **d == 0.0).fold((0usize, 0.0), |(c, s), (_, &qi)| (c + 1, s + qi));
+            return Ok(Conclusion { value: sum / count as f64, exact_matches: count });
         }
         if sw.is_finite() && sw > 0.0 && swq.is_finite() {
-            return Ok(Conclusion {
-                value: swq / sw,
-                exact_matches: 0,
-            });
+            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
         }
         // Weights overflowed or underflowed: measure them relative to the nearest rule.
         let (mut sw, mut swq) = (0.0, 0.0);
@@ -139,10 +122,7 @@ impl Five {
             sw += w;
             swq += w * qi;
         }
-        Ok(Conclusion {
-            value: swq / sw,
-            exact_matches: 0,
-        })
+        Ok(Conclusion { value: swq / sw, exact_matches: 0 })
     }
 
     /// Normalised weights `w_i / sum(w)` into `out`; on an exact match the coinciding rules
@@ -150,12 +130,7 @@ impl Five {
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
-    pub fn normalised_weights(
-        &self,
-        d2: &[f64],
-        q: &[f64],
-        out: &mut [f64],
-    ) -> Result<Conclusion, FriError> {
+    pub fn normalised_weights(&self, d2: &[f64], q: &[f64], out: &mut [f64]) -> Result<Conclusion, FriError> {
         let conclusion = self.conclude(d2, q)?;
         if conclusion.exact_matches > 0 {
             let share = 1.0 / conclusion.exact_matches as f64;
@@ -184,12 +159,7 @@ impl Five {
     }
 
     /// Squared scaled distance between a scaled observation and each rule of scaled columns.
-    pub fn squared_distances(
-        &self,
-        scaled_observation: &[f64],
-        scaled_columns: &[Vec<f64>],
-        out: &mut Vec<f64>,
-    ) {
+    pub fn squared_distances(&self, scaled_observation: &[f64], scaled_columns: &[Vec<f64>], out: &mut Vec<f64>) {
         let m = scaled_columns.first().map_or(0, Vec::len);
         out.clear();
         out.resize(m, 0.0);
@@ -206,12 +176,7 @@ impl Five {
     /// # Errors
     /// As [`Five::scale_point`] (the observation or a rule coordinate outside its universe)
     /// and [`Five::conclude`].
-    pub fn conclusion(
-        &self,
-        observation: &[f64],
-        columns: &[Vec<f64>],
-        q: &[f64],
-    ) -> Result<f64, FriError> {
+    pub fn conclusion(&self, observation: &[f64], columns: &[Vec<f64>], q: &[f64]) -> Result<f64, FriError> {
         let scaled = self.scale_columns(columns)?;
         let mut o = vec![0.0; self.dims.len()];
         self.scale_point(observation, &mut o)?;
@@ -226,22 +191,15 @@ impl Five {
     /// A coordinate outside its universe or not finite.
     pub fn scale_columns(&self, columns: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, FriError> {
         if columns.len() != self.dims.len() {
-            return Err(FriError::DimensionMismatch {
-                expected: self.dims.len(),
-                found: columns.len(),
-            });
+            return Err(FriError::DimensionMismatch { expected: self.dims.len(), found: columns.len() });
         }
-        self.dims
-            .iter()
-            .zip(columns)
-            .map(|(dim, column)| column.iter().map(|&x| dim.scaled(x)).collect())
-            .collect()
+        self.dims.iter().zip(columns).map(|(dim, column)| column.iter().map(|&x| dim.scaled(x)).collect()).collect()
     }
 
     /// The conclusion and its analytic derivatives with respect to each rule's consequent and
-    /// antecedent coordinates. Meaningful in exact mode; in sampled mode `V` is a step function
-    /// and its derivative is zero almost everywhere, which is what this then returns for the
-    /// antecedents.
+    /// antecedent coordinates, in the continuous vague environment (the exact integral of the
+    /// scaling functions, whatever the mode: in sampled mode `V` is a step function whose
+    /// derivative says nothing, and tuning needs the direction of its continuous envelope).
     ///
     /// With `D_i` the squared scaled distance and `ŵ_i` the normalised weight,
     /// `dQ/dq_i = ŵ_i` and `dQ/dx_ki = λ (q_i − Q) ŵ_i (V_k(o_k) − V_k(x_ki)) v_k(x_ki) / D_i`.
@@ -250,21 +208,38 @@ impl Five {
     ///
     /// # Errors
     /// As [`Five::conclusion`].
-    pub fn gradient(
+    pub fn gradient(&self, observation: &[f64], columns: &[Vec<f64>], q: &[f64]) -> Result<Gradient, FriError> {
+        if columns.len() != self.dims.len() || observation.len() != self.dims.len() {
+            return Err(FriError::DimensionMismatch { expected: self.dims.len(), found: columns.len() });
+        }
+        let scaled = self
+            .dims
+            .iter()
+            .zip(columns)
+            .map(|(dim, column)| column.iter().map(|&x| dim.scaled_exact(x)).collect())
+            .collect::<Result<Vec<Vec<f64>>, _>>()?;
+        let o =
+            self.dims.iter().zip(observation).map(|(dim, &x)| dim.scaled_exact(x)).collect::<Result<Vec<f64>, _>>()?;
+        self.gradient_scaled(&o, &scaled, columns, q)
+    }
+
+    /// [`Five::gradient`] from an already scaled observation and scaled rule columns (and the
+    /// raw columns, where the scaling functions are evaluated).
+    ///
+    /// # Errors
+    /// [`FriError::EmptyRuleBase`] when there are no rules.
+    pub fn gradient_scaled(
         &self,
-        observation: &[f64],
+        scaled_observation: &[f64],
+        scaled_columns: &[Vec<f64>],
         columns: &[Vec<f64>],
         q: &[f64],
     ) -> Result<Gradient, FriError> {
-        let scaled = self.scale_columns(columns)?;
-        let mut o = vec![0.0; self.dims.len()];
-        self.scale_point(observation, &mut o)?;
         let mut d2 = Vec::new();
-        self.squared_distances(&o, &scaled, &mut d2);
+        self.squared_distances(scaled_observation, scaled_columns, &mut d2);
         let mut weights = vec![0.0; d2.len()];
         let conclusion = self.normalised_weights(&d2, q, &mut weights)?;
         let value = conclusion.value;
-        let exact = self.is_exact();
         let d_antecedent = self
             .dims
             .iter()
@@ -272,25 +247,17 @@ impl Five {
             .map(|(k, dim)| {
                 (0..d2.len())
                     .map(|i| {
-                        if conclusion.exact_matches > 0 || !exact {
+                        if conclusion.exact_matches > 0 {
                             return 0.0;
                         }
-                        let x = columns[k][i];
-                        self.lambda
-                            * (q[i] - value)
-                            * weights[i]
-                            * (o[k] - scaled[k][i])
-                            * dim.scaling_at(x)
-                            / d2[i]
+                        let slope = dim.scaling_at(columns[k][i]);
+                        let offset = scaled_observation[k] - scaled_columns[k][i];
+                        self.lambda * (q[i] - value) * weights[i] * offset * slope / d2[i]
                     })
                     .collect()
             })
             .collect();
-        Ok(Gradient {
-            value,
-            d_consequent: weights,
-            d_antecedent,
-        })
+        Ok(Gradient { value, d_consequent: weights, d_antecedent })
     }
 
     /// `1 / delta^lambda`, computed as the reference does (for bit parity).
@@ -313,9 +280,7 @@ mod tests {
 
     fn five(mode: VagueMode, lambda: f64) -> Five {
         let unit = ScalingFunction::constant(1.0).unwrap();
-        let dims = (0..2)
-            .map(|k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), mode.clone()).unwrap())
-            .collect();
+        let dims = (0..2).map(|k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), mode.clone()).unwrap()).collect();
         Five::new(dims, lambda).unwrap()
     }
 
@@ -329,32 +294,22 @@ mod tests {
     fn exact_match_takes_the_mean_of_coinciding_rules() {
         let f = five(VagueMode::Exact, 3.0);
         let c = f.conclude(&[0.0, 0.0, 1.0], &[2.0, 4.0, 100.0]).unwrap();
-        assert_eq!(
-            c,
-            Conclusion {
-                value: 3.0,
-                exact_matches: 2
-            }
-        );
+        assert_eq!(c, Conclusion { value: 3.0, exact_matches: 2 });
         let mut w = [0.0; 3];
-        f.normalised_weights(&[0.0, 0.0, 1.0], &[2.0, 4.0, 100.0], &mut w)
-            .unwrap();
+        f.normalised_weights(&[0.0, 0.0, 1.0], &[2.0, 4.0, 100.0], &mut w).unwrap();
         assert_eq!(w, [0.5, 0.5, 0.0]);
     }
 
     #[test]
     fn huge_exponents_and_tiny_distances_stay_finite() {
         let f = five(VagueMode::Exact, 400.0);
-        let c = f
-            .conclude(&[1e-300, 4e-300, 1.0], &[1.0, 2.0, 3.0])
-            .unwrap();
+        let c = f.conclude(&[1e-300, 4e-300, 1.0], &[1.0, 2.0, 3.0]).unwrap();
         assert!(c.value.is_finite());
         assert!((c.value - 1.0).abs() < 1e-12);
         let c = f.conclude(&[1e10, 4e10], &[1.0, 2.0]).unwrap();
         assert!((c.value - 1.0).abs() < 1e-12);
         let mut w = [0.0; 2];
-        f.normalised_weights(&[1e10, 4e10], &[1.0, 2.0], &mut w)
-            .unwrap();
+        f.normalised_weights(&[1e10, 4e10], &[1.0, 2.0], &mut w).unwrap();
         assert!((w[0] + w[1] - 1.0).abs() < 1e-15);
     }
 }

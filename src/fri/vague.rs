@@ -48,21 +48,10 @@ impl VagueDimension {
     /// # Errors
     /// [`FriError::InvalidUniverse`] when the bounds are not finite, `lo >= hi`, or a sampled
     /// step is not positive or does not divide the universe into at most ten million cells.
-    pub fn new(
-        index: usize,
-        lo: f64,
-        hi: f64,
-        scaling: ScalingFunction,
-        mode: VagueMode,
-    ) -> Result<Self, FriError> {
-        let invalid = |reason: String| FriError::InvalidUniverse {
-            dimension: index,
-            reason,
-        };
+    pub fn new(index: usize, lo: f64, hi: f64, scaling: ScalingFunction, mode: VagueMode) -> Result<Self, FriError> {
+        let invalid = |reason: String| FriError::InvalidUniverse { dimension: index, reason };
         if !lo.is_finite() || !hi.is_finite() || lo >= hi {
-            return Err(invalid(format!(
-                "bounds [{lo}, {hi}] must be finite with lo < hi"
-            )));
+            return Err(invalid(format!("bounds [{lo}, {hi}] must be finite with lo < hi")));
         }
         let (mut grid, mut grid_v) = (Vec::new(), Vec::new());
         if let VagueMode::Sampled { step } = mode {
@@ -82,16 +71,7 @@ impl VagueDimension {
             }
         }
         let primitive_lo = scaling.primitive(lo);
-        Ok(Self {
-            index,
-            lo,
-            hi,
-            scaling,
-            mode,
-            grid,
-            grid_v,
-            primitive_lo,
-        })
+        Ok(Self { index, lo, hi, scaling, mode, grid, grid_v, primitive_lo })
     }
 
     /// Lower bound of the universe.
@@ -115,23 +95,25 @@ impl VagueDimension {
     /// [`FriError::NotFinite`] or [`FriError::OutsideUniverse`].
     pub fn scaled(&self, x: f64) -> Result<f64, FriError> {
         if !x.is_finite() {
-            return Err(FriError::NotFinite {
-                dimension: self.index,
-                value: x,
-            });
+            return Err(FriError::NotFinite { dimension: self.index, value: x });
         }
         if x < self.lo || x > self.hi {
-            return Err(FriError::OutsideUniverse {
-                dimension: self.index,
-                value: x,
-                lo: self.lo,
-                hi: self.hi,
-            });
+            return Err(FriError::OutsideUniverse { dimension: self.index, value: x, lo: self.lo, hi: self.hi });
         }
         Ok(match self.mode {
             VagueMode::Sampled { step } => self.grid_v[self.nearest_grid_index(x, step)],
             VagueMode::Exact => self.scaling.primitive(x) - self.primitive_lo,
         })
+    }
+
+    /// `V(x)` by the exact integral whatever the mode: the continuous vague environment that
+    /// gradients and distances of moved rules are measured in.
+    ///
+    /// # Errors
+    /// As [`VagueDimension::scaled`].
+    pub fn scaled_exact(&self, x: f64) -> Result<f64, FriError> {
+        self.scaled(x)?;
+        Ok(self.scaling.primitive(x) - self.primitive_lo)
     }
 
     /// `dV/dx = v(x)`, the scaling at `x` (exact mode's derivative).
@@ -197,21 +179,13 @@ mod tests {
     #[test]
     fn outside_universe_is_an_error() {
         let d = VagueDimension::new(3, 0.0, 1.0, unit(), VagueMode::Exact).unwrap();
-        assert!(matches!(
-            d.scaled(1.5),
-            Err(FriError::OutsideUniverse { dimension: 3, .. })
-        ));
-        assert!(matches!(
-            d.scaled(f64::NAN),
-            Err(FriError::NotFinite { .. })
-        ));
+        assert!(matches!(d.scaled(1.5), Err(FriError::OutsideUniverse { dimension: 3, .. })));
+        assert!(matches!(d.scaled(f64::NAN), Err(FriError::NotFinite { .. })));
     }
 
     #[test]
     fn bad_universe_is_rejected() {
         assert!(VagueDimension::new(0, 1.0, 0.0, unit(), VagueMode::Exact).is_err());
-        assert!(
-            VagueDimension::new(0, 0.0, 1.0, unit(), VagueMode::Sampled { step: 0.0 }).is_err()
-        );
+        assert!(VagueDimension::new(0, 0.0, 1.0, unit(), VagueMode::Sampled { step: 0.0 }).is_err());
     }
 }

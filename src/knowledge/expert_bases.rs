@@ -7,8 +7,7 @@ use rand_pcg::Pcg64;
 
 /// `count` rules of `base` drawn without replacement, in their original order (case b).
 pub fn fragment(base: &ExpertBase, count: usize, rng: &mut Pcg64) -> ExpertBase {
-    let mut picked =
-        rand::seq::index::sample(rng, base.rules.len(), count.min(base.rules.len())).into_vec();
+    let mut picked = rand::seq::index::sample(rng, base.rules.len(), count.min(base.rules.len())).into_vec();
     picked.sort_unstable();
     ExpertBase {
         rules: picked.into_iter().map(|i| base.rules[i].clone()).collect(),
@@ -22,11 +21,7 @@ pub fn partial(base: &ExpertBase, count: usize, actions: &[f64], rng: &mut Pcg64
     let mut out = base.clone();
     let n = base.rules.len();
     for i in rand::seq::index::sample(rng, n, count.min(n)) {
-        let others: Vec<f64> = actions
-            .iter()
-            .copied()
-            .filter(|&a| a != out.rules[i].action)
-            .collect();
+        let others: Vec<f64> = actions.iter().copied().filter(|&a| a != out.rules[i].action).collect();
         if !others.is_empty() {
             out.rules[i].action = others[rng.random_range(0..others.len())];
         }
@@ -37,12 +32,7 @@ pub fn partial(base: &ExpertBase, count: usize, actions: &[f64], rng: &mut Pcg64
 /// `count` rules with random states and actions (case d): each state coordinate one of the
 /// dimension's terms (uniform in its range when it has none), the action uniform over
 /// `actions`.
-pub fn random_base(
-    count: usize,
-    dimensions: &[Dimension],
-    actions: &[f64],
-    rng: &mut Pcg64,
-) -> ExpertBase {
+pub fn random_base(count: usize, dimensions: &[Dimension], actions: &[f64], rng: &mut Pcg64) -> ExpertBase {
     let states = &dimensions[..dimensions.len() - 1];
     let rules = (0..count)
         .map(|_| ExpertRule {
@@ -60,10 +50,7 @@ pub fn random_base(
             line: 0,
         })
         .collect();
-    ExpertBase {
-        rules,
-        allow_conflicts: true,
-    }
+    ExpertBase { rules, allow_conflicts: true }
 }
 
 #[cfg(test)]
@@ -72,17 +59,9 @@ mod tests {
     use crate::seeds::stream;
 
     fn correct() -> ExpertBase {
-        let rules = (0..17)
-            .map(|i| ExpertRule {
-                state: vec![i as f64 / 10.0 - 1.0],
-                action: 1.0,
-                line: i + 1,
-            })
-            .collect();
-        ExpertBase {
-            rules,
-            allow_conflicts: false,
-        }
+        let rules =
+            (0..17).map(|i| ExpertRule { state: vec![i as f64 / 10.0 - 1.0], action: 1.0, line: i + 1 }).collect();
+        ExpertBase { rules, allow_conflicts: false }
     }
 
     #[test]
@@ -90,42 +69,22 @@ mod tests {
         let f = fragment(&correct(), 10, &mut stream(3, "experts-fragment"));
         assert_eq!(f.rules.len(), 10);
         assert!(f.rules.windows(2).all(|w| w[0].line < w[1].line));
-        assert_eq!(
-            f,
-            fragment(&correct(), 10, &mut stream(3, "experts-fragment")),
-            "same seed, same draw"
-        );
+        assert_eq!(f, fragment(&correct(), 10, &mut stream(3, "experts-fragment")), "same seed, same draw");
     }
 
     #[test]
     fn partial_changes_exactly_count_actions() {
-        let p = partial(
-            &correct(),
-            6,
-            &[-1.0, 0.0, 1.0],
-            &mut stream(3, "experts-partial"),
-        );
-        let changed = p
-            .rules
-            .iter()
-            .zip(&correct().rules)
-            .filter(|(a, b)| a.action != b.action)
-            .count();
+        let p = partial(&correct(), 6, &[-1.0, 0.0, 1.0], &mut stream(3, "experts-partial"));
+        let changed = p.rules.iter().zip(&correct().rules).filter(|(a, b)| a.action != b.action).count();
         assert_eq!(changed, 6);
     }
 
     #[test]
     fn random_base_uses_terms_and_actions() {
-        let dims = [
-            Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-0.5, 0.5]),
-            Dimension::new("a", -1.0, 1.0),
-        ];
+        let dims =
+            [Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-0.5, 0.5]), Dimension::new("a", -1.0, 1.0)];
         let r = random_base(17, &dims, &[-1.0, 1.0], &mut stream(1, "experts-random"));
         assert_eq!(r.rules.len(), 17);
-        assert!(
-            r.rules
-                .iter()
-                .all(|x| (x.state[0] == -0.5 || x.state[0] == 0.5) && x.action.abs() == 1.0)
-        );
+        assert!(r.rules.iter().all(|x| (x.state[0] == -0.5 || x.state[0] == 0.5) && x.action.abs() == 1.0));
     }
 }

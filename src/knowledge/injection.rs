@@ -21,19 +21,12 @@ use crate::rules::{ExpertBase, RuleBase, RuleError, RuleId, RuleKind};
 /// assert_eq!(base.kind(3), RuleKind::Expert);
 /// assert_eq!(base.q(3), 1000.0);
 /// ```
-pub fn inject(
-    base: &mut RuleBase,
-    experts: &ExpertBase,
-    q_init: f64,
-) -> Result<Vec<RuleId>, RuleError> {
+pub fn inject(base: &mut RuleBase, experts: &ExpertBase, q_init: f64) -> Result<Vec<RuleId>, RuleError> {
     let mut ids = Vec::with_capacity(experts.rules.len());
     for rule in &experts.rules {
         let mut point = rule.state.clone();
         point.push(rule.action);
-        if let Some(i) = base
-            .find_exact(&point)
-            .filter(|&i| base.kind(i) == RuleKind::Corner)
-        {
+        if let Some(i) = base.find_exact(&point).filter(|&i| base.kind(i) == RuleKind::Corner) {
             base.remove(i);
         }
         ids.push(base.push(RuleKind::Expert, &point, q_init, Some(point.clone()))?);

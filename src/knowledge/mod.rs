@@ -1,8 +1,18 @@
-//! Expert knowledge (HFRIQ): injecting state → action rules as Q rules, and drawing the
-//! expert bases of the paper's run cases.
+//! Expert knowledge (HFRIQ) and its optimisation: injecting state → action rules as Q rules,
+//! drawing the expert bases of the paper's run cases, gradient tuning of the rules near the
+//! observation (paper 3.1), merging of close rules with the rule-type algebra of eq. 28
+//! (paper 3.2), and the validation report that says what became of each injected rule.
 
 mod expert_bases;
+mod hyperparams;
 mod injection;
+mod merging;
+mod report;
+mod tuning;
 
 pub use expert_bases::{fragment, partial, random_base};
+pub use hyperparams::{MergingParams, TunedConsequents, TuningParams};
 pub use injection::inject;
+pub use merging::{MergeType, merge_close, merge_type};
+pub use report::{ExpertFate, Fate, report_csv, report_markdown, report_svg, validation_report};
+pub use tuning::tune;

@@ -48,13 +48,7 @@ pub(crate) trait Agent {
     /// The action index to take in `state` and its Q value.
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError>;
     /// Learn from `(s, a) -> r` with greedy value `q_next` at `s'`; returns the TD update.
-    fn learn(
-        &mut self,
-        state: &[f64],
-        action: f64,
-        reward: f64,
-        q_next: f64,
-    ) -> Result<f64, LearnError>;
+    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<f64, LearnError>;
 }
 
 /// Play one episode: `a = act(s)`; each step `s' = step(a)`, `a' = act(s')`,
@@ -75,40 +69,20 @@ pub(crate) fn play_episode(
     if protocol.quantise_start {
         protocol.quantise(&mut state);
     }
-    let interpolation = |step: usize| {
-        move |source| LearnError::Interpolation {
-            episode,
-            step,
-            source,
-        }
-    };
+    let interpolation = |step: usize| move |source| LearnError::Interpolation { episode, step, source };
     let mut action = agent.act(&state, &actions).map_err(interpolation(0))?.0;
-    let mut outcome = EpisodeOutcome {
-        steps: 0,
-        reward: 0.0,
-        reached_goal: false,
-    };
+    let mut outcome = EpisodeOutcome { steps: 0, reward: 0.0, reached_goal: false };
     for step in 1..=protocol.max_steps {
         let result = env.step(action, &mut next);
         check_observation(&next, episode, step)?;
         protocol.quantise(&mut next);
         let (next_action, q_next) = agent.act(&next, &actions).map_err(interpolation(step))?;
-        let dq = agent
-            .learn(&state, actions[action], result.reward, q_next)
-            .map_err(|e| match e {
-                LearnError::Five(source) => LearnError::Interpolation {
-                    episode,
-                    step,
-                    source,
-                },
-                other => other,
-            })?;
+        let dq = agent.learn(&state, actions[action], result.reward, q_next).map_err(|e| match e {
+            LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
+            other => other,
+        })?;
         if !dq.is_finite() {
-            return Err(LearnError::NotFinite {
-                episode,
-                step,
-                what: format!("TD update dQ = {dq}"),
-            });
+            return Err(LearnError::NotFinite { episode, step, what: format!("TD update dQ = {dq}") });
         }
         outcome.steps = step;
         outcome.reward += result.reward;
@@ -125,11 +99,7 @@ pub(crate) fn play_episode(
 fn check_observation(obs: &[f64], episode: usize, step: usize) -> Result<(), LearnError> {
     match obs.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
-        Some(k) => Err(LearnError::NotFinite {
-            episode,
-            step,
-            what: format!("observation[{k}] = {}", obs[k]),
-        }),
+        Some(k) => Err(LearnError::NotFinite { episode, step, what: format!("observation[{k}] = {}", obs[k]) }),
     }
 }
 
@@ -167,11 +137,5 @@ pub fn evaluate_greedy(
     q: &mut QFunction,
     seed: u64,
 ) -> Result<EpisodeOutcome, LearnError> {
-    play_episode(
-        env,
-        &EpisodeProtocol::of(config),
-        Some(seed),
-        1,
-        &mut Greedy(q),
-    )
+    play_episode(env, &EpisodeProtocol::of(config), Some(seed), 1, &mut Greedy(q))
 }

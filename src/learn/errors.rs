@@ -17,18 +17,10 @@ pub enum LearnError {
     PresetNotForEnv { preset: String, env: String },
     /// A value became NaN or infinite during learning.
     #[error("numerical failure at episode {episode}, step {step}: {what}")]
-    NotFinite {
-        episode: usize,
-        step: usize,
-        what: String,
-    },
+    NotFinite { episode: usize, step: usize, what: String },
     /// Interpolation failed (an observation outside its universe, an empty rule base).
     #[error("interpolation at episode {episode}, step {step}: {source}")]
-    Interpolation {
-        episode: usize,
-        step: usize,
-        source: FriError,
-    },
+    Interpolation { episode: usize, step: usize, source: FriError },
     /// Building the FIVE interpolator from the configuration failed.
     #[error("interpolator: {0}")]
     Five(#[from] FriError),
@@ -39,9 +31,6 @@ pub enum LearnError {
 
 impl LearnError {
     pub(crate) fn param(field: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self::InvalidParameter {
-            field: field.into(),
-            reason: reason.into(),
-        }
+        Self::InvalidParameter { field: field.into(), reason: reason.into() }
     }
 }

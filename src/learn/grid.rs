@@ -28,10 +28,7 @@ impl GridQuantiser {
             return Err(LearnError::param(field, "a grid needs at least one point"));
         }
         if points.len() > 1 && !(step.is_finite() && *step > 0.0) {
-            return Err(LearnError::param(
-                format!("{field}.step"),
-                format!("{step} must be positive"),
-            ));
+            return Err(LearnError::param(format!("{field}.step"), format!("{step} must be positive")));
         }
         for (i, &p) in points.iter().enumerate() {
             let expected = points[0] + i as f64 * step;
@@ -42,10 +39,7 @@ impl GridQuantiser {
                 ));
             }
         }
-        Ok(Self {
-            points: points.clone(),
-            step: *step,
-        })
+        Ok(Self { points: points.clone(), step: *step })
     }
 
     /// Index of the grid point nearest to `x`.
@@ -55,11 +49,7 @@ impl GridQuantiser {
             return 0;
         }
         let t = ((x - self.points[0]) / self.step).round();
-        if t <= 0.0 {
-            0
-        } else {
-            (t as usize).min(self.points.len() - 1)
-        }
+        if t <= 0.0 { 0 } else { (t as usize).min(self.points.len() - 1) }
     }
 
     /// The grid point nearest to `x`.

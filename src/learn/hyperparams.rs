@@ -3,6 +3,7 @@
 
 use super::{GridQuantiser, LearnError};
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
+use crate::knowledge::{MergingParams, TuningParams};
 use crate::rules::{Dimension, RuleBase};
 use serde::{Deserialize, Serialize};
 
@@ -106,6 +107,13 @@ pub struct FriqParams {
     pub reference_quirk: bool,
     /// The stop test.
     pub convergence: ConvergenceParams,
+    /// Gradient tuning of the rules near the observation instead of a consequent update, when
+    /// a large TD update meets a close rule (paper 3.1); `None`: off.
+    #[serde(default)]
+    pub tuning: Option<TuningParams>,
+    /// Merging of close rules after they move or appear (paper 3.2); `None`: off.
+    #[serde(default)]
+    pub merging: Option<MergingParams>,
 }
 
 /// Validated parameters with the interpolator, quantisers and range data built.
@@ -120,6 +128,19 @@ pub struct FriqConfig {
 }
 
 impl FriqParams {
+    /// Turn on the knowledge-base optimisation with the paper's values: gradient tuning
+    /// (eta 0.01) and merging (dR_S = dR_U = 15, dR_q = 100); grid insertion becomes the
+    /// paper's distance test (dR = 40).
+    pub fn optimize(&mut self) {
+        self.tuning = Some(TuningParams::default());
+        self.merging = Some(MergingParams::paper(self.dimensions.len()));
+        // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
+        // close to this point" (dR_S = dR_U = 40); on the grid the two agree.
+        if self.insertion == Insertion::Grid {
+            self.insertion = Insertion::Distance { rates: vec![40.0; self.dimensions.len()] };
+        }
+    }
+
     /// Validate against an environment with `state_dims` state dimensions and the discrete
     /// `actions`.
     ///
@@ -149,36 +170,43 @@ impl FriqParams {
         if !(p.dq_upper.is_finite() && p.dq_lower.is_finite() && p.dq_lower < p.dq_upper) {
             return Err(LearnError::param(
                 "dq_lower",
-                format!(
-                    "{} must be finite and below dq_upper {}",
-                    p.dq_lower, p.dq_upper
-                ),
+                format!("{} must be finite and below dq_upper {}", p.dq_lower, p.dq_upper),
             ));
         }
         if !p.convergence.min_reward.is_finite() {
-            return Err(LearnError::param(
-                "convergence.min_reward",
-                "must be finite",
-            ));
+            return Err(LearnError::param("convergence.min_reward", "must be finite"));
         }
         if !(p.convergence.max_q_change.is_finite() && p.convergence.max_q_change > 0.0) {
-            return Err(LearnError::param(
-                "convergence.max_q_change",
-                "must be positive",
-            ));
+            return Err(LearnError::param("convergence.max_q_change", "must be positive"));
         }
-        for (field, len) in [
-            ("universes", p.universes.len()),
-            ("dimensions", p.dimensions.len()),
-            ("corners", p.corners.len()),
-        ] {
+        for (field, len) in
+            [("universes", p.universes.len()), ("dimensions", p.dimensions.len()), ("corners", p.corners.len())]
+        {
             if len != n {
                 return Err(LearnError::param(
                     field,
-                    format!(
-                        "has {len} entries; the environment needs {n} ({state_dims} states and the action)"
-                    ),
+                    format!("has {len} entries; the environment needs {n} ({state_dims} states and the action)"),
                 ));
+            }
+        }
+        if let Some(t) = &p.tuning {
+            if !(t.eta.is_finite() && t.eta > 0.0) {
+                return Err(LearnError::param("tuning.eta", format!("{} must be positive", t.eta)));
+            }
+            in_unit("tuning.weight_threshold", t.weight_threshold)?;
+            if !(t.max_step > 0.0 && t.max_step <= 1.0) {
+                return Err(LearnError::param("tuning.max_step", format!("{} must lie in (0, 1]", t.max_step)));
+            }
+        }
+        if let Some(m) = &p.merging {
+            if m.rates.len() != n {
+                return Err(LearnError::param(
+                    "merging.rates",
+                    format!("has {} rates for {n} dimensions", m.rates.len()),
+                ));
+            }
+            if let Some(r) = m.rates.iter().chain(std::iter::once(&m.q_rate)).find(|r| !(r.is_finite() && **r > 0.0)) {
+                return Err(LearnError::param("merging", format!("rate {r} must be positive")));
             }
         }
         let lambda = p.lambda.unwrap_or(n as f64);
@@ -196,21 +224,14 @@ impl FriqParams {
             if d.lo < u.lo || d.hi > u.hi {
                 return Err(LearnError::param(
                     format!("dimensions[{k}]"),
-                    format!(
-                        "range [{}, {}] is not inside the universe [{}, {}]",
-                        d.lo, d.hi, u.lo, u.hi
-                    ),
+                    format!("range [{}, {}] is not inside the universe [{}, {}]", d.lo, d.hi, u.lo, u.hi),
                 ));
             }
             dims.push(dim);
         }
-        let five =
-            Five::new(dims, lambda).map_err(|e| LearnError::param("lambda", e.to_string()))?;
+        let five = Five::new(dims, lambda).map_err(|e| LearnError::param("lambda", e.to_string()))?;
         let action_dim = &p.dimensions[state_dims];
-        if let Some(a) = actions
-            .iter()
-            .find(|&&a| a < action_dim.lo || a > action_dim.hi)
-        {
+        if let Some(a) = actions.iter().find(|&&a| a < action_dim.lo || a > action_dim.hi) {
             return Err(LearnError::param(
                 format!("dimensions[{state_dims}]"),
                 format!("action {a} lies outside the range"),
@@ -235,10 +256,7 @@ impl FriqParams {
         let closeness = match &p.insertion {
             Insertion::Grid => {
                 if observation_grid.is_none() {
-                    return Err(LearnError::param(
-                        "insertion",
-                        "grid insertion needs an observation_grid",
-                    ));
+                    return Err(LearnError::param("insertion", "grid insertion needs an observation_grid"));
                 }
                 None
             }
@@ -250,29 +268,14 @@ impl FriqParams {
                     ));
                 }
                 if let Some(r) = rates.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
-                    return Err(LearnError::param(
-                        "insertion.rates",
-                        format!("{r} must be positive"),
-                    ));
+                    return Err(LearnError::param("insertion.rates", format!("{r} must be positive")));
                 }
-                Some(
-                    p.dimensions
-                        .iter()
-                        .zip(rates)
-                        .map(|(d, r)| d.length() / r)
-                        .collect(),
-                )
+                Some(p.dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
             }
         };
         let corner_base = RuleBase::with_corners_at(p.dimensions.clone(), &p.corners)
             .map_err(|e| LearnError::param("corners", e.to_string()))?;
-        Ok(FriqConfig {
-            params: p,
-            five,
-            observation_grid,
-            closeness,
-            corner_base,
-        })
+        Ok(FriqConfig { params: p, five, observation_grid, closeness, corner_base })
     }
 }
 

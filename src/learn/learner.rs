@@ -1,5 +1,6 @@
 use super::{ConsequentUpdate, FriqConfig, Insertion, LearnError, QFunction};
 use crate::fri::FriError;
+use crate::knowledge::{TunedConsequents, merge_close, tune};
 use crate::rules::{RuleBase, RuleId, RuleKind};
 
 /// What one learner update did.
@@ -24,6 +25,9 @@ pub struct FriqLearner {
     update_limit: usize,
     point: Vec<f64>,
     grid_point: Vec<f64>,
+    /// Episode and step of the current update, for the merge log.
+    episode: usize,
+    step: usize,
 }
 
 impl FriqLearner {
@@ -35,13 +39,7 @@ impl FriqLearner {
         let update_limit = initial.len();
         let q = QFunction::new(initial, config.five().clone())?;
         let n = config.five().dims().len();
-        Ok(Self {
-            config,
-            q,
-            update_limit,
-            point: vec![0.0; n],
-            grid_point: vec![0.0; n],
-        })
+        Ok(Self { config, q, update_limit, point: vec![0.0; n], grid_point: vec![0.0; n], episode: 0, step: 0 })
     }
 
     /// The configuration.
@@ -69,6 +67,12 @@ impl FriqLearner {
         self.update_limit
     }
 
+    /// Start episode `episode` (numbers the steps of the merge log).
+    pub fn begin_episode(&mut self, episode: usize) {
+        self.episode = episode;
+        self.step = 0;
+    }
+
     /// The greedy action in `state` and its Q value.
     ///
     /// # Errors
@@ -83,33 +87,50 @@ impl FriqLearner {
     /// # Errors
     /// [`FriError`] for a point outside its universe; [`LearnError::Rules`] if an inserted
     /// rule cannot be built.
-    pub fn update(
-        &mut self,
-        state: &[f64],
-        action: f64,
-        reward: f64,
-        q_next: f64,
-    ) -> Result<StepReport, LearnError> {
+    pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
+        self.step += 1;
         let n = self.point.len();
         self.point[..n - 1].copy_from_slice(state);
         self.point[n - 1] = action;
         let p = &self.config.params;
         let q_sa = self.q.value_and_weights(&self.point)?;
-        let dq = p.alpha * (reward + p.gamma * q_next - q_sa);
+        let td = reward + p.gamma * q_next - q_sa;
+        let dq = p.alpha * td;
         let large = dq > p.dq_upper || dq < p.dq_lower;
         if large {
             if p.reference_quirk {
                 self.update_limit = self.q.base().len();
             }
             if let Some(id) = self.try_insert(q_sa, dq)? {
-                return Ok(StepReport {
-                    dq,
-                    inserted: Some(id),
-                });
+                return Ok(StepReport { dq, inserted: Some(id) });
+            }
+            if let Some(tuning) = self.config.params.tuning.clone() {
+                let point = self.point.clone();
+                let moved = tune(&mut self.q, &point, td, &tuning)?;
+                if tuning.consequents == TunedConsequents::Update {
+                    // The weights of (s, a) from before the move: indices are unchanged until the merge.
+                    self.update_consequents(q_sa, dq);
+                }
+                self.merge(&moved)?;
+                return Ok(StepReport { dq, inserted: None });
             }
         }
         self.update_consequents(q_sa, dq);
         Ok(StepReport { dq, inserted: None })
+    }
+
+    /// Merge the rules at `indices` with close ones, if merging is on, keeping the quirk's
+    /// update limit pointing at the same rules.
+    fn merge(&mut self, indices: &[usize]) -> Result<(), LearnError> {
+        let Some(merging) = self.config.params.merging.clone() else {
+            return Ok(());
+        };
+        for removed in merge_close(&mut self.q, indices, &merging, self.episode, self.step)? {
+            if removed < self.update_limit {
+                self.update_limit -= 1;
+            }
+        }
+        Ok(())
     }
 
     /// Insert a rule if the insertion rule allows it.
@@ -135,32 +156,15 @@ impl FriqLearner {
                 let closeness = self.config.closeness.as_deref().unwrap_or(&[]);
                 let base = self.q.base();
                 let close = (0..base.len()).any(|i| {
-                    closeness
-                        .iter()
-                        .enumerate()
-                        .all(|(k, &c)| (self.point[k] - base.coordinate(i, k)).abs() < c)
+                    closeness.iter().enumerate().all(|(k, &c)| (self.point[k] - base.coordinate(i, k)).abs() < c)
                 });
                 if close {
                     return Ok(None);
                 }
                 let dims = base.dimensions();
-                let clamped: Vec<f64> = self
-                    .point
-                    .iter()
-                    .zip(dims)
-                    .map(|(&x, d)| x.clamp(d.lo, d.hi))
-                    .collect();
-                let q_new = if clamped == self.point {
-                    q_sa
-                } else {
-                    self.q.value(&clamped)?
-                } + dq;
-                Ok(Some(self.q.push(
-                    RuleKind::Learned,
-                    &clamped,
-                    q_new,
-                    None,
-                )?))
+                let clamped: Vec<f64> = self.point.iter().zip(dims).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();
+                let q_new = if clamped == self.point { q_sa } else { self.q.value(&clamped)? } + dq;
+                Ok(Some(self.q.push(RuleKind::Learned, &clamped, q_new, None)?))
             }
         }
     }
@@ -168,11 +172,7 @@ impl FriqLearner {
     /// Spread `dq` over the rules near `(s, a)` with the weights of the last evaluation there.
     fn update_consequents(&mut self, q_sa: f64, dq: f64) {
         let p = &self.config.params;
-        let limit = if p.reference_quirk {
-            self.update_limit.min(self.q.base().len())
-        } else {
-            self.q.base().len()
-        };
+        let limit = if p.reference_quirk { self.update_limit.min(self.q.base().len()) } else { self.q.base().len() };
         let threshold = p.update_weight_threshold;
         let update = p.update;
         for i in 0..limit {

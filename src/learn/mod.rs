@@ -22,8 +22,7 @@ pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
 pub use grid::GridQuantiser;
 pub use hyperparams::{
-    ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion,
-    UniverseParams,
+    ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion, UniverseParams,
 };
 pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};

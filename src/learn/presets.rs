@@ -10,27 +10,16 @@
 //! - `paper-normalised`: `paper` with scaling `v_k = 1 / length_k`, so every dimension counts
 //!   alike in the rule distance.
 
-use super::{
-    ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError,
-    UniverseParams,
-};
+use super::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError, UniverseParams};
 use crate::env::EnvSpec;
 use crate::rules::Dimension;
 
 /// The preset names.
-pub const PRESETS: &[&str] = &[
-    "friq-reference",
-    "friq-reference-plain",
-    "paper",
-    "paper-normalised",
-];
+pub const PRESETS: &[&str] = &["friq-reference", "friq-reference-plain", "paper", "paper-normalised"];
 
-const POSITION_GRID: [f64; 10] = [
-    -1.5, -1.295, -1.09, -0.885, -0.68, -0.475, -0.27, -0.065, 0.14, 0.345,
-];
-const POSITION_TERMS: [&str; 10] = [
-    "LEFT8", "LEFT7", "LEFT6", "LEFT5", "LEFT4", "LEFT3", "LEFT2", "LEFT1", "RIGHT1", "RIGHT2",
-];
+const POSITION_GRID: [f64; 10] = [-1.5, -1.295, -1.09, -0.885, -0.68, -0.475, -0.27, -0.065, 0.14, 0.345];
+const POSITION_TERMS: [&str; 10] =
+    ["LEFT8", "LEFT7", "LEFT6", "LEFT5", "LEFT4", "LEFT3", "LEFT2", "LEFT1", "RIGHT1", "RIGHT2"];
 const VELOCITY_GRID: [f64; 6] = [-0.07, -0.042, -0.014, 0.014, 0.042, 0.07];
 const VELOCITY_TERMS: [&str; 6] = ["LEFT3", "LEFT2", "LEFT1", "RIGHT1", "RIGHT2", "RIGHT3"];
 const FORCE_TERMS: [&str; 3] = ["LEFT", "STOPPED", "RIGHT"];
@@ -49,16 +38,10 @@ const FORCE_TERMS: [&str; 3] = ["LEFT", "STOPPED", "RIGHT"];
 /// ```
 pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
     if !PRESETS.contains(&name) {
-        return Err(LearnError::UnknownPreset {
-            name: name.into(),
-            available: PRESETS.join(", "),
-        });
+        return Err(LearnError::UnknownPreset { name: name.into(), available: PRESETS.join(", ") });
     }
     if spec.name != "mountain-car" {
-        return Err(LearnError::PresetNotForEnv {
-            preset: name.into(),
-            env: spec.name.clone(),
-        });
+        return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() });
     }
     Ok(match name {
         "friq-reference" => mountain_car_reference(true),
@@ -91,10 +74,7 @@ fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> 
 }
 
 fn convergence() -> ConvergenceParams {
-    ConvergenceParams {
-        min_reward: -5000.0,
-        max_q_change: 500.0,
-    }
+    ConvergenceParams { min_reward: -5000.0, max_q_change: 500.0 }
 }
 
 fn mountain_car_reference(quirk: bool) -> FriqParams {
@@ -109,14 +89,8 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
         dimensions: mountain_car_dimensions(),
         corners: vec![(-1.5, 0.345), (-0.07, 0.07), (-1.0, 1.0)],
         observation_grid: Some(vec![
-            GridParams {
-                points: POSITION_GRID.to_vec(),
-                step: 0.205,
-            },
-            GridParams {
-                points: VELOCITY_GRID.to_vec(),
-                step: 0.028,
-            },
+            GridParams { points: POSITION_GRID.to_vec(), step: 0.205 },
+            GridParams { points: VELOCITY_GRID.to_vec(), step: 0.028 },
         ]),
         quantise_start: false,
         insertion: Insertion::Grid,
@@ -126,17 +100,15 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
         update_weight_threshold: 0.05,
         reference_quirk: quirk,
         convergence: convergence(),
+        tuning: None,
+        merging: None,
     }
 }
 
 fn mountain_car_paper(normalised: bool) -> FriqParams {
     let dimensions = mountain_car_dimensions();
     let scaling = if normalised {
-        [
-            1.0 / dimensions[0].length(),
-            1.0 / dimensions[1].length(),
-            1.0 / dimensions[2].length(),
-        ]
+        [1.0 / dimensions[0].length(), 1.0 / dimensions[1].length(), 1.0 / dimensions[2].length()]
     } else {
         [1.0; 3]
     };
@@ -152,14 +124,14 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
         dimensions,
         observation_grid: None,
         quantise_start: false,
-        insertion: Insertion::Distance {
-            rates: vec![40.0; 3],
-        },
+        insertion: Insertion::Distance { rates: vec![40.0; 3] },
         dq_upper: 1.0,
         dq_lower: -4.0,
         update: ConsequentUpdate::Eq4,
         update_weight_threshold: 0.0,
         reference_quirk: false,
         convergence: convergence(),
+        tuning: None,
+        merging: None,
     }
 }

@@ -1,4 +1,4 @@
-use crate::fri::{Five, FriError};
+use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
 
 /// The Q-function: a rule base, its FIVE interpolator and the rules' coordinates in the vague
@@ -32,15 +32,7 @@ impl QFunction {
     pub fn new(base: RuleBase, five: Five) -> Result<Self, FriError> {
         let scaled = five.scale_columns(base.columns())?;
         let n = five.dims().len();
-        Ok(Self {
-            base,
-            five,
-            scaled,
-            point: vec![0.0; n],
-            d2: Vec::new(),
-            state_d2: Vec::new(),
-            weights: Vec::new(),
-        })
+        Ok(Self { base, five, scaled, point: vec![0.0; n], d2: Vec::new(), state_d2: Vec::new(), weights: Vec::new() })
     }
 
     /// The rule base.
@@ -69,8 +61,7 @@ impl QFunction {
     /// The point outside a universe, or an empty rule base.
     pub fn value(&mut self, point: &[f64]) -> Result<f64, FriError> {
         self.five.scale_point(point, &mut self.point)?;
-        self.five
-            .squared_distances(&self.point, &self.scaled, &mut self.d2);
+        self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
         Ok(self.five.conclude(&self.d2, self.base.consequents())?.value)
     }
 
@@ -80,13 +71,18 @@ impl QFunction {
     /// As [`QFunction::value`].
     pub fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
         self.five.scale_point(point, &mut self.point)?;
-        self.five
-            .squared_distances(&self.point, &self.scaled, &mut self.d2);
+        self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
         self.weights.resize(self.d2.len(), 0.0);
-        Ok(self
-            .five
-            .normalised_weights(&self.d2, self.base.consequents(), &mut self.weights)?
-            .value)
+        Ok(self.five.normalised_weights(&self.d2, self.base.consequents(), &mut self.weights)?.value)
+    }
+
+    /// `Q(point)` and its derivatives with respect to every rule's consequent and antecedent
+    /// coordinates (see [`Five::gradient`]).
+    ///
+    /// # Errors
+    /// As [`QFunction::value`].
+    pub fn gradient(&mut self, point: &[f64]) -> Result<Gradient, FriError> {
+        self.five.gradient(point, self.base.columns(), self.base.consequents())
     }
 
     /// The normalised weights of the last [`QFunction::value_and_weights`].
@@ -100,17 +96,10 @@ impl QFunction {
     ///
     /// # Errors
     /// As [`QFunction::value`]; also when there are no actions.
-    pub fn best_action(
-        &mut self,
-        state: &[f64],
-        actions: &[f64],
-    ) -> Result<(usize, f64), FriError> {
+    pub fn best_action(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
         let n = self.point.len();
         if state.len() + 1 != n {
-            return Err(FriError::DimensionMismatch {
-                expected: n - 1,
-                found: state.len(),
-            });
+            return Err(FriError::DimensionMismatch { expected: n - 1, found: state.len() });
         }
         let dims = self.five.dims();
         for (k, &x) in state.iter().enumerate() {
@@ -130,20 +119,16 @@ impl QFunction {
         for (j, &a) in actions.iter().enumerate() {
             let sa = dims[n - 1].scaled(a)?;
             self.d2.clear();
-            self.d2
-                .extend(self.state_d2.iter().zip(action_column).map(|(&s, &c)| {
-                    let diff = sa - c;
-                    s + diff * diff
-                }));
+            self.d2.extend(self.state_d2.iter().zip(action_column).map(|(&s, &c)| {
+                let diff = sa - c;
+                s + diff * diff
+            }));
             let value = self.five.conclude(&self.d2, self.base.consequents())?.value;
             if best.is_none_or(|(_, b)| value > b) {
                 best = Some((j, value));
             }
         }
-        best.ok_or(FriError::DimensionMismatch {
-            expected: 1,
-            found: 0,
-        })
+        best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
     }
 
     /// Append a rule.
@@ -158,9 +143,7 @@ impl QFunction {
         injected: Option<Vec<f64>>,
     ) -> Result<RuleId, RuleError> {
         let mut scaled = vec![0.0; point.len()];
-        self.five
-            .scale_point(point, &mut scaled)
-            .map_err(|e| RuleError::invalid("antecedent", e.to_string()))?;
+        self.five.scale_point(point, &mut scaled).map_err(|e| RuleError::invalid("antecedent", e.to_string()))?;
         let id = self.base.push(kind, point, q, injected)?;
         for (column, s) in self.scaled.iter_mut().zip(scaled) {
             column.push(s);
@@ -191,6 +174,11 @@ impl QFunction {
     /// Set the injected antecedent of rule `index`.
     pub fn set_injected(&mut self, index: usize, injected: Option<Vec<f64>>) {
         self.base.set_injected(index, injected);
+    }
+
+    /// Record a merge in the rule base's log.
+    pub fn record_merge(&mut self, record: crate::rules::MergeRecord) {
+        self.base.record_merge(record);
     }
 
     /// Remove rule `index`.

@@ -118,6 +118,7 @@ impl Trainer {
         let episode = self.episode;
         let reset_seed = if episode == 1 { Some(self.seed) } else { None };
         let protocol = self.protocol.clone();
+        self.learner.begin_episode(episode);
         let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
         self.total_steps += outcome.steps;
         let now = snapshot(&self.learner);
@@ -161,25 +162,14 @@ impl Agent for Learning<'_> {
         Ok((greedy, value))
     }
 
-    fn learn(
-        &mut self,
-        state: &[f64],
-        action: f64,
-        reward: f64,
-        q_next: f64,
-    ) -> Result<f64, LearnError> {
+    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<f64, LearnError> {
         Ok(self.0.learner.update(state, action, reward, q_next)?.dq)
     }
 }
 
 fn snapshot(learner: &FriqLearner) -> Vec<(RuleId, f64)> {
     let base = learner.rule_base();
-    let mut v: Vec<(RuleId, f64)> = base
-        .ids()
-        .iter()
-        .copied()
-        .zip(base.consequents().iter().copied())
-        .collect();
+    let mut v: Vec<(RuleId, f64)> = base.ids().iter().copied().zip(base.consequents().iter().copied()).collect();
     v.sort_by_key(|&(id, _)| id);
     v
 }

@@ -7,12 +7,7 @@ use crate::rules::RuleBase;
 ///
 /// # Errors
 /// [`LearnError`] when a rule or probe lies outside a universe.
-pub fn policy_agreement(
-    a: &RuleBase,
-    b: &RuleBase,
-    config: &FriqConfig,
-    actions: &[f64],
-) -> Result<f64, LearnError> {
+pub fn policy_agreement(a: &RuleBase, b: &RuleBase, config: &FriqConfig, actions: &[f64]) -> Result<f64, LearnError> {
     let probes = probe_states(config);
     let mut qa = QFunction::new(a.clone(), config.five().clone())?;
     let mut qb = QFunction::new(b.clone(), config.five().clone())?;
@@ -31,14 +26,7 @@ fn probe_states(config: &FriqConfig) -> Vec<Vec<f64>> {
         Some(grids) => grids.iter().map(|g| g.points.clone()).collect(),
         None => {
             let states = &params.dimensions[..params.dimensions.len() - 1];
-            states
-                .iter()
-                .map(|d| {
-                    (0..=10)
-                        .map(|i| d.lo + d.length() * f64::from(i) / 10.0)
-                        .collect()
-                })
-                .collect()
+            states.iter().map(|d| (0..=10).map(|i| d.lo + d.length() * f64::from(i) / 10.0).collect()).collect()
         }
     };
     axes.iter().fold(vec![Vec::new()], |acc, axis| {

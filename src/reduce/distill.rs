@@ -52,9 +52,7 @@ pub fn distill(
         let point = base.antecedent(i);
         let state = point[..n_states].to_vec();
         match (by, picked.iter_mut().find(|(s, _, _)| *s == state)) {
-            (DistillBy::RuleQ, Some(entry)) if base.q(i) > entry.2 => {
-                *entry = (state, point[n_states], base.q(i))
-            }
+            (DistillBy::RuleQ, Some(entry)) if base.q(i) > entry.2 => *entry = (state, point[n_states], base.q(i)),
             (_, Some(_)) => {}
             (DistillBy::RuleQ, None) => picked.push((state, point[n_states], base.q(i))),
             (DistillBy::Greedy, None) => {
@@ -64,14 +62,7 @@ pub fn distill(
         }
     }
     Ok(ExpertBase {
-        rules: picked
-            .into_iter()
-            .map(|(state, action, _)| ExpertRule {
-                state,
-                action,
-                line: 0,
-            })
-            .collect(),
+        rules: picked.into_iter().map(|(state, action, _)| ExpertRule { state, action, line: 0 }).collect(),
         allow_conflicts: false,
     })
 }

@@ -76,11 +76,7 @@ impl Evaluator<'_> {
         self.evaluations += 1;
         (self.progress)(self.evaluations);
         if base.is_empty() {
-            return Ok(EpisodeOutcome {
-                steps: 0,
-                reward: f64::NEG_INFINITY,
-                reached_goal: false,
-            });
+            return Ok(EpisodeOutcome { steps: 0, reward: f64::NEG_INFINITY, reached_goal: false });
         }
         let mut q = QFunction::new(base.clone(), self.config.five().clone())?;
         evaluate_greedy(self.env, self.config, &mut q, 0)
@@ -93,9 +89,7 @@ impl Evaluator<'_> {
         Ok(o.reached_goal
             && match self.params.acceptance {
                 Acceptance::NoWorseThan => o.reward >= b.reward - t,
-                Acceptance::Reference => {
-                    o.reward > -5000.0 && o.steps <= b.steps && (o.reward - b.reward).abs() <= t
-                }
+                Acceptance::Reference => o.reward > -5000.0 && o.steps <= b.steps && (o.reward - b.reward).abs() <= t,
             })
     }
 }
@@ -115,11 +109,7 @@ pub fn reduce(
     let mut eval = Evaluator {
         env,
         config,
-        baseline: EpisodeOutcome {
-            steps: 0,
-            reward: 0.0,
-            reached_goal: false,
-        },
+        baseline: EpisodeOutcome { steps: 0, reward: 0.0, reached_goal: false },
         params,
         evaluations: 0,
         progress,
@@ -156,12 +146,7 @@ pub fn reduce(
         before: eval.baseline,
         after,
         evaluations: eval.evaluations,
-        policy_agreement: super::policy_agreement(
-            base,
-            &reduced,
-            config,
-            &eval.env.spec().actions.clone(),
-        )?,
+        policy_agreement: super::policy_agreement(base, &reduced, config, &eval.env.spec().actions.clone())?,
     };
     Ok((reduced, report))
 }
@@ -176,11 +161,7 @@ fn without(base: &RuleBase, ids: &[RuleId]) -> RuleBase {
     out
 }
 
-fn one_at_a_time(
-    mut current: RuleBase,
-    order: &[RuleId],
-    eval: &mut Evaluator<'_>,
-) -> Result<RuleBase, LearnError> {
+fn one_at_a_time(mut current: RuleBase, order: &[RuleId], eval: &mut Evaluator<'_>) -> Result<RuleBase, LearnError> {
     for &id in order {
         let candidate = without(&current, &[id]);
         if eval.accepts(&candidate)? {
@@ -190,11 +171,7 @@ fn one_at_a_time(
     Ok(current)
 }
 
-fn half_group(
-    current: RuleBase,
-    group: &[RuleId],
-    eval: &mut Evaluator<'_>,
-) -> Result<RuleBase, LearnError> {
+fn half_group(current: RuleBase, group: &[RuleId], eval: &mut Evaluator<'_>) -> Result<RuleBase, LearnError> {
     if group.is_empty() {
         return Ok(current);
     }
@@ -211,35 +188,20 @@ fn half_group(
 }
 
 /// Agglomerative clustering, cut at increasing cluster counts until the representatives pass.
-fn cluster(
-    base: &RuleBase,
-    removable: &[RuleId],
-    eval: &mut Evaluator<'_>,
-) -> Result<RuleBase, LearnError> {
+fn cluster(base: &RuleBase, removable: &[RuleId], eval: &mut Evaluator<'_>) -> Result<RuleBase, LearnError> {
     let dims = base.dimensions();
     let points: Vec<Vec<f64>> = removable
         .iter()
         .filter_map(|id| base.index_of(*id))
-        .map(|i| {
-            (0..dims.len())
-                .map(|k| (base.coordinate(i, k) - dims[k].lo) / dims[k].length())
-                .collect()
-        })
+        .map(|i| (0..dims.len()).map(|k| (base.coordinate(i, k) - dims[k].lo) / dims[k].length()).collect())
         .collect();
     // Rules of different actions never share a cluster: the last coordinate is the action.
     let merges = average_linkage(&points, dims.len() - 1);
     let n = points.len();
     for k in n.saturating_sub(merges.len()).max(1)..=n {
         let clusters = cut(n, &merges, k);
-        let keep: Vec<RuleId> = clusters
-            .iter()
-            .map(|members| removable[representative(&points, members)])
-            .collect();
-        let drop: Vec<RuleId> = removable
-            .iter()
-            .copied()
-            .filter(|id| !keep.contains(id))
-            .collect();
+        let keep: Vec<RuleId> = clusters.iter().map(|members| removable[representative(&points, members)]).collect();
+        let drop: Vec<RuleId> = removable.iter().copied().filter(|id| !keep.contains(id)).collect();
         let candidate = without(base, &drop);
         if eval.accepts(&candidate)? {
             return Ok(candidate);
@@ -249,11 +211,7 @@ fn cluster(
 }
 
 fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 
 /// The merge sequence of average-linkage clustering: pairs of cluster ids, where cluster
@@ -263,21 +221,13 @@ fn average_linkage(points: &[Vec<f64>], separate_by: usize) -> Vec<(usize, usize
     let mut members: Vec<Option<Vec<usize>>> = (0..n).map(|i| Some(vec![i])).collect();
     let mut merges = Vec::new();
     while members.iter().filter(|m| m.is_some()).count() > 1 {
-        let alive: Vec<usize> = (0..members.len())
-            .filter(|&c| members[c].is_some())
-            .collect();
+        let alive: Vec<usize> = (0..members.len()).filter(|&c| members[c].is_some()).collect();
         let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
         for (x, &a) in alive.iter().enumerate() {
             for &b in &alive[x + 1..] {
-                let (ma, mb) = (
-                    members[a].as_deref().unwrap_or(&[]),
-                    members[b].as_deref().unwrap_or(&[]),
-                );
+                let (ma, mb) = (members[a].as_deref().unwrap_or(&[]), members[b].as_deref().unwrap_or(&[]));
                 // Clusters of different actions never merge.
-                if ma.is_empty()
-                    || mb.is_empty()
-                    || points[ma[0]][separate_by] != points[mb[0]][separate_by]
-                {
+                if ma.is_empty() || mb.is_empty() || points[ma[0]][separate_by] != points[mb[0]][separate_by] {
                     continue;
                 }
                 let total: f64 = ma
@@ -317,9 +267,8 @@ fn cut(n: usize, merges: &[(usize, usize)], k: usize) -> Vec<Vec<usize>> {
 /// The member nearest to the cluster's mean (the first on a tie).
 fn representative(points: &[Vec<f64>], members: &[usize]) -> usize {
     let dims = points.first().map_or(0, Vec::len);
-    let mean: Vec<f64> = (0..dims)
-        .map(|k| members.iter().map(|&i| points[i][k]).sum::<f64>() / members.len() as f64)
-        .collect();
+    let mean: Vec<f64> =
+        (0..dims).map(|k| members.iter().map(|&i| points[i][k]).sum::<f64>() / members.len() as f64).collect();
     members
         .iter()
         .copied()
@@ -333,13 +282,7 @@ mod tests {
 
     #[test]
     fn average_linkage_joins_the_nearest_first() {
-        let points = vec![
-            vec![0.0, 0.0],
-            vec![0.1, 0.0],
-            vec![1.0, 0.0],
-            vec![1.05, 0.0],
-            vec![1.0, 1.0],
-        ];
+        let points = vec![vec![0.0, 0.0], vec![0.1, 0.0], vec![1.0, 0.0], vec![1.05, 0.0], vec![1.0, 1.0]];
         let merges = average_linkage(&points, 1);
         assert_eq!(merges.len(), 3, "the rule of the other action stays apart");
         assert_eq!(merges[0], (2, 3));

@@ -1,4 +1,4 @@
-use super::{Dimension, Rule, RuleError, RuleId, RuleKind};
+use super::{Dimension, MergeRecord, Rule, RuleError, RuleId, RuleKind};
 
 /// A sparse fuzzy rule base stored as columns (structure of arrays): `column(k)[i]` is
 /// coordinate `k` of rule `i`, so interpolation runs over contiguous memory.
@@ -26,6 +26,7 @@ pub struct RuleBase {
     consequents: Vec<f64>,
     injected: Vec<Option<Vec<f64>>>,
     next_id: u64,
+    merges: Vec<MergeRecord>,
 }
 
 impl RuleBase {
@@ -36,10 +37,7 @@ impl RuleBase {
     /// `lo < hi`.
     pub fn new(dimensions: Vec<Dimension>) -> Result<Self, RuleError> {
         if dimensions.is_empty() {
-            return Err(RuleError::invalid(
-                "dimensions",
-                "a rule base needs at least one dimension",
-            ));
+            return Err(RuleError::invalid("dimensions", "a rule base needs at least one dimension"));
         }
         for (k, d) in dimensions.iter().enumerate() {
             if !(d.lo.is_finite() && d.hi.is_finite() && d.lo < d.hi) {
@@ -58,6 +56,7 @@ impl RuleBase {
             consequents: Vec::new(),
             injected: Vec::new(),
             next_id: 1,
+            merges: Vec::new(),
         })
     }
 
@@ -77,17 +76,11 @@ impl RuleBase {
     /// # Errors
     /// As [`RuleBase::new`], and [`RuleError::Invalid`] when `corners` has the wrong length or
     /// a corner lies outside its range.
-    pub fn with_corners_at(
-        dimensions: Vec<Dimension>,
-        corners: &[(f64, f64)],
-    ) -> Result<Self, RuleError> {
+    pub fn with_corners_at(dimensions: Vec<Dimension>, corners: &[(f64, f64)]) -> Result<Self, RuleError> {
         let mut base = Self::new(dimensions)?;
         let n = base.dimensions.len();
         if corners.len() != n {
-            return Err(RuleError::invalid(
-                "corners",
-                format!("{} pairs for {n} dimensions", corners.len()),
-            ));
+            return Err(RuleError::invalid("corners", format!("{} pairs for {n} dimensions", corners.len())));
         }
         let mut point = vec![0.0; n];
         for combination in 0..(1usize << n) {
@@ -106,11 +99,7 @@ impl RuleBase {
     /// [`RuleError::Invalid`] naming the rule and field for a wrong length, a value that is not
     /// finite or lies outside its dimension's range, a duplicate id, or a `next_id` that is not
     /// above every id.
-    pub fn from_rules(
-        dimensions: Vec<Dimension>,
-        rules: Vec<Rule>,
-        next_id: u64,
-    ) -> Result<Self, RuleError> {
+    pub fn from_rules(dimensions: Vec<Dimension>, rules: Vec<Rule>, next_id: u64) -> Result<Self, RuleError> {
         let mut base = Self::new(dimensions)?;
         let mut seen = std::collections::BTreeSet::new();
         for (i, rule) in rules.into_iter().enumerate() {
@@ -119,16 +108,10 @@ impl RuleBase {
                 base.check_point(&format!("rules[{i}].injected"), injected)?;
             }
             if !rule.q.is_finite() {
-                return Err(RuleError::invalid(
-                    format!("rules[{i}].q"),
-                    format!("{} is not finite", rule.q),
-                ));
+                return Err(RuleError::invalid(format!("rules[{i}].q"), format!("{} is not finite", rule.q)));
             }
             if !seen.insert(rule.id) {
-                return Err(RuleError::invalid(
-                    format!("rules[{i}].id"),
-                    format!("duplicate id {}", rule.id.0),
-                ));
+                return Err(RuleError::invalid(format!("rules[{i}].id"), format!("duplicate id {}", rule.id.0)));
             }
             if rule.id.0 >= next_id {
                 return Err(RuleError::invalid(
@@ -164,14 +147,7 @@ impl RuleBase {
         Ok(id)
     }
 
-    fn append(
-        &mut self,
-        id: RuleId,
-        kind: RuleKind,
-        antecedent: &[f64],
-        q: f64,
-        injected: Option<Vec<f64>>,
-    ) {
+    fn append(&mut self, id: RuleId, kind: RuleKind, antecedent: &[f64], q: f64, injected: Option<Vec<f64>>) {
         self.ids.push(id);
         self.kinds.push(kind);
         for (column, &x) in self.columns.iter_mut().zip(antecedent) {
@@ -185,11 +161,7 @@ impl RuleBase {
         if point.len() != self.dimensions.len() {
             return Err(RuleError::invalid(
                 field,
-                format!(
-                    "has {} coordinates, expected {}",
-                    point.len(),
-                    self.dimensions.len()
-                ),
+                format!("has {} coordinates, expected {}", point.len(), self.dimensions.len()),
             ));
         }
         for (k, (&x, d)) in point.iter().zip(&self.dimensions).enumerate() {
@@ -312,6 +284,21 @@ impl RuleBase {
         (0..self.len()).find(|&i| self.columns.iter().zip(point).all(|(c, &x)| c[i] == x))
     }
 
+    /// The merges so far, in order.
+    pub fn merges(&self) -> &[MergeRecord] {
+        &self.merges
+    }
+
+    /// Record a merge.
+    pub fn record_merge(&mut self, record: MergeRecord) {
+        self.merges.push(record);
+    }
+
+    /// Replace the merge log (as read from a file).
+    pub fn set_merges(&mut self, merges: Vec<MergeRecord>) {
+        self.merges = merges;
+    }
+
     /// Rule `index` as an owned [`Rule`].
     pub fn rule(&self, index: usize) -> Rule {
         Rule {
@@ -357,18 +344,9 @@ mod tests {
     #[test]
     fn push_rejects_out_of_range_and_nan() {
         let mut base = RuleBase::with_corners(dims()).unwrap();
-        assert!(
-            base.push(RuleKind::Learned, &[0.4, 0.0, 0.0], 0.0, None)
-                .is_err()
-        );
-        assert!(
-            base.push(RuleKind::Learned, &[0.0, 0.0], 0.0, None)
-                .is_err()
-        );
-        assert!(
-            base.push(RuleKind::Learned, &[0.0, 0.0, 0.0], f64::NAN, None)
-                .is_err()
-        );
+        assert!(base.push(RuleKind::Learned, &[0.4, 0.0, 0.0], 0.0, None).is_err());
+        assert!(base.push(RuleKind::Learned, &[0.0, 0.0], 0.0, None).is_err());
+        assert!(base.push(RuleKind::Learned, &[0.0, 0.0, 0.0], f64::NAN, None).is_err());
         assert_eq!(base.len(), 8);
     }
 

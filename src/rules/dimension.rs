@@ -28,42 +28,25 @@ pub struct Dimension {
 impl Dimension {
     /// A dimension without terms.
     pub fn new(name: impl Into<String>, lo: f64, hi: f64) -> Self {
-        Self {
-            name: name.into(),
-            lo,
-            hi,
-            terms: Vec::new(),
-        }
+        Self { name: name.into(), lo, hi, terms: Vec::new() }
     }
 
     /// Attach terms, one per value, in order.
     pub fn with_terms(mut self, names: &[&str], values: &[f64]) -> Self {
-        self.terms = names
-            .iter()
-            .zip(values)
-            .map(|(n, &v)| Term {
-                name: (*n).to_string(),
-                value: v,
-            })
-            .collect();
+        self.terms = names.iter().zip(values).map(|(n, &v)| Term { name: (*n).to_string(), value: v }).collect();
         self
     }
 
     /// The term of `x`: exact when `x` is a term's value, otherwise the nearest with `exact`
     /// false. `None` when the dimension has no terms.
     pub fn term_of(&self, x: f64) -> Option<(&Term, bool)> {
-        let nearest = self
-            .terms
-            .iter()
-            .min_by(|a, b| (a.value - x).abs().total_cmp(&(b.value - x).abs()))?;
+        let nearest = self.terms.iter().min_by(|a, b| (a.value - x).abs().total_cmp(&(b.value - x).abs()))?;
         Some((nearest, nearest.value == x))
     }
 
     /// The term named `name` (case-insensitive).
     pub fn term_named(&self, name: &str) -> Option<&Term> {
-        self.terms
-            .iter()
-            .find(|t| t.name.eq_ignore_ascii_case(name))
+        self.terms.iter().find(|t| t.name.eq_ignore_ascii_case(name))
     }
 
     /// The width of the range, `hi - lo`.

@@ -74,10 +74,7 @@ const MAX_LINE: usize = 4096;
 /// # Errors
 /// [`ExpertFileError`] naming the file, line and column: unreadable or non-UTF-8 file, and every
 /// parse error of [`parse_expert_rules`].
-pub fn load_expert_rules(
-    path: &Path,
-    schema: ExpertSchema<'_>,
-) -> Result<ExpertBase, ExpertFileError> {
+pub fn load_expert_rules(path: &Path, schema: ExpertSchema<'_>) -> Result<ExpertBase, ExpertFileError> {
     let bytes = std::fs::read(path).map_err(|e| ExpertFileError {
         path: path.to_path_buf(),
         line: 0,
@@ -88,12 +85,7 @@ pub fn load_expert_rules(
         let prefix = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
         let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        ExpertFileError {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message: "not UTF-8 text".into(),
-        }
+        ExpertFileError { path: path.to_path_buf(), line, column, message: "not UTF-8 text".into() }
     })?;
     parse_expert_rules(&text, path, schema)
 }
@@ -122,27 +114,15 @@ pub fn load_expert_rules(
 /// let err = parse_expert_rules("if position is 3 and velocity is 0 then force is 1", Path::new("x.rules"), schema).unwrap_err();
 /// assert_eq!((err.line, err.column), (1, 16));
 /// ```
-pub fn parse_expert_rules(
-    text: &str,
-    path: &Path,
-    schema: ExpertSchema<'_>,
-) -> Result<ExpertBase, ExpertFileError> {
+pub fn parse_expert_rules(text: &str, path: &Path, schema: ExpertSchema<'_>) -> Result<ExpertBase, ExpertFileError> {
     let mut base = ExpertBase::default();
     let mut seen: HashMap<Vec<u64>, (usize, f64)> = HashMap::new();
     let mut conflicts = Vec::new();
     for (index, raw) in text.lines().enumerate() {
         let line = index + 1;
-        let fail = |column: usize, message: String| ExpertFileError {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message,
-        };
+        let fail = |column: usize, message: String| ExpertFileError { path: path.to_path_buf(), line, column, message };
         if raw.chars().count() > MAX_LINE {
-            return Err(fail(
-                MAX_LINE + 1,
-                format!("line longer than {MAX_LINE} characters"),
-            ));
+            return Err(fail(MAX_LINE + 1, format!("line longer than {MAX_LINE} characters")));
         }
         let content = raw.split('#').next().unwrap_or("");
         let words = words(content);
@@ -156,16 +136,10 @@ pub fn parse_expert_rules(
                     continue;
                 }
                 Some(&(c, w)) => {
-                    return Err(fail(
-                        c,
-                        format!("expected 'conflicts' after 'allow', found '{w}'"),
-                    ));
+                    return Err(fail(c, format!("expected 'conflicts' after 'allow', found '{w}'")));
                 }
                 None => {
-                    return Err(fail(
-                        words[0].0 + 5,
-                        "expected 'conflicts' after 'allow', found end of line".into(),
-                    ));
+                    return Err(fail(words[0].0 + 5, "expected 'conflicts' after 'allow', found end of line".into()));
                 }
             }
         }
@@ -182,16 +156,9 @@ pub fn parse_expert_rules(
         let message = if same {
             format!("repeats the rule of line {first}")
         } else {
-            format!(
-                "same state as line {first} with a different action (write 'allow conflicts' to keep both)"
-            )
+            format!("same state as line {first} with a different action (write 'allow conflicts' to keep both)")
         };
-        return Err(ExpertFileError {
-            path: path.to_path_buf(),
-            line,
-            column: 1,
-            message,
-        });
+        return Err(ExpertFileError { path: path.to_path_buf(), line, column: 1, message });
     }
     if base.rules.is_empty() {
         return Err(ExpertFileError {
@@ -234,71 +201,40 @@ fn parse_rule(
     let end_column = content.chars().count() + 1;
     let mut pos = 0;
     let next = |pos: &mut usize, expected: &str| -> Result<(usize, &str), (usize, String)> {
-        let w = words.get(*pos).copied().ok_or((
-            end_column,
-            format!("expected {expected}, found end of line"),
-        ))?;
+        let w = words.get(*pos).copied().ok_or((end_column, format!("expected {expected}, found end of line")))?;
         *pos += 1;
         Ok(w)
     };
     let keyword = |pos: &mut usize, kw: &str| -> Result<(), (usize, String)> {
         let (c, w) = next(pos, &format!("'{kw}'"))?;
-        if w.eq_ignore_ascii_case(kw) {
-            Ok(())
-        } else {
-            Err((c, format!("expected '{kw}', found '{w}'")))
-        }
+        if w.eq_ignore_ascii_case(kw) { Ok(()) } else { Err((c, format!("expected '{kw}', found '{w}'"))) }
     };
     keyword(&mut pos, "if")?;
     let mut state: Vec<Option<(usize, f64)>> = vec![None; n_states];
-    let state_names: Vec<&str> = schema.dimensions[..n_states]
-        .iter()
-        .map(|d| d.name.as_str())
-        .collect();
+    let state_names: Vec<&str> = schema.dimensions[..n_states].iter().map(|d| d.name.as_str()).collect();
     loop {
         let (c, name) = next(&mut pos, "a state dimension")?;
-        let k = state_names
-            .iter()
-            .position(|n| n.eq_ignore_ascii_case(name))
-            .ok_or_else(|| {
-                let hint = if schema.dimensions[n_states].name.eq_ignore_ascii_case(name) {
-                    " (the action comes after 'then')".to_string()
-                } else {
-                    String::new()
-                };
-                (
-                    c,
-                    format!(
-                        "unknown dimension '{name}' (expected one of {}){hint}",
-                        state_names.join(", ")
-                    ),
-                )
-            })?;
+        let k = state_names.iter().position(|n| n.eq_ignore_ascii_case(name)).ok_or_else(|| {
+            let hint = if schema.dimensions[n_states].name.eq_ignore_ascii_case(name) {
+                " (the action comes after 'then')".to_string()
+            } else {
+                String::new()
+            };
+            (c, format!("unknown dimension '{name}' (expected one of {}){hint}", state_names.join(", ")))
+        })?;
         if let Some((first, _)) = state[k] {
-            return Err((
-                c,
-                format!(
-                    "{} is given twice (first at column {first})",
-                    state_names[k]
-                ),
-            ));
+            return Err((c, format!("{} is given twice (first at column {first})", state_names[k])));
         }
         keyword(&mut pos, "is")?;
         let (vc, value) = next(&mut pos, &format!("a value of {}", state_names[k]))?;
-        state[k] = Some((
-            c,
-            parse_value(&schema.dimensions[k], value).map_err(|m| (vc, m))?,
-        ));
+        state[k] = Some((c, parse_value(&schema.dimensions[k], value).map_err(|m| (vc, m))?));
         let (c, w) = next(&mut pos, "'and' or 'then'")?;
         if w.eq_ignore_ascii_case("and") {
             continue;
         }
         if w.eq_ignore_ascii_case("then") {
             if let Some(missing) = state.iter().position(Option::is_none) {
-                return Err((
-                    c,
-                    format!("missing dimension {} before 'then'", state_names[missing]),
-                ));
+                return Err((c, format!("missing dimension {} before 'then'", state_names[missing])));
             }
             break;
         }
@@ -307,72 +243,39 @@ fn parse_rule(
     let action_dim = &schema.dimensions[n_states];
     let (c, name) = next(&mut pos, &format!("'{}'", action_dim.name))?;
     if !name.eq_ignore_ascii_case(&action_dim.name) {
-        return Err((
-            c,
-            format!(
-                "expected the action dimension '{}', found '{name}'",
-                action_dim.name
-            ),
-        ));
+        return Err((c, format!("expected the action dimension '{}', found '{name}'", action_dim.name)));
     }
     keyword(&mut pos, "is")?;
     let (vc, value) = next(&mut pos, &format!("a value of {}", action_dim.name))?;
     let action = parse_value(action_dim, value).map_err(|m| (vc, m))?;
     if !schema.actions.contains(&action) {
         let set: Vec<String> = schema.actions.iter().map(|a| a.to_string()).collect();
-        return Err((
-            vc,
-            format!(
-                "action {action} is not in the action set {{{}}}",
-                set.join(", ")
-            ),
-        ));
+        return Err((vc, format!("action {action} is not in the action set {{{}}}", set.join(", "))));
     }
     if let Some(&(c, w)) = words.get(pos) {
         return Err((c, format!("expected end of rule, found '{w}'")));
     }
-    Ok(ExpertRule {
-        state: state
-            .into_iter()
-            .map(|s| s.map_or(0.0, |(_, v)| v))
-            .collect(),
-        action,
-        line,
-    })
+    Ok(ExpertRule { state: state.into_iter().map(|s| s.map_or(0.0, |(_, v)| v)).collect(), action, line })
 }
 
 fn parse_value(dim: &Dimension, word: &str) -> Result<f64, String> {
     if let Some(term) = dim.term_named(word) {
         return Ok(term.value);
     }
-    let starts_numeric =
-        word.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.');
+    let starts_numeric = word.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.');
     match word.parse::<f64>() {
         Ok(x) if starts_numeric && x.is_finite() => {
             if x < dim.lo || x > dim.hi {
-                Err(format!(
-                    "value {word} is outside the range of {} [{}, {}]",
-                    dim.name, dim.lo, dim.hi
-                ))
+                Err(format!("value {word} is outside the range of {} [{}, {}]", dim.name, dim.lo, dim.hi))
             } else {
                 Ok(x)
             }
         }
-        Ok(_) => Err(format!(
-            "value '{word}' of {} is not a finite number",
-            dim.name
-        )),
-        Err(_) if dim.terms.is_empty() => Err(format!(
-            "'{word}' is not a number ({} has no terms)",
-            dim.name
-        )),
+        Ok(_) => Err(format!("value '{word}' of {} is not a finite number", dim.name)),
+        Err(_) if dim.terms.is_empty() => Err(format!("'{word}' is not a number ({} has no terms)", dim.name)),
         Err(_) => {
             let terms: Vec<&str> = dim.terms.iter().map(|t| t.name.as_str()).collect();
-            Err(format!(
-                "unknown term '{word}' of {} (terms: {})",
-                dim.name,
-                terms.join(", ")
-            ))
+            Err(format!("unknown term '{word}' of {} (terms: {})", dim.name, terms.join(", ")))
         }
     }
 }
@@ -391,10 +294,7 @@ pub fn render_expert_rules(base: &ExpertBase, dimensions: &[Dimension], header: 
     for rule in &base.rules {
         let mut conditions = Vec::new();
         let mut terms = Vec::new();
-        for (d, &x) in dimensions
-            .iter()
-            .zip(rule.state.iter().chain(std::iter::once(&rule.action)))
-        {
+        for (d, &x) in dimensions.iter().zip(rule.state.iter().chain(std::iter::once(&rule.action))) {
             if let Some((t, exact)) = d.term_of(x) {
                 terms.push(format!("{}{}", if exact { "" } else { "~" }, t.name));
             }
@@ -402,13 +302,7 @@ pub fn render_expert_rules(base: &ExpertBase, dimensions: &[Dimension], header: 
                 conditions.push(format!("{} is {x:?}", d.name));
             }
         }
-        let _ = write!(
-            out,
-            "if {} then {} is {:?}",
-            conditions.join(" and "),
-            dimensions[n_states].name,
-            rule.action
-        );
+        let _ = write!(out, "if {} then {} is {:?}", conditions.join(" and "), dimensions[n_states].name, rule.action);
         if terms.len() == dimensions.len() {
             let _ = write!(out, "  # {}", terms.join(" "));
         }

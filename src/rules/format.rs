@@ -11,7 +11,7 @@
 //! ```
 //! Numbers are written with round-trip precision; unknown fields are rejected.
 
-use super::{Dimension, Rule, RuleBase, RuleError};
+use super::{Dimension, MergeRecord, Rule, RuleBase, RuleError};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -28,6 +28,8 @@ struct RuleBaseFile {
     dimensions: Vec<Dimension>,
     next_id: u64,
     rules: Vec<Rule>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    merges: Vec<MergeRecord>,
 }
 
 /// The rule base as pretty JSON text.
@@ -38,6 +40,7 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
         dimensions: base.dimensions().to_vec(),
         next_id: base.next_id(),
         rules: base.rules(),
+        merges: base.merges().to_vec(),
     };
     // Serialising plain data with finite numbers cannot fail.
     let mut text = serde_json::to_string_pretty(&file).unwrap_or_default();
@@ -50,12 +53,8 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
 /// # Errors
 /// [`RuleError::Io`] when the file cannot be written.
 pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
-    crate::atomic::write_atomic(path, rule_base_to_json(base).as_bytes()).map_err(|source| {
-        RuleError::Io {
-            path: path.to_path_buf(),
-            source,
-        }
-    })
+    crate::atomic::write_atomic(path, rule_base_to_json(base).as_bytes())
+        .map_err(|source| RuleError::Io { path: path.to_path_buf(), source })
 }
 
 /// Load a rule base from `path`.
@@ -65,20 +64,12 @@ pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
 /// it is not valid JSON of this format, [`RuleError::Content`] naming the field when a value is
 /// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …).
 pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
-    let bytes = std::fs::read(path).map_err(|source| RuleError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let prefix = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
         let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        RuleError::Syntax {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message: "the file is not UTF-8 text".into(),
-        }
+        RuleError::Syntax { path: path.to_path_buf(), line, column, message: "the file is not UTF-8 text".into() }
     })?;
     parse_rule_base(&text, path)
 }
@@ -88,11 +79,8 @@ pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
 /// # Errors
 /// As [`load_rule_base`].
 pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
-    let content = |field: &str, reason: String| RuleError::Content {
-        path: path.to_path_buf(),
-        field: field.to_string(),
-        reason,
-    };
+    let content =
+        |field: &str, reason: String| RuleError::Content { path: path.to_path_buf(), field: field.to_string(), reason };
     if text.trim().is_empty() {
         return Err(content("(file)", "the file is empty".into()));
     }
@@ -102,16 +90,10 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         match map.get("format").and_then(|v| v.as_str()) {
             Some(FORMAT_NAME) => {}
             Some(other) => {
-                return Err(content(
-                    "format",
-                    format!("'{other}' is not '{FORMAT_NAME}'"),
-                ));
+                return Err(content("format", format!("'{other}' is not '{FORMAT_NAME}'")));
             }
             None => {
-                return Err(content(
-                    "format",
-                    format!("missing; this is not an {FORMAT_NAME} file"),
-                ));
+                return Err(content("format", format!("missing; this is not an {FORMAT_NAME} file")));
             }
         }
         match map.get("version").and_then(|v| v.as_u64()) {
@@ -129,19 +111,10 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         path: path.to_path_buf(),
         line: e.line(),
         column: e.column(),
-        message: e
-            .to_string()
-            .split(" at line ")
-            .next()
-            .unwrap_or_default()
-            .to_string(),
+        message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
     })?;
     RuleBase::from_rules(file.dimensions, file.rules, file.next_id).map_err(|e| match e {
-        RuleError::Invalid { field, reason } => RuleError::Content {
-            path: path.to_path_buf(),
-            field,
-            reason,
-        },
+        RuleError::Invalid { field, reason } => RuleError::Content { path: path.to_path_buf(), field, reason },
         other => other,
     })
 }
@@ -152,18 +125,10 @@ mod tests {
     use crate::rules::RuleKind;
 
     fn base() -> RuleBase {
-        let dims = vec![
-            Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-1.0, 1.0]),
-            Dimension::new("a", -1.0, 1.0),
-        ];
+        let dims =
+            vec![Dimension::new("x", -1.0, 1.0).with_terms(&["L", "R"], &[-1.0, 1.0]), Dimension::new("a", -1.0, 1.0)];
         let mut b = RuleBase::with_corners(dims).unwrap();
-        b.push(
-            RuleKind::Expert,
-            &[0.1, 1.0],
-            1.0 / 3.0,
-            Some(vec![0.2, 1.0]),
-        )
-        .unwrap();
+        b.push(RuleKind::Expert, &[0.1, 1.0], 1.0 / 3.0, Some(vec![0.2, 1.0])).unwrap();
         b
     }
 
@@ -179,25 +144,16 @@ mod tests {
     #[test]
     fn errors_name_the_place() {
         let p = Path::new("bad.json");
-        let e = parse_rule_base(
-            "{\"format\": \"hfriq-rule-base\", \"version\": 1,\n \"dimensions\": 3",
-            p,
-        )
-        .unwrap_err();
+        let e =
+            parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 1,\n \"dimensions\": 3", p).unwrap_err();
         assert!(matches!(e, RuleError::Syntax { line: 2, .. }), "{e}");
         let e = parse_rule_base("{\"format\": \"other\"}", p).unwrap_err();
         assert!(e.to_string().contains("format"), "{e}");
-        let e =
-            parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 9}", p).unwrap_err();
+        let e = parse_rule_base("{\"format\": \"hfriq-rule-base\", \"version\": 9}", p).unwrap_err();
         assert!(e.to_string().contains("version 9"), "{e}");
         let text = rule_base_to_json(&base()).replace("0.1,", "7.0,");
         let e = parse_rule_base(&text, p).unwrap_err();
         assert!(e.to_string().contains("rules[4].antecedent[0]"), "{e}");
-        assert!(
-            parse_rule_base("", p)
-                .unwrap_err()
-                .to_string()
-                .contains("empty")
-        );
+        assert!(parse_rule_base("", p).unwrap_err().to_string().contains("empty"));
     }
 }

@@ -7,6 +7,7 @@ mod dimension;
 mod errors;
 mod expert_file;
 mod format;
+mod lineage;
 mod rule;
 mod table;
 
@@ -14,11 +15,9 @@ pub use base::RuleBase;
 pub use dimension::{Dimension, Term};
 pub use errors::RuleError;
 pub use expert_file::{
-    ExpertBase, ExpertFileError, ExpertRule, ExpertSchema, load_expert_rules, parse_expert_rules,
-    render_expert_rules,
+    ExpertBase, ExpertFileError, ExpertRule, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules,
 };
-pub use format::{
-    FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, rule_base_to_json, save_rule_base,
-};
+pub use format::{FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, rule_base_to_json, save_rule_base};
+pub use lineage::MergeRecord;
 pub use rule::{Rule, RuleId, RuleKind};
 pub use table::{render_csv, render_table};

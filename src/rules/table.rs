@@ -25,16 +25,11 @@ pub fn render_table(base: &RuleBase) -> String {
         row.push(format!("{:.3}", base.q(i)));
         rows.push(row);
     }
-    let widths: Vec<usize> = (0..rows[0].len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
-        .collect();
+    let widths: Vec<usize> =
+        (0..rows[0].len()).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0)).collect();
     let mut out = String::new();
     for row in &rows {
-        let line: Vec<String> = row
-            .iter()
-            .zip(&widths)
-            .map(|(s, &w)| format!("{s:<w$}"))
-            .collect();
+        let line: Vec<String> = row.iter().zip(&widths).map(|(s, &w)| format!("{s:<w$}")).collect();
         let _ = writeln!(out, "{}", line.join("  ").trim_end());
     }
     let _ = writeln!(out, "{} rules", base.len());
@@ -75,12 +70,10 @@ mod tests {
     fn table_shows_terms_and_csv_full_precision() {
         let dims = vec![
             Dimension::new("position", -1.5, 0.5).with_terms(&["LEFT1", "RIGHT1"], &[-0.065, 0.14]),
-            Dimension::new("force", -1.0, 1.0)
-                .with_terms(&["LEFT", "STOPPED", "RIGHT"], &[-1.0, 0.0, 1.0]),
+            Dimension::new("force", -1.0, 1.0).with_terms(&["LEFT", "STOPPED", "RIGHT"], &[-1.0, 0.0, 1.0]),
         ];
         let mut b = RuleBase::new(dims).unwrap();
-        b.push(RuleKind::Learned, &[0.14, 0.0], 0.1 + 0.2, None)
-            .unwrap();
+        b.push(RuleKind::Learned, &[0.14, 0.0], 0.1 + 0.2, None).unwrap();
         b.push(RuleKind::Learned, &[0.0, 1.0], -2.0, None).unwrap();
         let t = render_table(&b);
         assert!(t.contains("0.14 (RIGHT1)"), "{t}");

@@ -1,0 +1,44 @@
+use super::CliError;
+use super::setup::Setup;
+use crate::fri::Five;
+use crate::knowledge::{report_csv, report_markdown, report_svg, validation_report};
+use crate::rules::{RuleBase, load_rule_base};
+use clap::Args;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A rule base saved by `hfriq train --save` after learning with expert rules.
+    run: PathBuf,
+    /// The Markdown report; a CSV and an SVG plot are written beside it.
+    #[arg(long, value_name = "PATH.md")]
+    out: PathBuf,
+    #[command(flatten)]
+    setup: Setup,
+}
+
+pub fn run(args: ReportArgs) -> Result<(), CliError> {
+    let (environment, params) = args.setup.load()?;
+    let spec = environment.spec();
+    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let base = load_rule_base(&args.run)?;
+    let title = format!("Expert validation report for {}", args.run.display());
+    write_report(&base, config.five(), &spec.actions, &args.out, &title)
+}
+
+/// Write the validation report of `base` to `out` (Markdown), with `.csv` and `.svg` beside it.
+pub fn write_report(base: &RuleBase, five: &Five, actions: &[f64], out: &Path, title: &str) -> Result<(), CliError> {
+    let rows = validation_report(base, five, actions).map_err(|e| CliError::Input(e.to_string()))?;
+    if rows.is_empty() {
+        return Err(CliError::Input("the rule base has no injected expert rules to report on".into()));
+    }
+    let names: Vec<String> = base.dimensions().iter().map(|d| d.name.clone()).collect();
+    let svg = report_svg(&rows, base, actions).map_err(CliError::Run)?;
+    let write = |path: &Path, text: &str| {
+        crate::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+    };
+    write(out, &report_markdown(&rows, &names, title))?;
+    write(&out.with_extension("csv"), &report_csv(&rows, &names))?;
+    write(&out.with_extension("svg"), &svg)?;
+    Ok(())
+}

@@ -1,0 +1,95 @@
+use super::{TunedConsequents, TuningParams};
+use crate::fri::FriError;
+use crate::learn::QFunction;
+use crate::rules::RuleKind;
+
+/// Halvings of a tuning step tried before it is given up.
+const MAX_HALVINGS: u32 = 8;
+
+/// One gradient step on the rules near `point` that shrinks the TD error `td` for a fixed
+/// target `Q(point) + td` (paper eq. 13–16 with the sign that reduces it; SPEC §5):
+/// `x += 2 eta td dQ(point)/dx` for each antecedent coordinate (and, with
+/// [`TunedConsequents::Gradient`], the consequent) of every rule whose normalised weight
+/// exceeds the threshold. Corner rules keep their antecedents; moved antecedents stay inside
+/// their ranges and move at most `max_step` of their dimension's length.
+///
+/// FIVE is far from linear near a rule, so a full step can overshoot the target; the step is
+/// halved until the TD error is no larger than before (at most 8 times), and dropped if it
+/// never is. Returns the indices of the rules that moved.
+///
+/// # Errors
+/// [`FriError`] when `point` lies outside a universe.
+///
+/// # Examples
+/// ```
+/// use hfriq::env::{Environment, MountainCar};
+/// use hfriq::knowledge::{tune, TunedConsequents, TuningParams};
+/// use hfriq::learn::{preset, QFunction};
+/// use hfriq::rules::RuleKind;
+/// let env = MountainCar::new();
+/// let config = preset("paper", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+/// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
+/// q.push(RuleKind::Learned, &[-0.5, 0.0, 1.0], 100.0, None).unwrap();
+/// let point = [-0.45, 0.01, 1.0];
+/// let before = q.value(&point).unwrap();
+/// let target = 0.0;
+/// let params = TuningParams { consequents: TunedConsequents::Gradient, ..TuningParams::default() };
+/// tune(&mut q, &point, target - before, &params).unwrap();
+/// assert!((q.value(&point).unwrap() - target).abs() < (before - target).abs());
+/// ```
+pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) -> Result<Vec<usize>, FriError> {
+    let gradient = q.gradient(point)?;
+    let lengths: Vec<f64> = q.base().dimensions().iter().map(|d| d.length()).collect();
+    let target = q.value(point)? + td;
+    let mut steps: Vec<RuleStep> = Vec::new();
+    for (i, &w) in gradient.d_consequent.iter().enumerate() {
+        if w <= params.weight_threshold {
+            continue;
+        }
+        let dq = if params.consequents == TunedConsequents::Gradient { 2.0 * params.eta * td * w } else { 0.0 };
+        let dx: Vec<f64> = if q.base().kind(i) == RuleKind::Corner {
+            vec![0.0; lengths.len()]
+        } else {
+            lengths
+                .iter()
+                .enumerate()
+                .map(|(k, &length)| {
+                    let limit = params.max_step * length;
+                    (2.0 * params.eta * td * gradient.d_antecedent[k][i]).clamp(-limit, limit)
+                })
+                .collect()
+        };
+        if dq != 0.0 || dx.iter().any(|&s| s != 0.0) {
+            steps.push(RuleStep { index: i, x0: q.base().antecedent(i), q0: q.base().q(i), dx, dq });
+        }
+    }
+    let mut scale = 1.0;
+    for _ in 0..=MAX_HALVINGS {
+        for s in &steps {
+            for (k, (&x, &dx)) in s.x0.iter().zip(&s.dx).enumerate() {
+                q.set_coordinate(s.index, k, x + scale * dx)?;
+            }
+            q.set_q(s.index, s.q0 + scale * s.dq);
+        }
+        if (target - q.value(point)?).abs() <= td.abs() {
+            return Ok(steps.iter().map(|s| s.index).collect());
+        }
+        scale /= 2.0;
+    }
+    for s in &steps {
+        for (k, &x) in s.x0.iter().enumerate() {
+            q.set_coordinate(s.index, k, x)?;
+        }
+        q.set_q(s.index, s.q0);
+    }
+    Ok(Vec::new())
+}
+
+/// One rule's part of a tuning step: where it was, and its full step.
+struct RuleStep {
+    index: usize,
+    x0: Vec<f64>,
+    q0: f64,
+    dx: Vec<f64>,
+    dq: f64,
+}
