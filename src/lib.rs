@@ -14,6 +14,7 @@
 
 pub mod cli;
 pub mod env;
+pub mod experiment;
 pub mod fri;
 pub mod knowledge;
 pub mod learn;

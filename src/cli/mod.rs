@@ -2,6 +2,7 @@
 
 mod error;
 mod evaluate;
+mod experiment;
 mod experts;
 mod params;
 mod progress;
@@ -40,6 +41,8 @@ enum Command {
     Report(report::ReportArgs),
     /// Turn a rule base into state -> action expert rules.
     Distill(experts::DistillArgs),
+    /// Experiments: Table 1 over seeds, plans, shards, collection, sweeps.
+    Experiment(experiment::ExperimentArgs),
     /// Draw expert bases from a correct one: fragment, partial, random.
     Experts(experts::ExpertsArgs),
 }
@@ -63,6 +66,7 @@ pub fn main() -> ExitCode {
         Command::Report(args) => report::run(args),
         Command::Distill(args) => experts::distill_run(args),
         Command::Experts(args) => experts::experts_run(args),
+        Command::Experiment(args) => experiment::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,23 @@
+//! Experiments: self-contained run specs, seeded by a documented derivation, run by any
+//! executor (rayon here; a Slurm array or Ray through `plan` / `run --shard` / `collect`),
+//! summarised with honest statistics, tables and plots.
+//!
+//! A [`RunSpec`] holds everything a run needs (environment, full parameters, the expert
+//! rules drawn for it, its seed), and [`run_spec`] is a pure function of it: the same spec
+//! gives the same [`RunResult`] on any machine, thread count or shard.
+
+mod errors;
+mod executor;
+mod outputs;
+mod spec;
+mod stats;
+mod sweep;
+mod table1;
+
+pub use errors::ExperimentError;
+pub use executor::execute;
+pub use outputs::{CaseRow, case_rows, learning_curves_svg, read_runs, table_csv, table_markdown, write_outputs};
+pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec};
+pub use stats::Summary;
+pub use sweep::{SweepSpec, plan_sweep};
+pub use table1::{PAPER_TABLE1, TABLE1_CASES, plan_table1, run_seed};

@@ -1,0 +1,118 @@
+use super::ExperimentError;
+use crate::env;
+use crate::knowledge::inject;
+use crate::learn::{EpisodeRecord, FriqLearner, FriqParams, Observer, RunSummary, Trainer};
+use crate::rules::{ExpertBase, ExpertRule};
+use serde::{Deserialize, Serialize};
+
+/// An expert rule as a run spec carries it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannedExpert {
+    /// The state.
+    pub state: Vec<f64>,
+    /// The action.
+    pub action: f64,
+}
+
+/// Everything one run needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// The hfriq version that planned it.
+    pub version: String,
+    /// The case label (`I`, `II.a`, … or a sweep point).
+    pub case: String,
+    /// Index of the run within its case.
+    pub index: usize,
+    /// The run's seed (every random stream of the run derives from it).
+    pub seed: u64,
+    /// Environment name.
+    pub env: String,
+    /// The full learner parameters.
+    pub params: FriqParams,
+    /// Expert rules injected before learning, if any.
+    pub experts: Option<Vec<PlannedExpert>>,
+    /// Their initial consequent.
+    pub q_init: f64,
+}
+
+/// What one run gave.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunResult {
+    /// Case label.
+    pub case: String,
+    /// Index within the case.
+    pub index: usize,
+    /// The run's seed.
+    pub seed: u64,
+    /// Episodes (the stop test's count when converged).
+    pub episodes: usize,
+    /// Rules at the end.
+    pub rules: usize,
+    /// Whether the stop test passed.
+    pub converged: bool,
+    /// Steps of the final (greedy, converged) episode.
+    pub final_steps: usize,
+    /// Reward of the final episode.
+    pub final_reward: f64,
+    /// Steps over the whole run.
+    pub total_steps: usize,
+    /// Wall time of the run in milliseconds (the only field that differs between machines).
+    pub wall_ms: f64,
+    /// Steps of every episode, for learning curves.
+    pub steps: Vec<usize>,
+}
+
+struct Steps(Vec<usize>);
+
+impl Observer for Steps {
+    fn on_episode(&mut self, record: &EpisodeRecord) {
+        self.0.push(record.steps);
+    }
+    fn on_end(&mut self, _: &RunSummary) {}
+}
+
+/// Run `spec`: a pure function of it, but for `wall_ms`.
+///
+/// # Errors
+/// [`ExperimentError`] for an unknown environment, invalid parameters or experts, or a run
+/// that fails.
+pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
+    let started = std::time::Instant::now();
+    let run_error =
+        |source| ExperimentError::Run { case: spec.case.clone(), index: spec.index, seed: spec.seed, source };
+    let mut environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let env_spec = environment.spec().clone();
+    let config = spec.params.clone().check(env_spec.observation.len(), &env_spec.actions).map_err(run_error)?;
+    let mut initial = config.corner_rule_base();
+    if let Some(experts) = &spec.experts {
+        let base = ExpertBase {
+            rules: experts.iter().map(|e| ExpertRule { state: e.state.clone(), action: e.action, line: 0 }).collect(),
+            allow_conflicts: true,
+        };
+        inject(&mut initial, &base, spec.q_init).map_err(|source| ExperimentError::Setup {
+            case: spec.case.clone(),
+            index: spec.index,
+            source,
+        })?;
+    }
+    let learner = FriqLearner::new(config, initial).map_err(run_error)?;
+    let mut trainer = Trainer::new(learner, spec.seed);
+    let mut steps = Steps(Vec::new());
+    let summary = trainer.run(environment.as_mut(), &mut [&mut steps]).map_err(run_error)?;
+    Ok(RunResult {
+        case: spec.case.clone(),
+        index: spec.index,
+        seed: spec.seed,
+        episodes: summary.episodes,
+        rules: summary.rules,
+        converged: summary.converged,
+        final_steps: summary.final_steps,
+        final_reward: summary.final_reward,
+        total_steps: summary.total_steps,
+        wall_ms: started.elapsed().as_secs_f64() * 1000.0,
+        steps: steps.0,
+    })
+}

@@ -1,0 +1,122 @@
+use super::{ExperimentError, PlannedExpert, RunSpec};
+use crate::env;
+use crate::learn::{FriqParams, preset};
+use crate::rules::ExpertBase;
+use crate::seeds::derive_seed;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A sweep: one preset and options, and a grid of values for named parameters.
+///
+/// ```toml
+/// name = "merge-rates"
+/// preset = "friq-reference"      # default
+/// env = "mountain-car"           # default
+/// optimize = true                # default false
+/// expert = "experts/mountain_car/correct.rules"   # optional
+/// seeds = 3                      # default 5
+/// base_seed = 0                  # default 0
+/// [grid]
+/// "merging.rates" = [[10.0, 10.0, 10.0], [15.0, 15.0, 15.0]]
+/// "tuning.eta" = [0.001, 0.01]
+/// q_init = [0.0, 1000.0]
+/// ```
+/// A grid key is a dotted path into the parameters (as `hfriq params` prints them), or
+/// `q_init`. Every combination of values is a case, run `seeds` times.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Name of the sweep (names its output files).
+    pub name: String,
+    /// Environment.
+    #[serde(default = "default_env")]
+    pub env: String,
+    /// Preset the grid modifies.
+    #[serde(default = "default_preset")]
+    pub preset: String,
+    /// Turn on the knowledge-base optimisation.
+    #[serde(default)]
+    pub optimize: bool,
+    /// Expert rule file injected in every run.
+    #[serde(default)]
+    pub expert: Option<String>,
+    /// Runs per case.
+    #[serde(default = "default_seeds")]
+    pub seeds: usize,
+    /// Base seed of the run seeds.
+    #[serde(default)]
+    pub base_seed: u64,
+    /// Parameter path → values.
+    pub grid: BTreeMap<String, Vec<toml::Value>>,
+}
+
+fn default_env() -> String {
+    "mountain-car".into()
+}
+fn default_preset() -> String {
+    "friq-reference".into()
+}
+fn default_seeds() -> usize {
+    5
+}
+
+/// Plan a sweep: the cartesian product of the grid (keys in sorted order), each point a case
+/// labelled `key=value,…`, each run seeded by `derive_seed(base_seed, "sweep/<case>/<index>")`.
+///
+/// # Errors
+/// [`ExperimentError::Invalid`] naming a grid key that is not a parameter, or a value the
+/// parameter does not take.
+pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<RunSpec>, ExperimentError> {
+    let environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let env_spec = environment.spec();
+    let mut base = preset(&spec.preset, env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    if spec.optimize {
+        base.optimize();
+    }
+    if spec.grid.values().any(Vec::is_empty) {
+        return Err(ExperimentError::Invalid("sweep grid: every key needs at least one value".into()));
+    }
+    let keys: Vec<&String> = spec.grid.keys().collect();
+    let mut points: Vec<Vec<&toml::Value>> = vec![Vec::new()];
+    for key in &keys {
+        points =
+            points.iter().flat_map(|p| spec.grid[*key].iter().map(move |v| [p.clone(), vec![v]].concat())).collect();
+    }
+    let planned: Option<Vec<PlannedExpert>> =
+        experts.map(|b| b.rules.iter().map(|r| PlannedExpert { state: r.state.clone(), action: r.action }).collect());
+    let mut specs = Vec::new();
+    for point in points {
+        let mut params = serde_json::to_value(&base).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let mut q_init = env_spec.max_reward;
+        let mut label = Vec::new();
+        for (key, value) in keys.iter().zip(&point) {
+            let json = serde_json::to_value(value).map_err(|e| ExperimentError::Invalid(format!("{key}: {e}")))?;
+            label.push(format!("{key}={}", json));
+            if key.as_str() == "q_init" {
+                q_init =
+                    json.as_f64().ok_or_else(|| ExperimentError::Invalid(format!("q_init: {json} is not a number")))?;
+                continue;
+            }
+            let slot = key.split('.').try_fold(&mut params, |v, part| v.get_mut(part)).ok_or_else(|| {
+                ExperimentError::Invalid(format!("sweep grid: '{key}' is not a parameter (see `hfriq params`)"))
+            })?;
+            *slot = json;
+        }
+        let params: FriqParams = serde_json::from_value(params)
+            .map_err(|e| ExperimentError::Invalid(format!("sweep point {}: {e}", label.join(","))))?;
+        let case = label.join(",");
+        for index in 0..spec.seeds {
+            specs.push(RunSpec {
+                version: env!("CARGO_PKG_VERSION").into(),
+                case: case.clone(),
+                index,
+                seed: derive_seed(spec.base_seed, &format!("sweep/{case}/{index}")),
+                env: spec.env.clone(),
+                params: params.clone(),
+                experts: planned.clone(),
+                q_init,
+            });
+        }
+    }
+    Ok(specs)
+}

@@ -1,0 +1,128 @@
+//! The experiment harness: determinism across thread counts, shards that collect to the
+//! unsharded result, and sweeps.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use hfriq::env::{Environment, MountainCar};
+use hfriq::experiment::{RunResult, RunSpec, execute, plan_table1};
+use hfriq::learn::preset;
+use hfriq::rules::{ExpertSchema, load_expert_rules};
+use std::path::Path;
+use std::process::Command;
+
+fn correct() -> hfriq::rules::ExpertBase {
+    let p = preset("friq-reference", MountainCar::new().spec()).unwrap();
+    let path = format!("{}/experts/mountain_car/correct.rules", env!("CARGO_MANIFEST_DIR"));
+    load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] }).unwrap()
+}
+
+/// A short plan: Table 1 with 2 runs per case, each at most `episodes` episodes.
+fn short_plan(episodes: usize) -> Vec<RunSpec> {
+    let mut specs = plan_table1("mountain-car", "friq-reference", &correct(), 2, 7).unwrap();
+    for s in &mut specs {
+        s.params.max_episodes = episodes;
+    }
+    specs
+}
+
+fn without_time(mut results: Vec<RunResult>) -> Vec<RunResult> {
+    for r in &mut results {
+        r.wall_ms = 0.0;
+    }
+    results
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let specs = short_plan(6);
+    let one = without_time(execute(&specs, 1, &|_| {}).unwrap());
+    let two = without_time(execute(&specs, 2, &|_| {}).unwrap());
+    assert_eq!(one, two);
+    assert_eq!(one.len(), 18);
+    // Draws differ between indices, and II and III of one index share theirs.
+    assert_ne!(specs[4].experts, specs[5].experts, "II.b #0 and #1 draw different fragments");
+    let ii_b = specs.iter().find(|s| s.case == "II.b" && s.index == 1).unwrap();
+    let iii_b = specs.iter().find(|s| s.case == "III.b" && s.index == 1).unwrap();
+    assert_eq!(ii_b.experts, iii_b.experts);
+    assert_ne!(ii_b.seed, iii_b.seed);
+}
+
+#[test]
+fn case_one_in_the_harness_is_the_reference_run() {
+    let specs: Vec<RunSpec> = plan_table1("mountain-car", "friq-reference", &correct(), 1, 0).unwrap();
+    let result = hfriq::experiment::run_spec(&specs[0]).unwrap();
+    assert_eq!((result.case.as_str(), result.episodes, result.rules, result.converged), ("I", 29, 110, true));
+    assert_eq!(result.steps.len(), 29);
+}
+
+fn hfriq(args: &[&str]) -> std::process::Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq")).args(args).output().unwrap();
+    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+fn runs_without_time(dir: &Path) -> Vec<RunResult> {
+    without_time(hfriq::experiment::read_runs(&dir.join("runs.jsonl")).unwrap())
+}
+
+#[test]
+fn three_shards_collect_to_the_unsharded_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |name: &str| dir.path().join(name);
+    let plan: String = short_plan(5).iter().map(|s| serde_json::to_string(s).unwrap() + "\n").collect();
+    std::fs::write(d("plan.jsonl"), plan).unwrap();
+    let plan_path = d("plan.jsonl");
+    let plan_path = plan_path.to_str().unwrap();
+    hfriq(&["experiment", "run", plan_path, "--out", d("whole").to_str().unwrap()]);
+    for k in 0..3 {
+        hfriq(&[
+            "experiment",
+            "run",
+            plan_path,
+            "--shard",
+            &format!("{k}/3"),
+            "--out",
+            d(&format!("shard{k}")).to_str().unwrap(),
+            "--jobs",
+            "1",
+        ]);
+    }
+    let shards: Vec<String> = (0..3).map(|k| d(&format!("shard{k}")).to_str().unwrap().to_string()).collect();
+    let mut args = vec!["experiment", "collect"];
+    args.extend(shards.iter().map(String::as_str));
+    let collected = d("collected");
+    args.extend(["--out", collected.to_str().unwrap()]);
+    hfriq(&args);
+    assert_eq!(runs_without_time(&collected), runs_without_time(&d("whole")));
+    let table = |p: &Path| std::fs::read_to_string(p.join("table1.csv")).unwrap();
+    assert_eq!(table(&collected), table(&d("whole")));
+    assert!(table(&collected).starts_with("case,runs,not_converged,"));
+    assert_eq!(table(&collected).lines().count(), 10);
+    for file in ["table1.md", "learning_curves.svg", "config.json"] {
+        assert!(collected.join(file).exists(), "{file}");
+    }
+    // A shard alone is only its part.
+    assert_eq!(runs_without_time(&d("shard1")).len(), 6);
+}
+
+#[test]
+fn a_sweep_runs_every_grid_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("sweep.toml");
+    std::fs::write(
+        &spec,
+        "name = \"eta\"\noptimize = true\nseeds = 1\n[grid]\n\"tuning.eta\" = [0.001, 0.01]\n\"max_episodes\" = [3]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    hfriq(&["experiment", "sweep", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let csv = std::fs::read_to_string(out.join("eta.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.contains("max_episodes=3,tuning.eta=0.001"), "{csv}");
+    std::fs::write(&spec, "name = \"bad\"\n[grid]\n\"no.such.key\" = [1]\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["experiment", "sweep", spec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("'no.such.key' is not a parameter"));
+}
