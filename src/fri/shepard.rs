@@ -125,37 +125,141 @@ impl Five {
         Ok(Conclusion { value: swq / sw, exact_matches: 0 })
     }
 
+    /// The raw Shepard weights `1 / delta_i^lambda` of squared distances `d2`, into `out` (a
+    /// loop the compiler vectorises). A zero distance gives an infinite weight, which
+    /// [`Five::conclude_raw`] notices.
+    pub fn raw_weights(&self, d2: &[f64], out: &mut [f64]) {
+        if self.lambda == 3.0 {
+            for (o, &d) in out.iter_mut().zip(d2) {
+                *o = 1.0 / (d * d.sqrt());
+            }
+        } else {
+            for (o, &d) in out.iter_mut().zip(d2) {
+                *o = self.raw_weight(d);
+            }
+        }
+    }
+
+    /// The conclusion from squared distances `d2` and their raw weights as
+    /// [`Five::raw_weights`] made them: the same value as [`Five::conclude`], without computing
+    /// the weights again.
+    ///
+    /// # Errors
+    /// [`FriError::EmptyRuleBase`] when there are no rules.
+    #[inline]
+    pub fn conclude_weighted(&self, d2: &[f64], raw: &[f64], q: &[f64]) -> Result<Conclusion, FriError> {
+        let (mut sw, mut swq) = (0.0, 0.0);
+        for (&w, &qi) in raw.iter().zip(q) {
+            sw += w;
+            swq += w * qi;
+        }
+        if sw.is_finite() && sw > 0.0 && swq.is_finite() {
+            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+        }
+        Ok(self.exact_or_relative(d2, q))
+    }
+
+    /// The conclusion when the plain weights fail: the mean of the rules at the observation,
+    /// or else weights relative to the nearest rule (never overflowing).
+    #[cold]
+    fn exact_or_relative(&self, d2: &[f64], q: &[f64]) -> Conclusion {
+        if let Some(exact) = Self::exact_match(d2, q) {
+            return exact;
+        }
+        let d2_min = d2.iter().copied().fold(f64::INFINITY, f64::min);
+        let (mut sw, mut swq) = (0.0, 0.0);
+        for (&d, &qi) in d2.iter().zip(q) {
+            let w = self.relative_weight(d, d2_min);
+            sw += w;
+            swq += w * qi;
+        }
+        Conclusion { value: swq / sw, exact_matches: 0 }
+    }
+
+    /// The mean consequent of the rules at distance zero, if there are any (eq. 7, first case).
+    #[inline]
+    pub fn exact_match(d2: &[f64], q: &[f64]) -> Option<Conclusion> {
+        // A cheap scan first: in sampled mode most queries have no coinciding rule or one.
+        if !d2.contains(&0.0) {
+            return None;
+        }
+        let (count, sum) =
+            d2.iter().zip(q).filter(|(d, _)| **d == 0.0).fold((0usize, 0.0), |(c, s), (_, &qi)| (c + 1, s + qi));
+        Some(Conclusion { value: sum / count as f64, exact_matches: count })
+    }
+
+    /// Turn the raw weights `raw` of squared distances `d2` into normalised weights in place,
+    /// and return the conclusion: the same as [`Five::normalised_weights`].
+    ///
+    /// # Errors
+    /// [`FriError::EmptyRuleBase`] when there are no rules.
+    #[inline]
+    pub fn normalise_weighted(&self, d2: &[f64], raw: &mut [f64], q: &[f64]) -> Result<Conclusion, FriError> {
+        let (mut sw, mut swq) = (0.0, 0.0);
+        for (&w, &qi) in raw.iter().zip(q) {
+            sw += w;
+            swq += w * qi;
+        }
+        if sw.is_finite() && sw > 0.0 && swq.is_finite() {
+            for w in raw.iter_mut() {
+                *w /= sw;
+            }
+            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+        }
+        let conclusion = self.exact_or_relative(d2, q);
+        self.fallback_weights(d2, conclusion, raw);
+        Ok(conclusion)
+    }
+
     /// Normalised weights `w_i / sum(w)` into `out`; on an exact match the coinciding rules
     /// share the weight equally. Returns the conclusion as [`Five::conclude`] would.
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
     pub fn normalised_weights(&self, d2: &[f64], q: &[f64], out: &mut [f64]) -> Result<Conclusion, FriError> {
-        let conclusion = self.conclude(d2, q)?;
+        if d2.is_empty() {
+            return Err(FriError::EmptyRuleBase);
+        }
+        // One pass for the common case: every weight finite, no rule at the observation.
+        let (mut sw, mut swq, mut d2_min) = (0.0, 0.0, f64::INFINITY);
+        for ((o, &d), &qi) in out.iter_mut().zip(d2).zip(q) {
+            let w = self.raw_weight(d);
+            *o = w;
+            sw += w;
+            swq += w * qi;
+            d2_min = d2_min.min(d);
+        }
+        if d2_min > 0.0 && sw.is_finite() && sw > 0.0 && swq.is_finite() {
+            for o in out.iter_mut() {
+                *o /= sw;
+            }
+            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+        }
+        let conclusion = self.exact_or_relative(d2, q);
+        self.fallback_weights(d2, conclusion, out);
+        Ok(conclusion)
+    }
+
+    /// Normalised weights on the careful path: shares of the coinciding rules, or relative
+    /// weights.
+    #[cold]
+    fn fallback_weights(&self, d2: &[f64], conclusion: Conclusion, out: &mut [f64]) {
         if conclusion.exact_matches > 0 {
             let share = 1.0 / conclusion.exact_matches as f64;
             for (o, &d) in out.iter_mut().zip(d2) {
                 *o = if d == 0.0 { share } else { 0.0 };
             }
-            return Ok(conclusion);
+            return;
         }
+        let d2_min = d2.iter().copied().fold(f64::INFINITY, f64::min);
         let mut sw = 0.0;
         for (o, &d) in out.iter_mut().zip(d2) {
-            *o = self.raw_weight(d);
+            *o = self.relative_weight(d, d2_min);
             sw += *o;
-        }
-        if !(sw.is_finite() && sw > 0.0) {
-            let d2_min = d2.iter().copied().fold(f64::INFINITY, f64::min);
-            sw = 0.0;
-            for (o, &d) in out.iter_mut().zip(d2) {
-                *o = self.relative_weight(d, d2_min);
-                sw += *o;
-            }
         }
         for o in out.iter_mut() {
             *o /= sw;
         }
-        Ok(conclusion)
     }
 
     /// Squared scaled distance between a scaled observation and each rule of scaled columns.
@@ -263,7 +367,12 @@ impl Five {
     /// `1 / delta^lambda`, computed as the reference does (for bit parity).
     #[inline]
     fn raw_weight(&self, d2: f64) -> f64 {
-        1.0 / d2.sqrt().powf(self.lambda)
+        if self.lambda == 3.0 {
+            // delta^3 = delta^2 * delta: one square root, no pow.
+            1.0 / (d2 * d2.sqrt())
+        } else {
+            1.0 / d2.sqrt().powf(self.lambda)
+        }
     }
 
     /// `(delta_min / delta)^lambda`: the weight relative to the nearest rule, never overflowing.

@@ -1,5 +1,6 @@
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
+use std::collections::HashMap;
 
 /// The Q-function: a rule base, its FIVE interpolator and the rules' coordinates in the vague
 /// environment, kept in step, plus scratch buffers so queries do not allocate.
@@ -23,7 +24,30 @@ pub struct QFunction {
     d2: Vec<f64>,
     state_d2: Vec<f64>,
     weights: Vec<f64>,
+    /// Bumped whenever a rule appears, goes or moves (not when a consequent changes), so
+    /// cached weights know when they are stale.
+    version: u64,
+    states: HashMap<Vec<u64>, BestActionCache>,
+    key: Vec<u64>,
+    /// The state of the last best-action query (its key in `states`).
+    last: Vec<u64>,
 }
+
+/// Distances and raw weights from one state, one buffer per action. They depend on the rules'
+/// positions only, so they stay good until a rule appears, goes or moves; quantised states
+/// repeat, and the learner's next update evaluates one of the points of the last query.
+#[derive(Debug, Clone)]
+struct BestActionCache {
+    version: Option<u64>,
+    actions: Vec<f64>,
+    d2: Vec<Vec<f64>>,
+    raw: Vec<Vec<f64>>,
+    exact: Vec<bool>,
+}
+
+/// States whose distances are cached at most (quantised observations repeat; continuous ones
+/// do not).
+const MAX_CACHED_STATES: usize = 4096;
 
 impl QFunction {
     /// # Errors
@@ -32,7 +56,19 @@ impl QFunction {
     pub fn new(base: RuleBase, five: Five) -> Result<Self, FriError> {
         let scaled = five.scale_columns(base.columns())?;
         let n = five.dims().len();
-        Ok(Self { base, five, scaled, point: vec![0.0; n], d2: Vec::new(), state_d2: Vec::new(), weights: Vec::new() })
+        Ok(Self {
+            base,
+            five,
+            scaled,
+            point: vec![0.0; n],
+            d2: Vec::new(),
+            state_d2: Vec::new(),
+            weights: Vec::new(),
+            version: 0,
+            states: HashMap::new(),
+            key: Vec::new(),
+            last: Vec::new(),
+        })
     }
 
     /// The rule base.
@@ -70,10 +106,32 @@ impl QFunction {
     /// # Errors
     /// As [`QFunction::value`].
     pub fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
-        self.five.scale_point(point, &mut self.point)?;
-        self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
-        self.weights.resize(self.d2.len(), 0.0);
-        Ok(self.five.normalised_weights(&self.d2, self.base.consequents(), &mut self.weights)?.value)
+        let n = point.len();
+        let cached = if n == self.point.len()
+            && self.last.len() + 1 == n
+            && point[..n - 1].iter().map(|x| x.to_bits()).eq(self.last.iter().copied())
+        {
+            self.states
+                .get(&self.last[..])
+                .filter(|e| e.version == Some(self.version))
+                .and_then(|e| e.actions.iter().position(|&a| a == point[n - 1]).map(|j| (e, j)))
+        } else {
+            None
+        };
+        let m = self.base.len();
+        self.weights.resize(m, 0.0);
+        match cached {
+            Some((entry, j)) => {
+                self.weights.copy_from_slice(&entry.raw[j]);
+                Ok(self.five.normalise_weighted(&entry.d2[j], &mut self.weights, self.base.consequents())?.value)
+            }
+            None => {
+                self.five.scale_point(point, &mut self.point)?;
+                self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
+                self.five.raw_weights(&self.d2, &mut self.weights);
+                Ok(self.five.normalise_weighted(&self.d2, &mut self.weights, self.base.consequents())?.value)
+            }
+        }
     }
 
     /// `Q(point)` and its derivatives with respect to every rule's consequent and antecedent
@@ -101,6 +159,39 @@ impl QFunction {
         if state.len() + 1 != n {
             return Err(FriError::DimensionMismatch { expected: n - 1, found: state.len() });
         }
+        self.key.clear();
+        self.key.extend(state.iter().map(|x| x.to_bits()));
+        let version = self.version;
+        let fresh = self.states.get(&self.key[..]).is_some_and(|e| e.version == Some(version) && e.actions == actions);
+        if !fresh {
+            let entry = self.distances_at(state, actions)?;
+            if self.states.len() >= MAX_CACHED_STATES {
+                // Continuous observations never repeat: keep the memory bounded.
+                self.states.clear();
+            }
+            self.states.insert(self.key.clone(), entry);
+        }
+        self.last.clone_from(&self.key);
+        let entry = &self.states[&self.key[..]];
+        let q = self.base.consequents();
+        let mut best: Option<(usize, f64)> = None;
+        for j in 0..actions.len() {
+            let value = if entry.exact[j] {
+                Five::exact_match(&entry.d2[j], q).map_or(0.0, |c| c.value)
+            } else {
+                self.five.conclude_weighted(&entry.d2[j], &entry.raw[j], q)?.value
+            };
+            if best.is_none_or(|(_, b)| value > b) {
+                best = Some((j, value));
+            }
+        }
+        best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+    }
+
+    /// Squared distances and raw weights of every rule from `(state, a)` for each action: the
+    /// state part once, shared by the actions.
+    fn distances_at(&mut self, state: &[f64], actions: &[f64]) -> Result<BestActionCache, FriError> {
+        let n = self.point.len();
         let dims = self.five.dims();
         for (k, &x) in state.iter().enumerate() {
             self.point[k] = dims[k].scaled(x)?;
@@ -115,20 +206,41 @@ impl QFunction {
             }
         }
         let action_column = &self.scaled[n - 1];
-        let mut best: Option<(usize, f64)> = None;
-        for (j, &a) in actions.iter().enumerate() {
+        let mut entry = BestActionCache {
+            version: Some(self.version),
+            actions: actions.to_vec(),
+            d2: Vec::with_capacity(actions.len()),
+            raw: Vec::with_capacity(actions.len()),
+            exact: Vec::with_capacity(actions.len()),
+        };
+        for &a in actions {
             let sa = dims[n - 1].scaled(a)?;
-            self.d2.clear();
-            self.d2.extend(self.state_d2.iter().zip(action_column).map(|(&s, &c)| {
-                let diff = sa - c;
-                s + diff * diff
-            }));
-            let value = self.five.conclude(&self.d2, self.base.consequents())?.value;
-            if best.is_none_or(|(_, b)| value > b) {
-                best = Some((j, value));
+            let d2: Vec<f64> = self
+                .state_d2
+                .iter()
+                .zip(action_column)
+                .map(|(&s, &c)| {
+                    let diff = sa - c;
+                    s + diff * diff
+                })
+                .collect();
+            let exact = d2.contains(&0.0);
+            let mut raw = vec![0.0; m];
+            if exact {
+                // A rule at this point decides it; infinite raw weights tell the update so.
+                for (w, &d) in raw.iter_mut().zip(&d2) {
+                    if d == 0.0 {
+                        *w = f64::INFINITY;
+                    }
+                }
+            } else {
+                self.five.raw_weights(&d2, &mut raw);
             }
+            entry.d2.push(d2);
+            entry.raw.push(raw);
+            entry.exact.push(exact);
         }
-        best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+        Ok(entry)
     }
 
     /// Append a rule.
@@ -145,6 +257,7 @@ impl QFunction {
         let mut scaled = vec![0.0; point.len()];
         self.five.scale_point(point, &mut scaled).map_err(|e| RuleError::invalid("antecedent", e.to_string()))?;
         let id = self.base.push(kind, point, q, injected)?;
+        self.version += 1;
         for (column, s) in self.scaled.iter_mut().zip(scaled) {
             column.push(s);
         }
@@ -162,6 +275,7 @@ impl QFunction {
     /// The clamped value outside the universe (cannot happen for a checked configuration).
     pub fn set_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
         self.base.set_coordinate(index, k, x);
+        self.version += 1;
         self.scaled[k][index] = self.five.dims()[k].scaled(self.base.coordinate(index, k))?;
         Ok(())
     }
@@ -186,6 +300,7 @@ impl QFunction {
         for column in &mut self.scaled {
             column.remove(index);
         }
+        self.version += 1;
         self.base.remove(index)
     }
 }
