@@ -23,6 +23,9 @@ use super::{FriError, VagueDimension, VagueMode};
 pub struct Five {
     dims: Vec<VagueDimension>,
     lambda: f64,
+    /// `floor(lambda / 2)` when lambda is a whole number up to 64.
+    integer_half_lambda: Option<i32>,
+    lambda_is_odd: bool,
 }
 
 /// The conclusion at an observation and its derivatives with respect to every rule's
@@ -60,7 +63,10 @@ impl Five {
                 reason: format!("Shepard exponent {lambda} must be positive and finite"),
             });
         }
-        Ok(Self { dims, lambda })
+        let whole = lambda.fract() == 0.0 && lambda <= 64.0;
+        let integer_half_lambda = whole.then(|| (lambda / 2.0).floor() as i32);
+        let lambda_is_odd = whole && (lambda as i64) % 2 == 1;
+        Ok(Self { dims, lambda, integer_half_lambda, lambda_is_odd })
     }
 
     /// The dimensions.
@@ -370,6 +376,10 @@ impl Five {
         if self.lambda == 3.0 {
             // delta^3 = delta^2 * delta: one square root, no pow.
             1.0 / (d2 * d2.sqrt())
+        } else if let Some(half) = self.integer_half_lambda {
+            // An integer exponent: products of delta^2, and one square root if it is odd.
+            let even = d2.powi(half);
+            1.0 / if self.lambda_is_odd { even * d2.sqrt() } else { even }
         } else {
             1.0 / d2.sqrt().powf(self.lambda)
         }

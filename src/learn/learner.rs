@@ -37,7 +37,8 @@ impl FriqLearner {
     /// [`LearnError::Five`] when a rule of `initial` lies outside the universes.
     pub fn new(config: FriqConfig, initial: RuleBase) -> Result<Self, LearnError> {
         let update_limit = initial.len();
-        let q = QFunction::new(initial, config.five().clone())?;
+        let mut q = QFunction::new(initial, config.five().clone())?;
+        q.cache_every_state(config.observation_grid.is_some());
         let n = config.five().dims().len();
         Ok(Self { config, q, update_limit, point: vec![0.0; n], grid_point: vec![0.0; n], episode: 0, step: 0 })
     }

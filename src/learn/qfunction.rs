@@ -24,6 +24,7 @@ pub struct QFunction {
     d2: Vec<f64>,
     state_d2: Vec<f64>,
     weights: Vec<f64>,
+    scratch: Vec<f64>,
     /// Bumped whenever a rule appears, goes or moves (not when a consequent changes), so
     /// cached weights know when they are stale.
     version: u64,
@@ -31,12 +32,14 @@ pub struct QFunction {
     key: Vec<u64>,
     /// The state of the last best-action query (its key in `states`).
     last: Vec<u64>,
+    /// Keep every state's entry (for quantised observations), or only the last.
+    cache_states: bool,
 }
 
 /// Distances and raw weights from one state, one buffer per action. They depend on the rules'
 /// positions only, so they stay good until a rule appears, goes or moves; quantised states
 /// repeat, and the learner's next update evaluates one of the points of the last query.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct BestActionCache {
     version: Option<u64>,
     actions: Vec<f64>,
@@ -64,11 +67,19 @@ impl QFunction {
             d2: Vec::new(),
             state_d2: Vec::new(),
             weights: Vec::new(),
+            scratch: Vec::new(),
             version: 0,
             states: HashMap::new(),
             key: Vec::new(),
             last: Vec::new(),
+            cache_states: false,
         })
+    }
+
+    /// Keep the distances of every state queried (worth it when observations are quantised
+    /// and repeat), not only of the last one.
+    pub fn cache_every_state(&mut self, on: bool) {
+        self.cache_states = on;
     }
 
     /// The rule base.
@@ -98,7 +109,10 @@ impl QFunction {
     pub fn value(&mut self, point: &[f64]) -> Result<f64, FriError> {
         self.five.scale_point(point, &mut self.point)?;
         self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
-        Ok(self.five.conclude(&self.d2, self.base.consequents())?.value)
+        // Its own scratch: `weights` belongs to the last `value_and_weights`.
+        self.scratch.resize(self.d2.len(), 0.0);
+        self.five.raw_weights(&self.d2, &mut self.scratch);
+        Ok(self.five.conclude_weighted(&self.d2, &self.scratch, self.base.consequents())?.value)
     }
 
     /// `Q(point)`, leaving the normalised weights in [`QFunction::weights`].
@@ -164,11 +178,16 @@ impl QFunction {
         let version = self.version;
         let fresh = self.states.get(&self.key[..]).is_some_and(|e| e.version == Some(version) && e.actions == actions);
         if !fresh {
-            let entry = self.distances_at(state, actions)?;
-            if self.states.len() >= MAX_CACHED_STATES {
-                // Continuous observations never repeat: keep the memory bounded.
+            // Quantised states repeat and keep their entries; continuous ones never do, so
+            // there one entry's buffers are reused (and the map stays bounded either way).
+            let recycled = if !self.cache_states || self.states.len() >= MAX_CACHED_STATES {
+                let old = self.states.drain().next().map(|(_, e)| e);
                 self.states.clear();
-            }
+                old
+            } else {
+                self.states.remove(&self.key[..])
+            };
+            let entry = self.distances_at(state, actions, recycled.unwrap_or_default())?;
             self.states.insert(self.key.clone(), entry);
         }
         self.last.clone_from(&self.key);
@@ -190,7 +209,12 @@ impl QFunction {
 
     /// Squared distances and raw weights of every rule from `(state, a)` for each action: the
     /// state part once, shared by the actions.
-    fn distances_at(&mut self, state: &[f64], actions: &[f64]) -> Result<BestActionCache, FriError> {
+    fn distances_at(
+        &mut self,
+        state: &[f64],
+        actions: &[f64],
+        mut entry: BestActionCache,
+    ) -> Result<BestActionCache, FriError> {
         let n = self.point.len();
         let dims = self.five.dims();
         for (k, &x) in state.iter().enumerate() {
@@ -206,39 +230,35 @@ impl QFunction {
             }
         }
         let action_column = &self.scaled[n - 1];
-        let mut entry = BestActionCache {
-            version: Some(self.version),
-            actions: actions.to_vec(),
-            d2: Vec::with_capacity(actions.len()),
-            raw: Vec::with_capacity(actions.len()),
-            exact: Vec::with_capacity(actions.len()),
-        };
-        for &a in actions {
+        entry.version = Some(self.version);
+        entry.actions.clear();
+        entry.actions.extend_from_slice(actions);
+        entry.d2.resize_with(actions.len(), Vec::new);
+        entry.raw.resize_with(actions.len(), Vec::new);
+        entry.exact.resize(actions.len(), false);
+        for (j, &a) in actions.iter().enumerate() {
             let sa = dims[n - 1].scaled(a)?;
-            let d2: Vec<f64> = self
-                .state_d2
-                .iter()
-                .zip(action_column)
-                .map(|(&s, &c)| {
-                    let diff = sa - c;
-                    s + diff * diff
-                })
-                .collect();
+            let d2 = &mut entry.d2[j];
+            d2.clear();
+            d2.extend(self.state_d2.iter().zip(action_column).map(|(&s, &c)| {
+                let diff = sa - c;
+                s + diff * diff
+            }));
             let exact = d2.contains(&0.0);
-            let mut raw = vec![0.0; m];
+            let raw = &mut entry.raw[j];
+            raw.clear();
+            raw.resize(m, 0.0);
             if exact {
                 // A rule at this point decides it; infinite raw weights tell the update so.
-                for (w, &d) in raw.iter_mut().zip(&d2) {
+                for (w, &d) in raw.iter_mut().zip(d2.iter()) {
                     if d == 0.0 {
                         *w = f64::INFINITY;
                     }
                 }
             } else {
-                self.five.raw_weights(&d2, &mut raw);
+                self.five.raw_weights(d2, raw);
             }
-            entry.d2.push(d2);
-            entry.raw.push(raw);
-            entry.exact.push(exact);
+            entry.exact[j] = exact;
         }
         Ok(entry)
     }

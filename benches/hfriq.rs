@@ -1,0 +1,148 @@
+//! Throughput of the hot paths: one conclusion against rule count (sampled and continuous,
+//! 2 and 6 dimensions), the best-action query, one learning step, a tuning-and-merging step,
+//! and whole case-I runs (directly and inside the experiment harness).
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use hfriq::env::{Environment, MountainCar};
+use hfriq::experiment::{plan_table1, run_spec};
+use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
+use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
+use hfriq::learn::{FriqLearner, QFunction, Trainer, preset};
+use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
+use rand::RngExt;
+use std::hint::black_box;
+use std::time::Duration;
+
+/// A rule base of `m` random rules in `dims` dimensions over [-1, 1], with its interpolator.
+fn random_q(m: usize, dims: usize, sampled: bool) -> QFunction {
+    let mut rng = hfriq::seeds::stream(1, "bench");
+    let unit = ScalingFunction::constant(1.0).unwrap_or_else(|_| unreachable!());
+    let mode = if sampled { VagueMode::Sampled { step: 0.01 } } else { VagueMode::Exact };
+    let five_dims = (0..dims)
+        .map(|k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), mode.clone()).unwrap_or_else(|_| unreachable!()))
+        .collect();
+    let five = Five::new(five_dims, dims as f64).unwrap_or_else(|_| unreachable!());
+    let names: Vec<Dimension> = (0..dims).map(|k| Dimension::new(format!("x{k}"), -1.0, 1.0)).collect();
+    let mut base = RuleBase::new(names).unwrap_or_else(|_| unreachable!());
+    for _ in 0..m {
+        let point: Vec<f64> = (0..dims).map(|_| rng.random_range(-1.0..1.0)).collect();
+        base.push(RuleKind::Learned, &point, rng.random_range(-1000.0..1000.0), None)
+            .unwrap_or_else(|_| unreachable!());
+    }
+    QFunction::new(base, five).unwrap_or_else(|_| unreachable!())
+}
+
+fn conclusion(c: &mut Criterion) {
+    let mut group = c.benchmark_group("conclusion");
+    for dims in [3, 7] {
+        for sampled in [true, false] {
+            for m in [10, 100, 1_000, 10_000] {
+                let mut q = random_q(m, dims, sampled);
+                let point: Vec<f64> = (0..dims).map(|k| 0.013 * k as f64 - 0.2).collect();
+                group.throughput(Throughput::Elements(m as u64));
+                let label = format!("{}d-{}", dims - 1, if sampled { "sampled" } else { "exact" });
+                group.bench_with_input(BenchmarkId::new(label, m), &m, |b, _| {
+                    b.iter(|| black_box(q.value(black_box(&point))))
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
+fn best_action(c: &mut Criterion) {
+    let mut group = c.benchmark_group("best_action");
+    for m in [100, 1_000] {
+        let mut q = random_q(m, 3, false);
+        group.throughput(Throughput::Elements(m as u64));
+        let mut x = 0.0;
+        // A new state each time, so the per-state cache does not answer.
+        group.bench_with_input(BenchmarkId::new("2d-exact-3-actions", m), &m, |b, _| {
+            b.iter(|| {
+                x = if x > 0.9 { -0.9 } else { x + 1e-4 };
+                black_box(q.best_action(&[x, 0.1], &[-1.0, 0.0, 1.0]))
+            })
+        });
+    }
+    group.finish();
+}
+
+fn learned_base(params: &hfriq::learn::FriqParams) -> (FriqLearner, MountainCar) {
+    let mut env = MountainCar::new();
+    let config = params.clone().check(2, &env.spec().actions).unwrap_or_else(|_| unreachable!());
+    let initial = config.corner_rule_base();
+    let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap_or_else(|_| unreachable!()), 0);
+    trainer.run(&mut env, &mut []).unwrap_or_else(|_| unreachable!());
+    (trainer.into_learner(), env)
+}
+
+fn learning_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("learning_step");
+    group.throughput(Throughput::Elements(1));
+    let spec = MountainCar::new().spec().clone();
+    for name in ["friq-reference", "paper-normalised"] {
+        let mut params = preset(name, &spec).unwrap_or_else(|_| unreachable!());
+        params.max_episodes = 30;
+        let (learner, _) = learned_base(&params);
+        let rules = learner.rule_base().len();
+        group.bench_function(format!("{name}-{rules}-rules"), |b| {
+            let mut learner = learner.clone();
+            let mut env = MountainCar::new();
+            let mut obs = [0.0; 2];
+            env.reset(None, &mut obs);
+            let mut state = obs;
+            b.iter(|| {
+                let (a, _) = learner.greedy(&state, &spec.actions).unwrap_or((0, 0.0));
+                let out = env.step(a, &mut obs);
+                learner.config().quantise(&mut obs);
+                let (_, q_next) = learner.greedy(&obs, &spec.actions).unwrap_or((0, 0.0));
+                black_box(learner.update(&state, spec.actions[a], out.reward, q_next).ok());
+                state = if out.terminated { [-0.5, 0.0] } else { obs };
+                if out.terminated {
+                    env.reset(None, &mut obs);
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+fn tuning_and_merging(c: &mut Criterion) {
+    let spec = MountainCar::new().spec().clone();
+    let mut params = preset("paper-normalised", &spec).unwrap_or_else(|_| unreachable!());
+    params.max_episodes = 30;
+    let (learner, _) = learned_base(&params);
+    let q = learner.q_function().clone();
+    let rules = q.base().len();
+    c.bench_function(&format!("tune_and_merge_step/{rules}-rules"), |b| {
+        let mut q = q.clone();
+        let mut x = -0.5;
+        b.iter(|| {
+            x = if x > 0.3 { -1.2 } else { x + 0.001 };
+            let point = [x, 0.01, 1.0];
+            let moved = tune(&mut q, &point, -50.0, &TuningParams::default()).unwrap_or_default();
+            black_box(merge_close(&mut q, &moved, &MergingParams::paper(3), 1, 1).ok())
+        })
+    });
+}
+
+fn whole_run(c: &mut Criterion) {
+    let mut group = c.benchmark_group("case_I_run");
+    group.sample_size(20);
+    let spec = MountainCar::new().spec().clone();
+    let params = preset("friq-reference", &spec).unwrap_or_else(|_| unreachable!());
+    group.throughput(Throughput::Elements(15_548));
+    group.bench_function("direct", |b| b.iter(|| black_box(learned_base(&params).0.rule_base().len())));
+    let correct =
+        ExpertBase { rules: vec![ExpertRule { state: vec![-0.5, 0.0], action: 1.0, line: 0 }], allow_conflicts: false };
+    let plan = plan_table1("mountain-car", "friq-reference", &correct, 1, 0).unwrap_or_default();
+    group.bench_function("in_harness", |b| b.iter(|| black_box(run_spec(&plan[0]).map(|r| r.rules).ok())));
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run
+}
+criterion_main!(benches);
