@@ -148,7 +148,7 @@ pub fn report_markdown(rows: &[ExpertFate], names: &[String], title: &str) -> St
     let unchanged = rows.iter().filter(|r| r.fate == Fate::Unchanged).count();
     let _ = writeln!(
         out,
-        "\n{kept} of {} injected rules remain ({unchanged} unchanged); {} were merged away.",
+        "\n{kept} of {} injected rules remain ({unchanged} unchanged); merged away: {}.",
         rows.len(),
         rows.len() - kept
     );
