@@ -156,3 +156,87 @@ fn reduce_distill_and_draw_expert_bases() {
         assert!(hfriq(&["train", "-q", "--max-episodes", "2", "--expert", &path("drawn.rules")]).status.success());
     }
 }
+
+#[test]
+fn the_same_seed_gives_byte_identical_jsonl() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str| {
+        let path = dir.path().join(name);
+        let p = path.to_str().unwrap().to_string();
+        let o = hfriq(&[
+            "train",
+            "-q",
+            "--seed",
+            "5",
+            "--expert",
+            "experts/mountain_car/random.rules",
+            "--optimize",
+            "--jsonl",
+            &p,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(path).unwrap()
+    };
+    let (a, b) = (run("a.jsonl"), run("b.jsonl"));
+    assert!(!a.is_empty());
+    assert_eq!(a, b);
+}
+
+#[test]
+fn saved_rule_bases_round_trip_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("first.json");
+    assert!(
+        hfriq(&[
+            "train",
+            "-q",
+            "--expert",
+            "experts/mountain_car/random.rules",
+            "--optimize",
+            "--save",
+            first.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    let base = hfriq::rules::load_rule_base(&first).unwrap();
+    let second = dir.path().join("second.json");
+    hfriq::rules::save_rule_base(&base, &second).unwrap();
+    let (a, b) = (std::fs::read_to_string(&first).unwrap(), std::fs::read_to_string(&second).unwrap());
+    let differing = a.lines().zip(b.lines()).enumerate().find(|(_, (x, y))| x != y);
+    assert!(differing.is_none() && a.len() == b.len(), "first difference: {differing:?}");
+    assert_eq!(hfriq::rules::load_rule_base(&second).unwrap(), base);
+}
+
+#[test]
+fn report_of_a_saved_run_accounts_for_every_injected_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run.json");
+    let during = dir.path().join("during.md");
+    let o = hfriq(&[
+        "train",
+        "-q",
+        "--expert",
+        "experts/mountain_car/random.rules",
+        "--optimize",
+        "--save",
+        run.to_str().unwrap(),
+        "--report",
+        during.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let after = dir.path().join("after.md");
+    let o = hfriq(&["report", run.to_str().unwrap(), "--out", after.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = std::fs::read_to_string(&after).unwrap();
+    let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| R#")).collect();
+    assert_eq!(rows.len(), 17, "{table}");
+    assert!(table.contains("merged into R#1"), "R#9 repeats R#1: {table}");
+    // The report written during training and the one from the saved run agree, row for row.
+    let during_rows: Vec<String> =
+        std::fs::read_to_string(&during).unwrap().lines().filter(|l| l.starts_with("| ")).map(String::from).collect();
+    let after_rows: Vec<String> = table.lines().filter(|l| l.starts_with("| ")).map(String::from).collect();
+    assert_eq!(during_rows, after_rows);
+    assert_eq!(std::fs::read_to_string(dir.path().join("after.csv")).unwrap().lines().count(), 18);
+    assert!(std::fs::read_to_string(dir.path().join("after.svg")).unwrap().contains("<svg"));
+}

@@ -113,10 +113,21 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         column: e.column(),
         message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
     })?;
-    RuleBase::from_rules(file.dimensions, file.rules, file.next_id).map_err(|e| match e {
+    let mut base = RuleBase::from_rules(file.dimensions, file.rules, file.next_id).map_err(|e| match e {
         RuleError::Invalid { field, reason } => RuleError::Content { path: path.to_path_buf(), field, reason },
         other => other,
-    })
+    })?;
+    for (i, m) in file.merges.iter().enumerate() {
+        let beyond = m.survivor.0 >= file.next_id || m.absorbed.id.0 >= file.next_id;
+        if beyond || !m.absorbed.q.is_finite() || m.absorbed.antecedent.iter().any(|x| !x.is_finite()) {
+            return Err(content(
+                &format!("merges[{i}]"),
+                format!("names a rule beyond next_id {} or holds a value that is not finite", file.next_id),
+            ));
+        }
+    }
+    base.set_merges(file.merges);
+    Ok(base)
 }
 
 #[cfg(test)]
