@@ -12,14 +12,18 @@ pub enum CliError {
     /// A run that failed (exit 1).
     #[error("{0}")]
     Run(String),
+    /// Stopped by SIGINT or SIGTERM (exit 130).
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 impl CliError {
-    /// 2 for bad input, 1 for a failed run.
+    /// 2 for bad input, 1 for a failed run, 130 for an interrupted one.
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Input(_) => 2,
             CliError::Run(_) => 1,
+            CliError::Interrupted(_) => 130,
         }
     }
 }

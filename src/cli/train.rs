@@ -1,11 +1,14 @@
 use super::CliError;
 use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
+use crate::env;
 use crate::knowledge::inject;
-use crate::learn::{FriqLearner, JsonlObserver, Observer, Trainer};
+use crate::learn::{Checkpoint, FriqLearner, JsonlObserver, Observer, Trainer};
 use crate::rules::save_rule_base;
 use clap::Args;
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Args)]
 pub struct TrainArgs {
@@ -36,6 +39,17 @@ pub struct TrainArgs {
     /// Write the expert validation report (Markdown; CSV and SVG beside it).
     #[arg(long, value_name = "PATH.md", requires = "expert")]
     report: Option<PathBuf>,
+    /// Folder of the run: `checkpoint.json` (with --checkpoint-every, and at the end),
+    /// `episodes.jsonl` and `rules.json`.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Write a checkpoint every K episodes (needs --out).
+    #[arg(long, value_name = "K", requires = "out", value_parser = clap::value_parser!(u64).range(1..))]
+    checkpoint_every: Option<u64>,
+    /// Continue the run saved in DIR (its parameters and state; other flags but the outputs
+    /// are ignored) to the same end as if it had never stopped.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "expert"])]
+    resume: Option<PathBuf>,
     /// Save the final rule base (JSON, see `hfriq show`).
     #[arg(long, value_name = "PATH")]
     save: Option<PathBuf>,
@@ -45,29 +59,26 @@ pub struct TrainArgs {
 }
 
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
-    let (mut environment, mut params) = args.setup.load()?;
-    let spec = environment.spec().clone();
-    if let Some(n) = args.max_episodes {
-        params.max_episodes = n;
-    }
-    if let Some(n) = args.max_steps {
-        params.max_steps = n;
-    }
-    if args.optimize {
-        params.optimize();
-    }
-    let max_episodes = params.max_episodes;
-    let config = params.check(spec.observation.len(), &spec.actions)?;
-    let mut initial = config.corner_rule_base();
-    if let Some(path) = &args.expert {
-        let experts = load_experts(path, config.params(), environment.as_ref())?;
-        let q_init = args.q_init.unwrap_or(spec.max_reward);
-        if !q_init.is_finite() {
-            return Err(CliError::Input(format!("--q-init {q_init} must be a finite number")));
+    let (mut environment, mut trainer, mut episodes, out) = match &args.resume {
+        Some(dir) => {
+            let environment_name = checkpoint_env(&dir.join(CHECKPOINT_FILE))?;
+            let environment = env::by_name(&environment_name)?;
+            let spec = environment.spec();
+            let (checkpoint, trainer) =
+                Checkpoint::load(&dir.join(CHECKPOINT_FILE), spec.observation.len(), &spec.actions)?;
+            (environment, trainer, checkpoint.episodes, Some(dir.clone()))
         }
-        inject(&mut initial, &experts, q_init)?;
+        None => {
+            let (environment, trainer) = fresh(&args)?;
+            (environment, trainer, Vec::new(), args.out.clone())
+        }
+    };
+    let spec = environment.spec().clone();
+    let max_episodes = trainer.learner().config().params().max_episodes;
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
     }
-    let mut trainer = Trainer::new(FriqLearner::new(config, initial)?, args.seed);
+    let interrupted = interrupt_flag();
 
     let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
     let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet);
@@ -81,13 +92,51 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         if let Some(j) = jsonl.as_mut() {
             observers.push(j);
         }
-        trainer.run(environment.as_mut(), &mut observers)?
+        while !trainer.is_done() {
+            if interrupted.load(Ordering::SeqCst) {
+                if let Some(dir) = &out {
+                    Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
+                }
+                return Err(CliError::Interrupted(format!(
+                    "interrupted after episode {}{}",
+                    trainer.episodes(),
+                    out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()))
+                )));
+            }
+            let record = trainer.run_episode(environment.as_mut())?;
+            for o in observers.iter_mut() {
+                o.on_episode(&record);
+            }
+            episodes.push(record);
+            if let (Some(dir), Some(every)) = (&out, args.checkpoint_every)
+                && (trainer.episodes() as u64).is_multiple_of(every)
+            {
+                Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
+            }
+        }
+        let summary = trainer.summary();
+        for o in observers.iter_mut() {
+            o.on_end(&summary);
+        }
+        summary
     };
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
         let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
         if let Sink::Buffer(bytes) = out {
             crate::write_atomic(path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
         }
+    }
+    if let Some(dir) = &out {
+        let mut log = JsonlObserver::new(Vec::new());
+        for record in &episodes {
+            log.on_episode(record);
+        }
+        log.on_end(&summary);
+        let bytes = log.finish().map_err(|e| CliError::Run(e.to_string()))?;
+        let path = dir.join("episodes.jsonl");
+        crate::write_atomic(&path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+        save_rule_base(trainer.learner().rule_base(), &dir.join("rules.json"))?;
+        Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
     }
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;
@@ -102,8 +151,54 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         let learner = trainer.learner();
         super::report::write_report(learner.rule_base(), learner.config().five(), &spec.actions, path, &title)?;
     }
-    let _ = summary;
     Ok(())
+}
+
+/// The checkpoint file in a run's folder.
+const CHECKPOINT_FILE: &str = "checkpoint.json";
+
+/// A new trainer from the flags: preset (or parameters), overrides, expert rules.
+fn fresh(args: &TrainArgs) -> Result<(Box<dyn crate::env::Environment>, Trainer), CliError> {
+    let (environment, mut params) = args.setup.load()?;
+    let spec = environment.spec().clone();
+    if let Some(n) = args.max_episodes {
+        params.max_episodes = n;
+    }
+    if let Some(n) = args.max_steps {
+        params.max_steps = n;
+    }
+    if args.optimize {
+        params.optimize();
+    }
+    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let mut initial = config.corner_rule_base();
+    if let Some(path) = &args.expert {
+        let experts = load_experts(path, config.params(), environment.as_ref())?;
+        let q_init = args.q_init.unwrap_or(spec.max_reward);
+        if !q_init.is_finite() {
+            return Err(CliError::Input(format!("--q-init {q_init} must be a finite number")));
+        }
+        inject(&mut initial, &experts, q_init)?;
+    }
+    Ok((environment, Trainer::new(FriqLearner::new(config, initial)?, args.seed)))
+}
+
+/// The environment a checkpoint was made in.
+fn checkpoint_env(path: &std::path::Path) -> Result<String, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        CliError::Input(format!("{}:{}:{}: not a JSON checkpoint", path.display(), e.line(), e.column()))
+    })?;
+    value["env"].as_str().map(String::from).ok_or_else(|| CliError::Input(format!("{}: env: missing", path.display())))
+}
+
+/// Set when SIGINT or SIGTERM arrives; the run stops after the current episode.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let handler_flag = Arc::clone(&flag);
+    // A second handler cannot be installed in one process; then signals keep their default.
+    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::SeqCst));
+    flag
 }
 
 /// Where JSONL goes: straight to stdout, or into a buffer written atomically at the end.

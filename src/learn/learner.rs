@@ -68,6 +68,11 @@ impl FriqLearner {
         self.update_limit
     }
 
+    /// Restore the reference quirk's update limit (resuming from a checkpoint).
+    pub fn set_update_limit(&mut self, limit: usize) {
+        self.update_limit = limit.min(self.q.base().len());
+    }
+
     /// Start episode `episode` (numbers the steps of the merge log).
     pub fn begin_episode(&mut self, episode: usize) {
         self.episode = episode;

@@ -8,6 +8,7 @@
 //!   test after each, and tells [`Observer`]s what happened. It is written once: FRIQ, HFRIQ
 //!   and the optimised HFRIQ differ only in configuration and initial rule base.
 
+mod checkpoint;
 mod episode;
 mod errors;
 mod grid;
@@ -18,6 +19,7 @@ mod presets;
 mod qfunction;
 mod trainer;
 
+pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint};
 pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
 pub use grid::GridQuantiser;
@@ -28,4 +30,4 @@ pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use presets::{PRESETS, preset};
 pub use qfunction::QFunction;
-pub use trainer::Trainer;
+pub use trainer::{Trainer, TrainerState};

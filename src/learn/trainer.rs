@@ -5,6 +5,7 @@ use crate::fri::FriError;
 use crate::rules::RuleId;
 use rand::RngExt;
 use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
 
 /// Runs episodes of a [`FriqLearner`] in an [`Environment`] until the stop test passes or the
 /// episode budget is spent (SPEC §3).
@@ -55,6 +56,43 @@ impl Trainer {
             previous: None,
             snapshot,
             converged: false,
+        }
+    }
+
+    /// Whether the run is over: converged, or the episode budget spent.
+    pub fn is_done(&self) -> bool {
+        self.converged || self.episode >= self.learner.config().params().max_episodes
+    }
+
+    /// Everything of the trainer's own state a checkpoint needs (the learner's rule base is
+    /// saved beside it).
+    pub fn state(&self) -> TrainerState {
+        TrainerState {
+            seed: self.seed,
+            episode: self.episode,
+            total_steps: self.total_steps,
+            converged: self.converged,
+            previous: self.previous.clone(),
+            snapshot: self.snapshot.clone(),
+            exploration: self.exploration.clone(),
+            update_limit: self.learner.update_limit(),
+        }
+    }
+
+    /// A trainer that continues from `state` with `learner` (rebuilt from the checkpoint's
+    /// rule base): the rest of the run is the same as if it had never stopped.
+    pub fn resume(mut learner: FriqLearner, state: TrainerState) -> Self {
+        learner.set_update_limit(state.update_limit);
+        Self {
+            protocol: EpisodeProtocol::of(learner.config()),
+            learner,
+            seed: state.seed,
+            exploration: state.exploration,
+            episode: state.episode,
+            total_steps: state.total_steps,
+            previous: state.previous,
+            snapshot: state.snapshot,
+            converged: state.converged,
         }
     }
 
@@ -143,6 +181,28 @@ impl Trainer {
         self.previous = Some(record.clone());
         Ok(record)
     }
+}
+
+/// A trainer's state between episodes, as a checkpoint stores it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainerState {
+    /// The run's seed.
+    pub seed: u64,
+    /// Episodes run.
+    pub episode: usize,
+    /// Steps run.
+    pub total_steps: usize,
+    /// Whether the stop test has passed.
+    pub converged: bool,
+    /// The last episode's record (the stop test compares with it).
+    pub previous: Option<EpisodeRecord>,
+    /// Consequents at the end of the last episode, by rule id.
+    pub snapshot: Vec<(RuleId, f64)>,
+    /// The exploration stream, where it stands.
+    pub exploration: Pcg64,
+    /// The reference quirk's update limit.
+    pub update_limit: usize,
 }
 
 /// The trainer as an episode agent: epsilon-greedy selection, learner updates.

@@ -1,0 +1,91 @@
+//! Checkpoints: the full state of a run between two episodes, written atomically, from which
+//! a run continues to the same end as if it had never stopped.
+
+use super::{EpisodeRecord, FriqLearner, FriqParams, LearnError, Trainer, TrainerState};
+use crate::rules::{RuleBase, RuleError, parse_rule_base, rule_base_to_json};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The value of a checkpoint's `format` field.
+pub const CHECKPOINT_FORMAT: &str = "hfriq-checkpoint";
+/// The checkpoint version this build writes and reads.
+pub const CHECKPOINT_VERSION: u32 = 1;
+
+/// A run between two episodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    /// [`CHECKPOINT_FORMAT`].
+    pub format: String,
+    /// [`CHECKPOINT_VERSION`].
+    pub version: u32,
+    /// Environment name (environments are reset at every episode, so none of their state is
+    /// kept; an environment with a random stream of its own would need it here).
+    pub env: String,
+    /// The learner's parameters.
+    pub params: FriqParams,
+    /// The trainer's state.
+    pub trainer: TrainerState,
+    /// The rule base, as its JSON file (see [`crate::rules`]).
+    pub rule_base: String,
+    /// Every episode so far.
+    pub episodes: Vec<EpisodeRecord>,
+}
+
+impl Checkpoint {
+    /// The checkpoint of `trainer` after `episodes`.
+    pub fn of(trainer: &Trainer, env: &str, episodes: &[EpisodeRecord]) -> Self {
+        Self {
+            format: CHECKPOINT_FORMAT.into(),
+            version: CHECKPOINT_VERSION,
+            env: env.into(),
+            params: trainer.learner().config().params().clone(),
+            trainer: trainer.state(),
+            rule_base: rule_base_to_json(trainer.learner().rule_base()),
+            episodes: episodes.to_vec(),
+        }
+    }
+
+    /// Write atomically to `path`.
+    ///
+    /// # Errors
+    /// [`LearnError::Rules`] with [`RuleError::Io`] when it cannot be written.
+    pub fn save(&self, path: &Path) -> Result<(), LearnError> {
+        let text = serde_json::to_string(self).map_err(|e| LearnError::param("checkpoint", e.to_string()))?;
+        crate::write_atomic(path, text.as_bytes()).map_err(|source| RuleError::Io { path: path.into(), source }.into())
+    }
+
+    /// Read a checkpoint and rebuild its trainer.
+    ///
+    /// # Errors
+    /// [`LearnError::Rules`] naming the file for an unreadable, foreign, newer or malformed
+    /// checkpoint; [`LearnError::InvalidParameter`] for parameters that no longer check.
+    pub fn load(path: &Path, state_dims: usize, actions: &[f64]) -> Result<(Self, Trainer), LearnError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
+        let header: serde_json::Value = serde_json::from_str(&text).map_err(|e| RuleError::Syntax {
+            path: path.into(),
+            line: e.line(),
+            column: e.column(),
+            message: "not a JSON checkpoint".into(),
+        })?;
+        let content =
+            |field: &str, reason: String| RuleError::Content { path: path.into(), field: field.into(), reason };
+        if header["format"].as_str() != Some(CHECKPOINT_FORMAT) {
+            return Err(content("format", format!("this is not an {CHECKPOINT_FORMAT} file")).into());
+        }
+        if header["version"].as_u64() != Some(u64::from(CHECKPOINT_VERSION)) {
+            return Err(content(
+                "version",
+                format!("{} is not supported (this build reads {CHECKPOINT_VERSION})", header["version"]),
+            )
+            .into());
+        }
+        // From the text, not the value: the random stream's 128-bit state does not fit a JSON value.
+        let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| content("(checkpoint)", e.to_string()))?;
+        let base: RuleBase = parse_rule_base(&checkpoint.rule_base, path)?;
+        let config = checkpoint.params.clone().check(state_dims, actions)?;
+        let learner = FriqLearner::new(config, base)?;
+        let trainer = Trainer::resume(learner, checkpoint.trainer.clone());
+        Ok((checkpoint, trainer))
+    }
+}

@@ -1,0 +1,83 @@
+//! Checkpoint and resume: a run killed mid-way (SIGKILL) or interrupted (SIGINT) and resumed
+//! ends with the same rule base and episode log as an uninterrupted run.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const RUN: [&str; 7] = ["train", "-q", "--preset", "paper-normalised", "--optimize", "--max-episodes", "60"];
+
+fn start(out: &Path) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(RUN)
+        .args(["--checkpoint-every", "1", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Wait until the checkpoint holds at least `episodes` episodes, while the run goes on.
+fn wait_for_checkpoint(child: &mut Child, out: &Path, episodes: usize) {
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
+        if let Ok(text) = std::fs::read_to_string(out.join("checkpoint.json")) {
+            let v: serde_json::Value = serde_json::from_str(&text).expect("checkpoints are never torn");
+            if v["episodes"].as_array().unwrap().len() >= episodes {
+                return;
+            }
+        }
+        assert!(Instant::now() < deadline, "no checkpoint in time");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn resume_and_compare(part: &Path, whole: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--resume", part.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for file in ["episodes.jsonl", "rules.json"] {
+        assert_eq!(std::fs::read(part.join(file)).unwrap(), std::fs::read(whole.join(file)).unwrap(), "{file}");
+    }
+}
+
+fn uninterrupted(dir: &Path) -> std::path::PathBuf {
+    let whole = dir.join("whole");
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_hfriq")).args(RUN).args(["--out", whole.to_str().unwrap()]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    whole
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = uninterrupted(dir.path());
+    let part = dir.path().join("part");
+    let mut child = start(&part);
+    wait_for_checkpoint(&mut child, &part, 3);
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let log = std::fs::read_to_string(whole.join("episodes.jsonl")).unwrap();
+    assert_eq!(log.lines().count(), 61);
+    resume_and_compare(&part, &whole);
+}
+
+#[test]
+fn sigint_writes_a_checkpoint_and_exits_130() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = uninterrupted(dir.path());
+    let part = dir.path().join("part");
+    let mut child = start(&part);
+    wait_for_checkpoint(&mut child, &part, 2);
+    let pid = child.id().to_string();
+    assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+    resume_and_compare(&part, &whole);
+}
