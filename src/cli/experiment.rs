@@ -266,12 +266,23 @@ fn write(
 }
 
 fn print_rows(rows: &[crate::experiment::CaseRow]) {
-    println!("{:<8} {:>5} {:>6} {:>16} {:>16} {:>14}", "case", "runs", "unconv", "episodes", "rules", "paper");
+    println!(
+        "{:<8} {:>5} {:>6} {:>16} {:>16} {:>7} {:>14}",
+        "case", "runs", "unconv", "episodes", "rules", "stable", "paper"
+    );
     for r in rows {
         let paper = r.paper.map_or(String::new(), |(e, q)| format!("{e} / {q}"));
         println!(
-            "{:<8} {:>5} {:>6} {:>7.1} ± {:<6.1} {:>7.1} ± {:<6.1} {:>14}",
-            r.case, r.runs, r.not_converged, r.episodes.mean, r.episodes.ci95, r.rules.mean, r.rules.ci95, paper
+            "{:<8} {:>5} {:>6} {:>7.1} ± {:<6.1} {:>7.1} ± {:<6.1} {:>7.1} {:>14}",
+            r.case,
+            r.runs,
+            r.not_converged,
+            r.episodes.mean,
+            r.episodes.ci95,
+            r.rules.mean,
+            r.rules.ci95,
+            r.stable_from.mean,
+            paper
         );
     }
 }

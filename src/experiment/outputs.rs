@@ -16,6 +16,9 @@ pub struct CaseRow {
     pub episodes: Summary,
     /// Rules of the converged runs.
     pub rules: Summary,
+    /// The first episode from which the greedy episode no longer changed, over the converged
+    /// runs (the paper's III.a "1" counts this way; the stop test's count is at least 2).
+    pub stable_from: Summary,
     /// The paper's figures (episodes, rules), if it has them.
     pub paper: Option<(f64, f64)>,
 }
@@ -32,12 +35,14 @@ pub fn case_rows(results: &[RunResult], order: &[String], paper: &[(&str, f64, f
             let converged: Vec<&&RunResult> = runs.iter().filter(|r| r.converged).collect();
             let episodes: Vec<f64> = converged.iter().map(|r| r.episodes as f64).collect();
             let rules: Vec<f64> = converged.iter().map(|r| r.rules as f64).collect();
+            let stable: Vec<f64> = converged.iter().map(|r| r.stable_from as f64).collect();
             Some(CaseRow {
                 case: case.clone(),
                 runs: runs.len(),
                 not_converged: runs.len() - converged.len(),
                 episodes: Summary::of(&episodes),
                 rules: Summary::of(&rules),
+                stable_from: Summary::of(&stable),
                 paper: paper.iter().find(|p| p.0 == case).map(|p| (p.1, p.2)),
             })
         })
@@ -47,13 +52,13 @@ pub fn case_rows(results: &[RunResult], order: &[String], paper: &[(&str, f64, f
 /// The table in Markdown.
 pub fn table_markdown(rows: &[CaseRow], title: &str) -> String {
     let mut out = format!("# {title}\n\n");
-    out.push_str("| case | runs | not converged | episodes mean | sd | 95% CI | rules mean | sd | 95% CI | paper episodes | paper rules |\n");
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("| case | runs | not converged | episodes mean | sd | 95% CI | rules mean | sd | 95% CI | stable from | paper episodes | paper rules |\n");
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         let (pe, pr) = r.paper.map_or(("".into(), "".into()), |(e, q)| (format!("{e}"), format!("{q}")));
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.1} | {:.1} | ±{:.1} | {:.1} | {:.1} | ±{:.1} | {pe} | {pr} |",
+            "| {} | {} | {} | {:.1} | {:.1} | ±{:.1} | {:.1} | {:.1} | ±{:.1} | {:.1} | {pe} | {pr} |",
             r.case,
             r.runs,
             r.not_converged,
@@ -62,7 +67,8 @@ pub fn table_markdown(rows: &[CaseRow], title: &str) -> String {
             r.episodes.ci95,
             r.rules.mean,
             r.rules.sd,
-            r.rules.ci95
+            r.rules.ci95,
+            r.stable_from.mean
         );
     }
     out.push_str(
@@ -74,13 +80,13 @@ pub fn table_markdown(rows: &[CaseRow], title: &str) -> String {
 /// The table as CSV (full precision).
 pub fn table_csv(rows: &[CaseRow]) -> String {
     let mut out = String::from(
-        "case,runs,not_converged,episodes_mean,episodes_sd,episodes_ci95,rules_mean,rules_sd,rules_ci95,paper_episodes,paper_rules\n",
+        "case,runs,not_converged,episodes_mean,episodes_sd,episodes_ci95,rules_mean,rules_sd,rules_ci95,stable_from_mean,paper_episodes,paper_rules\n",
     );
     for r in rows {
         let (pe, pr) = r.paper.map_or((String::new(), String::new()), |(e, q)| (format!("{e:?}"), format!("{q:?}")));
         let _ = writeln!(
             out,
-            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{pe},{pr}",
+            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{pe},{pr}",
             r.case,
             r.runs,
             r.not_converged,
@@ -89,7 +95,8 @@ pub fn table_csv(rows: &[CaseRow]) -> String {
             r.episodes.ci95,
             r.rules.mean,
             r.rules.sd,
-            r.rules.ci95
+            r.rules.ci95,
+            r.stable_from.mean
         );
     }
     out

@@ -61,17 +61,28 @@ pub struct RunResult {
     pub total_steps: usize,
     /// Wall time of the run in milliseconds (the only field that differs between machines).
     pub wall_ms: f64,
+    /// The first episode from which the greedy episode no longer changed.
+    pub stable_from: usize,
     /// Steps of every episode, for learning curves.
     pub steps: Vec<usize>,
 }
 
-struct Steps(Vec<usize>);
+/// Steps and rewards of every episode.
+struct Episodes(Vec<(usize, f64)>);
 
-impl Observer for Steps {
+impl Observer for Episodes {
     fn on_episode(&mut self, record: &EpisodeRecord) {
-        self.0.push(record.steps);
+        self.0.push((record.steps, record.reward));
     }
     fn on_end(&mut self, _: &RunSummary) {}
+}
+
+/// The first episode from which every (greedy) episode has the same steps and reward as the
+/// last one: when the policy stopped changing (SPEC §6; the stop test needs two equal
+/// episodes, so its count is at least 2).
+fn stable_from(episodes: &[(usize, f64)]) -> usize {
+    let Some(last) = episodes.last() else { return 0 };
+    episodes.len() - episodes.iter().rev().take_while(|e| *e == last).count() + 1
 }
 
 /// Run `spec`: a pure function of it, but for `wall_ms`.
@@ -100,7 +111,7 @@ pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
     }
     let learner = FriqLearner::new(config, initial).map_err(run_error)?;
     let mut trainer = Trainer::new(learner, spec.seed);
-    let mut steps = Steps(Vec::new());
+    let mut steps = Episodes(Vec::new());
     let summary = trainer.run(environment.as_mut(), &mut [&mut steps]).map_err(run_error)?;
     Ok(RunResult {
         case: spec.case.clone(),
@@ -113,6 +124,20 @@ pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
         final_reward: summary.final_reward,
         total_steps: summary.total_steps,
         wall_ms: started.elapsed().as_secs_f64() * 1000.0,
-        steps: steps.0,
+        stable_from: stable_from(&steps.0),
+        steps: steps.0.iter().map(|e| e.0).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stable_from;
+
+    #[test]
+    fn stable_from_counts_the_last_unchanging_stretch() {
+        assert_eq!(stable_from(&[(1000, -1.0), (500, -2.0), (300, -3.0), (300, -3.0)]), 3);
+        assert_eq!(stable_from(&[(300, -3.0), (300, -3.0)]), 1);
+        assert_eq!(stable_from(&[(1000, -1.0), (300, -3.0)]), 2);
+        assert_eq!(stable_from(&[]), 0);
+    }
 }
