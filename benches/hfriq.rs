@@ -136,7 +136,7 @@ fn whole_run(c: &mut Criterion) {
     let correct =
         ExpertBase { rules: vec![ExpertRule { state: vec![-0.5, 0.0], action: 1.0, line: 0 }], allow_conflicts: false };
     let plan = plan_table1("mountain-car", "friq-reference", &correct, 1, 0).unwrap_or_default();
-    group.bench_function("in_harness", |b| b.iter(|| black_box(run_spec(&plan[0]).map(|r| r.rules).ok())));
+    group.bench_function("in_harness", |b| b.iter(|| black_box(run_spec(&plan[0]).map(|r| r.summary.rules).ok())));
     group.finish();
 }
 

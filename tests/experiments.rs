@@ -50,7 +50,10 @@ fn results_do_not_depend_on_the_thread_count() {
 fn case_one_in_the_harness_is_the_reference_run() {
     let specs: Vec<RunSpec> = plan_table1("mountain-car", "friq-reference", &correct(), 1, 0).unwrap();
     let result = hfriq::experiment::run_spec(&specs[0]).unwrap();
-    assert_eq!((result.case.as_str(), result.episodes, result.rules, result.converged), ("I", 29, 110, true));
+    assert_eq!(
+        (result.case.as_str(), result.summary.episodes, result.summary.rules, result.summary.converged),
+        ("I", 29, 110, true)
+    );
     assert_eq!(result.steps.len(), 29);
 }
 

@@ -32,9 +32,9 @@ pub fn case_rows(results: &[RunResult], order: &[String], paper: &[(&str, f64, f
             if runs.is_empty() {
                 return None;
             }
-            let converged: Vec<&&RunResult> = runs.iter().filter(|r| r.converged).collect();
-            let episodes: Vec<f64> = converged.iter().map(|r| r.episodes as f64).collect();
-            let rules: Vec<f64> = converged.iter().map(|r| r.rules as f64).collect();
+            let converged: Vec<&&RunResult> = runs.iter().filter(|r| r.summary.converged).collect();
+            let episodes: Vec<f64> = converged.iter().map(|r| r.summary.episodes as f64).collect();
+            let rules: Vec<f64> = converged.iter().map(|r| r.summary.rules as f64).collect();
             let stable: Vec<f64> = converged.iter().map(|r| r.stable_from as f64).collect();
             Some(CaseRow {
                 case: case.clone(),
@@ -49,26 +49,26 @@ pub fn case_rows(results: &[RunResult], order: &[String], paper: &[(&str, f64, f
         .collect()
 }
 
+impl CaseRow {
+    /// The row's statistics, in the tables' column order.
+    fn numbers(&self) -> [f64; 7] {
+        let (e, r) = (&self.episodes, &self.rules);
+        [e.mean, e.sd, e.ci95, r.mean, r.sd, r.ci95, self.stable_from.mean]
+    }
+}
+
 /// The table in Markdown.
 pub fn table_markdown(rows: &[CaseRow], title: &str) -> String {
     let mut out = format!("# {title}\n\n");
     out.push_str("| case | runs | not converged | episodes mean | sd | 95% CI | rules mean | sd | 95% CI | stable from | paper episodes | paper rules |\n");
     out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
-        let (pe, pr) = r.paper.map_or(("".into(), "".into()), |(e, q)| (format!("{e}"), format!("{q}")));
+        let (pe, pr) = r.paper.map_or((String::new(), String::new()), |(e, q)| (format!("{e}"), format!("{q}")));
+        let [em, esd, eci, rm, rsd, rci, stable] = r.numbers();
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.1} | {:.1} | ±{:.1} | {:.1} | {:.1} | ±{:.1} | {:.1} | {pe} | {pr} |",
-            r.case,
-            r.runs,
-            r.not_converged,
-            r.episodes.mean,
-            r.episodes.sd,
-            r.episodes.ci95,
-            r.rules.mean,
-            r.rules.sd,
-            r.rules.ci95,
-            r.stable_from.mean
+            "| {} | {} | {} | {em:.1} | {esd:.1} | ±{eci:.1} | {rm:.1} | {rsd:.1} | ±{rci:.1} | {stable:.1} | {pe} | {pr} |",
+            r.case, r.runs, r.not_converged
         );
     }
     out.push_str(
@@ -84,20 +84,11 @@ pub fn table_csv(rows: &[CaseRow]) -> String {
     );
     for r in rows {
         let (pe, pr) = r.paper.map_or((String::new(), String::new()), |(e, q)| (format!("{e:?}"), format!("{q:?}")));
-        let _ = writeln!(
-            out,
-            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{pe},{pr}",
-            r.case,
-            r.runs,
-            r.not_converged,
-            r.episodes.mean,
-            r.episodes.sd,
-            r.episodes.ci95,
-            r.rules.mean,
-            r.rules.sd,
-            r.rules.ci95,
-            r.stable_from.mean
-        );
+        let _ = write!(out, "{},{},{}", r.case, r.runs, r.not_converged);
+        for x in r.numbers() {
+            let _ = write!(out, ",{x:?}");
+        }
+        let _ = writeln!(out, ",{pe},{pr}");
     }
     out
 }

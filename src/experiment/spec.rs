@@ -37,9 +37,9 @@ pub struct RunSpec {
     pub q_init: f64,
 }
 
-/// What one run gave.
+/// What one run gave: its summary (flattened: `episodes`, `rules`, `converged`, … at the top
+/// level of its JSON line), its wall time and its learning curve.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct RunResult {
     /// Case label.
     pub case: String,
@@ -47,18 +47,9 @@ pub struct RunResult {
     pub index: usize,
     /// The run's seed.
     pub seed: u64,
-    /// Episodes (the stop test's count when converged).
-    pub episodes: usize,
-    /// Rules at the end.
-    pub rules: usize,
-    /// Whether the stop test passed.
-    pub converged: bool,
-    /// Steps of the final (greedy, converged) episode.
-    pub final_steps: usize,
-    /// Reward of the final episode.
-    pub final_reward: f64,
-    /// Steps over the whole run.
-    pub total_steps: usize,
+    /// How the run ended.
+    #[serde(flatten)]
+    pub summary: RunSummary,
     /// Wall time of the run in milliseconds (the only field that differs between machines).
     pub wall_ms: f64,
     /// The first episode from which the greedy episode no longer changed.
@@ -117,12 +108,7 @@ pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
         case: spec.case.clone(),
         index: spec.index,
         seed: spec.seed,
-        episodes: summary.episodes,
-        rules: summary.rules,
-        converged: summary.converged,
-        final_steps: summary.final_steps,
-        final_reward: summary.final_reward,
-        total_steps: summary.total_steps,
+        summary,
         wall_ms: started.elapsed().as_secs_f64() * 1000.0,
         stable_from: stable_from(&steps.0),
         steps: steps.0.iter().map(|e| e.0).collect(),

@@ -19,7 +19,7 @@ pub struct EpisodeRecord {
 }
 
 /// How a run ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
     /// Episodes run (the episode count of the stop test when converged).
     pub episodes: usize,
