@@ -163,8 +163,8 @@ pub fn parse_expert_rules(text: &str, path: &Path, schema: ExpertSchema<'_>) -> 
     if base.rules.is_empty() {
         return Err(ExpertFileError {
             path: path.to_path_buf(),
-            line: 0,
-            column: 0,
+            line: text.lines().count().max(1),
+            column: 1,
             message: "no rules in the file".into(),
         });
     }

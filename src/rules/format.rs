@@ -82,7 +82,13 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
     let content =
         |field: &str, reason: String| RuleError::Content { path: path.to_path_buf(), field: field.to_string(), reason };
     if text.trim().is_empty() {
-        return Err(content("(file)", "the file is empty".into()));
+        let line = text.lines().count().max(1);
+        return Err(RuleError::Syntax {
+            path: path.to_path_buf(),
+            line,
+            column: 1,
+            message: "the file is empty".into(),
+        });
     }
     // Look at the header first, so a foreign or newer file is named as such rather than
     // failing on some field deep inside.
