@@ -106,29 +106,17 @@ impl Five {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
-        let (mut sw, mut swq, mut d2_min) = (0.0, 0.0, f64::INFINITY);
+        let (mut sw, mut swq) = (0.0, 0.0);
         for (&d, &qi) in d2.iter().zip(q) {
             let w = self.raw_weight(d);
             sw += w;
             swq += w * qi;
-            d2_min = d2_min.min(d);
         }
-        if d2_min == 0.0 {
-            let (count, sum) =
-                d2.iter().zip(q).filter(|(d, _)| **d == 0.0).fold((0usize, 0.0), |(c, s), (_, &qi)| (c + 1, s + qi));
-            return Ok(Conclusion { value: sum / count as f64, exact_matches: count });
-        }
+        // A rule at the observation has an infinite weight, so finite sums mean there is none.
         if sw.is_finite() && sw > 0.0 && swq.is_finite() {
             return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
         }
-        // Weights overflowed or underflowed: measure them relative to the nearest rule.
-        let (mut sw, mut swq) = (0.0, 0.0);
-        for (&d, &qi) in d2.iter().zip(q) {
-            let w = self.relative_weight(d, d2_min);
-            sw += w;
-            swq += w * qi;
-        }
-        Ok(Conclusion { value: swq / sw, exact_matches: 0 })
+        Ok(self.exact_or_relative(d2, q))
     }
 
     /// The raw Shepard weights `1 / delta_i^lambda` of squared distances `d2`, into `out` (a
@@ -154,6 +142,9 @@ impl Five {
     /// [`FriError::EmptyRuleBase`] when there are no rules.
     #[inline]
     pub fn conclude_weighted(&self, d2: &[f64], raw: &[f64], q: &[f64]) -> Result<Conclusion, FriError> {
+        if d2.is_empty() {
+            return Err(FriError::EmptyRuleBase);
+        }
         let (mut sw, mut swq) = (0.0, 0.0);
         for (&w, &qi) in raw.iter().zip(q) {
             sw += w;
@@ -201,6 +192,9 @@ impl Five {
     /// [`FriError::EmptyRuleBase`] when there are no rules.
     #[inline]
     pub fn normalise_weighted(&self, d2: &[f64], raw: &mut [f64], q: &[f64]) -> Result<Conclusion, FriError> {
+        if d2.is_empty() {
+            return Err(FriError::EmptyRuleBase);
+        }
         let (mut sw, mut swq) = (0.0, 0.0);
         for (&w, &qi) in raw.iter().zip(q) {
             sw += w;
@@ -226,24 +220,8 @@ impl Five {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
-        // One pass for the common case: every weight finite, no rule at the observation.
-        let (mut sw, mut swq, mut d2_min) = (0.0, 0.0, f64::INFINITY);
-        for ((o, &d), &qi) in out.iter_mut().zip(d2).zip(q) {
-            let w = self.raw_weight(d);
-            *o = w;
-            sw += w;
-            swq += w * qi;
-            d2_min = d2_min.min(d);
-        }
-        if d2_min > 0.0 && sw.is_finite() && sw > 0.0 && swq.is_finite() {
-            for o in out.iter_mut() {
-                *o /= sw;
-            }
-            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
-        }
-        let conclusion = self.exact_or_relative(d2, q);
-        self.fallback_weights(d2, conclusion, out);
-        Ok(conclusion)
+        self.raw_weights(d2, out);
+        self.normalise_weighted(d2, out, q)
     }
 
     /// Normalised weights on the careful path: shares of the coinciding rules, or relative
@@ -407,6 +385,9 @@ mod tests {
     fn empty_rule_base_is_an_error() {
         let f = five(VagueMode::Exact, 3.0);
         assert_eq!(f.conclude(&[], &[]), Err(FriError::EmptyRuleBase));
+        assert_eq!(f.conclude_weighted(&[], &[], &[]), Err(FriError::EmptyRuleBase));
+        assert_eq!(f.normalise_weighted(&[], &mut [], &[]), Err(FriError::EmptyRuleBase));
+        assert_eq!(f.normalised_weights(&[], &[], &mut []), Err(FriError::EmptyRuleBase));
     }
 
     #[test]
