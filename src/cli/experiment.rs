@@ -3,7 +3,7 @@ use super::setup::load_experts;
 use crate::env;
 use crate::experiment::{
     ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, TABLE1_CASES, execute, plan_sweep, plan_table1,
-    read_runs, write_outputs,
+    read_jsonl, read_runs, write_outputs,
 };
 use crate::learn::preset;
 use clap::{Args, Subcommand};
@@ -166,14 +166,7 @@ fn parse_shard(text: &str) -> Result<(usize, usize), CliError> {
 }
 
 fn read_plan(path: &Path) -> Result<Vec<RunSpec>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            serde_json::from_str(l).map_err(|e| CliError::Input(format!("{}:{}: {e}", path.display(), i + 1)))
-        })
-        .collect()
+    read_jsonl(path).map_err(experiment_error)
 }
 
 /// The case order of a plan: order of first appearance.

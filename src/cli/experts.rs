@@ -1,5 +1,5 @@
-use super::CliError;
 use super::setup::{Setup, load_experts};
+use super::{CliError, write_file};
 use crate::knowledge::{fragment, partial, random_base};
 use crate::learn::QFunction;
 use crate::reduce::{DistillBy, distill};
@@ -43,7 +43,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         args.input.display(),
         base.len()
     );
-    write(&args.out, &render_expert_rules(&experts, base.dimensions(), &header))?;
+    write_file(&args.out, render_expert_rules(&experts, base.dimensions(), &header).as_bytes())?;
     println!("{} expert rules from {} rules", experts.rules.len(), base.len());
     Ok(())
 }
@@ -105,11 +105,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         draw.seed,
         draw.count.map(|c| format!(" --count {c}")).unwrap_or_default()
     );
-    write(&draw.out, &render_expert_rules(&drawn, &params.dimensions, &header))?;
+    write_file(&draw.out, render_expert_rules(&drawn, &params.dimensions, &header).as_bytes())?;
     println!("{} rules written to {}", drawn.rules.len(), draw.out.display());
     Ok(())
-}
-
-fn write(path: &std::path::Path, text: &str) -> Result<(), CliError> {
-    crate::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }

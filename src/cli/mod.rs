@@ -47,6 +47,11 @@ enum Command {
     Experts(experts::ExpertsArgs),
 }
 
+/// Write `bytes` to `path` atomically, an error naming the path.
+fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
+    crate::write_atomic(path, bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
 /// Parse the arguments, run the command, and turn the outcome into an exit code:
 /// 0 success, 1 a run that failed, 2 bad usage or bad input.
 pub fn main() -> ExitCode {

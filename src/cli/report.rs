@@ -1,5 +1,5 @@
-use super::CliError;
 use super::setup::Setup;
+use super::{CliError, write_file};
 use crate::fri::Five;
 use crate::knowledge::{report_csv, report_markdown, report_svg, validation_report};
 use crate::rules::{RuleBase, load_rule_base};
@@ -34,11 +34,8 @@ pub fn write_report(base: &RuleBase, five: &Five, actions: &[f64], out: &Path, t
     }
     let names: Vec<String> = base.dimensions().iter().map(|d| d.name.clone()).collect();
     let svg = report_svg(&rows, base, actions).map_err(CliError::Run)?;
-    let write = |path: &Path, text: &str| {
-        crate::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
-    };
-    write(out, &report_markdown(&rows, &names, title))?;
-    write(&out.with_extension("csv"), &report_csv(&rows, &names))?;
-    write(&out.with_extension("svg"), &svg)?;
+    write_file(out, report_markdown(&rows, &names, title).as_bytes())?;
+    write_file(&out.with_extension("csv"), report_csv(&rows, &names).as_bytes())?;
+    write_file(&out.with_extension("svg"), svg.as_bytes())?;
     Ok(())
 }

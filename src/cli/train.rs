@@ -1,6 +1,6 @@
-use super::CliError;
 use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
+use super::{CliError, write_file};
 use crate::env;
 use crate::knowledge::inject;
 use crate::learn::{Checkpoint, FriqLearner, JsonlObserver, Observer, Trainer};
@@ -61,11 +61,11 @@ pub struct TrainArgs {
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let (mut environment, mut trainer, mut episodes, out) = match &args.resume {
         Some(dir) => {
-            let environment_name = checkpoint_env(&dir.join(CHECKPOINT_FILE))?;
-            let environment = env::by_name(&environment_name)?;
+            let path = dir.join(CHECKPOINT_FILE);
+            let checkpoint = Checkpoint::read(&path)?;
+            let environment = env::by_name(&checkpoint.env)?;
             let spec = environment.spec();
-            let (checkpoint, trainer) =
-                Checkpoint::load(&dir.join(CHECKPOINT_FILE), spec.observation.len(), &spec.actions)?;
+            let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
             (environment, trainer, checkpoint.episodes, Some(dir.clone()))
         }
         None => {
@@ -123,7 +123,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
         let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
         if let Sink::Buffer(bytes) = out {
-            crate::write_atomic(path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            write_file(path, &bytes)?;
         }
     }
     if let Some(dir) = &out {
@@ -134,7 +134,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         log.on_end(&summary);
         let bytes = log.finish().map_err(|e| CliError::Run(e.to_string()))?;
         let path = dir.join("episodes.jsonl");
-        crate::write_atomic(&path, &bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+        write_file(&path, &bytes)?;
         save_rule_base(trainer.learner().rule_base(), &dir.join("rules.json"))?;
         Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
     }
@@ -181,15 +181,6 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn crate::env::Environment>, Trainer)
         inject(&mut initial, &experts, q_init)?;
     }
     Ok((environment, Trainer::new(FriqLearner::new(config, initial)?, args.seed)))
-}
-
-/// The environment a checkpoint was made in.
-fn checkpoint_env(path: &std::path::Path) -> Result<String, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        CliError::Input(format!("{}:{}:{}: not a JSON checkpoint", path.display(), e.line(), e.column()))
-    })?;
-    value["env"].as_str().map(String::from).ok_or_else(|| CliError::Input(format!("{}: env: missing", path.display())))
 }
 
 /// Set when SIGINT or SIGTERM arrives; the run stops after the current episode.

@@ -16,7 +16,9 @@ mod table1;
 
 pub use errors::ExperimentError;
 pub use executor::execute;
-pub use outputs::{CaseRow, case_rows, learning_curves_svg, read_runs, table_csv, table_markdown, write_outputs};
+pub use outputs::{
+    CaseRow, case_rows, learning_curves_svg, read_jsonl, read_runs, table_csv, table_markdown, write_outputs,
+};
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec};
 pub use stats::Summary;
 pub use sweep::{SweepSpec, plan_sweep};

@@ -157,6 +157,14 @@ pub fn learning_curves_svg(results: &[RunResult], order: &[String]) -> Result<St
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] naming the line that is not a run.
 pub fn read_runs(path: &Path) -> Result<Vec<RunResult>, ExperimentError> {
+    read_jsonl(path)
+}
+
+/// Read a JSONL file of `T`, one per non-blank line (runs, or a plan's run specs).
+///
+/// # Errors
+/// [`ExperimentError::File`] or [`ExperimentError::Line`] naming the line that is not a `T`.
+pub fn read_jsonl<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, ExperimentError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
     text.lines()

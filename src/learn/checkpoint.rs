@@ -55,12 +55,12 @@ impl Checkpoint {
         crate::write_atomic(path, text.as_bytes()).map_err(|source| RuleError::Io { path: path.into(), source }.into())
     }
 
-    /// Read a checkpoint and rebuild its trainer.
+    /// Read a checkpoint (its environment then says what to rebuild it with).
     ///
     /// # Errors
     /// [`LearnError::Rules`] naming the file for an unreadable, foreign, newer or malformed
-    /// checkpoint; [`LearnError::InvalidParameter`] for parameters that no longer check.
-    pub fn load(path: &Path, state_dims: usize, actions: &[f64]) -> Result<(Self, Trainer), LearnError> {
+    /// checkpoint.
+    pub fn read(path: &Path) -> Result<Self, LearnError> {
         let text = std::fs::read_to_string(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
         let header: serde_json::Value = serde_json::from_str(&text).map_err(|e| RuleError::Syntax {
             path: path.into(),
@@ -82,10 +82,19 @@ impl Checkpoint {
         }
         // From the text, not the value: the random stream's 128-bit state does not fit a JSON value.
         let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| content("(checkpoint)", e.to_string()))?;
-        let base: RuleBase = parse_rule_base(&checkpoint.rule_base, path)?;
-        let config = checkpoint.params.clone().check(state_dims, actions)?;
+        Ok(checkpoint)
+    }
+
+    /// The trainer this checkpoint continues, for an environment with `state_dims` states and
+    /// `actions`; `path` names the checkpoint in errors.
+    ///
+    /// # Errors
+    /// [`LearnError::Rules`] for a rule base that does not load; [`LearnError::InvalidParameter`]
+    /// for parameters that no longer check.
+    pub fn trainer(&self, path: &Path, state_dims: usize, actions: &[f64]) -> Result<Trainer, LearnError> {
+        let base: RuleBase = parse_rule_base(&self.rule_base, path)?;
+        let config = self.params.clone().check(state_dims, actions)?;
         let learner = FriqLearner::new(config, base)?;
-        let trainer = Trainer::resume(learner, checkpoint.trainer.clone());
-        Ok((checkpoint, trainer))
+        Ok(Trainer::resume(learner, self.trainer.clone()))
     }
 }
