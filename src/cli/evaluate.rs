@@ -35,7 +35,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     };
     if let Some(path) = &args.expert {
         let experts = load_experts(path, config.params(), environment.as_ref())?;
-        inject(&mut base, &experts, args.q_init.unwrap_or(spec.max_reward))?;
+        inject(&mut base, &experts, args.q_init.unwrap_or(spec.expert_q))?;
     }
     let rules = base.len();
     let mut q = QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;

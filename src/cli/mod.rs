@@ -1,5 +1,6 @@
 //! The `hfriq` command line: each command is a thin call into the library.
 
+mod env;
 mod error;
 mod evaluate;
 mod experiment;
@@ -45,6 +46,8 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Draw expert bases from a correct one: fragment, partial, random.
     Experts(experts::ExpertsArgs),
+    /// The environments: list them, or play a file of actions and print each step.
+    Env(env::EnvArgs),
 }
 
 /// Write `bytes` to `path` atomically, an error naming the path.
@@ -72,6 +75,7 @@ pub fn main() -> ExitCode {
         Command::Distill(args) => experts::distill_run(args),
         Command::Experts(args) => experts::experts_run(args),
         Command::Experiment(args) => experiment::run(args),
+        Command::Env(args) => env::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -174,7 +174,7 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn crate::env::Environment>, Trainer)
     let mut initial = config.corner_rule_base();
     if let Some(path) = &args.expert {
         let experts = load_experts(path, config.params(), environment.as_ref())?;
-        let q_init = args.q_init.unwrap_or(spec.max_reward);
+        let q_init = args.q_init.unwrap_or(spec.expert_q);
         if !q_init.is_finite() {
             return Err(CliError::Input(format!("--q-init {q_init} must be a finite number")));
         }

@@ -2,6 +2,7 @@
 //! [`Environment::step`], plus an [`EnvSpec`] describing the observation, the discrete action
 //! set and the rewards a learner needs.
 
+pub mod gym;
 mod mountain_car;
 
 pub use mountain_car::MountainCar;
@@ -19,6 +20,27 @@ pub struct ObservationDim {
     pub hi: f64,
 }
 
+impl ObservationDim {
+    /// A dimension `name` with values in `[lo, hi]` (infinite where the environment sets no bound).
+    pub fn new(name: &str, lo: f64, hi: f64) -> Self {
+        Self { name: name.into(), lo, hi }
+    }
+}
+
+/// The environment's own action space, as Gymnasium declares it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ActionSpace {
+    /// Actions are the indices of [`EnvSpec::actions`].
+    Discrete,
+    /// Any value in `[lo, hi]`; [`EnvSpec::actions`] is the discretisation FRIQ uses.
+    Continuous {
+        /// Smallest value.
+        lo: f64,
+        /// Largest value.
+        hi: f64,
+    },
+}
+
 /// What an environment looks like from outside.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvSpec {
@@ -30,8 +52,13 @@ pub struct EnvSpec {
     pub action_name: String,
     /// The discrete action set: `step(i)` applies `actions[i]`.
     pub actions: Vec<f64>,
+    /// The environment's own action space.
+    pub action_space: ActionSpace,
     /// The largest immediate reward the environment gives (`g_max` of the paper).
     pub max_reward: f64,
+    /// The Q value an expert rule starts with unless the user sets one: the return of a good
+    /// action (Mountain car: `g_max`, as SPEC says; cart-pole: `1 / (1 − γ)`).
+    pub expert_q: f64,
     /// Steps after which the environment itself truncates an episode, if it does.
     pub time_limit: Option<usize>,
 }
@@ -56,6 +83,11 @@ pub trait Environment: Send {
     fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]);
     /// Apply action number `action` (an index into `spec().actions`).
     fn step(&mut self, action: usize, observation: &mut [f64]) -> StepOutcome;
+    /// Apply a value of a continuous action space ([`ActionSpace::Continuous`]); `None` where
+    /// the space is discrete.
+    fn step_continuous(&mut self, _value: f64, _observation: &mut [f64]) -> Option<StepOutcome> {
+        None
+    }
 }
 
 /// Errors of the environment room.
@@ -68,7 +100,19 @@ pub enum EnvError {
 }
 
 /// Names of the available environments.
-pub const ENVIRONMENTS: &[&str] = &["mountain-car"];
+pub const ENVIRONMENTS: &[&str] = &["mountain-car", "gym-mountain-car", "gym-cart-pole", "gym-acrobot", "gym-pendulum"];
+
+/// One line about each environment, for `hfriq env list`.
+pub fn describe(name: &str) -> &'static str {
+    match name {
+        "mountain-car" => "Mountain car of the FRIQ-learning framework (the paper's benchmark)",
+        "gym-mountain-car" => "Gymnasium MountainCar-v0",
+        "gym-cart-pole" => "Gymnasium CartPole-v1",
+        "gym-acrobot" => "Gymnasium Acrobot-v1",
+        "gym-pendulum" => "Gymnasium Pendulum-v1, torque discretised to -2, 0, 2",
+        _ => "",
+    }
+}
 
 /// The environment registered as `name`.
 ///
@@ -77,6 +121,10 @@ pub const ENVIRONMENTS: &[&str] = &["mountain-car"];
 pub fn by_name(name: &str) -> Result<Box<dyn Environment>, EnvError> {
     match name {
         "mountain-car" => Ok(Box::new(MountainCar::new())),
+        "gym-mountain-car" => Ok(Box::new(gym::GymMountainCar::new())),
+        "gym-cart-pole" => Ok(Box::new(gym::GymCartPole::new())),
+        "gym-acrobot" => Ok(Box::new(gym::GymAcrobot::new())),
+        "gym-pendulum" => Ok(Box::new(gym::GymPendulum::new())),
         _ => Err(EnvError::Unknown { name: name.to_string(), available: ENVIRONMENTS.join(", ") }),
     }
 }

@@ -1,4 +1,4 @@
-use super::{EnvSpec, Environment, ObservationDim, StepOutcome};
+use super::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome};
 
 /// Mountain car with the reference framework's physics (SPEC §3): start at (−0.5, 0);
 /// `v' = (v + 0.001 a − 0.0025 cos 3x) · 0.999` clipped to ±0.07, `x' = x + v'`, a wall at
@@ -41,7 +41,9 @@ impl MountainCar {
             ],
             action_name: "force".into(),
             actions: vec![-1.0, 0.0, 1.0],
+            action_space: ActionSpace::Discrete,
             max_reward: 1000.0,
+            expert_q: 1000.0,
             time_limit: None,
         };
         Self { spec, position: -0.5, velocity: 0.0 }

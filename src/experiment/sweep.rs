@@ -87,7 +87,7 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
     let mut specs = Vec::new();
     for point in points {
         let mut params = serde_json::to_value(&base).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
-        let mut q_init = env_spec.max_reward;
+        let mut q_init = env_spec.expert_q;
         let mut label = Vec::new();
         for (key, value) in keys.iter().zip(&point) {
             let json = serde_json::to_value(value).map_err(|e| ExperimentError::Invalid(format!("{key}: {e}")))?;

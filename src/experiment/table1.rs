@@ -70,7 +70,7 @@ pub fn plan_table1(
                 env: env_name.into(),
                 params: if case.starts_with("III") { optimised.clone() } else { params.clone() },
                 experts,
-                q_init: spec.max_reward,
+                q_init: spec.expert_q,
             });
         }
     }
