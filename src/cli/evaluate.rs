@@ -1,5 +1,6 @@
 use super::CliError;
 use super::setup::{Setup, load_experts};
+use crate::env::Terminal;
 use crate::knowledge::inject;
 use crate::learn::{QFunction, evaluate_greedy};
 use crate::rules::load_rule_base;
@@ -14,7 +15,7 @@ pub struct EvaluateArgs {
     /// Expert rules injected into it first (q = --q-init).
     #[arg(long, value_name = "FILE.rules")]
     expert: Option<PathBuf>,
-    /// Initial consequent of expert rules (default: the environment's largest reward).
+    /// Initial consequent of expert rules (default: the environment's expert q, e.g. 1000 on Mountain car).
     #[arg(long, value_name = "Q", allow_negative_numbers = true)]
     q_init: Option<f64>,
     /// Seed of the environment's reset.
@@ -24,7 +25,8 @@ pub struct EvaluateArgs {
     setup: Setup,
 }
 
-/// One greedy episode with learning off; exit 1 when it does not reach the goal.
+/// One greedy episode with learning off; exit 1 when it fails (does not reach the goal, or
+/// ends in a failure state).
 pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     let (mut environment, params) = args.setup.load()?;
     let spec = environment.spec().clone();
@@ -40,11 +42,15 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     let rules = base.len();
     let mut q = QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;
     let outcome = evaluate_greedy(environment.as_mut(), &config, &mut q, args.seed)?;
-    println!(
-        "greedy episode with {rules} rules: {} steps, reward {}, {}",
-        outcome.steps,
-        outcome.reward,
-        if outcome.reached_goal { "reached the goal" } else { "did not reach the goal" }
-    );
-    if outcome.reached_goal { Ok(()) } else { Err(CliError::Run("the greedy episode did not reach the goal".into())) }
+    let ending = match (spec.terminal, outcome.reached_goal) {
+        (terminal, true) => terminal.word(),
+        (Terminal::Goal, false) => "did not reach the goal",
+        (_, false) => "lasted to the end",
+    };
+    println!("greedy episode with {rules} rules: {} steps, reward {}, {ending}", outcome.steps, outcome.reward);
+    if spec.terminal.succeeded(outcome.reached_goal) {
+        Ok(())
+    } else {
+        Err(CliError::Run(format!("the greedy episode {ending}")))
+    }
 }

@@ -1,3 +1,4 @@
+use crate::env::Terminal;
 use crate::learn::{EpisodeRecord, Observer, RunSummary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -7,16 +8,22 @@ pub struct ProgressObserver {
     bar: ProgressBar,
     lines_to_stderr: bool,
     quiet: bool,
+    terminal_mark: &'static str,
 }
 
 impl ProgressObserver {
-    pub fn new(max_episodes: usize, lines_to_stderr: bool, quiet: bool) -> Self {
+    pub fn new(max_episodes: usize, lines_to_stderr: bool, quiet: bool, terminal: Terminal) -> Self {
+        let terminal_mark = match terminal {
+            Terminal::Goal => "  goal",
+            Terminal::Failure => "  failed",
+            Terminal::Never => "  terminated",
+        };
         let bar = ProgressBar::with_draw_target(Some(max_episodes as u64), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template("{spinner} episode {pos}/{len} {msg} [{elapsed_precise}]")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
-        Self { bar, lines_to_stderr, quiet }
+        Self { bar, lines_to_stderr, quiet, terminal_mark }
     }
 
     fn say(&self, line: &str) {
@@ -44,7 +51,7 @@ impl Observer for ProgressObserver {
             r.reward,
             r.rules,
             r.max_q_change,
-            if r.reached_goal { "  goal" } else { "" }
+            if r.reached_goal { self.terminal_mark } else { "" }
         ));
     }
 

@@ -2,7 +2,7 @@
 
 use super::CliError;
 use crate::env::{self, Environment};
-use crate::learn::{FriqParams, preset};
+use crate::learn::{FriqParams, default_preset, preset};
 use crate::rules::{ExpertBase, ExpertSchema, load_expert_rules};
 use clap::Args;
 use std::path::Path;
@@ -13,9 +13,10 @@ pub struct Setup {
     /// Environment.
     #[arg(long, default_value = "mountain-car")]
     pub env: String,
-    /// Parameter preset (friq-reference, friq-reference-plain, paper, paper-normalised).
-    #[arg(long, default_value = "friq-reference")]
-    pub preset: String,
+    /// Parameter preset: friq-reference (Mountain car's default), friq-reference-plain, paper,
+    /// paper-normalised; friq for the gym-* environments (their default).
+    #[arg(long)]
+    pub preset: Option<String>,
     /// Parameters from a JSON file (as `hfriq params` prints them) instead of a preset.
     #[arg(long, value_name = "FILE.json", conflicts_with = "preset")]
     pub params: Option<std::path::PathBuf>,
@@ -26,7 +27,10 @@ impl Setup {
     pub fn load(&self) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
         let environment = env::by_name(&self.env)?;
         let params = match &self.params {
-            None => preset(&self.preset, environment.spec())?,
+            None => {
+                let name = self.preset.as_deref().unwrap_or_else(|| default_preset(&self.env));
+                preset(name, environment.spec())?
+            }
             Some(path) => {
                 let text =
                     std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;

@@ -21,7 +21,7 @@ pub struct TrainArgs {
     /// observation and merging of close rules, with the paper's parameters.
     #[arg(long)]
     optimize: bool,
-    /// Initial consequent of expert rules (default: the environment's largest reward).
+    /// Initial consequent of expert rules (default: the environment's expert q, e.g. 1000 on Mountain car).
     #[arg(long, value_name = "Q", allow_negative_numbers = true)]
     q_init: Option<f64>,
     /// Seed of every random stream of the run.
@@ -81,7 +81,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let interrupted = interrupt_flag();
 
     let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
-    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet);
+    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet, environment.spec().terminal);
     // To stdout the lines stream as they come; to a file they are written whole at the end,
     // atomically, so a reader never sees a torn log.
     let mut jsonl = args.jsonl.as_ref().map(|_| {

@@ -27,6 +27,37 @@ impl ObservationDim {
     }
 }
 
+/// What reaching a terminal state means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Terminal {
+    /// The goal: an episode succeeds by terminating (Mountain car, Acrobot).
+    Goal,
+    /// A failure: an episode succeeds by lasting to its end (cart-pole: the pole fell).
+    Failure,
+    /// The environment never terminates (Pendulum): success is a matter of reward.
+    Never,
+}
+
+impl Terminal {
+    /// A word for an episode that ended in a terminal state.
+    pub fn word(self) -> &'static str {
+        match self {
+            Terminal::Goal => "reached the goal",
+            Terminal::Failure => "failed",
+            Terminal::Never => "terminated",
+        }
+    }
+
+    /// Whether an episode that did (`terminated`) or did not end in a terminal state succeeded.
+    pub fn succeeded(self, terminated: bool) -> bool {
+        match self {
+            Terminal::Goal => terminated,
+            Terminal::Failure => !terminated,
+            Terminal::Never => true,
+        }
+    }
+}
+
 /// The environment's own action space, as Gymnasium declares it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ActionSpace {
@@ -56,9 +87,12 @@ pub struct EnvSpec {
     pub action_space: ActionSpace,
     /// The largest immediate reward the environment gives (`g_max` of the paper).
     pub max_reward: f64,
-    /// The Q value an expert rule starts with unless the user sets one: the return of a good
-    /// action (Mountain car: `g_max`, as SPEC says; cart-pole: `1 / (1 − γ)`).
+    /// The Q value an expert rule starts with unless the user sets one: above the returns the learner can see, so the expert action wins until learning
+    /// corrects it (Mountain car: `g_max`, as SPEC says; cart-pole: 200, twice its best
+    /// discounted return; the gym environments with rewards ≤ 0: 10).
     pub expert_q: f64,
+    /// What a terminal state means.
+    pub terminal: Terminal,
     /// Steps after which the environment itself truncates an episode, if it does.
     pub time_limit: Option<usize>,
 }

@@ -1,4 +1,4 @@
-use super::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome};
+use super::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 
 /// Mountain car with the reference framework's physics (SPEC §3): start at (−0.5, 0);
 /// `v' = (v + 0.001 a − 0.0025 cos 3x) · 0.999` clipped to ±0.07, `x' = x + v'`, a wall at
@@ -44,6 +44,7 @@ impl MountainCar {
             action_space: ActionSpace::Discrete,
             max_reward: 1000.0,
             expert_q: 1000.0,
+            terminal: Terminal::Goal,
             time_limit: None,
         };
         Self { spec, position: -0.5, velocity: 0.0 }

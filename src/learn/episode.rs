@@ -11,6 +11,9 @@ pub struct EpisodeProtocol {
     max_steps: usize,
     quantise_start: bool,
     grid: Option<Vec<GridQuantiser>>,
+    /// `(lo, hi)` per state dimension when observations are clipped into the universes.
+    clip: Option<Vec<(f64, f64)>>,
+    zero_terminal_value: bool,
 }
 
 impl EpisodeProtocol {
@@ -20,6 +23,19 @@ impl EpisodeProtocol {
             max_steps: config.params.max_steps,
             quantise_start: config.params.quantise_start,
             grid: config.observation_grid.clone(),
+            clip: config
+                .params
+                .clip_observations
+                .then(|| config.params.universes.iter().map(|u| (u.lo, u.hi)).collect()),
+            zero_terminal_value: config.params.zero_terminal_value,
+        }
+    }
+
+    fn clip(&self, state: &mut [f64]) {
+        if let Some(bounds) = &self.clip {
+            for (x, &(lo, hi)) in state.iter_mut().zip(bounds) {
+                *x = x.clamp(lo, hi);
+            }
         }
     }
 
@@ -66,6 +82,7 @@ pub(crate) fn play_episode(
     let (mut state, mut next) = (vec![0.0; n], vec![0.0; n]);
     env.reset(reset_seed, &mut state);
     check_observation(&state, episode, 0)?;
+    protocol.clip(&mut state);
     if protocol.quantise_start {
         protocol.quantise(&mut state);
     }
@@ -75,8 +92,12 @@ pub(crate) fn play_episode(
     for step in 1..=protocol.max_steps {
         let result = env.step(action, &mut next);
         check_observation(&next, episode, step)?;
+        protocol.clip(&mut next);
         protocol.quantise(&mut next);
-        let (next_action, q_next) = agent.act(&next, &actions).map_err(interpolation(step))?;
+        let (next_action, mut q_next) = agent.act(&next, &actions).map_err(interpolation(step))?;
+        if result.terminated && protocol.zero_terminal_value {
+            q_next = 0.0;
+        }
         let dq = agent.learn(&state, actions[action], result.reward, q_next).map_err(|e| match e {
             LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
             other => other,

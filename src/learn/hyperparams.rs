@@ -56,7 +56,10 @@ pub enum ConsequentUpdate {
     Eq4,
 }
 
-/// The stop test run after each episode `k >= 2`.
+/// The stop test run after each episode `k >= 2`: without a `window`, the reference's (two
+/// identical episodes in a row, reward above `min_reward`, consequents settled); with one,
+/// Gymnasium's (the mean reward of the last `window` episodes above `min_reward`), for
+/// environments whose random starts never repeat an episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConvergenceParams {
@@ -64,6 +67,9 @@ pub struct ConvergenceParams {
     pub min_reward: f64,
     /// The largest consequent change since the previous episode must stay below this.
     pub max_q_change: f64,
+    /// Episodes whose mean reward is tested, instead of the reference's test.
+    #[serde(default)]
+    pub window: Option<usize>,
 }
 
 /// The parameters of FRIQ-learning, unchecked. See the [`super::preset`]s for values.
@@ -114,6 +120,17 @@ pub struct FriqParams {
     /// Merging of close rules after they move or appear (paper 3.2); `None`: off.
     #[serde(default)]
     pub merging: Option<MergingParams>,
+    /// The consequent of the corner rules (eq. 3 uses 0; an optimistic value explores).
+    #[serde(default)]
+    pub initial_q: f64,
+    /// A terminal state is worth 0 in the TD target, as in textbook Q-learning; `false`
+    /// bootstraps through it with `Q(s', a')`, as the reference does at the goal.
+    #[serde(default)]
+    pub zero_terminal_value: bool,
+    /// Clip observations into the universes before use (for environments whose observations
+    /// have no bounds, such as cart-pole's velocities); `false`: such an observation is an error.
+    #[serde(default)]
+    pub clip_observations: bool,
 }
 
 /// Validated parameters with the interpolator, quantisers and range data built.
@@ -175,6 +192,9 @@ impl FriqParams {
         }
         if !p.convergence.min_reward.is_finite() {
             return Err(LearnError::param("convergence.min_reward", "must be finite"));
+        }
+        if p.convergence.window == Some(0) {
+            return Err(LearnError::param("convergence.window", "must be at least 1"));
         }
         if !(p.convergence.max_q_change.is_finite() && p.convergence.max_q_change > 0.0) {
             return Err(LearnError::param("convergence.max_q_change", "must be positive"));
@@ -273,8 +293,14 @@ impl FriqParams {
                 Some(p.dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
             }
         };
-        let corner_base = RuleBase::with_corners_at(p.dimensions.clone(), &p.corners)
+        if !p.initial_q.is_finite() {
+            return Err(LearnError::param("initial_q", format!("{} must be finite", p.initial_q)));
+        }
+        let mut corner_base = RuleBase::with_corners_at(p.dimensions.clone(), &p.corners)
             .map_err(|e| LearnError::param("corners", e.to_string()))?;
+        for i in 0..corner_base.len() {
+            corner_base.set_q(i, p.initial_q);
+        }
         Ok(FriqConfig { params: p, five, observation_grid, closeness, corner_base })
     }
 }

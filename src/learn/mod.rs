@@ -12,6 +12,7 @@ mod checkpoint;
 mod episode;
 mod errors;
 mod grid;
+mod gym_presets;
 mod hyperparams;
 mod learner;
 mod observer;
@@ -28,6 +29,6 @@ pub use hyperparams::{
 };
 pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
-pub use presets::{PRESETS, preset};
+pub use presets::{PRESETS, default_preset, preset};
 pub use qfunction::QFunction;
 pub use trainer::{Trainer, TrainerState};

@@ -10,12 +10,18 @@
 //! - `paper-normalised`: `paper` with scaling `v_k = 1 / length_k`, so every dimension counts
 //!   alike in the rule distance.
 
+use super::gym_presets;
 use super::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError, UniverseParams};
 use crate::env::EnvSpec;
 use crate::rules::Dimension;
 
-/// The preset names.
-pub const PRESETS: &[&str] = &["friq-reference", "friq-reference-plain", "paper", "paper-normalised"];
+/// The preset names: Mountain car's four, and `friq` for each Gymnasium environment.
+pub const PRESETS: &[&str] = &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "friq"];
+
+/// The preset an environment trains with when none is named.
+pub fn default_preset(env: &str) -> &'static str {
+    if env == "mountain-car" { "friq-reference" } else { "friq" }
+}
 
 const POSITION_GRID: [f64; 10] = [-1.5, -1.295, -1.09, -0.885, -0.68, -0.475, -0.27, -0.065, 0.14, 0.345];
 const POSITION_TERMS: [&str; 10] =
@@ -40,8 +46,16 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
     if !PRESETS.contains(&name) {
         return Err(LearnError::UnknownPreset { name: name.into(), available: PRESETS.join(", ") });
     }
-    if spec.name != "mountain-car" {
-        return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() });
+    let for_env = match (spec.name.as_str(), name) {
+        ("gym-cart-pole", "friq") => Some(gym_presets::cart_pole()),
+        ("gym-mountain-car", "friq") => Some(gym_presets::mountain_car()),
+        ("gym-acrobot", "friq") => Some(gym_presets::acrobot()),
+        ("gym-pendulum", "friq") => Some(gym_presets::pendulum()),
+        ("mountain-car", n) if n != "friq" => None,
+        _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
+    };
+    if let Some(params) = for_env {
+        return Ok(params);
     }
     Ok(match name {
         "friq-reference" => mountain_car_reference(true),
@@ -74,7 +88,7 @@ fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> 
 }
 
 fn convergence() -> ConvergenceParams {
-    ConvergenceParams { min_reward: -5000.0, max_q_change: 500.0 }
+    ConvergenceParams { min_reward: -5000.0, max_q_change: 500.0, window: None }
 }
 
 fn mountain_car_reference(quirk: bool) -> FriqParams {
@@ -102,6 +116,9 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
         convergence: convergence(),
         tuning: None,
         merging: None,
+        initial_q: 0.0,
+        zero_terminal_value: false,
+        clip_observations: false,
     }
 }
 
@@ -133,5 +150,8 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
         convergence: convergence(),
         tuning: None,
         merging: None,
+        initial_q: 0.0,
+        zero_terminal_value: false,
+        clip_observations: false,
     }
 }

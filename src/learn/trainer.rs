@@ -6,6 +6,7 @@ use crate::rules::RuleId;
 use rand::RngExt;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 
 /// Runs episodes of a [`FriqLearner`] in an [`Environment`] until the stop test passes or the
 /// episode budget is spent (SPEC §3).
@@ -39,6 +40,7 @@ pub struct Trainer {
     previous: Option<EpisodeRecord>,
     snapshot: Vec<(RuleId, f64)>,
     converged: bool,
+    recent_rewards: VecDeque<f64>,
 }
 
 impl Trainer {
@@ -56,6 +58,7 @@ impl Trainer {
             previous: None,
             snapshot,
             converged: false,
+            recent_rewards: VecDeque::new(),
         }
     }
 
@@ -76,6 +79,7 @@ impl Trainer {
             snapshot: self.snapshot.clone(),
             exploration: self.exploration.clone(),
             update_limit: self.learner.update_limit(),
+            recent_rewards: self.recent_rewards.iter().copied().collect(),
         }
     }
 
@@ -93,6 +97,7 @@ impl Trainer {
             previous: state.previous,
             snapshot: state.snapshot,
             converged: state.converged,
+            recent_rewards: state.recent_rewards.into(),
         }
     }
 
@@ -171,13 +176,23 @@ impl Trainer {
             reached_goal: outcome.reached_goal,
         };
         let test = &self.learner.config().params().convergence;
-        self.converged = self.previous.as_ref().is_some_and(|prev| {
-            prev.rules == record.rules
-                && prev.steps == record.steps
-                && prev.reward == record.reward
-                && record.reward > test.min_reward
-                && record.max_q_change < test.max_q_change
-        });
+        self.converged = match test.window {
+            None => self.previous.as_ref().is_some_and(|prev| {
+                prev.rules == record.rules
+                    && prev.steps == record.steps
+                    && prev.reward == record.reward
+                    && record.reward > test.min_reward
+                    && record.max_q_change < test.max_q_change
+            }),
+            Some(window) => {
+                self.recent_rewards.push_back(record.reward);
+                if self.recent_rewards.len() > window {
+                    self.recent_rewards.pop_front();
+                }
+                self.recent_rewards.len() == window
+                    && self.recent_rewards.iter().sum::<f64>() / window as f64 > test.min_reward
+            }
+        };
         self.previous = Some(record.clone());
         Ok(record)
     }
@@ -203,6 +218,9 @@ pub struct TrainerState {
     pub exploration: Pcg64,
     /// The reference quirk's update limit.
     pub update_limit: usize,
+    /// The rewards of the stop test's window, oldest first.
+    #[serde(default)]
+    pub recent_rewards: Vec<f64>,
 }
 
 /// The trainer as an episode agent: epsilon-greedy selection, learner updates.

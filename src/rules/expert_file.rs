@@ -81,13 +81,21 @@ pub fn load_expert_rules(path: &Path, schema: ExpertSchema<'_>) -> Result<Expert
         column: 0,
         message: e.to_string(),
     })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let prefix = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        ExpertFileError { path: path.to_path_buf(), line, column, message: "not UTF-8 text".into() }
+    read_expert_rules(&bytes, path, schema)
+}
+
+/// Parse the bytes of an expert rule file; `path` names the source in errors.
+///
+/// # Errors
+/// As [`parse_expert_rules`], and an error at the first byte that is not UTF-8.
+pub fn read_expert_rules(bytes: &[u8], path: &Path, schema: ExpertSchema<'_>) -> Result<ExpertBase, ExpertFileError> {
+    let text = super::utf8_text(bytes).map_err(|(line, column)| ExpertFileError {
+        path: path.to_path_buf(),
+        line,
+        column,
+        message: "not UTF-8 text".into(),
     })?;
-    parse_expert_rules(&text, path, schema)
+    parse_expert_rules(text, path, schema)
 }
 
 /// Parse expert rules from `text`; `path` names the source in errors.

@@ -65,13 +65,21 @@ pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
 /// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …).
 pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
     let bytes = std::fs::read(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let prefix = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        RuleError::Syntax { path: path.to_path_buf(), line, column, message: "the file is not UTF-8 text".into() }
+    read_rule_base(&bytes, path)
+}
+
+/// Parse the bytes of a rule-base file; `path` names the source in errors.
+///
+/// # Errors
+/// As [`load_rule_base`], and [`RuleError::Syntax`] at the first byte that is not UTF-8.
+pub fn read_rule_base(bytes: &[u8], path: &Path) -> Result<RuleBase, RuleError> {
+    let text = super::utf8_text(bytes).map_err(|(line, column)| RuleError::Syntax {
+        path: path.to_path_buf(),
+        line,
+        column,
+        message: "the file is not UTF-8 text".into(),
     })?;
-    parse_rule_base(&text, path)
+    parse_rule_base(text, path)
 }
 
 /// Parse rule-base JSON text; `path` names the source in errors.

@@ -15,9 +15,22 @@ pub use base::RuleBase;
 pub use dimension::{Dimension, Term};
 pub use errors::RuleError;
 pub use expert_file::{
-    ExpertBase, ExpertFileError, ExpertRule, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules,
+    ExpertBase, ExpertFileError, ExpertRule, ExpertSchema, load_expert_rules, parse_expert_rules, read_expert_rules,
+    render_expert_rules,
 };
-pub use format::{FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, rule_base_to_json, save_rule_base};
+pub use format::{
+    FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, read_rule_base, rule_base_to_json, save_rule_base,
+};
 pub use lineage::MergeRecord;
 pub use rule::{Rule, RuleId, RuleKind};
 pub use table::{render_csv, render_table};
+
+/// `bytes` as UTF-8 text, or the line and column (1-based) of the first byte that is not.
+fn utf8_text(bytes: &[u8]) -> Result<&str, (usize, usize)> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let prefix = &bytes[..e.valid_up_to()];
+        let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = prefix.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        (line, column)
+    })
+}

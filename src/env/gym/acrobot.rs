@@ -1,5 +1,5 @@
 use super::{GymRandom, TimeLimit, as_f32, py_pow2};
-use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome};
+use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 use std::f64::consts::PI;
 
 /// Gymnasium's `Acrobot-v1` ("book" dynamics): angles and velocities ~ U(−0.1, 0.1)⁴ rounded
@@ -54,7 +54,8 @@ impl GymAcrobot {
             actions: TORQUES.to_vec(),
             action_space: ActionSpace::Discrete,
             max_reward: 0.0,
-            expert_q: 0.0,
+            expert_q: 10.0,
+            terminal: Terminal::Goal,
             time_limit: Some(500),
         };
         Self { spec, random: GymRandom::new(), limit: TimeLimit::new(500), state: [0.0; 4] }

@@ -1,5 +1,5 @@
 use super::{GymRandom, TimeLimit, as_f32};
-use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome};
+use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 
 /// Gymnasium's `CartPole-v1`: state ~ U(−0.05, 0.05)⁴; Euler steps of 0.02 s under a push of
 /// ±10 N; reward 1 a step (and on the terminating step); terminated when |x| > 2.4 or
@@ -52,7 +52,8 @@ impl GymCartPole {
             actions: vec![-1.0, 1.0],
             action_space: ActionSpace::Discrete,
             max_reward: 1.0,
-            expert_q: 100.0,
+            expert_q: 200.0,
+            terminal: Terminal::Failure,
             time_limit: Some(500),
         };
         Self {

@@ -1,5 +1,5 @@
 use super::{GymRandom, TimeLimit, as_f32};
-use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome};
+use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 
 /// Gymnasium's `MountainCar-v0`: start at position ~ U(−0.6, −0.4) with zero velocity;
 /// `v += (a − 1)·0.001 − 0.0025 cos 3x`, clipped to ±0.07; `x += v`, clipped to [−1.2, 0.6],
@@ -43,7 +43,8 @@ impl GymMountainCar {
             actions: vec![-1.0, 0.0, 1.0],
             action_space: ActionSpace::Discrete,
             max_reward: -1.0,
-            expert_q: 0.0,
+            expert_q: 10.0,
+            terminal: Terminal::Goal,
             time_limit: Some(200),
         };
         Self { spec, random: GymRandom::new(), limit: TimeLimit::new(200), position: -0.5, velocity: 0.0 }

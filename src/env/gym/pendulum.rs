@@ -1,5 +1,5 @@
 use super::{GymRandom, TimeLimit, as_f32, py_pow2, py_pow2_f32};
-use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome};
+use crate::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 use std::f64::consts::PI;
 
 /// Gymnasium's `Pendulum-v1` (g = 10): θ ~ U(−π, π), θ̇ ~ U(−1, 1); torque clipped to ±2 and
@@ -57,7 +57,8 @@ impl GymPendulum {
             actions: vec![-2.0, 0.0, 2.0],
             action_space: ActionSpace::Continuous { lo: -MAX_TORQUE, hi: MAX_TORQUE },
             max_reward: 0.0,
-            expert_q: 0.0,
+            expert_q: 10.0,
+            terminal: Terminal::Never,
             time_limit: Some(200),
         };
         Self { spec, random: GymRandom::new(), limit: TimeLimit::new(200), theta: 0.0, theta_dot: 0.0 }

@@ -1,0 +1,208 @@
+//! The `friq` preset of each Gymnasium environment: universes from the observation bounds
+//! (finite bounds where Gymnasium has none), Shepard interpolation in the exact continuous
+//! mode with every dimension scaled to unit length, textbook Q-learning targets (a terminal
+//! state is worth 0), optimistic corner rules, and a stop test at the return that counts as
+//! solving the task. The README lists the episodes and rules each reaches.
+
+use super::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, UniverseParams};
+use crate::rules::Dimension;
+
+/// One dimension of a preset: its name, bounds and linguistic terms for expert files.
+struct Axis {
+    name: &'static str,
+    lo: f64,
+    hi: f64,
+    terms: &'static [(&'static str, f64)],
+}
+
+const fn axis(name: &'static str, lo: f64, hi: f64, terms: &'static [(&'static str, f64)]) -> Axis {
+    Axis { name, lo, hi, terms }
+}
+
+/// What differs between the environments' presets.
+struct Shape {
+    axes: Vec<Axis>,
+    /// Observation grid points per state dimension (evenly spaced over the bounds), or none.
+    grid: Option<Vec<usize>>,
+    alpha: f64,
+    gamma: f64,
+    max_steps: usize,
+    max_episodes: usize,
+    epsilon: f64,
+    initial_q: f64,
+    dq: (f64, f64),
+    insertion_rate: f64,
+    /// The stop test: the mean reward of the last `window` episodes above `min_reward`.
+    min_reward: f64,
+    window: usize,
+    max_q_change: f64,
+}
+
+fn evenly(lo: f64, hi: f64, n: usize) -> GridParams {
+    let step = (hi - lo) / (n - 1) as f64;
+    GridParams { points: (0..n).map(|i| if i + 1 == n { hi } else { lo + step * i as f64 }).collect(), step }
+}
+
+fn build(shape: Shape) -> FriqParams {
+    let dimensions: Vec<Dimension> = shape
+        .axes
+        .iter()
+        .map(|a| {
+            let (names, values): (Vec<&str>, Vec<f64>) = a.terms.iter().copied().unzip();
+            Dimension::new(a.name, a.lo, a.hi).with_terms(&names, &values)
+        })
+        .collect();
+    let universes = shape
+        .axes
+        .iter()
+        .map(|a| UniverseParams { lo: a.lo, hi: a.hi, sampled_step: None, scaling: vec![(a.lo, 1.0 / (a.hi - a.lo))] })
+        .collect();
+    let states = shape.axes.len() - 1;
+    let observation_grid = shape
+        .grid
+        .as_ref()
+        .map(|counts| shape.axes[..states].iter().zip(counts).map(|(a, &n)| evenly(a.lo, a.hi, n)).collect());
+    let insertion = if observation_grid.is_some() {
+        Insertion::Grid
+    } else {
+        Insertion::Distance { rates: vec![shape.insertion_rate; shape.axes.len()] }
+    };
+    FriqParams {
+        alpha: shape.alpha,
+        gamma: shape.gamma,
+        max_steps: shape.max_steps,
+        max_episodes: shape.max_episodes,
+        epsilon: shape.epsilon,
+        lambda: None,
+        universes,
+        corners: shape.axes.iter().map(|a| (a.lo, a.hi)).collect(),
+        dimensions,
+        observation_grid,
+        quantise_start: true,
+        insertion,
+        dq_upper: shape.dq.1,
+        dq_lower: shape.dq.0,
+        update: ConsequentUpdate::Eq4,
+        update_weight_threshold: 0.05,
+        reference_quirk: false,
+        convergence: ConvergenceParams {
+            min_reward: shape.min_reward,
+            max_q_change: shape.max_q_change,
+            window: Some(shape.window),
+        },
+        tuning: None,
+        merging: None,
+        initial_q: shape.initial_q,
+        zero_terminal_value: true,
+        clip_observations: true,
+    }
+}
+
+const SIDES: &[(&str, f64)] = &[("LEFT", -1.0), ("CENTRE", 0.0), ("RIGHT", 1.0)];
+const SIGNED: &[(&str, f64)] = &[("NEGATIVE", -1.0), ("ZERO", 0.0), ("POSITIVE", 1.0)];
+
+/// `gym-cart-pole`: velocities bounded at ±3 (cart) and ±3.5 rad/s (pole), beyond which a
+/// pole has fallen anyway.
+pub(super) fn cart_pole() -> FriqParams {
+    const ANGLE: f64 = 0.2095;
+    build(Shape {
+        axes: vec![
+            axis("cart_position", -2.4, 2.4, &[("LEFT", -1.2), ("CENTRE", 0.0), ("RIGHT", 1.2)]),
+            axis("cart_velocity", -3.0, 3.0, &[("LEFT", -0.5), ("STILL", 0.0), ("RIGHT", 0.5)]),
+            axis(
+                "pole_angle",
+                -ANGLE,
+                ANGLE,
+                &[("LEFT", -0.1), ("LEFT_A_LITTLE", -0.03), ("UPRIGHT", 0.0), ("RIGHT_A_LITTLE", 0.03), ("RIGHT", 0.1)],
+            ),
+            axis("pole_velocity", -3.5, 3.5, &[("FALLING_LEFT", -0.5), ("STILL", 0.0), ("FALLING_RIGHT", 0.5)]),
+            axis("push", -1.0, 1.0, &[("LEFT", -1.0), ("RIGHT", 1.0)]),
+        ],
+        grid: Some(vec![3, 3, 7, 7]),
+        alpha: 0.3,
+        gamma: 0.99,
+        max_steps: 500,
+        max_episodes: 1000,
+        epsilon: 0.0,
+        initial_q: 100.0,
+        dq: (-2.0, 2.0),
+        insertion_rate: 20.0,
+        min_reward: 475.0,
+        window: 20,
+        max_q_change: 1000.0,
+    })
+}
+
+/// `gym-mountain-car`: the reference's grid over Gymnasium's bounds.
+pub(super) fn mountain_car() -> FriqParams {
+    build(Shape {
+        axes: vec![
+            axis("position", -1.2, 0.6, &[("LEFT", -1.0), ("VALLEY", -0.5), ("RIGHT", 0.3)]),
+            axis("velocity", -0.07, 0.07, &[("LEFT", -0.02), ("STILL", 0.0), ("RIGHT", 0.02)]),
+            axis("force", -1.0, 1.0, SIDES),
+        ],
+        grid: Some(vec![10, 7]),
+        alpha: 0.3,
+        gamma: 1.0,
+        max_steps: 200,
+        max_episodes: 2000,
+        epsilon: 0.0,
+        initial_q: 0.0,
+        dq: (-0.4, 0.1),
+        insertion_rate: 40.0,
+        min_reward: -150.0,
+        window: 20,
+        max_q_change: 1000.0,
+    })
+}
+
+/// `gym-acrobot`: the six observations of Acrobot-v1 with its velocity bounds.
+pub(super) fn acrobot() -> FriqParams {
+    build(Shape {
+        axes: vec![
+            axis("cos_theta1", -1.0, 1.0, SIGNED),
+            axis("sin_theta1", -1.0, 1.0, SIGNED),
+            axis("cos_theta2", -1.0, 1.0, SIGNED),
+            axis("sin_theta2", -1.0, 1.0, SIGNED),
+            axis("velocity1", -6.0, 6.0, SIGNED),
+            axis("velocity2", -12.0, 12.0, SIGNED),
+            axis("torque", -1.0, 1.0, SIDES),
+        ],
+        grid: Some(vec![3, 3, 3, 3, 9, 9]),
+        alpha: 0.5,
+        gamma: 0.99,
+        max_steps: 500,
+        max_episodes: 1000,
+        epsilon: 0.0,
+        initial_q: 0.0,
+        dq: (-0.3, 0.1),
+        insertion_rate: 20.0,
+        min_reward: -100.0,
+        window: 20,
+        max_q_change: 1000.0,
+    })
+}
+
+/// `gym-pendulum`: torque −2, 0, 2.
+pub(super) fn pendulum() -> FriqParams {
+    build(Shape {
+        axes: vec![
+            axis("cos_theta", -1.0, 1.0, &[("DOWN", -1.0), ("LEVEL", 0.0), ("UP", 1.0)]),
+            axis("sin_theta", -1.0, 1.0, SIGNED),
+            axis("velocity", -8.0, 8.0, SIGNED),
+            axis("torque", -2.0, 2.0, &[("LEFT", -2.0), ("NONE", 0.0), ("RIGHT", 2.0)]),
+        ],
+        grid: Some(vec![13, 13, 13]),
+        alpha: 0.3,
+        gamma: 0.98,
+        max_steps: 200,
+        max_episodes: 1000,
+        epsilon: 0.0,
+        initial_q: 0.0,
+        dq: (-4.0, 1.0),
+        insertion_rate: 20.0,
+        min_reward: -250.0,
+        window: 20,
+        max_q_change: 1000.0,
+    })
+}
