@@ -132,7 +132,7 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
                 None => None,
                 Some(path) => {
                     let environment = env::by_name(&sweep.env)?;
-                    let params = preset(&sweep.preset, environment.spec())?;
+                    let params = preset(sweep.preset_name(), environment.spec())?;
                     Some(load_experts(Path::new(path), &params, environment.as_ref())?)
                 }
             };

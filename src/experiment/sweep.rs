@@ -31,9 +31,9 @@ pub struct SweepSpec {
     /// Environment.
     #[serde(default = "default_env")]
     pub env: String,
-    /// Preset the grid modifies.
-    #[serde(default = "default_preset")]
-    pub preset: String,
+    /// Preset the grid modifies (default: the environment's, as `hfriq train` picks it).
+    #[serde(default)]
+    pub preset: Option<String>,
     /// Turn on the knowledge-base optimisation.
     #[serde(default)]
     pub optimize: bool,
@@ -53,9 +53,13 @@ pub struct SweepSpec {
 fn default_env() -> String {
     "mountain-car".into()
 }
-fn default_preset() -> String {
-    "friq-reference".into()
+impl SweepSpec {
+    /// The preset's name: the one given, or the environment's default.
+    pub fn preset_name(&self) -> &str {
+        self.preset.as_deref().unwrap_or_else(|| crate::learn::default_preset(&self.env))
+    }
 }
+
 fn default_seeds() -> usize {
     5
 }
@@ -69,7 +73,7 @@ fn default_seeds() -> usize {
 pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<RunSpec>, ExperimentError> {
     let environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let env_spec = environment.spec();
-    let mut base = preset(&spec.preset, env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let mut base = preset(spec.preset_name(), env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     if spec.optimize {
         base.optimize();
     }

@@ -1,0 +1,97 @@
+//! FRIQ and HFRIQ learning on the Gymnasium environments with their `friq` presets.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use hfriq::env::{self, Environment};
+use hfriq::knowledge::inject;
+use hfriq::learn::{FriqLearner, Trainer, preset};
+use hfriq::rules::{ExpertSchema, load_expert_rules};
+use std::path::Path;
+
+fn train(name: &str, expert: Option<&str>, optimize: bool, seed: u64) -> (hfriq::learn::RunSummary, Vec<f64>) {
+    let mut environment = env::by_name(name).unwrap();
+    let spec = environment.spec().clone();
+    let mut params = preset("friq", &spec).unwrap();
+    if optimize {
+        params.optimize();
+    }
+    let config = params.check(spec.observation.len(), &spec.actions).unwrap();
+    let mut base = config.corner_rule_base();
+    if let Some(file) = expert {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
+        let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &spec.actions };
+        inject(&mut base, &load_expert_rules(&path, schema).unwrap(), spec.expert_q).unwrap();
+    }
+    let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), seed);
+    let mut rewards = Vec::new();
+    while !trainer.is_done() {
+        rewards.push(trainer.run_episode(environment.as_mut()).unwrap().reward);
+    }
+    (trainer.summary(), rewards)
+}
+
+fn mean_of_last(rewards: &[f64], n: usize) -> f64 {
+    rewards[rewards.len() - n..].iter().sum::<f64>() / n as f64
+}
+
+#[test]
+fn cart_pole_learns_to_balance() {
+    let (summary, rewards) = train("gym-cart-pole", None, false, 0);
+    assert!(summary.converged, "{summary:?}");
+    assert!(summary.episodes < 1000);
+    assert!(mean_of_last(&rewards, 20) > 475.0, "the stop test is Gymnasium's solved threshold");
+    assert!(rewards[..20].iter().all(|&r| r < 100.0), "it starts out falling: {:?}", &rewards[..20]);
+}
+
+#[test]
+fn mountain_car_v0_learns_to_reach_the_goal_in_time() {
+    let (summary, rewards) = train("gym-mountain-car", None, false, 0);
+    assert!(summary.converged, "{summary:?}");
+    assert!(mean_of_last(&rewards, 20) > -150.0);
+    assert_eq!(rewards[0], -200.0, "the first episode is truncated at 200 steps");
+}
+
+#[test]
+fn pendulum_learns_to_swing_up() {
+    let (summary, rewards) = train("gym-pendulum", None, false, 0);
+    assert!(summary.converged, "{summary:?}");
+    assert!(mean_of_last(&rewards, 20) > -250.0);
+    assert!(rewards[..20].iter().sum::<f64>() / 20.0 < -700.0, "it starts out far worse");
+}
+
+#[test]
+fn hfriq_runs_with_experts_and_optimisation_on_every_gym_environment() {
+    for (name, file) in [
+        ("gym-cart-pole", "cart-pole.rules"),
+        ("gym-mountain-car", "mountain-car.rules"),
+        ("gym-acrobot", "acrobot.rules"),
+        ("gym-pendulum", "pendulum.rules"),
+    ] {
+        let mut environment = env::by_name(name).unwrap();
+        let spec = environment.spec().clone();
+        let mut params = preset("friq", &spec).unwrap();
+        params.optimize();
+        params.max_episodes = 3;
+        let config = params.check(spec.observation.len(), &spec.actions).unwrap();
+        let mut base = config.corner_rule_base();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
+        let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &spec.actions };
+        let ids = inject(&mut base, &load_expert_rules(&path, schema).unwrap(), spec.expert_q).unwrap();
+        assert!(!ids.is_empty(), "{name}");
+        let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 1);
+        for _ in 0..3 {
+            let record = trainer.run_episode(environment.as_mut()).unwrap();
+            assert!(record.reward.is_finite() && record.steps > 0, "{name}: {record:?}");
+        }
+        let base = trainer.learner().rule_base();
+        assert!(ids.iter().all(|id| base.index_of(*id).is_some() || !base.merges().is_empty()), "{name}");
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run_and_another_seed_another() {
+    let (a, ra) = train("gym-mountain-car", None, false, 7);
+    let (b, rb) = train("gym-mountain-car", None, false, 7);
+    assert_eq!((a.episodes, a.rules, &ra), (b.episodes, b.rules, &rb));
+    let (_, rc) = train("gym-mountain-car", None, false, 8);
+    assert_ne!(ra, rc, "the reset states differ");
+}
