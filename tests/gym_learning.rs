@@ -1,7 +1,7 @@
 //! FRIQ and HFRIQ learning on the Gymnasium environments with their `friq` presets.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
-use hfriq::env::{self, Environment};
+use hfriq::env;
 use hfriq::knowledge::inject;
 use hfriq::learn::{FriqLearner, Trainer, preset};
 use hfriq::rules::{ExpertSchema, load_expert_rules};
