@@ -112,6 +112,7 @@ impl FriqLearner {
             }
             if let Some(tuning) = self.config.params.tuning.clone() {
                 let point = self.point.clone();
+                self.q.keep_weights();
                 let moved = tune(&mut self.q, &point, td, &tuning)?;
                 if tuning.consequents == TunedConsequents::Update {
                     // The weights of (s, a) from before the move: indices are unchanged until the merge.
@@ -178,18 +179,12 @@ impl FriqLearner {
     /// Spread `dq` over the rules near `(s, a)` with the weights of the last evaluation there.
     fn update_consequents(&mut self, q_sa: f64, dq: f64) {
         let p = &self.config.params;
-        let limit = if p.reference_quirk { self.update_limit.min(self.q.base().len()) } else { self.q.base().len() };
-        let threshold = p.update_weight_threshold;
-        let update = p.update;
-        for i in 0..limit {
-            let w = self.q.weights()[i];
-            if w > threshold {
-                let q = match update {
-                    ConsequentUpdate::Reference => q_sa + dq * w,
-                    ConsequentUpdate::Eq4 => self.q.base().q(i) + dq * w,
-                };
-                self.q.set_q(i, q);
+        let limit = if p.reference_quirk { self.update_limit } else { usize::MAX };
+        match p.update {
+            ConsequentUpdate::Reference => {
+                self.q.update_weighted(limit, p.update_weight_threshold, |_, w| q_sa + dq * w)
             }
+            ConsequentUpdate::Eq4 => self.q.update_weighted(limit, p.update_weight_threshold, |q, w| q + dq * w),
         }
     }
 }

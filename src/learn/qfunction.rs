@@ -1,6 +1,6 @@
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// The Q-function: a rule base, its FIVE interpolator and the rules' coordinates in the vague
 /// environment, kept in step, plus scratch buffers so queries do not allocate.
@@ -28,12 +28,24 @@ pub struct QFunction {
     /// Bumped whenever a rule appears, goes or moves (not when a consequent changes), so
     /// cached weights know when they are stale.
     version: u64,
-    states: HashMap<Vec<u64>, BestActionCache>,
+    states: FxHashMap<Vec<u64>, BestActionCache>,
     key: Vec<u64>,
     /// The state of the last best-action query (its key in `states`).
     last: Vec<u64>,
-    /// Keep every state's entry (for quantised observations), or only the last.
+    /// Keep every state's entry (for quantised observations), or only the last two.
     cache_states: bool,
+    /// Where the weights of the last [`QFunction::value_and_weights`] are.
+    weights_at: WeightsAt,
+    /// The state key of `WeightsAt::Cached`.
+    weights_key: Vec<u64>,
+}
+
+/// Where the normalised weights of the last evaluation are: in a cache entry (raw weights and
+/// their sum, or the rules at the point), or written out in `weights`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum WeightsAt {
+    Cached { action: usize },
+    Own,
 }
 
 /// Distances and raw weights from one state, one buffer per action. They depend on the rules'
@@ -44,13 +56,44 @@ struct BestActionCache {
     version: Option<u64>,
     actions: Vec<f64>,
     d2: Vec<Vec<f64>>,
+    /// Raw weights (left empty where rules coincide with the point).
     raw: Vec<Vec<f64>>,
-    exact: Vec<bool>,
+    /// The sum of `raw`, in index order (as the uncached conclusion adds them).
+    sum: Vec<f64>,
+    /// Indices of the rules at distance zero.
+    exact: Vec<Vec<usize>>,
 }
 
-/// States whose distances are cached at most (quantised observations repeat; continuous ones
-/// do not).
-const MAX_CACHED_STATES: usize = 4096;
+impl BestActionCache {
+    /// `Q` of action `j` from the cached weights: bit for bit what [`Five::conclude`] gives.
+    fn conclude(&self, j: usize, five: &Five, q: &[f64]) -> Result<f64, FriError> {
+        let exact = &self.exact[j];
+        if !exact.is_empty() {
+            let sum = exact.iter().fold(0.0, |s, &i| s + q[i]);
+            return Ok(sum / exact.len() as f64);
+        }
+        if let Some(value) = self.plain(j, q) {
+            return Ok(value);
+        }
+        Ok(five.conclude(&self.d2[j], q)?.value)
+    }
+
+    /// The conclusion of action `j` with the plain weights, when their sums are finite.
+    fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
+        let sw = self.sum[j];
+        let swq = self.raw[j].iter().zip(q).fold(0.0, |s, (&w, &qi)| s + w * qi);
+        (sw.is_finite() && sw > 0.0 && swq.is_finite()).then(|| swq / sw)
+    }
+
+    fn bytes(&self) -> usize {
+        8 * (self.d2.iter().chain(&self.raw).map(Vec::len).sum::<usize>()
+            + self.exact.iter().map(Vec::len).sum::<usize>())
+    }
+}
+
+/// Memory the cached distances may take: quantised observations repeat and are worth keeping,
+/// but a large rule base over many grid cells would fill the machine.
+const CACHE_BUDGET_BYTES: usize = 64 << 20;
 
 impl QFunction {
     /// # Errors
@@ -69,10 +112,12 @@ impl QFunction {
             weights: Vec::new(),
             scratch: Vec::new(),
             version: 0,
-            states: HashMap::new(),
+            states: FxHashMap::default(),
             key: Vec::new(),
             last: Vec::new(),
             cache_states: false,
+            weights_at: WeightsAt::Own,
+            weights_key: Vec::new(),
         })
     }
 
@@ -115,35 +160,101 @@ impl QFunction {
         Ok(self.five.conclude_weighted(&self.d2, &self.scratch, self.base.consequents())?.value)
     }
 
-    /// `Q(point)`, leaving the normalised weights in [`QFunction::weights`].
+    /// `Q(point)`, remembering its normalised weights for [`QFunction::update_weighted`]. When
+    /// the state part of `point` was queried by [`QFunction::best_action`] and no rule has moved
+    /// since, its cached weights serve (the learner's update evaluates the state of the
+    /// previous step's query).
     ///
     /// # Errors
     /// As [`QFunction::value`].
     pub fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
         let n = point.len();
-        let cached = if n == self.point.len()
-            && self.last.len() + 1 == n
-            && point[..n - 1].iter().map(|x| x.to_bits()).eq(self.last.iter().copied())
-        {
-            self.states
-                .get(&self.last[..])
+        if n == self.point.len() {
+            self.weights_key.clear();
+            self.weights_key.extend(point[..n - 1].iter().map(|x| x.to_bits()));
+            let cached = self
+                .states
+                .get(&self.weights_key[..])
                 .filter(|e| e.version == Some(self.version))
-                .and_then(|e| e.actions.iter().position(|&a| a == point[n - 1]).map(|j| (e, j)))
-        } else {
-            None
-        };
+                .and_then(|e| e.actions.iter().position(|&a| a == point[n - 1]).map(|j| (e, j)));
+            if let Some((entry, j)) = cached {
+                let q = self.base.consequents();
+                // Where the plain sums overflow, the careful path below writes the weights out.
+                let value =
+                    if entry.exact[j].is_empty() { entry.plain(j, q) } else { Some(entry.conclude(j, &self.five, q)?) };
+                if let Some(value) = value {
+                    self.weights_at = WeightsAt::Cached { action: j };
+                    return Ok(value);
+                }
+            }
+        }
+        self.weights_at = WeightsAt::Own;
         let m = self.base.len();
         self.weights.resize(m, 0.0);
-        match cached {
+        self.five.scale_point(point, &mut self.point)?;
+        self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
+        self.five.raw_weights(&self.d2, &mut self.weights);
+        Ok(self.five.normalise_weighted(&self.d2, &mut self.weights, self.base.consequents())?.value)
+    }
+
+    /// Write the weights of the last [`QFunction::value_and_weights`] out, so they survive rule
+    /// moves (gradient tuning moves rules before the consequent update that uses them).
+    pub fn keep_weights(&mut self) {
+        if let WeightsAt::Cached { action } = self.weights_at {
+            let m = self.base.len();
+            self.weights.clear();
+            self.weights.resize(m, 0.0);
+            if let Some(entry) = self.states.get(&self.weights_key[..]) {
+                let exact = &entry.exact[action];
+                if exact.is_empty() {
+                    let sw = entry.sum[action];
+                    for (w, &r) in self.weights.iter_mut().zip(&entry.raw[action]) {
+                        *w = r / sw;
+                    }
+                } else {
+                    let share = 1.0 / exact.len() as f64;
+                    for &i in exact {
+                        self.weights[i] = share;
+                    }
+                }
+            }
+            self.weights_at = WeightsAt::Own;
+        }
+    }
+
+    /// Set `q_i = new_q(q_i, w_i)` for the rules `i < limit` whose normalised weight `w_i` at
+    /// the last [`QFunction::value_and_weights`] exceeds `threshold`.
+    pub fn update_weighted(&mut self, limit: usize, threshold: f64, mut new_q: impl FnMut(f64, f64) -> f64) {
+        let limit = limit.min(self.base.len());
+        let entry = match self.weights_at {
+            WeightsAt::Cached { action } => self.states.get(&self.weights_key[..]).map(|e| (e, action)),
+            WeightsAt::Own => None,
+        };
+        match entry {
+            Some((entry, j)) if !entry.exact[j].is_empty() => {
+                // The coinciding rules share the weight (eq. 7's first case); the others have none.
+                let share = 1.0 / entry.exact[j].len() as f64;
+                if share > threshold {
+                    for &i in entry.exact[j].iter().filter(|&&i| i < limit) {
+                        self.base.set_q(i, new_q(self.base.q(i), share));
+                    }
+                }
+            }
             Some((entry, j)) => {
-                self.weights.copy_from_slice(&entry.raw[j]);
-                Ok(self.five.normalise_weighted(&entry.d2[j], &mut self.weights, self.base.consequents())?.value)
+                let sw = entry.sum[j];
+                for (i, &r) in entry.raw[j][..limit].iter().enumerate() {
+                    let w = r / sw;
+                    if w > threshold {
+                        self.base.set_q(i, new_q(self.base.q(i), w));
+                    }
+                }
             }
             None => {
-                self.five.scale_point(point, &mut self.point)?;
-                self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
-                self.five.raw_weights(&self.d2, &mut self.weights);
-                Ok(self.five.normalise_weighted(&self.d2, &mut self.weights, self.base.consequents())?.value)
+                for (i, &w) in self.weights[..limit].iter().enumerate() {
+                    if w > threshold {
+                        self.base.set_q(i, new_q(self.base.q(i), w));
+                    }
+                }
             }
         }
     }
@@ -155,11 +266,6 @@ impl QFunction {
     /// As [`QFunction::value`].
     pub fn gradient(&mut self, point: &[f64]) -> Result<Gradient, FriError> {
         self.five.gradient(point, self.base.columns(), self.base.consequents())
-    }
-
-    /// The normalised weights of the last [`QFunction::value_and_weights`].
-    pub fn weights(&self) -> &[f64] {
-        &self.weights
     }
 
     /// The greedy action for `state`: its index into `actions` and its Q value; ties go to the
@@ -178,15 +284,7 @@ impl QFunction {
         let version = self.version;
         let fresh = self.states.get(&self.key[..]).is_some_and(|e| e.version == Some(version) && e.actions == actions);
         if !fresh {
-            // Quantised states repeat and keep their entries; continuous ones never do, so
-            // there one entry's buffers are reused (and the map stays bounded either way).
-            let recycled = if !self.cache_states || self.states.len() >= MAX_CACHED_STATES {
-                let old = self.states.drain().next().map(|(_, e)| e);
-                self.states.clear();
-                old
-            } else {
-                self.states.remove(&self.key[..])
-            };
+            let recycled = self.make_room();
             let entry = self.distances_at(state, actions, recycled.unwrap_or_default())?;
             self.states.insert(self.key.clone(), entry);
         }
@@ -195,16 +293,36 @@ impl QFunction {
         let q = self.base.consequents();
         let mut best: Option<(usize, f64)> = None;
         for j in 0..actions.len() {
-            let value = if entry.exact[j] {
-                Five::exact_match(&entry.d2[j], q).map_or(0.0, |c| c.value)
-            } else {
-                self.five.conclude_weighted(&entry.d2[j], &entry.raw[j], q)?.value
-            };
+            let value = entry.conclude(j, &self.five, q)?;
             if best.is_none_or(|(_, b)| value > b) {
                 best = Some((j, value));
             }
         }
         best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+    }
+
+    /// Take the entry of the state being queried out of the cache for reuse, and keep the cache
+    /// bounded: only the last queried state besides it for continuous observations (the update
+    /// that follows evaluates it), everything within [`CACHE_BUDGET_BYTES`] for quantised ones.
+    fn make_room(&mut self) -> Option<BestActionCache> {
+        if let Some(entry) = self.states.remove(&self.key[..]) {
+            return Some(entry);
+        }
+        let full = if self.cache_states {
+            let per_entry = self.states.values().next().map_or(0, BestActionCache::bytes);
+            per_entry * (self.states.len() + 1) > CACHE_BUDGET_BYTES
+        } else {
+            self.states.len() >= 2
+        };
+        if !full {
+            return None;
+        }
+        let keep = self.states.remove(&self.last[..]);
+        let recycled = self.states.drain().next().map(|(_, e)| e);
+        if let Some(entry) = keep {
+            self.states.insert(self.last.clone(), entry);
+        }
+        recycled
     }
 
     /// Squared distances and raw weights of every rule from `(state, a)` for each action: the
@@ -235,7 +353,8 @@ impl QFunction {
         entry.actions.extend_from_slice(actions);
         entry.d2.resize_with(actions.len(), Vec::new);
         entry.raw.resize_with(actions.len(), Vec::new);
-        entry.exact.resize(actions.len(), false);
+        entry.exact.resize_with(actions.len(), Vec::new);
+        entry.sum.resize(actions.len(), 0.0);
         for (j, &a) in actions.iter().enumerate() {
             let sa = dims[n - 1].scaled(a)?;
             let d2 = &mut entry.d2[j];
@@ -244,21 +363,19 @@ impl QFunction {
                 let diff = sa - c;
                 s + diff * diff
             }));
-            let exact = d2.contains(&0.0);
+            let exact = &mut entry.exact[j];
+            exact.clear();
+            if d2.contains(&0.0) {
+                // A rule at this point decides it: no weights needed.
+                exact.extend(d2.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| i));
+            }
             let raw = &mut entry.raw[j];
             raw.clear();
-            raw.resize(m, 0.0);
-            if exact {
-                // A rule at this point decides it; infinite raw weights tell the update so.
-                for (w, &d) in raw.iter_mut().zip(d2.iter()) {
-                    if d == 0.0 {
-                        *w = f64::INFINITY;
-                    }
-                }
-            } else {
+            if exact.is_empty() {
+                raw.resize(m, 0.0);
                 self.five.raw_weights(d2, raw);
             }
-            entry.exact[j] = exact;
+            entry.sum[j] = raw.iter().fold(0.0, |s, &w| s + w);
         }
         Ok(entry)
     }
