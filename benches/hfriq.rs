@@ -80,9 +80,11 @@ fn learning_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("learning_step");
     group.throughput(Throughput::Elements(1));
     let spec = MountainCar::new().spec().clone();
-    for name in ["friq-reference", "paper-normalised"] {
+    // The reference's grid run past convergence, and continuous observations with about 100
+    // rules (6 episodes) and with 263 (30 episodes).
+    for (name, episodes) in [("friq-reference", 30), ("paper-normalised", 6), ("paper-normalised", 30)] {
         let mut params = preset(name, &spec).unwrap_or_else(|_| unreachable!());
-        params.max_episodes = 30;
+        params.max_episodes = episodes;
         let (learner, _) = learned_base(&params);
         let rules = learner.rule_base().len();
         group.bench_function(format!("{name}-{rules}-rules"), |b| {

@@ -65,7 +65,37 @@ struct BestActionCache {
 }
 
 impl BestActionCache {
-    /// `Q` of action `j` from the cached weights: bit for bit what [`Five::conclude`] gives.
+    /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives: the dot
+    /// products of the actions without coinciding rules in one pass over the consequents, each
+    /// still summed in index order (independent sums, so they overlap in the pipeline).
+    fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
+        values.clear();
+        values.resize(self.actions.len(), 0.0);
+        let plain: Vec<usize> = (0..self.actions.len()).filter(|&j| self.exact[j].is_empty()).collect();
+        for chunk in plain.chunks(4) {
+            let mut dots = [0.0; 4];
+            match chunk.len() {
+                1 => dots[..1].copy_from_slice(&fused_dots::<1>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
+                2 => dots[..2].copy_from_slice(&fused_dots::<2>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
+                3 => dots[..3].copy_from_slice(&fused_dots::<3>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
+                _ => dots = fused_dots::<4>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q),
+            }
+            for (&j, &swq) in chunk.iter().zip(&dots) {
+                let sw = self.sum[j];
+                values[j] = if sw.is_finite() && sw > 0.0 && swq.is_finite() {
+                    swq / sw
+                } else {
+                    five.conclude(&self.d2[j], q)?.value
+                };
+            }
+        }
+        for (j, exact) in self.exact.iter().enumerate().filter(|(_, e)| !e.is_empty()) {
+            values[j] = exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64;
+        }
+        Ok(())
+    }
+
+    /// `Q` of action `j`, as [`BestActionCache::conclude_all`] gives it.
     fn conclude(&self, j: usize, five: &Five, q: &[f64]) -> Result<f64, FriError> {
         let exact = &self.exact[j];
         if !exact.is_empty() {
@@ -89,6 +119,34 @@ impl BestActionCache {
         8 * (self.d2.iter().chain(&self.raw).map(Vec::len).sum::<usize>()
             + self.exact.iter().map(Vec::len).sum::<usize>())
     }
+}
+
+/// `sum_i rows[t][i] * q[i]` for each row, each summed in index order.
+#[inline]
+fn fused_dots<const K: usize>(rows: [&[f64]; K], q: &[f64]) -> [f64; K] {
+    let mut acc = [0.0; K];
+    let m = q.len();
+    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
+    for (i, &qi) in q.iter().enumerate() {
+        for t in 0..K {
+            acc[t] += rows[t][i] * qi;
+        }
+    }
+    acc
+}
+
+/// `sum_i rows[t][i]` for each row, each summed in index order.
+#[inline]
+fn fused_sums<const K: usize>(rows: [&[f64]; K]) -> [f64; K] {
+    let mut acc = [0.0; K];
+    let m = rows.iter().map(|r| r.len()).min().unwrap_or(0);
+    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
+    for i in 0..m {
+        for t in 0..K {
+            acc[t] += rows[t][i];
+        }
+    }
+    acc
 }
 
 /// Memory the cached distances may take: quantised observations repeat and are worth keeping,
@@ -290,10 +348,9 @@ impl QFunction {
         }
         self.last.clone_from(&self.key);
         let entry = &self.states[&self.key[..]];
-        let q = self.base.consequents();
+        entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
         let mut best: Option<(usize, f64)> = None;
-        for j in 0..actions.len() {
-            let value = entry.conclude(j, &self.five, q)?;
+        for (j, &value) in self.scratch.iter().enumerate() {
             if best.is_none_or(|(_, b)| value > b) {
                 best = Some((j, value));
             }
@@ -375,7 +432,25 @@ impl QFunction {
                 raw.resize(m, 0.0);
                 self.five.raw_weights(d2, raw);
             }
-            entry.sum[j] = raw.iter().fold(0.0, |s, &w| s + w);
+        }
+        // The weight sums of the actions without coinciding rules in one pass (each in index
+        // order); the others need none.
+        let plain: Vec<usize> = (0..actions.len()).filter(|&j| entry.exact[j].is_empty()).collect();
+        for chunk in plain.chunks(4) {
+            let raw = &entry.raw;
+            let mut sums = [0.0; 4];
+            match chunk.len() {
+                1 => sums[..1].copy_from_slice(&fused_sums::<1>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
+                2 => sums[..2].copy_from_slice(&fused_sums::<2>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
+                3 => sums[..3].copy_from_slice(&fused_sums::<3>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
+                _ => sums = fused_sums::<4>(std::array::from_fn(|t| &raw[chunk[t]][..])),
+            }
+            for (&j, &sum) in chunk.iter().zip(&sums) {
+                entry.sum[j] = sum;
+            }
+        }
+        for j in (0..actions.len()).filter(|&j| !entry.exact[j].is_empty()) {
+            entry.sum[j] = 0.0;
         }
         Ok(entry)
     }
