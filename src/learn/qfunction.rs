@@ -141,6 +141,7 @@ fn fused_sums<const K: usize>(rows: [&[f64]; K]) -> [f64; K] {
     let mut acc = [0.0; K];
     let m = rows.iter().map(|r| r.len()).min().unwrap_or(0);
     let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
+    #[allow(clippy::needless_range_loop)] // one index into K rows: the sums interleave
     for i in 0..m {
         for t in 0..K {
             acc[t] += rows[t][i];
