@@ -16,6 +16,9 @@ pub enum FriError {
     /// A value that must be finite was NaN or infinite.
     #[error("dimension {dimension}: value {value} is not finite")]
     NotFinite { dimension: usize, value: f64 },
+    /// A derivative of the conclusion with respect to a rule was NaN or infinite.
+    #[error("the gradient with respect to rule #{index} (0-based) is {value}")]
+    NotFiniteGradient { index: usize, value: f64 },
     /// Interpolation over an empty rule base has no conclusion.
     #[error("the rule base is empty: no conclusion can be drawn")]
     EmptyRuleBase,

@@ -39,6 +39,14 @@ const MAX_HALVINGS: u32 = 8;
 /// ```
 pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) -> Result<Vec<usize>, FriError> {
     let gradient = q.gradient(point)?;
+    let not_finite = gradient
+        .d_consequent
+        .iter()
+        .enumerate()
+        .chain(gradient.d_antecedent.iter().flat_map(|column| column.iter().enumerate()));
+    if let Some((index, &value)) = not_finite.into_iter().find(|(_, v)| !v.is_finite()) {
+        return Err(FriError::NotFiniteGradient { index, value });
+    }
     let lengths: Vec<f64> = q.base().dimensions().iter().map(|d| d.length()).collect();
     let target = q.value(point)? + td;
     let mut steps: Vec<RuleStep> = Vec::new();

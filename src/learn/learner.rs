@@ -102,6 +102,13 @@ impl FriqLearner {
         let q_sa = self.q.value_and_weights(&self.point)?;
         let td = reward + p.gamma * q_next - q_sa;
         let dq = p.alpha * td;
+        if !dq.is_finite() {
+            return Err(LearnError::NotFinite {
+                episode: self.episode,
+                step: self.step,
+                what: format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})"),
+            });
+        }
         let large = dq > p.dq_upper || dq < p.dq_lower;
         if large {
             if p.reference_quirk {
@@ -113,16 +120,23 @@ impl FriqLearner {
             if let Some(tuning) = self.config.params.tuning.clone() {
                 let point = self.point.clone();
                 self.q.keep_weights();
-                let moved = tune(&mut self.q, &point, td, &tuning)?;
+                let moved = tune(&mut self.q, &point, td, &tuning).map_err(|e| match e {
+                    FriError::NotFiniteGradient { index, value } => LearnError::NotFinite {
+                        episode: self.episode,
+                        step: self.step,
+                        what: format!("the gradient with respect to rule {} is {value}", self.q.base().id(index)),
+                    },
+                    other => other.into(),
+                })?;
                 if tuning.consequents == TunedConsequents::Update {
                     // The weights of (s, a) from before the move: indices are unchanged until the merge.
-                    self.update_consequents(q_sa, dq);
+                    self.update_consequents(q_sa, dq)?;
                 }
                 self.merge(&moved)?;
                 return Ok(StepReport { dq, inserted: None });
             }
         }
-        self.update_consequents(q_sa, dq);
+        self.update_consequents(q_sa, dq)?;
         Ok(StepReport { dq, inserted: None })
     }
 
@@ -177,14 +191,21 @@ impl FriqLearner {
     }
 
     /// Spread `dq` over the rules near `(s, a)` with the weights of the last evaluation there.
-    fn update_consequents(&mut self, q_sa: f64, dq: f64) {
+    ///
+    /// # Errors
+    /// [`LearnError::NotFinite`] naming the rule whose consequent would overflow.
+    fn update_consequents(&mut self, q_sa: f64, dq: f64) -> Result<(), LearnError> {
         let p = &self.config.params;
         let limit = if p.reference_quirk { self.update_limit } else { usize::MAX };
-        match p.update {
-            ConsequentUpdate::Reference => {
-                self.q.update_weighted(limit, p.update_weight_threshold, |_, w| q_sa + dq * w)
-            }
-            ConsequentUpdate::Eq4 => self.q.update_weighted(limit, p.update_weight_threshold, |q, w| q + dq * w),
-        }
+        let threshold = p.update_weight_threshold;
+        let result = match p.update {
+            ConsequentUpdate::Reference => self.q.update_weighted(limit, threshold, |_, w| q_sa + dq * w),
+            ConsequentUpdate::Eq4 => self.q.update_weighted(limit, threshold, |q, w| q + dq * w),
+        };
+        result.map_err(|(index, value)| LearnError::NotFinite {
+            episode: self.episode,
+            step: self.step,
+            what: format!("the consequent of rule {} would become {value}", self.q.base().id(index)),
+        })
     }
 }

@@ -283,7 +283,32 @@ impl QFunction {
 
     /// Set `q_i = new_q(q_i, w_i)` for the rules `i < limit` whose normalised weight `w_i` at
     /// the last [`QFunction::value_and_weights`] exceeds `threshold`.
-    pub fn update_weighted(&mut self, limit: usize, threshold: f64, mut new_q: impl FnMut(f64, f64) -> f64) {
+    ///
+    /// # Errors
+    /// The index of the first rule whose new consequent would not be finite, and that value;
+    /// such a consequent keeps its old value (the caller stops the run).
+    pub fn update_weighted(
+        &mut self,
+        limit: usize,
+        threshold: f64,
+        new_q: impl Fn(f64, f64) -> f64,
+    ) -> Result<(), (usize, f64)> {
+        let mut bad = None;
+        self.visit_weights(limit, threshold, |i, q, w| {
+            let v = new_q(q, w);
+            if v.is_finite() {
+                v
+            } else {
+                bad = bad.or(Some((i, v)));
+                q
+            }
+        });
+        bad.map_or(Ok(()), Err)
+    }
+
+    /// Call `f(i, q_i, w_i)` for the rules `i < limit` with weight above `threshold` and set
+    /// `q_i` to what it returns.
+    fn visit_weights(&mut self, limit: usize, threshold: f64, mut new_q: impl FnMut(usize, f64, f64) -> f64) {
         let limit = limit.min(self.base.len());
         let entry = match self.weights_at {
             WeightsAt::Cached { action } => self.states.get(&self.weights_key[..]).map(|e| (e, action)),
@@ -295,7 +320,7 @@ impl QFunction {
                 let share = 1.0 / entry.exact[j].len() as f64;
                 if share > threshold {
                     for &i in entry.exact[j].iter().filter(|&&i| i < limit) {
-                        self.base.set_q(i, new_q(self.base.q(i), share));
+                        self.base.set_q(i, new_q(i, self.base.q(i), share));
                     }
                 }
             }
@@ -304,14 +329,14 @@ impl QFunction {
                 for (i, &r) in entry.raw[j][..limit].iter().enumerate() {
                     let w = r / sw;
                     if w > threshold {
-                        self.base.set_q(i, new_q(self.base.q(i), w));
+                        self.base.set_q(i, new_q(i, self.base.q(i), w));
                     }
                 }
             }
             None => {
                 for (i, &w) in self.weights[..limit].iter().enumerate() {
                     if w > threshold {
-                        self.base.set_q(i, new_q(self.base.q(i), w));
+                        self.base.set_q(i, new_q(i, self.base.q(i), w));
                     }
                 }
             }
@@ -515,5 +540,51 @@ impl QFunction {
         }
         self.version += 1;
         self.base.remove(index)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::fri::{ScalingFunction, VagueDimension, VagueMode};
+    use crate::rules::Dimension;
+
+    fn q_function(rules: &[([f64; 2], f64)]) -> QFunction {
+        let unit = ScalingFunction::constant(1.0).unwrap();
+        let dim = |k| VagueDimension::new(k, 0.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
+        let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
+        let mut base = RuleBase::new(vec![Dimension::new("x", 0.0, 1.0), Dimension::new("a", 0.0, 1.0)]).unwrap();
+        for (point, q) in rules {
+            base.push(RuleKind::Learned, point, *q, None).unwrap();
+        }
+        QFunction::new(base, five).unwrap()
+    }
+
+    #[test]
+    fn cached_and_fresh_weights_give_the_same_update() {
+        let rules = [([0.0, 0.0], 1.0), ([1.0, 0.0], -2.0), ([0.3, 1.0], 5.0), ([0.9, 1.0], 0.5)];
+        let (mut cached, mut fresh) = (q_function(&rules), q_function(&rules));
+        let actions = [0.0, 1.0];
+        cached.best_action(&[0.4], &actions).unwrap();
+        let a = cached.value_and_weights(&[0.4, 1.0]).unwrap();
+        let b = fresh.value_and_weights(&[0.4, 1.0]).unwrap();
+        assert_eq!(a.to_bits(), b.to_bits());
+        cached.update_weighted(usize::MAX, 0.0, |q, w| q + 3.0 * w).unwrap();
+        fresh.update_weighted(usize::MAX, 0.0, |q, w| q + 3.0 * w).unwrap();
+        let bits = |q: &QFunction| q.base().consequents().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&cached), bits(&fresh));
+        assert_ne!(cached.base().q(2), 5.0, "the near rule moved");
+    }
+
+    #[test]
+    fn an_update_that_would_overflow_names_the_rule_and_keeps_it() {
+        let mut q = q_function(&[([0.0, 0.0], 1.7e308), ([1.0, 0.0], 0.0)]);
+        q.value_and_weights(&[0.2, 0.0]).unwrap();
+        let err = q.update_weighted(usize::MAX, 0.0, |q, w| q + 1e308 * w).unwrap_err();
+        assert_eq!(err.0, 0);
+        assert!(err.1.is_infinite());
+        assert_eq!(q.base().q(0), 1.7e308, "the overflowing consequent is not written");
+        assert!(q.base().consequents().iter().all(|x| x.is_finite()));
     }
 }
