@@ -28,7 +28,7 @@ fn check_rule_base(bytes: &[u8]) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig::with_cases(1000))]
 
     #[test]
     fn arbitrary_bytes_never_panic_the_rule_base_reader(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {

@@ -37,7 +37,7 @@ impl Setup {
                 serde_json::from_str(&text).map_err(|e| {
                     let message = e.to_string();
                     let message = message.split(" at line ").next().unwrap_or_default();
-                    CliError::Input(format!("{}:{}:{}: {message}", path.display(), e.line(), e.column()))
+                    CliError::Input(format!("{}:{}:{}: {message}", path.display(), e.line().max(1), e.column().max(1)))
                 })?
             }
         };

@@ -64,8 +64,8 @@ impl Checkpoint {
         let text = std::fs::read_to_string(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
         let header: serde_json::Value = serde_json::from_str(&text).map_err(|e| RuleError::Syntax {
             path: path.into(),
-            line: e.line(),
-            column: e.column(),
+            line: e.line().max(1),
+            column: e.column().max(1),
             message: "not a JSON checkpoint".into(),
         })?;
         let content =

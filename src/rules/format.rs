@@ -121,10 +121,11 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
             None => return Err(content("version", "missing or not a whole number".into())),
         }
     }
+    // serde_json counts a column of 0 at the start of a line; files count from 1.
     let file: RuleBaseFile = serde_json::from_str(text).map_err(|e| RuleError::Syntax {
         path: path.to_path_buf(),
-        line: e.line(),
-        column: e.column(),
+        line: e.line().max(1),
+        column: e.column().max(1),
         message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
     })?;
     let mut base = RuleBase::from_rules(file.dimensions, file.rules, file.next_id).map_err(|e| match e {
