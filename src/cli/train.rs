@@ -3,7 +3,7 @@ use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use crate::env;
 use crate::knowledge::inject;
-use crate::learn::{Checkpoint, FriqLearner, JsonlObserver, Observer, Trainer};
+use crate::learn::{Checkpoint, Flow, FriqLearner, JsonlObserver, Observer, Trainer};
 use crate::rules::save_rule_base;
 use clap::Args;
 use std::path::PathBuf;
@@ -92,32 +92,29 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         if let Some(j) = jsonl.as_mut() {
             observers.push(j);
         }
-        while !trainer.is_done() {
-            if interrupted.load(Ordering::SeqCst) {
-                if let Some(dir) = &out {
-                    Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
-                }
-                return Err(CliError::Interrupted(format!(
-                    "interrupted after episode {}{}",
-                    trainer.episodes(),
-                    out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()))
-                )));
-            }
-            let record = trainer.run_episode(environment.as_mut())?;
-            for o in observers.iter_mut() {
-                o.on_episode(&record);
-            }
-            episodes.push(record);
-            if let (Some(dir), Some(every)) = (&out, args.checkpoint_every)
+        let checkpoint_path = out.as_ref().map(|dir| dir.join(CHECKPOINT_FILE));
+        let outcome = trainer.run_until(environment.as_mut(), &mut observers, |trainer, record| {
+            episodes.push(record.clone());
+            if let (Some(path), Some(every)) = (&checkpoint_path, args.checkpoint_every)
                 && (trainer.episodes() as u64).is_multiple_of(every)
             {
-                Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
+                Checkpoint::of(trainer, &spec.name, &episodes).save(path)?;
             }
-        }
-        let summary = trainer.summary();
-        for o in observers.iter_mut() {
-            o.on_end(&summary);
-        }
+            if !trainer.is_done() && interrupted.load(Ordering::SeqCst) {
+                if let Some(path) = &checkpoint_path {
+                    Checkpoint::of(trainer, &spec.name, &episodes).save(path)?;
+                }
+                return Ok::<_, CliError>(Flow::Stop);
+            }
+            Ok(Flow::Continue)
+        })?;
+        let Some(summary) = outcome else {
+            return Err(CliError::Interrupted(format!(
+                "interrupted after episode {}{}",
+                trainer.episodes(),
+                out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()))
+            )));
+        };
         summary
     };
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {

@@ -31,4 +31,4 @@ pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use presets::{PRESETS, default_preset, preset};
 pub use qfunction::QFunction;
-pub use trainer::{Trainer, TrainerState};
+pub use trainer::{Flow, Trainer, TrainerState};

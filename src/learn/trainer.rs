@@ -125,18 +125,51 @@ impl Trainer {
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
     ) -> Result<RunSummary, LearnError> {
-        let max_episodes = self.learner.config().params().max_episodes;
-        while !self.converged && self.episode < max_episodes {
+        let outcome = self.run_until(env, observers, |_, _| Ok::<_, LearnError>(Flow::Continue))?;
+        Ok(outcome.unwrap_or_else(|| self.summary()))
+    }
+
+    /// The training loop, written once: run episodes until the stop test passes or
+    /// `max_episodes` have run, telling `observers` of each, and after each call
+    /// `after_episode` with the trainer as it stands (to checkpoint it, or to stop early).
+    /// Returns the summary, or `None` when `after_episode` stopped the run (the observers then
+    /// hear no end).
+    ///
+    /// # Errors
+    /// What `after_episode` returns, and the learning errors of [`Trainer::run`].
+    ///
+    /// # Examples
+    /// ```
+    /// use hfriq::env::{Environment, MountainCar};
+    /// use hfriq::learn::{preset, Flow, FriqLearner, LearnError, Trainer};
+    /// let mut env = MountainCar::new();
+    /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+    /// let base = config.corner_rule_base();
+    /// let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 0);
+    /// let stop_at_3 = |t: &Trainer, _: &_| Ok::<_, LearnError>(if t.episodes() == 3 { Flow::Stop } else { Flow::Continue });
+    /// assert!(trainer.run_until(&mut env, &mut [], stop_at_3).unwrap().is_none());
+    /// assert_eq!(trainer.episodes(), 3);
+    /// ```
+    pub fn run_until<E: From<LearnError>>(
+        &mut self,
+        env: &mut dyn Environment,
+        observers: &mut [&mut dyn Observer],
+        mut after_episode: impl FnMut(&Trainer, &EpisodeRecord) -> Result<Flow, E>,
+    ) -> Result<Option<RunSummary>, E> {
+        while !self.is_done() {
             let record = self.run_episode(env)?;
             for o in observers.iter_mut() {
                 o.on_episode(&record);
+            }
+            if after_episode(self, &record)? == Flow::Stop {
+                return Ok(None);
             }
         }
         let summary = self.summary();
         for o in observers.iter_mut() {
             o.on_end(&summary);
         }
-        Ok(summary)
+        Ok(Some(summary))
     }
 
     /// The summary of the episodes run so far.
@@ -196,6 +229,15 @@ impl Trainer {
         self.previous = Some(record.clone());
         Ok(record)
     }
+}
+
+/// What the hook of [`Trainer::run_until`] tells the loop after an episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on.
+    Continue,
+    /// Stop here, before the next episode.
+    Stop,
 }
 
 /// A trainer's state between episodes, as a checkpoint stores it.
