@@ -3,7 +3,7 @@
 
 use hfriq::env;
 use hfriq::knowledge::inject;
-use hfriq::learn::{FriqLearner, Trainer, preset};
+use hfriq::learn::{Checkpoint, FriqLearner, Trainer, preset};
 use hfriq::rules::{ExpertSchema, load_expert_rules};
 use std::path::Path;
 
@@ -94,4 +94,37 @@ fn the_same_seed_gives_the_same_run_and_another_seed_another() {
     assert_eq!((a.episodes, a.rules, &ra), (b.episodes, b.rules, &rb));
     let (_, rc) = train("gym-mountain-car", None, false, 8);
     assert_ne!(ra, rc, "the reset states differ");
+}
+
+/// A checkpoint keeps the windowed stop test's rewards and the environment's own random
+/// stream: a run resumed from one in a new environment (as a new process would) ends as the
+/// whole run does.
+#[test]
+fn a_resumed_gym_run_ends_as_the_whole_run() {
+    let spec = env::by_name("gym-cart-pole").unwrap().spec().clone();
+    let config = || preset("friq", &spec).unwrap().check(spec.observation.len(), &spec.actions).unwrap();
+    let whole = {
+        let mut environment = env::by_name("gym-cart-pole").unwrap();
+        let mut trainer = Trainer::new(FriqLearner::new(config(), config().corner_rule_base()).unwrap(), 3);
+        trainer.run(environment.as_mut(), &mut []).unwrap()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("checkpoint.json");
+    {
+        let mut environment = env::by_name("gym-cart-pole").unwrap();
+        let mut first = Trainer::new(FriqLearner::new(config(), config().corner_rule_base()).unwrap(), 3);
+        let mut episodes = Vec::new();
+        for _ in 0..150 {
+            episodes.push(first.run_episode(environment.as_mut()).unwrap());
+        }
+        Checkpoint::of(&first, environment.as_ref(), &episodes).save(&path).unwrap();
+    }
+    let checkpoint = Checkpoint::read(&path).unwrap();
+    assert_eq!(checkpoint.trainer.recent_rewards.len(), 20);
+    let mut environment = env::by_name(&checkpoint.env).unwrap();
+    environment.set_random_state(checkpoint.env_random.clone().expect("a gym environment keeps its stream"));
+    let mut resumed = checkpoint.trainer(&path, spec.observation.len(), &spec.actions).unwrap();
+    let rest = resumed.run(environment.as_mut(), &mut []).unwrap();
+    assert_eq!((rest.episodes, rest.rules, rest.converged), (whole.episodes, whole.rules, whole.converged));
+    assert_eq!(rest.total_steps, whole.total_steps);
 }

@@ -63,7 +63,10 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         Some(dir) => {
             let path = dir.join(CHECKPOINT_FILE);
             let checkpoint = Checkpoint::read(&path)?;
-            let environment = env::by_name(&checkpoint.env)?;
+            let mut environment = env::by_name(&checkpoint.env)?;
+            if let Some(random) = &checkpoint.env_random {
+                environment.set_random_state(random.clone());
+            }
             let spec = environment.spec();
             let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
             (environment, trainer, checkpoint.episodes, Some(dir.clone()))
@@ -93,16 +96,16 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             observers.push(j);
         }
         let checkpoint_path = out.as_ref().map(|dir| dir.join(CHECKPOINT_FILE));
-        let outcome = trainer.run_until(environment.as_mut(), &mut observers, |trainer, record| {
+        let outcome = trainer.run_until(environment.as_mut(), &mut observers, |trainer, environment, record| {
             episodes.push(record.clone());
             if let (Some(path), Some(every)) = (&checkpoint_path, args.checkpoint_every)
                 && (trainer.episodes() as u64).is_multiple_of(every)
             {
-                Checkpoint::of(trainer, &spec.name, &episodes).save(path)?;
+                Checkpoint::of(trainer, environment, &episodes).save(path)?;
             }
             if !trainer.is_done() && interrupted.load(Ordering::SeqCst) {
                 if let Some(path) = &checkpoint_path {
-                    Checkpoint::of(trainer, &spec.name, &episodes).save(path)?;
+                    Checkpoint::of(trainer, environment, &episodes).save(path)?;
                 }
                 return Ok::<_, CliError>(Flow::Stop);
             }
@@ -133,7 +136,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         let path = dir.join("episodes.jsonl");
         write_file(&path, &bytes)?;
         save_rule_base(trainer.learner().rule_base(), &dir.join("rules.json"))?;
-        Checkpoint::of(&trainer, &spec.name, &episodes).save(&dir.join(CHECKPOINT_FILE))?;
+        Checkpoint::of(&trainer, environment.as_ref(), &episodes).save(&dir.join(CHECKPOINT_FILE))?;
     }
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;

@@ -122,6 +122,13 @@ pub trait Environment: Send {
     fn step_continuous(&mut self, _value: f64, _observation: &mut [f64]) -> Option<StepOutcome> {
         None
     }
+    /// The environment's own random stream, where it has one (a checkpoint keeps it so a
+    /// resumed run draws the same start states).
+    fn random_state(&self) -> Option<rand_pcg::Pcg64> {
+        None
+    }
+    /// Continue from a stream [`Environment::random_state`] returned.
+    fn set_random_state(&mut self, _state: rand_pcg::Pcg64) {}
 }
 
 /// Errors of the environment room.

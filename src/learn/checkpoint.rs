@@ -2,6 +2,7 @@
 //! a run continues to the same end as if it had never stopped.
 
 use super::{EpisodeRecord, FriqLearner, FriqParams, LearnError, Trainer, TrainerState};
+use crate::env::Environment;
 use crate::rules::{RuleBase, RuleError, parse_rule_base, rule_base_to_json};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -19,9 +20,12 @@ pub struct Checkpoint {
     pub format: String,
     /// [`CHECKPOINT_VERSION`].
     pub version: u32,
-    /// Environment name (environments are reset at every episode, so none of their state is
-    /// kept; an environment with a random stream of its own would need it here).
+    /// Environment name (environments are reset at every episode, so of their state only
+    /// their own random stream is kept, in `env_random`).
     pub env: String,
+    /// The environment's random stream, where it has one (the Gymnasium environments).
+    #[serde(default)]
+    pub env_random: Option<rand_pcg::Pcg64>,
     /// The learner's parameters.
     pub params: FriqParams,
     /// The trainer's state.
@@ -33,12 +37,13 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
-    /// The checkpoint of `trainer` after `episodes`.
-    pub fn of(trainer: &Trainer, env: &str, episodes: &[EpisodeRecord]) -> Self {
+    /// The checkpoint of `trainer` on `env` after `episodes`.
+    pub fn of(trainer: &Trainer, env: &dyn Environment, episodes: &[EpisodeRecord]) -> Self {
         Self {
             format: CHECKPOINT_FORMAT.into(),
             version: CHECKPOINT_VERSION,
-            env: env.into(),
+            env: env.spec().name.clone(),
+            env_random: env.random_state(),
             params: trainer.learner().config().params().clone(),
             trainer: trainer.state(),
             rule_base: rule_base_to_json(trainer.learner().rule_base()),

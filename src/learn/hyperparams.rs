@@ -67,7 +67,8 @@ pub struct ConvergenceParams {
     pub min_reward: f64,
     /// The largest consequent change since the previous episode must stay below this.
     pub max_q_change: f64,
-    /// Episodes whose mean reward is tested, instead of the reference's test.
+    /// Episodes whose mean reward is tested, instead of the reference's test (`max_q_change`
+    /// then plays no part).
     #[serde(default)]
     pub window: Option<usize>,
 }

@@ -125,13 +125,14 @@ impl Trainer {
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
     ) -> Result<RunSummary, LearnError> {
-        let outcome = self.run_until(env, observers, |_, _| Ok::<_, LearnError>(Flow::Continue))?;
+        let outcome = self.run_until(env, observers, |_, _, _| Ok::<_, LearnError>(Flow::Continue))?;
         Ok(outcome.unwrap_or_else(|| self.summary()))
     }
 
     /// The training loop, written once: run episodes until the stop test passes or
     /// `max_episodes` have run, telling `observers` of each, and after each call
-    /// `after_episode` with the trainer as it stands (to checkpoint it, or to stop early).
+    /// `after_episode` with the trainer and the environment as they stand (to checkpoint them,
+    /// or to stop early).
     /// Returns the summary, or `None` when `after_episode` stopped the run (the observers then
     /// hear no end).
     ///
@@ -146,7 +147,7 @@ impl Trainer {
     /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
     /// let base = config.corner_rule_base();
     /// let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 0);
-    /// let stop_at_3 = |t: &Trainer, _: &_| Ok::<_, LearnError>(if t.episodes() == 3 { Flow::Stop } else { Flow::Continue });
+    /// let stop_at_3 = |t: &Trainer, _: &_, _: &_| Ok::<_, LearnError>(if t.episodes() == 3 { Flow::Stop } else { Flow::Continue });
     /// assert!(trainer.run_until(&mut env, &mut [], stop_at_3).unwrap().is_none());
     /// assert_eq!(trainer.episodes(), 3);
     /// ```
@@ -154,14 +155,14 @@ impl Trainer {
         &mut self,
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
-        mut after_episode: impl FnMut(&Trainer, &EpisodeRecord) -> Result<Flow, E>,
+        mut after_episode: impl FnMut(&Trainer, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
     ) -> Result<Option<RunSummary>, E> {
         while !self.is_done() {
             let record = self.run_episode(env)?;
             for o in observers.iter_mut() {
                 o.on_episode(&record);
             }
-            if after_episode(self, &record)? == Flow::Stop {
+            if after_episode(self, env, &record)? == Flow::Stop {
                 return Ok(None);
             }
         }

@@ -83,6 +83,14 @@ impl Environment for GymCartPole {
         &self.spec
     }
 
+    fn random_state(&self) -> Option<rand_pcg::Pcg64> {
+        Some(self.random.state())
+    }
+
+    fn set_random_state(&mut self, state: rand_pcg::Pcg64) {
+        self.random.set_state(state);
+    }
+
     fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]) {
         let rng = self.random.reseed(seed);
         for s in &mut self.state {

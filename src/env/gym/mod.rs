@@ -72,6 +72,14 @@ impl GymRandom {
         Self(NumpyGenerator::seeded(0))
     }
 
+    pub(crate) fn state(&self) -> rand_pcg::Pcg64 {
+        self.0.pcg().clone()
+    }
+
+    pub(crate) fn set_state(&mut self, state: rand_pcg::Pcg64) {
+        self.0 = NumpyGenerator::from_pcg(state);
+    }
+
     /// The generator for a reset with `seed`.
     pub(crate) fn reseed(&mut self, seed: Option<u64>) -> &mut NumpyGenerator {
         if let Some(seed) = seed {

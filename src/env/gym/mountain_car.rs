@@ -67,6 +67,14 @@ impl Environment for GymMountainCar {
         &self.spec
     }
 
+    fn random_state(&self) -> Option<rand_pcg::Pcg64> {
+        Some(self.random.state())
+    }
+
+    fn set_random_state(&mut self, state: rand_pcg::Pcg64) {
+        self.random.set_state(state);
+    }
+
     fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]) {
         self.position = self.random.reseed(seed).uniform(-0.6, -0.4);
         self.velocity = 0.0;

@@ -119,6 +119,16 @@ impl NumpyGenerator {
         Self { pcg: Pcg64::new(state, stream) }
     }
 
+    /// The bit generator where it stands.
+    pub fn pcg(&self) -> &Pcg64 {
+        &self.pcg
+    }
+
+    /// Continue from `pcg`.
+    pub fn from_pcg(pcg: Pcg64) -> Self {
+        Self { pcg }
+    }
+
     /// `Generator.random()`: a double in [0, 1) from the top 53 bits.
     pub fn random(&mut self) -> f64 {
         (self.pcg.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
