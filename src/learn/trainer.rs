@@ -147,8 +147,10 @@ impl Trainer {
     /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
     /// let base = config.corner_rule_base();
     /// let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 0);
-    /// let stop_at_3 = |t: &Trainer, _: &_, _: &_| Ok::<_, LearnError>(if t.episodes() == 3 { Flow::Stop } else { Flow::Continue });
-    /// assert!(trainer.run_until(&mut env, &mut [], stop_at_3).unwrap().is_none());
+    /// let outcome = trainer.run_until(&mut env, &mut [], |t, _, _| {
+    ///     Ok::<_, LearnError>(if t.episodes() == 3 { Flow::Stop } else { Flow::Continue })
+    /// });
+    /// assert!(outcome.unwrap().is_none());
     /// assert_eq!(trainer.episodes(), 3);
     /// ```
     pub fn run_until<E: From<LearnError>>(
