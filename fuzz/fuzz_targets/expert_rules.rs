@@ -4,7 +4,7 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::learn::preset;
-use hfriq::rules::{ExpertSchema, read_expert_rules, parse_expert_rules, render_expert_rules};
+use hfriq::rules::{ExpertSchema, parse_expert_rules, read_expert_rules, render_expert_rules};
 use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 
