@@ -113,10 +113,23 @@ impl Five {
             swq += w * qi;
         }
         // A rule at the observation has an infinite weight, so finite sums mean there is none.
-        if sw.is_finite() && sw > 0.0 && swq.is_finite() {
-            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+        if let Some(value) = Self::plain_value(sw, swq) {
+            return Ok(Conclusion { value, exact_matches: 0 });
         }
         Ok(self.exact_or_relative(d2, q))
+    }
+
+    /// `swq / sw` from the sums of the raw weights and of weights times consequents, when both
+    /// are finite and there is weight at all; `None` sends the caller to the careful path.
+    #[inline]
+    pub fn plain_value(sw: f64, swq: f64) -> Option<f64> {
+        (sw.is_finite() && sw > 0.0 && swq.is_finite()).then(|| swq / sw)
+    }
+
+    /// The sums of `raw` and of `raw * q`, in index order.
+    #[inline]
+    fn weighted_sums(raw: &[f64], q: &[f64]) -> (f64, f64) {
+        raw.iter().zip(q).fold((0.0, 0.0), |(sw, swq), (&w, &qi)| (sw + w, swq + w * qi))
     }
 
     /// The raw Shepard weights `1 / delta_i^lambda` of squared distances `d2`, into `out` (a
@@ -145,13 +158,9 @@ impl Five {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
-        let (mut sw, mut swq) = (0.0, 0.0);
-        for (&w, &qi) in raw.iter().zip(q) {
-            sw += w;
-            swq += w * qi;
-        }
-        if sw.is_finite() && sw > 0.0 && swq.is_finite() {
-            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+        let (sw, swq) = Self::weighted_sums(raw, q);
+        if let Some(value) = Self::plain_value(sw, swq) {
+            return Ok(Conclusion { value, exact_matches: 0 });
         }
         Ok(self.exact_or_relative(d2, q))
     }
@@ -195,16 +204,12 @@ impl Five {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
-        let (mut sw, mut swq) = (0.0, 0.0);
-        for (&w, &qi) in raw.iter().zip(q) {
-            sw += w;
-            swq += w * qi;
-        }
-        if sw.is_finite() && sw > 0.0 && swq.is_finite() {
+        let (sw, swq) = Self::weighted_sums(raw, q);
+        if let Some(value) = Self::plain_value(sw, swq) {
             for w in raw.iter_mut() {
                 *w /= sw;
             }
-            return Ok(Conclusion { value: swq / sw, exact_matches: 0 });
+            return Ok(Conclusion { value, exact_matches: 0 });
         }
         let conclusion = self.exact_or_relative(d2, q);
         self.fallback_weights(d2, conclusion, raw);

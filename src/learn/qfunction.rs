@@ -65,54 +65,44 @@ struct BestActionCache {
 }
 
 impl BestActionCache {
+    /// The actions whose point no rule coincides with (they need weights), in order.
+    fn weighted_actions(&self) -> Vec<usize> {
+        (0..self.actions.len()).filter(|&j| self.exact[j].is_empty()).collect()
+    }
+
     /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives: the dot
-    /// products of the actions without coinciding rules in one pass over the consequents, each
-    /// still summed in index order (independent sums, so they overlap in the pipeline).
+    /// products of the actions without coinciding rules in one pass over the consequents.
     fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
         values.clear();
         values.resize(self.actions.len(), 0.0);
-        let plain: Vec<usize> = (0..self.actions.len()).filter(|&j| self.exact[j].is_empty()).collect();
-        for chunk in plain.chunks(4) {
-            let mut dots = [0.0; 4];
-            match chunk.len() {
-                1 => dots[..1].copy_from_slice(&fused_dots::<1>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
-                2 => dots[..2].copy_from_slice(&fused_dots::<2>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
-                3 => dots[..3].copy_from_slice(&fused_dots::<3>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
-                _ => dots = fused_dots::<4>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q),
-            }
-            for (&j, &swq) in chunk.iter().zip(&dots) {
-                let sw = self.sum[j];
-                values[j] = if sw.is_finite() && sw > 0.0 && swq.is_finite() {
-                    swq / sw
-                } else {
-                    five.conclude(&self.d2[j], q)?.value
-                };
-            }
+        let weighted = self.weighted_actions();
+        let rows: Vec<&[f64]> = weighted.iter().map(|&j| &self.raw[j][..]).collect();
+        let mut dots = vec![0.0; rows.len()];
+        fused_row_sums(&rows, Some(q), &mut dots);
+        for (&j, &swq) in weighted.iter().zip(&dots) {
+            values[j] = match Five::plain_value(self.sum[j], swq) {
+                Some(value) => value,
+                None => five.conclude(&self.d2[j], q)?.value,
+            };
         }
-        for (j, exact) in self.exact.iter().enumerate().filter(|(_, e)| !e.is_empty()) {
-            values[j] = exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64;
+        for (j, value) in values.iter_mut().enumerate() {
+            if let Some(exact) = self.exact_value(j, q) {
+                *value = exact;
+            }
         }
         Ok(())
     }
 
-    /// `Q` of action `j`, as [`BestActionCache::conclude_all`] gives it.
-    fn conclude(&self, j: usize, five: &Five, q: &[f64]) -> Result<f64, FriError> {
+    /// The mean consequent of the rules at the point of action `j`, if there are any.
+    fn exact_value(&self, j: usize, q: &[f64]) -> Option<f64> {
         let exact = &self.exact[j];
-        if !exact.is_empty() {
-            let sum = exact.iter().fold(0.0, |s, &i| s + q[i]);
-            return Ok(sum / exact.len() as f64);
-        }
-        if let Some(value) = self.plain(j, q) {
-            return Ok(value);
-        }
-        Ok(five.conclude(&self.d2[j], q)?.value)
+        (!exact.is_empty()).then(|| exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64)
     }
 
     /// The conclusion of action `j` with the plain weights, when their sums are finite.
     fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
-        let sw = self.sum[j];
         let swq = self.raw[j].iter().zip(q).fold(0.0, |s, (&w, &qi)| s + w * qi);
-        (sw.is_finite() && sw > 0.0 && swq.is_finite()).then(|| swq / sw)
+        Five::plain_value(self.sum[j], swq)
     }
 
     fn bytes(&self) -> usize {
@@ -121,30 +111,41 @@ impl BestActionCache {
     }
 }
 
-/// `sum_i rows[t][i] * q[i]` for each row, each summed in index order.
-#[inline]
-fn fused_dots<const K: usize>(rows: [&[f64]; K], q: &[f64]) -> [f64; K] {
-    let mut acc = [0.0; K];
-    let m = q.len();
-    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
-    for (i, &qi) in q.iter().enumerate() {
-        for t in 0..K {
-            acc[t] += rows[t][i] * qi;
+/// For each row `r`, `sum_i r[i] * q[i]` (or `sum_i r[i]` without `q`) into `out`, each summed
+/// in index order, so bit for bit a plain loop; the rows go four at a time, so their
+/// independent sums overlap in the pipeline instead of waiting on one another.
+fn fused_row_sums(rows: &[&[f64]], q: Option<&[f64]>, out: &mut [f64]) {
+    for (chunk, out) in rows.chunks(4).zip(out.chunks_mut(4)) {
+        match *chunk {
+            [a] => out.copy_from_slice(&fused::<1>([a], q)),
+            [a, b] => out.copy_from_slice(&fused::<2>([a, b], q)),
+            [a, b, c] => out.copy_from_slice(&fused::<3>([a, b, c], q)),
+            [a, b, c, d] => out.copy_from_slice(&fused::<4>([a, b, c, d], q)),
+            _ => {}
         }
     }
-    acc
 }
 
-/// `sum_i rows[t][i]` for each row, each summed in index order.
 #[inline]
-fn fused_sums<const K: usize>(rows: [&[f64]; K]) -> [f64; K] {
-    let mut acc = [0.0; K];
-    let m = rows.iter().map(|r| r.len()).min().unwrap_or(0);
+#[allow(clippy::needless_range_loop)] // one index into K rows: the sums interleave
+fn fused<const K: usize>(rows: [&[f64]; K], q: Option<&[f64]>) -> [f64; K] {
+    let m = rows.iter().map(|r| r.len()).chain(q.map(<[f64]>::len)).min().unwrap_or(0);
     let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
-    #[allow(clippy::needless_range_loop)] // one index into K rows: the sums interleave
-    for i in 0..m {
-        for t in 0..K {
-            acc[t] += rows[t][i];
+    let mut acc = [0.0; K];
+    match q {
+        Some(q) => {
+            for (i, &qi) in q[..m].iter().enumerate() {
+                for t in 0..K {
+                    acc[t] += rows[t][i] * qi;
+                }
+            }
+        }
+        None => {
+            for i in 0..m {
+                for t in 0..K {
+                    acc[t] += rows[t][i];
+                }
+            }
         }
     }
     acc
@@ -239,8 +240,7 @@ impl QFunction {
             if let Some((entry, j)) = cached {
                 let q = self.base.consequents();
                 // Where the plain sums overflow, the careful path below writes the weights out.
-                let value =
-                    if entry.exact[j].is_empty() { entry.plain(j, q) } else { Some(entry.conclude(j, &self.five, q)?) };
+                let value = entry.exact_value(j, q).or_else(|| entry.plain(j, q));
                 if let Some(value) = value {
                     self.weights_at = WeightsAt::Cached { action: j };
                     return Ok(value);
@@ -459,24 +459,14 @@ impl QFunction {
                 self.five.raw_weights(d2, raw);
             }
         }
-        // The weight sums of the actions without coinciding rules in one pass (each in index
-        // order); the others need none.
-        let plain: Vec<usize> = (0..actions.len()).filter(|&j| entry.exact[j].is_empty()).collect();
-        for chunk in plain.chunks(4) {
-            let raw = &entry.raw;
-            let mut sums = [0.0; 4];
-            match chunk.len() {
-                1 => sums[..1].copy_from_slice(&fused_sums::<1>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
-                2 => sums[..2].copy_from_slice(&fused_sums::<2>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
-                3 => sums[..3].copy_from_slice(&fused_sums::<3>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
-                _ => sums = fused_sums::<4>(std::array::from_fn(|t| &raw[chunk[t]][..])),
-            }
-            for (&j, &sum) in chunk.iter().zip(&sums) {
-                entry.sum[j] = sum;
-            }
-        }
-        for j in (0..actions.len()).filter(|&j| !entry.exact[j].is_empty()) {
-            entry.sum[j] = 0.0;
+        // The weight sums of the actions without coinciding rules in one pass; the others need none.
+        let weighted = entry.weighted_actions();
+        let rows: Vec<&[f64]> = weighted.iter().map(|&j| &entry.raw[j][..]).collect();
+        let mut sums = vec![0.0; rows.len()];
+        fused_row_sums(&rows, None, &mut sums);
+        entry.sum.fill(0.0);
+        for (&j, &sum) in weighted.iter().zip(&sums) {
+            entry.sum[j] = sum;
         }
         Ok(entry)
     }
