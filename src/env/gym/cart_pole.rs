@@ -79,17 +79,7 @@ fn observe(state: &[f64; 4], observation: &mut [f64]) {
 }
 
 impl Environment for GymCartPole {
-    fn spec(&self) -> &EnvSpec {
-        &self.spec
-    }
-
-    fn random_state(&self) -> Option<rand_pcg::Pcg64> {
-        Some(self.random.state())
-    }
-
-    fn set_random_state(&mut self, state: rand_pcg::Pcg64) {
-        self.random.set_state(state);
-    }
+    spec_and_stream!();
 
     fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]) {
         let rng = self.random.reseed(seed);

@@ -10,6 +10,24 @@
 //! Python's `x ** 2` calls C `pow`, which is not always the correctly rounded `x * x`; the
 //! environments call the platform's `pow` where Gymnasium writes `**` ([`py_pow2`]).
 
+/// The [`Environment`](crate::env::Environment) methods every environment here shares: its
+/// spec and its random stream (the fields `spec` and `random`).
+macro_rules! spec_and_stream {
+    () => {
+        fn spec(&self) -> &EnvSpec {
+            &self.spec
+        }
+
+        fn random_state(&self) -> Option<rand_pcg::Pcg64> {
+            Some(self.random.state())
+        }
+
+        fn set_random_state(&mut self, state: rand_pcg::Pcg64) {
+            self.random.set_state(state);
+        }
+    };
+}
+
 mod acrobot;
 mod cart_pole;
 mod mountain_car;

@@ -63,17 +63,7 @@ impl Default for GymMountainCar {
 }
 
 impl Environment for GymMountainCar {
-    fn spec(&self) -> &EnvSpec {
-        &self.spec
-    }
-
-    fn random_state(&self) -> Option<rand_pcg::Pcg64> {
-        Some(self.random.state())
-    }
-
-    fn set_random_state(&mut self, state: rand_pcg::Pcg64) {
-        self.random.set_state(state);
-    }
+    spec_and_stream!();
 
     fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]) {
         self.position = self.random.reseed(seed).uniform(-0.6, -0.4);
