@@ -98,18 +98,12 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         let checkpoint_path = out.as_ref().map(|dir| dir.join(CHECKPOINT_FILE));
         let outcome = trainer.run_until(environment.as_mut(), &mut observers, |trainer, environment, record| {
             episodes.push(record.clone());
-            if let (Some(path), Some(every)) = (&checkpoint_path, args.checkpoint_every)
-                && (trainer.episodes() as u64).is_multiple_of(every)
-            {
+            let due = args.checkpoint_every.is_some_and(|every| (trainer.episodes() as u64).is_multiple_of(every));
+            let stop = !trainer.is_done() && interrupted.load(Ordering::SeqCst);
+            if let Some(path) = checkpoint_path.as_ref().filter(|_| due || stop) {
                 Checkpoint::of(trainer, environment, &episodes).save(path)?;
             }
-            if !trainer.is_done() && interrupted.load(Ordering::SeqCst) {
-                if let Some(path) = &checkpoint_path {
-                    Checkpoint::of(trainer, environment, &episodes).save(path)?;
-                }
-                return Ok::<_, CliError>(Flow::Stop);
-            }
-            Ok(Flow::Continue)
+            Ok::<_, CliError>(if stop { Flow::Stop } else { Flow::Continue })
         })?;
         let Some(summary) = outcome else {
             return Err(CliError::Interrupted(format!(

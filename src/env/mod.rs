@@ -85,8 +85,6 @@ pub struct EnvSpec {
     pub actions: Vec<f64>,
     /// The environment's own action space.
     pub action_space: ActionSpace,
-    /// The largest immediate reward the environment gives (`g_max` of the paper).
-    pub max_reward: f64,
     /// The Q value an expert rule starts with unless the user sets one: above the returns the learner can see, so the expert action wins until learning
     /// corrects it (Mountain car: `g_max`, as SPEC says; cart-pole: 200, twice its best
     /// discounted return; the gym environments with rewards ≤ 0: 10).

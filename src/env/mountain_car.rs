@@ -42,7 +42,6 @@ impl MountainCar {
             action_name: "force".into(),
             actions: vec![-1.0, 0.0, 1.0],
             action_space: ActionSpace::Discrete,
-            max_reward: 1000.0,
             expert_q: 1000.0,
             terminal: Terminal::Goal,
             time_limit: None,

@@ -35,7 +35,6 @@ struct Shape {
     /// The stop test: the mean reward of the last `window` episodes above `min_reward`.
     min_reward: f64,
     window: usize,
-    max_q_change: f64,
 }
 
 fn evenly(lo: f64, hi: f64, n: usize) -> GridParams {
@@ -87,7 +86,8 @@ fn build(shape: Shape) -> FriqParams {
         reference_quirk: false,
         convergence: ConvergenceParams {
             min_reward: shape.min_reward,
-            max_q_change: shape.max_q_change,
+            // Unused with a window, but checked: any positive bound.
+            max_q_change: 1000.0,
             window: Some(shape.window),
         },
         tuning: None,
@@ -129,7 +129,6 @@ pub(super) fn cart_pole() -> FriqParams {
         insertion_rate: 20.0,
         min_reward: 475.0,
         window: 20,
-        max_q_change: 1000.0,
     })
 }
 
@@ -152,7 +151,6 @@ pub(super) fn mountain_car() -> FriqParams {
         insertion_rate: 40.0,
         min_reward: -150.0,
         window: 20,
-        max_q_change: 1000.0,
     })
 }
 
@@ -179,7 +177,6 @@ pub(super) fn acrobot() -> FriqParams {
         insertion_rate: 20.0,
         min_reward: -100.0,
         window: 20,
-        max_q_change: 1000.0,
     })
 }
 
@@ -203,6 +200,5 @@ pub(super) fn pendulum() -> FriqParams {
         insertion_rate: 20.0,
         min_reward: -250.0,
         window: 20,
-        max_q_change: 1000.0,
     })
 }

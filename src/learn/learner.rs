@@ -103,11 +103,8 @@ impl FriqLearner {
         let td = reward + p.gamma * q_next - q_sa;
         let dq = p.alpha * td;
         if !dq.is_finite() {
-            return Err(LearnError::NotFinite {
-                episode: self.episode,
-                step: self.step,
-                what: format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})"),
-            });
+            return Err(self
+                .not_finite(format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})")));
         }
         let large = dq > p.dq_upper || dq < p.dq_lower;
         if large {
@@ -121,11 +118,10 @@ impl FriqLearner {
                 let point = self.point.clone();
                 self.q.keep_weights();
                 let moved = tune(&mut self.q, &point, td, &tuning).map_err(|e| match e {
-                    FriError::NotFiniteGradient { index, value } => LearnError::NotFinite {
-                        episode: self.episode,
-                        step: self.step,
-                        what: format!("the gradient with respect to rule {} is {value}", self.q.base().id(index)),
-                    },
+                    FriError::NotFiniteGradient { index, value } => self.not_finite(format!(
+                        "the gradient with respect to rule {} is {value}",
+                        self.q.base().id(index)
+                    )),
                     other => other.into(),
                 })?;
                 if tuning.consequents == TunedConsequents::Update {
@@ -138,6 +134,11 @@ impl FriqLearner {
         }
         self.update_consequents(q_sa, dq)?;
         Ok(StepReport { dq, inserted: None })
+    }
+
+    /// A numerical failure at the current episode and step.
+    fn not_finite(&self, what: String) -> LearnError {
+        LearnError::NotFinite { episode: self.episode, step: self.step, what }
     }
 
     /// Merge the rules at `indices` with close ones, if merging is on, keeping the quirk's
@@ -202,10 +203,8 @@ impl FriqLearner {
             ConsequentUpdate::Reference => self.q.update_weighted(limit, threshold, |_, w| q_sa + dq * w),
             ConsequentUpdate::Eq4 => self.q.update_weighted(limit, threshold, |q, w| q + dq * w),
         };
-        result.map_err(|(index, value)| LearnError::NotFinite {
-            episode: self.episode,
-            step: self.step,
-            what: format!("the consequent of rule {} would become {value}", self.q.base().id(index)),
+        result.map_err(|(index, value)| {
+            self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))
         })
     }
 }

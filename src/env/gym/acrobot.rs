@@ -53,7 +53,6 @@ impl GymAcrobot {
             action_name: "torque".into(),
             actions: TORQUES.to_vec(),
             action_space: ActionSpace::Discrete,
-            max_reward: 0.0,
             expert_q: 10.0,
             terminal: Terminal::Goal,
             time_limit: Some(500),

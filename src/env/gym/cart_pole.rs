@@ -51,7 +51,6 @@ impl GymCartPole {
             action_name: "push".into(),
             actions: vec![-1.0, 1.0],
             action_space: ActionSpace::Discrete,
-            max_reward: 1.0,
             expert_q: 200.0,
             terminal: Terminal::Failure,
             time_limit: Some(500),

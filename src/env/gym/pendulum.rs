@@ -56,7 +56,6 @@ impl GymPendulum {
             action_name: "torque".into(),
             actions: vec![-2.0, 0.0, 2.0],
             action_space: ActionSpace::Continuous { lo: -MAX_TORQUE, hi: MAX_TORQUE },
-            max_reward: 0.0,
             expert_q: 10.0,
             terminal: Terminal::Never,
             time_limit: Some(200),
