@@ -138,19 +138,51 @@ pub enum EnvError {
     Unknown { name: String, available: String },
 }
 
-/// Names of the available environments.
-pub const ENVIRONMENTS: &[&str] = &["mountain-car", "gym-mountain-car", "gym-cart-pole", "gym-acrobot", "gym-pendulum"];
+/// One registered environment: its name, a line about it, and how to make it.
+struct Registered {
+    name: &'static str,
+    about: &'static str,
+    make: fn() -> Box<dyn Environment>,
+}
 
-/// One line about each environment, for `hfriq env list`.
-pub fn describe(name: &str) -> &'static str {
-    match name {
-        "mountain-car" => "Mountain car of the FRIQ-learning framework (the paper's benchmark)",
-        "gym-mountain-car" => "Gymnasium MountainCar-v0",
-        "gym-cart-pole" => "Gymnasium CartPole-v1",
-        "gym-acrobot" => "Gymnasium Acrobot-v1",
-        "gym-pendulum" => "Gymnasium Pendulum-v1, torque discretised to -2, 0, 2",
-        _ => "",
+/// The environments, in the order `hfriq env list` shows them: the one table the names, the
+/// descriptions and the constructors come from.
+const REGISTRY: [Registered; 5] = [
+    Registered {
+        name: "mountain-car",
+        about: "Mountain car of the FRIQ-learning framework (the paper's benchmark)",
+        make: || Box::new(MountainCar::new()),
+    },
+    Registered {
+        name: "gym-mountain-car",
+        about: "Gymnasium MountainCar-v0",
+        make: || Box::new(gym::GymMountainCar::new()),
+    },
+    Registered { name: "gym-cart-pole", about: "Gymnasium CartPole-v1", make: || Box::new(gym::GymCartPole::new()) },
+    Registered { name: "gym-acrobot", about: "Gymnasium Acrobot-v1", make: || Box::new(gym::GymAcrobot::new()) },
+    Registered {
+        name: "gym-pendulum",
+        about: "Gymnasium Pendulum-v1, torque discretised to -2, 0, 2",
+        make: || Box::new(gym::GymPendulum::new()),
+    },
+];
+
+const NAMES: [&str; REGISTRY.len()] = {
+    let mut names = [""; REGISTRY.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = REGISTRY[i].name;
+        i += 1;
     }
+    names
+};
+
+/// Names of the available environments.
+pub const ENVIRONMENTS: &[&str] = &NAMES;
+
+/// One line about each environment, for `hfriq env list` (empty for an unknown name).
+pub fn describe(name: &str) -> &'static str {
+    REGISTRY.iter().find(|r| r.name == name).map_or("", |r| r.about)
 }
 
 /// The environment registered as `name`.
@@ -158,12 +190,8 @@ pub fn describe(name: &str) -> &'static str {
 /// # Errors
 /// [`EnvError::Unknown`] listing the available names.
 pub fn by_name(name: &str) -> Result<Box<dyn Environment>, EnvError> {
-    match name {
-        "mountain-car" => Ok(Box::new(MountainCar::new())),
-        "gym-mountain-car" => Ok(Box::new(gym::GymMountainCar::new())),
-        "gym-cart-pole" => Ok(Box::new(gym::GymCartPole::new())),
-        "gym-acrobot" => Ok(Box::new(gym::GymAcrobot::new())),
-        "gym-pendulum" => Ok(Box::new(gym::GymPendulum::new())),
-        _ => Err(EnvError::Unknown { name: name.to_string(), available: ENVIRONMENTS.join(", ") }),
+    match REGISTRY.iter().find(|r| r.name == name) {
+        Some(r) => Ok((r.make)()),
+        None => Err(EnvError::Unknown { name: name.to_string(), available: ENVIRONMENTS.join(", ") }),
     }
 }
