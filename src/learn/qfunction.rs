@@ -65,25 +65,27 @@ struct BestActionCache {
 }
 
 impl BestActionCache {
-    /// The actions whose point no rule coincides with (they need weights), in order.
-    fn weighted_actions(&self) -> Vec<usize> {
-        (0..self.actions.len()).filter(|&j| self.exact[j].is_empty()).collect()
-    }
-
     /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives: the dot
-    /// products of the actions without coinciding rules in one pass over the consequents.
+    /// products of the actions without coinciding rules in one pass over the consequents, each
+    /// still summed in index order (independent sums, so they overlap in the pipeline).
     fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
         values.clear();
         values.resize(self.actions.len(), 0.0);
-        let weighted = self.weighted_actions();
-        let rows: Vec<&[f64]> = weighted.iter().map(|&j| &self.raw[j][..]).collect();
-        let mut dots = vec![0.0; rows.len()];
-        fused_row_sums(&rows, Some(q), &mut dots);
-        for (&j, &swq) in weighted.iter().zip(&dots) {
-            values[j] = match Five::plain_value(self.sum[j], swq) {
-                Some(value) => value,
-                None => five.conclude(&self.d2[j], q)?.value,
-            };
+        let plain: Vec<usize> = (0..self.actions.len()).filter(|&j| self.exact[j].is_empty()).collect();
+        for chunk in plain.chunks(4) {
+            let mut dots = [0.0; 4];
+            match chunk.len() {
+                1 => dots[..1].copy_from_slice(&fused_dots::<1>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
+                2 => dots[..2].copy_from_slice(&fused_dots::<2>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
+                3 => dots[..3].copy_from_slice(&fused_dots::<3>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
+                _ => dots = fused_dots::<4>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q),
+            }
+            for (&j, &swq) in chunk.iter().zip(&dots) {
+                values[j] = match Five::plain_value(self.sum[j], swq) {
+                    Some(value) => value,
+                    None => five.conclude(&self.d2[j], q)?.value,
+                };
+            }
         }
         for (j, value) in values.iter_mut().enumerate() {
             if let Some(exact) = self.exact_value(j, q) {
@@ -111,41 +113,30 @@ impl BestActionCache {
     }
 }
 
-/// For each row `r`, `sum_i r[i] * q[i]` (or `sum_i r[i]` without `q`) into `out`, each summed
-/// in index order, so bit for bit a plain loop; the rows go four at a time, so their
-/// independent sums overlap in the pipeline instead of waiting on one another.
-fn fused_row_sums(rows: &[&[f64]], q: Option<&[f64]>, out: &mut [f64]) {
-    for (chunk, out) in rows.chunks(4).zip(out.chunks_mut(4)) {
-        match *chunk {
-            [a] => out.copy_from_slice(&fused::<1>([a], q)),
-            [a, b] => out.copy_from_slice(&fused::<2>([a, b], q)),
-            [a, b, c] => out.copy_from_slice(&fused::<3>([a, b, c], q)),
-            [a, b, c, d] => out.copy_from_slice(&fused::<4>([a, b, c, d], q)),
-            _ => {}
+/// `sum_i rows[t][i] * q[i]` for each row, each summed in index order.
+#[inline]
+fn fused_dots<const K: usize>(rows: [&[f64]; K], q: &[f64]) -> [f64; K] {
+    let mut acc = [0.0; K];
+    let m = q.len();
+    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
+    for (i, &qi) in q.iter().enumerate() {
+        for t in 0..K {
+            acc[t] += rows[t][i] * qi;
         }
     }
+    acc
 }
 
+/// `sum_i rows[t][i]` for each row, each summed in index order.
 #[inline]
-#[allow(clippy::needless_range_loop)] // one index into K rows: the sums interleave
-fn fused<const K: usize>(rows: [&[f64]; K], q: Option<&[f64]>) -> [f64; K] {
-    let m = rows.iter().map(|r| r.len()).chain(q.map(<[f64]>::len)).min().unwrap_or(0);
-    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
+fn fused_sums<const K: usize>(rows: [&[f64]; K]) -> [f64; K] {
     let mut acc = [0.0; K];
-    match q {
-        Some(q) => {
-            for (i, &qi) in q[..m].iter().enumerate() {
-                for t in 0..K {
-                    acc[t] += rows[t][i] * qi;
-                }
-            }
-        }
-        None => {
-            for i in 0..m {
-                for t in 0..K {
-                    acc[t] += rows[t][i];
-                }
-            }
+    let m = rows.iter().map(|r| r.len()).min().unwrap_or(0);
+    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
+    #[allow(clippy::needless_range_loop)] // one index into K rows: the sums interleave
+    for i in 0..m {
+        for t in 0..K {
+            acc[t] += rows[t][i];
         }
     }
     acc
@@ -460,13 +451,24 @@ impl QFunction {
             }
         }
         // The weight sums of the actions without coinciding rules in one pass; the others need none.
-        let weighted = entry.weighted_actions();
-        let rows: Vec<&[f64]> = weighted.iter().map(|&j| &entry.raw[j][..]).collect();
-        let mut sums = vec![0.0; rows.len()];
-        fused_row_sums(&rows, None, &mut sums);
-        entry.sum.fill(0.0);
-        for (&j, &sum) in weighted.iter().zip(&sums) {
-            entry.sum[j] = sum;
+        // The weight sums of the actions without coinciding rules in one pass (each in index
+        // order); the others need none.
+        let plain: Vec<usize> = (0..actions.len()).filter(|&j| entry.exact[j].is_empty()).collect();
+        for chunk in plain.chunks(4) {
+            let raw = &entry.raw;
+            let mut sums = [0.0; 4];
+            match chunk.len() {
+                1 => sums[..1].copy_from_slice(&fused_sums::<1>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
+                2 => sums[..2].copy_from_slice(&fused_sums::<2>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
+                3 => sums[..3].copy_from_slice(&fused_sums::<3>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
+                _ => sums = fused_sums::<4>(std::array::from_fn(|t| &raw[chunk[t]][..])),
+            }
+            for (&j, &sum) in chunk.iter().zip(&sums) {
+                entry.sum[j] = sum;
+            }
+        }
+        for j in (0..actions.len()).filter(|&j| !entry.exact[j].is_empty()) {
+            entry.sum[j] = 0.0;
         }
         Ok(entry)
     }
