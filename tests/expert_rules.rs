@@ -7,6 +7,8 @@ use hfriq::knowledge::inject;
 use hfriq::learn::{FriqLearner, FriqParams, QFunction, Trainer, evaluate_greedy, preset};
 use hfriq::rules::{ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules};
 use proptest::prelude::*;
+
+mod common;
 use std::path::Path;
 
 fn params() -> FriqParams {
@@ -163,6 +165,7 @@ fn learning_from_the_correct_base_converges_faster_than_without() {
 }
 
 proptest! {
+    #![proptest_config(common::seeded(256))]
     #[test]
     fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
         let _ = parse(&text);

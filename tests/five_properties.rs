@@ -5,6 +5,8 @@
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use proptest::prelude::*;
 
+mod common;
+
 const DIMS: usize = 3;
 
 /// A scaling function through points on the 0.25 grid of [-2, 2].
@@ -37,7 +39,7 @@ fn point() -> impl Strategy<Value = Vec<f64>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(common::seeded(200))]
 
     #[test]
     fn conclusion_at_a_rule_is_its_consequent(s in prop::collection::vec(scaling(), DIMS), (cols, q) in rule_base(12), pick in 0usize..100) {

@@ -9,6 +9,8 @@ use hfriq::knowledge::{
 use hfriq::learn::{FriqConfig, FriqLearner, QFunction, Trainer, preset};
 use hfriq::rules::{ExpertSchema, RuleKind, load_expert_rules};
 use proptest::prelude::*;
+
+mod common;
 use std::path::Path;
 
 fn config(name: &str) -> FriqConfig {
@@ -115,7 +117,33 @@ fn build(name: &str, rules: &[(f64, f64, f64, f64)]) -> QFunction {
     q
 }
 
+/// Found by CI: a TD error of 0.003 beside a rule whose velocity slope is 1 900. The clamped
+/// full step changed Q by about 7, 2 600 times too far for 8 halvings, and tune gave up.
+#[test]
+fn a_small_td_error_beside_a_steep_rule_is_still_reduced() {
+    let rules = [
+        (0.2762586764897214, 0.016378841264634493, -1.0, 440.1057094221778),
+        (0.0, -0.06363358330042324, -1.0, 431.64000151299274),
+        (0.0, -0.06909848339071435, 0.0, -831.6759863339141),
+        (-0.9158178796641077, 0.02724211597447342, 0.0, 46.51624415901615),
+        (-0.6266722866690662, -0.045594304442497555, 1.0, -332.2276960665363),
+        (-1.3679584899436907, -0.011855646975424567, 0.0, 272.71788184410485),
+        (0.0, 0.05181103542370905, -1.0, -664.1114182973787),
+        (0.08574145780093409, 0.05465102601878932, 1.0, -716.6547258207029),
+    ];
+    let mut q = build("paper-normalised", &rules);
+    let point = [-0.030919840191500063, -0.06651287222671182, 1.0];
+    let target = -87.57255895719398;
+    let before = q.value(&point).unwrap();
+    let params = TuningParams { consequents: TunedConsequents::Gradient, ..TuningParams::default() };
+    let moved = tune(&mut q, &point, target - before, &params).unwrap();
+    let after = q.value(&point).unwrap();
+    assert!(!moved.is_empty());
+    assert!((target - after).abs() < (target - before).abs() / 100.0, "{before} -> {after} for {target}");
+}
+
 proptest! {
+    #![proptest_config(common::seeded(256))]
     #[test]
     fn one_tuning_step_reduces_the_td_error(
         (rules, (x, v, a), target) in random_rule_base(),

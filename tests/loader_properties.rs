@@ -7,6 +7,8 @@ use hfriq::env::{Environment, MountainCar};
 use hfriq::learn::preset;
 use hfriq::rules::{ExpertSchema, RuleError, parse_rule_base, read_expert_rules, read_rule_base, rule_base_to_json};
 use proptest::prelude::*;
+
+mod common;
 use std::path::Path;
 
 fn saved_base() -> String {
@@ -28,7 +30,7 @@ fn check_rule_base(bytes: &[u8]) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1000))]
+    #![proptest_config(common::seeded(1000))]
 
     #[test]
     fn arbitrary_bytes_never_panic_the_rule_base_reader(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {

@@ -13,7 +13,8 @@ const MAX_HALVINGS: u32 = 8;
 /// exceeds the threshold. Corner rules keep their antecedents; moved antecedents stay inside
 /// their ranges and move at most `max_step` of their dimension's length.
 ///
-/// FIVE is far from linear near a rule, so a full step can overshoot the target; the step is
+/// FIVE is far from linear near a rule, so a full step can overshoot the target. A step whose
+/// linear prediction passes the target is first shortened to land on it; then the step is
 /// halved until the TD error is no larger than before (at most 8 times), and dropped if it
 /// never is. Returns the indices of the rules that moved.
 ///
@@ -71,7 +72,17 @@ pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) ->
             steps.push(RuleStep { index: i, x0: q.base().antecedent(i), q0: q.base().q(i), dx, dq });
         }
     }
-    let mut scale = 1.0;
+    // A step whose first-order change of Q(point) passes the target overshoots however FIVE
+    // bends, so it starts scaled to land on the target (with a small TD error and a steep
+    // rule, the clamped full step can be thousands of times too long for the halvings).
+    let predicted: f64 = steps
+        .iter()
+        .map(|s| {
+            let slope: f64 = s.dx.iter().enumerate().map(|(k, &dx)| dx * gradient.d_antecedent[k][s.index]).sum();
+            s.dq * gradient.d_consequent[s.index] + slope
+        })
+        .sum();
+    let mut scale = if predicted.abs() > td.abs() { td.abs() / predicted.abs() } else { 1.0 };
     for _ in 0..=MAX_HALVINGS {
         for s in &steps {
             for (k, (&x, &dx)) in s.x0.iter().zip(&s.dx).enumerate() {
