@@ -6,6 +6,7 @@
 //! points handed in as columns.
 
 mod errors;
+pub mod kernels;
 mod scaling;
 mod shepard;
 mod vague;

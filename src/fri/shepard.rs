@@ -1,3 +1,4 @@
+use super::kernels::{add_squared_offsets, inverse_cube, inverse_cubes, lane_dot, lane_sum, weighted_lane_sums};
 use super::{FriError, VagueDimension, VagueMode};
 
 /// The FIVE interpolator: one [`VagueDimension`] per antecedent dimension and the Shepard
@@ -106,12 +107,7 @@ impl Five {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
-        let (mut sw, mut swq) = (0.0, 0.0);
-        for (&d, &qi) in d2.iter().zip(q) {
-            let w = self.raw_weight(d);
-            sw += w;
-            swq += w * qi;
-        }
+        let (sw, swq) = weighted_lane_sums(d2, q, |d| self.raw_weight(d));
         // A rule at the observation has an infinite weight, so finite sums mean there is none.
         if let Some(value) = Self::plain_value(sw, swq) {
             return Ok(Conclusion { value, exact_matches: 0 });
@@ -126,20 +122,18 @@ impl Five {
         (sw.is_finite() && sw > 0.0 && swq.is_finite()).then(|| swq / sw)
     }
 
-    /// The sums of `raw` and of `raw * q`, in index order.
+    /// The sums of `raw` and of `raw * q`, in the lanes of [`lane_sum`].
     #[inline]
-    fn weighted_sums(raw: &[f64], q: &[f64]) -> (f64, f64) {
-        raw.iter().zip(q).fold((0.0, 0.0), |(sw, swq), (&w, &qi)| (sw + w, swq + w * qi))
+    pub fn weighted_sums(raw: &[f64], q: &[f64]) -> (f64, f64) {
+        (lane_sum(raw), lane_dot(raw, q))
     }
 
-    /// The raw Shepard weights `1 / delta_i^lambda` of squared distances `d2`, into `out` (a
-    /// loop the compiler vectorises). A zero distance gives an infinite weight, which
-    /// [`Five::conclude_raw`] notices.
+    /// The raw Shepard weights `1 / delta_i^lambda` of squared distances `d2`, into `out`
+    /// (for lambda = 3 by [`inverse_cubes`], off the divider). A zero distance gives an
+    /// infinite weight, which the conclusion notices.
     pub fn raw_weights(&self, d2: &[f64], out: &mut [f64]) {
         if self.lambda == 3.0 {
-            for (o, &d) in out.iter_mut().zip(d2) {
-                *o = 1.0 / (d * d.sqrt());
-            }
+            inverse_cubes(d2, out);
         } else {
             for (o, &d) in out.iter_mut().zip(d2) {
                 *o = self.raw_weight(d);
@@ -206,8 +200,10 @@ impl Five {
         }
         let (sw, swq) = Self::weighted_sums(raw, q);
         if let Some(value) = Self::plain_value(sw, swq) {
+            // One division, then products: the learner's cached weights are made the same way.
+            let inverse = 1.0 / sw;
             for w in raw.iter_mut() {
-                *w /= sw;
+                *w *= inverse;
             }
             return Ok(Conclusion { value, exact_matches: 0 });
         }
@@ -257,10 +253,7 @@ impl Five {
         out.clear();
         out.resize(m, 0.0);
         for (&o, column) in scaled_observation.iter().zip(scaled_columns) {
-            for (acc, &c) in out.iter_mut().zip(column) {
-                let diff = o - c;
-                *acc += diff * diff;
-            }
+            add_squared_offsets(out, column, o);
         }
     }
 
@@ -353,12 +346,11 @@ impl Five {
         Ok(Gradient { value, d_consequent: weights, d_antecedent })
     }
 
-    /// `1 / delta^lambda`, computed as the reference does (for bit parity).
+    /// `1 / delta^lambda`, the same bits as [`Five::raw_weights`] gives.
     #[inline]
     fn raw_weight(&self, d2: f64) -> f64 {
         if self.lambda == 3.0 {
-            // delta^3 = delta^2 * delta: one square root, no pow.
-            1.0 / (d2 * d2.sqrt())
+            inverse_cube(d2)
         } else if let Some(half) = self.integer_half_lambda {
             // An integer exponent: products of delta^2, and one square root if it is odd.
             let even = d2.powi(half);

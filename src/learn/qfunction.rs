@@ -1,3 +1,4 @@
+use crate::fri::kernels::{add_squared_offsets, lane_dot, lane_sum, squared_offsets_from};
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
 use rustc_hash::FxHashMap;
@@ -48,51 +49,50 @@ enum WeightsAt {
     Own,
 }
 
-/// Distances and raw weights from one state, one buffer per action. They depend on the rules'
+/// Distances and raw weights from one state, the actions one after the other in one buffer
+/// (one long loop keeps more weights in flight than one per action). They depend on the rules'
 /// positions only, so they stay good until a rule appears, goes or moves; quantised states
 /// repeat, and the learner's next update evaluates one of the points of the last query.
 #[derive(Debug, Clone, Default)]
 struct BestActionCache {
     version: Option<u64>,
     actions: Vec<f64>,
-    d2: Vec<Vec<f64>>,
-    /// Raw weights (left empty where rules coincide with the point).
-    raw: Vec<Vec<f64>>,
-    /// The sum of `raw`, in index order (as the uncached conclusion adds them).
+    /// Rules per action: action `j`'s part of `d2` and `raw` starts at `j * rules`.
+    rules: usize,
+    d2: Vec<f64>,
+    /// Raw weights (infinite where a rule coincides with the point).
+    raw: Vec<f64>,
+    /// The sum of `raw`, in the lanes the uncached conclusion adds them in.
     sum: Vec<f64>,
     /// Indices of the rules at distance zero.
     exact: Vec<Vec<usize>>,
 }
 
 impl BestActionCache {
-    /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives: the dot
-    /// products of the actions without coinciding rules in one pass over the consequents, each
-    /// still summed in index order (independent sums, so they overlap in the pipeline).
+    /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives.
     fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
         values.clear();
-        values.resize(self.actions.len(), 0.0);
-        let plain: Vec<usize> = (0..self.actions.len()).filter(|&j| self.exact[j].is_empty()).collect();
-        for chunk in plain.chunks(4) {
-            let mut dots = [0.0; 4];
-            match chunk.len() {
-                1 => dots[..1].copy_from_slice(&fused_dots::<1>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
-                2 => dots[..2].copy_from_slice(&fused_dots::<2>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
-                3 => dots[..3].copy_from_slice(&fused_dots::<3>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q)),
-                _ => dots = fused_dots::<4>(std::array::from_fn(|t| &self.raw[chunk[t]][..]), q),
-            }
-            for (&j, &swq) in chunk.iter().zip(&dots) {
-                values[j] = match Five::plain_value(self.sum[j], swq) {
+        for j in 0..self.actions.len() {
+            let value = match self.exact_value(j, q) {
+                Some(exact) => exact,
+                None => match Five::plain_value(self.sum[j], lane_dot(self.raw(j), q)) {
                     Some(value) => value,
-                    None => five.conclude(&self.d2[j], q)?.value,
-                };
-            }
-        }
-        for (j, value) in values.iter_mut().enumerate() {
-            if let Some(exact) = self.exact_value(j, q) {
-                *value = exact;
-            }
+                    None => five.conclude(self.d2(j), q)?.value,
+                },
+            };
+            values.push(value);
         }
         Ok(())
+    }
+
+    /// The squared distances of action `j`.
+    fn d2(&self, j: usize) -> &[f64] {
+        &self.d2[j * self.rules..(j + 1) * self.rules]
+    }
+
+    /// The raw weights of action `j`.
+    fn raw(&self, j: usize) -> &[f64] {
+        &self.raw[j * self.rules..(j + 1) * self.rules]
     }
 
     /// The mean consequent of the rules at the point of action `j`, if there are any.
@@ -103,43 +103,26 @@ impl BestActionCache {
 
     /// The conclusion of action `j` with the plain weights, when their sums are finite.
     fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
-        let swq = self.raw[j].iter().zip(q).fold(0.0, |s, (&w, &qi)| s + w * qi);
-        Five::plain_value(self.sum[j], swq)
+        Five::plain_value(self.sum[j], lane_dot(self.raw(j), q))
     }
 
     fn bytes(&self) -> usize {
-        8 * (self.d2.iter().chain(&self.raw).map(Vec::len).sum::<usize>()
-            + self.exact.iter().map(Vec::len).sum::<usize>())
+        8 * (self.d2.len() + self.raw.len() + self.exact.iter().map(Vec::len).sum::<usize>())
     }
 }
 
-/// `sum_i rows[t][i] * q[i]` for each row, each summed in index order.
+/// `q_i = new_q(q_i, w_i)` where `w_i = raw_i * scale` exceeds `threshold` and the new value is
+/// finite; whether every one was. No branch, so the loop vectorises.
 #[inline]
-fn fused_dots<const K: usize>(rows: [&[f64]; K], q: &[f64]) -> [f64; K] {
-    let mut acc = [0.0; K];
-    let m = q.len();
-    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
-    for (i, &qi) in q.iter().enumerate() {
-        for t in 0..K {
-            acc[t] += rows[t][i] * qi;
-        }
+fn update_in_place(q: &mut [f64], raw: &[f64], scale: f64, threshold: f64, new_q: impl Fn(f64, f64) -> f64) -> bool {
+    let mut finite = true;
+    for (qi, &r) in q.iter_mut().zip(raw) {
+        let w = r * scale;
+        let v = if w > threshold { new_q(*qi, w) } else { *qi };
+        finite &= v.is_finite();
+        *qi = if v.is_finite() { v } else { *qi };
     }
-    acc
-}
-
-/// `sum_i rows[t][i]` for each row, each summed in index order.
-#[inline]
-fn fused_sums<const K: usize>(rows: [&[f64]; K]) -> [f64; K] {
-    let mut acc = [0.0; K];
-    let m = rows.iter().map(|r| r.len()).min().unwrap_or(0);
-    let rows: [&[f64]; K] = std::array::from_fn(|t| &rows[t][..m]);
-    #[allow(clippy::needless_range_loop)] // one index into K rows: the sums interleave
-    for i in 0..m {
-        for t in 0..K {
-            acc[t] += rows[t][i];
-        }
-    }
-    acc
+    finite
 }
 
 /// Memory the cached distances may take: quantised observations repeat and are worth keeping,
@@ -257,9 +240,9 @@ impl QFunction {
             if let Some(entry) = self.states.get(&self.weights_key[..]) {
                 let exact = &entry.exact[action];
                 if exact.is_empty() {
-                    let sw = entry.sum[action];
-                    for (w, &r) in self.weights.iter_mut().zip(&entry.raw[action]) {
-                        *w = r / sw;
+                    let inverse = 1.0 / entry.sum[action];
+                    for (w, &r) in self.weights.iter_mut().zip(entry.raw(action)) {
+                        *w = r * inverse;
                     }
                 } else {
                     let share = 1.0 / exact.len() as f64;
@@ -284,54 +267,44 @@ impl QFunction {
         threshold: f64,
         new_q: impl Fn(f64, f64) -> f64,
     ) -> Result<(), (usize, f64)> {
-        let mut bad = None;
-        self.visit_weights(limit, threshold, |i, q, w| {
-            let v = new_q(q, w);
-            if v.is_finite() {
-                v
-            } else {
-                bad = bad.or(Some((i, v)));
-                q
-            }
-        });
-        bad.map_or(Ok(()), Err)
-    }
-
-    /// Call `f(i, q_i, w_i)` for the rules `i < limit` with weight above `threshold` and set
-    /// `q_i` to what it returns.
-    fn visit_weights(&mut self, limit: usize, threshold: f64, mut new_q: impl FnMut(usize, f64, f64) -> f64) {
         let limit = limit.min(self.base.len());
         let entry = match self.weights_at {
             WeightsAt::Cached { action } => self.states.get(&self.weights_key[..]).map(|e| (e, action)),
             WeightsAt::Own => None,
         };
-        match entry {
+        // Normalised weights are raw weights times `scale`: the cached raw ones times the
+        // inverse of their sum, as `Five::normalise_weighted` makes them, or our own times 1.
+        let (raw, scale) = match entry {
             Some((entry, j)) if !entry.exact[j].is_empty() => {
                 // The coinciding rules share the weight (eq. 7's first case); the others have none.
                 let share = 1.0 / entry.exact[j].len() as f64;
+                let mut bad = None;
                 if share > threshold {
                     for &i in entry.exact[j].iter().filter(|&&i| i < limit) {
-                        self.base.set_q(i, new_q(i, self.base.q(i), share));
+                        let v = new_q(self.base.q(i), share);
+                        if v.is_finite() {
+                            self.base.set_q(i, v);
+                        } else {
+                            bad = bad.or(Some((i, v)));
+                        }
                     }
                 }
+                return bad.map_or(Ok(()), Err);
             }
-            Some((entry, j)) => {
-                let sw = entry.sum[j];
-                for (i, &r) in entry.raw[j][..limit].iter().enumerate() {
-                    let w = r / sw;
-                    if w > threshold {
-                        self.base.set_q(i, new_q(i, self.base.q(i), w));
-                    }
-                }
-            }
-            None => {
-                for (i, &w) in self.weights[..limit].iter().enumerate() {
-                    if w > threshold {
-                        self.base.set_q(i, new_q(i, self.base.q(i), w));
-                    }
-                }
-            }
+            Some((entry, j)) => (&entry.raw(j)[..limit], 1.0 / entry.sum[j]),
+            None => (&self.weights[..limit], 1.0),
+        };
+        let q = &mut self.base.consequents_mut()[..limit];
+        if update_in_place(q, raw, scale, threshold, &new_q) {
+            return Ok(());
         }
+        // The bad consequents kept their values: find the first again.
+        let bad = q.iter().zip(raw).enumerate().find_map(|(i, (&qi, &r))| {
+            let w = r * scale;
+            let v = new_q(qi, w);
+            (w > threshold && !v.is_finite()).then_some((i, v))
+        });
+        bad.map_or(Ok(()), Err)
     }
 
     /// `Q(point)` and its derivatives with respect to every rule's consequent and antecedent
@@ -416,59 +389,32 @@ impl QFunction {
         self.state_d2.clear();
         self.state_d2.resize(m, 0.0);
         for (&o, column) in self.point[..n - 1].iter().zip(&self.scaled) {
-            for (acc, &c) in self.state_d2.iter_mut().zip(column) {
-                let diff = o - c;
-                *acc += diff * diff;
-            }
+            add_squared_offsets(&mut self.state_d2, column, o);
         }
         let action_column = &self.scaled[n - 1];
         entry.version = Some(self.version);
         entry.actions.clear();
         entry.actions.extend_from_slice(actions);
-        entry.d2.resize_with(actions.len(), Vec::new);
-        entry.raw.resize_with(actions.len(), Vec::new);
+        entry.rules = m;
+        // Every element is written below, so buffers of the right length are not cleared.
+        entry.d2.resize(m * actions.len(), 0.0);
+        entry.raw.resize(m * actions.len(), 0.0);
         entry.exact.resize_with(actions.len(), Vec::new);
         entry.sum.resize(actions.len(), 0.0);
         for (j, &a) in actions.iter().enumerate() {
             let sa = dims[n - 1].scaled(a)?;
-            let d2 = &mut entry.d2[j];
-            d2.clear();
-            d2.extend(self.state_d2.iter().zip(action_column).map(|(&s, &c)| {
-                let diff = sa - c;
-                s + diff * diff
-            }));
+            let d2 = &mut entry.d2[j * m..(j + 1) * m];
             let exact = &mut entry.exact[j];
             exact.clear();
-            if d2.contains(&0.0) {
+            if squared_offsets_from(&self.state_d2, action_column, sa, d2) {
                 // A rule at this point decides it: no weights needed.
                 exact.extend(d2.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| i));
             }
-            let raw = &mut entry.raw[j];
-            raw.clear();
-            if exact.is_empty() {
-                raw.resize(m, 0.0);
-                self.five.raw_weights(d2, raw);
-            }
         }
-        // The weight sums of the actions without coinciding rules in one pass; the others need none.
-        // The weight sums of the actions without coinciding rules in one pass (each in index
-        // order); the others need none.
-        let plain: Vec<usize> = (0..actions.len()).filter(|&j| entry.exact[j].is_empty()).collect();
-        for chunk in plain.chunks(4) {
-            let raw = &entry.raw;
-            let mut sums = [0.0; 4];
-            match chunk.len() {
-                1 => sums[..1].copy_from_slice(&fused_sums::<1>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
-                2 => sums[..2].copy_from_slice(&fused_sums::<2>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
-                3 => sums[..3].copy_from_slice(&fused_sums::<3>(std::array::from_fn(|t| &raw[chunk[t]][..]))),
-                _ => sums = fused_sums::<4>(std::array::from_fn(|t| &raw[chunk[t]][..])),
-            }
-            for (&j, &sum) in chunk.iter().zip(&sums) {
-                entry.sum[j] = sum;
-            }
-        }
-        for j in (0..actions.len()).filter(|&j| !entry.exact[j].is_empty()) {
-            entry.sum[j] = 0.0;
+        self.five.raw_weights(&entry.d2, &mut entry.raw);
+        for j in 0..actions.len() {
+            // The actions with coinciding rules need no sum.
+            entry.sum[j] = if entry.exact[j].is_empty() { lane_sum(entry.raw(j)) } else { 0.0 };
         }
         Ok(entry)
     }

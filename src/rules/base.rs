@@ -254,6 +254,11 @@ impl RuleBase {
         &self.consequents
     }
 
+    /// Consequents, in rule order, to change in place.
+    pub fn consequents_mut(&mut self) -> &mut [f64] {
+        &mut self.consequents
+    }
+
     /// Consequent of rule `index`.
     pub fn q(&self, index: usize) -> f64 {
         self.consequents[index]
