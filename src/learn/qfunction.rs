@@ -330,15 +330,17 @@ impl QFunction {
         self.key.clear();
         self.key.extend(state.iter().map(|x| x.to_bits()));
         let version = self.version;
-        let fresh = self.states.get(&self.key[..]).is_some_and(|e| e.version == Some(version) && e.actions == actions);
-        if !fresh {
+        let fresh = self.states.get(&self.key[..]).filter(|e| e.version == Some(version) && e.actions == actions);
+        if let Some(entry) = fresh {
+            entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
+        } else {
+            // Concluded before it goes into the cache: no second look-up.
             let recycled = self.make_room();
             let entry = self.distances_at(state, actions, recycled.unwrap_or_default())?;
+            entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
             self.states.insert(self.key.clone(), entry);
         }
         self.last.clone_from(&self.key);
-        let entry = &self.states[&self.key[..]];
-        entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
         let mut best: Option<(usize, f64)> = None;
         for (j, &value) in self.scratch.iter().enumerate() {
             if best.is_none_or(|(_, b)| value > b) {

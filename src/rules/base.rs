@@ -286,7 +286,15 @@ impl RuleBase {
 
     /// Index of the first rule whose antecedent is exactly `point`.
     pub fn find_exact(&self, point: &[f64]) -> Option<usize> {
-        (0..self.len()).find(|&i| self.columns.iter().zip(point).all(|(c, &x)| c[i] == x))
+        // A tight scan of the first column; only its matches look at the others.
+        let (first, rest) = self.columns.split_first()?;
+        let (&x0, tail) = point.split_first()?;
+        first
+            .iter()
+            .enumerate()
+            .filter(|&(_, &c)| c == x0)
+            .map(|(i, _)| i)
+            .find(|&i| rest.iter().zip(tail).all(|(c, &x)| c[i] == x))
     }
 
     /// The merges so far, in order.
