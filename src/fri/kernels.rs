@@ -116,6 +116,15 @@ simd_kernel! {
     }
 }
 
+simd_kernel! {
+    /// `near_i &= |at - column_i| < half_width`: one dimension of a box test over all rules.
+    pub fn keep_within(column: &[f64], at: f64, half_width: f64, near: &mut [bool]) {
+        for (n, &c) in near.iter_mut().zip(column) {
+            *n &= (at - c).abs() < half_width;
+        }
+    }
+}
+
 /// The eight lanes combined in a fixed tree.
 #[inline(always)]
 fn combine(acc: [f64; LANES]) -> f64 {
@@ -248,6 +257,9 @@ mod tests {
         let mut acc = [1.0, 2.0];
         add_squared_offsets(&mut acc, &[0.5, -1.0], 1.0);
         assert_eq!(acc, [1.25, 6.0]);
+        let mut near = [true, true, false];
+        keep_within(&[0.0, 0.5, 0.0], 0.1, 0.2, &mut near);
+        assert_eq!(near, [true, false, false]);
     }
 
     #[test]

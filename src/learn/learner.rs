@@ -1,5 +1,6 @@
 use super::{ConsequentUpdate, FriqConfig, Insertion, LearnError, QFunction};
 use crate::fri::FriError;
+use crate::fri::kernels::keep_within;
 use crate::knowledge::{TunedConsequents, merge_close, tune};
 use crate::rules::{RuleBase, RuleId, RuleKind};
 
@@ -25,6 +26,8 @@ pub struct FriqLearner {
     update_limit: usize,
     point: Vec<f64>,
     grid_point: Vec<f64>,
+    /// Which rules are close to the point (scratch of the distance insertion test).
+    near: Vec<bool>,
     /// Episode and step of the current update, for the merge log.
     episode: usize,
     step: usize,
@@ -40,7 +43,16 @@ impl FriqLearner {
         let mut q = QFunction::new(initial, config.five().clone())?;
         q.cache_every_state(config.observation_grid.is_some());
         let n = config.five().dims().len();
-        Ok(Self { config, q, update_limit, point: vec![0.0; n], grid_point: vec![0.0; n], episode: 0, step: 0 })
+        Ok(Self {
+            config,
+            q,
+            update_limit,
+            point: vec![0.0; n],
+            grid_point: vec![0.0; n],
+            near: Vec::new(),
+            episode: 0,
+            step: 0,
+        })
     }
 
     /// The configuration.
@@ -177,10 +189,14 @@ impl FriqLearner {
             Insertion::Distance { .. } => {
                 let closeness = self.config.closeness.as_deref().unwrap_or(&[]);
                 let base = self.q.base();
-                let close = (0..base.len()).any(|i| {
-                    closeness.iter().enumerate().all(|(k, &c)| (self.point[k] - base.coordinate(i, k)).abs() < c)
-                });
-                if close {
+                // A rule is close when it is within `closeness` in every dimension: a box test
+                // column by column, which vectorises, rather than rule by rule.
+                self.near.clear();
+                self.near.resize(base.len(), true);
+                for ((column, &x), &c) in base.columns().iter().zip(&self.point).zip(closeness) {
+                    keep_within(column, x, c, &mut self.near);
+                }
+                if self.near.iter().fold(false, |any, &n| any | n) {
                     return Ok(None);
                 }
                 let dims = base.dimensions();
