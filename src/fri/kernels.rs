@@ -125,6 +125,23 @@ simd_kernel! {
     }
 }
 
+simd_kernel! {
+    /// The consequent update `q_i = (q_i or start) + dq w_i` of the rules whose normalised weight
+    /// `w_i = raw_i * scale` exceeds `threshold` (from their own `q_i` when `own`, else from
+    /// `start`), where the new value is finite; returns whether every one was.
+    pub fn shift_consequents(raw: &[f64], scale: f64, threshold: f64, own: bool, start: f64, dq: f64, q: &mut [f64]) -> bool {
+        let mut finite = true;
+        for (qi, &r) in q.iter_mut().zip(raw) {
+            let w = r * scale;
+            let from = if own { *qi } else { start };
+            let v = if w > threshold { from + dq * w } else { *qi };
+            finite &= v.is_finite();
+            *qi = if v.is_finite() { v } else { *qi };
+        }
+        finite
+    }
+}
+
 /// The eight lanes combined in a fixed tree.
 #[inline(always)]
 fn combine(acc: [f64; LANES]) -> f64 {

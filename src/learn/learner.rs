@@ -1,4 +1,4 @@
-use super::{ConsequentUpdate, FriqConfig, Insertion, LearnError, QFunction};
+use super::{ConsequentUpdate, FriqConfig, Insertion, LearnError, QFunction, Shift};
 use crate::fri::FriError;
 use crate::fri::kernels::keep_within;
 use crate::knowledge::{TunedConsequents, merge_close, tune};
@@ -216,8 +216,8 @@ impl FriqLearner {
         let limit = if p.reference_quirk { self.update_limit } else { usize::MAX };
         let threshold = p.update_weight_threshold;
         let result = match p.update {
-            ConsequentUpdate::Reference => self.q.update_weighted(limit, threshold, |_, w| q_sa + dq * w),
-            ConsequentUpdate::Eq4 => self.q.update_weighted(limit, threshold, |q, w| q + dq * w),
+            ConsequentUpdate::Reference => self.q.update_weighted(limit, threshold, Shift::From { start: q_sa, dq }),
+            ConsequentUpdate::Eq4 => self.q.update_weighted(limit, threshold, Shift::Own { dq }),
         };
         result.map_err(|(index, value)| {
             self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))

@@ -30,5 +30,5 @@ pub use hyperparams::{
 pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use presets::{PRESETS, default_preset, preset};
-pub use qfunction::QFunction;
+pub use qfunction::{QFunction, Shift};
 pub use trainer::{Flow, Trainer, TrainerState};

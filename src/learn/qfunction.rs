@@ -1,4 +1,4 @@
-use crate::fri::kernels::{add_squared_offsets, lane_dot, lane_sum, squared_offsets_from};
+use crate::fri::kernels::{add_squared_offsets, lane_dot, lane_sum, shift_consequents, squared_offsets_from};
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
 use rustc_hash::FxHashMap;
@@ -111,18 +111,33 @@ impl BestActionCache {
     }
 }
 
-/// `q_i = new_q(q_i, w_i)` where `w_i = raw_i * scale` exceeds `threshold` and the new value is
-/// finite; whether every one was. No branch, so the loop vectorises.
-#[inline]
-fn update_in_place(q: &mut [f64], raw: &[f64], scale: f64, threshold: f64, new_q: impl Fn(f64, f64) -> f64) -> bool {
-    let mut finite = true;
-    for (qi, &r) in q.iter_mut().zip(raw) {
-        let w = r * scale;
-        let v = if w > threshold { new_q(*qi, w) } else { *qi };
-        finite &= v.is_finite();
-        *qi = if v.is_finite() { v } else { *qi };
+/// How a consequent update moves each rule: by `dq` times its weight, from its own consequent
+/// (eq. 4) or from one value for all (the reference's `Q(s, a) + dq w`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shift {
+    /// `q_i + dq w_i`.
+    Own {
+        /// The TD update `alpha * TD`.
+        dq: f64,
+    },
+    /// `start + dq w_i`.
+    From {
+        /// The value every moved rule starts from (the reference: `Q(s, a)`).
+        start: f64,
+        /// The TD update `alpha * TD`.
+        dq: f64,
+    },
+}
+
+impl Shift {
+    /// The new consequent of a rule with consequent `q` and weight `w`.
+    #[inline]
+    pub fn apply(self, q: f64, w: f64) -> f64 {
+        match self {
+            Shift::Own { dq } => q + dq * w,
+            Shift::From { start, dq } => start + dq * w,
+        }
     }
-    finite
 }
 
 /// Memory the cached distances may take: quantised observations repeat and are worth keeping,
@@ -255,18 +270,13 @@ impl QFunction {
         }
     }
 
-    /// Set `q_i = new_q(q_i, w_i)` for the rules `i < limit` whose normalised weight `w_i` at
-    /// the last [`QFunction::value_and_weights`] exceeds `threshold`.
+    /// Move the consequents of the rules `i < limit` whose normalised weight `w_i` at the last
+    /// [`QFunction::value_and_weights`] exceeds `threshold`, as `shift` says.
     ///
     /// # Errors
     /// The index of the first rule whose new consequent would not be finite, and that value;
     /// such a consequent keeps its old value (the caller stops the run).
-    pub fn update_weighted(
-        &mut self,
-        limit: usize,
-        threshold: f64,
-        new_q: impl Fn(f64, f64) -> f64,
-    ) -> Result<(), (usize, f64)> {
+    pub fn update_weighted(&mut self, limit: usize, threshold: f64, shift: Shift) -> Result<(), (usize, f64)> {
         let limit = limit.min(self.base.len());
         let entry = match self.weights_at {
             WeightsAt::Cached { action } => self.states.get(&self.weights_key[..]).map(|e| (e, action)),
@@ -281,7 +291,7 @@ impl QFunction {
                 let mut bad = None;
                 if share > threshold {
                     for &i in entry.exact[j].iter().filter(|&&i| i < limit) {
-                        let v = new_q(self.base.q(i), share);
+                        let v = shift.apply(self.base.q(i), share);
                         if v.is_finite() {
                             self.base.set_q(i, v);
                         } else {
@@ -295,13 +305,17 @@ impl QFunction {
             None => (&self.weights[..limit], 1.0),
         };
         let q = &mut self.base.consequents_mut()[..limit];
-        if update_in_place(q, raw, scale, threshold, &new_q) {
+        let (own, start, dq) = match shift {
+            Shift::Own { dq } => (true, 0.0, dq),
+            Shift::From { start, dq } => (false, start, dq),
+        };
+        if shift_consequents(raw, scale, threshold, own, start, dq, q) {
             return Ok(());
         }
         // The bad consequents kept their values: find the first again.
         let bad = q.iter().zip(raw).enumerate().find_map(|(i, (&qi, &r))| {
             let w = r * scale;
-            let v = new_q(qi, w);
+            let v = shift.apply(qi, w);
             (w > threshold && !v.is_finite()).then_some((i, v))
         });
         bad.map_or(Ok(()), Err)
@@ -510,8 +524,8 @@ mod tests {
         let a = cached.value_and_weights(&[0.4, 1.0]).unwrap();
         let b = fresh.value_and_weights(&[0.4, 1.0]).unwrap();
         assert_eq!(a.to_bits(), b.to_bits());
-        cached.update_weighted(usize::MAX, 0.0, |q, w| q + 3.0 * w).unwrap();
-        fresh.update_weighted(usize::MAX, 0.0, |q, w| q + 3.0 * w).unwrap();
+        cached.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
+        fresh.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
         let bits = |q: &QFunction| q.base().consequents().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&cached), bits(&fresh));
         assert_ne!(cached.base().q(2), 5.0, "the near rule moved");
@@ -521,7 +535,7 @@ mod tests {
     fn an_update_that_would_overflow_names_the_rule_and_keeps_it() {
         let mut q = q_function(&[([0.0, 0.0], 1.7e308), ([1.0, 0.0], 0.0)]);
         q.value_and_weights(&[0.2, 0.0]).unwrap();
-        let err = q.update_weighted(usize::MAX, 0.0, |q, w| q + 1e308 * w).unwrap_err();
+        let err = q.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 1e308 }).unwrap_err();
         assert_eq!(err.0, 0);
         assert!(err.1.is_infinite());
         assert_eq!(q.base().q(0), 1.7e308, "the overflowing consequent is not written");
