@@ -1,4 +1,4 @@
-use crate::fri::kernels::{add_squared_offsets, lane_dot, lane_sum, shift_consequents, squared_offsets_from};
+use crate::fri::kernels::{lane_dot, lane_sum, shift_consequents, squared_offsets_from};
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
 use rustc_hash::FxHashMap;
@@ -73,12 +73,9 @@ impl BestActionCache {
     fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
         values.clear();
         for j in 0..self.actions.len() {
-            let value = match self.exact_value(j, q) {
-                Some(exact) => exact,
-                None => match Five::plain_value(self.sum[j], lane_dot(self.raw(j), q)) {
-                    Some(value) => value,
-                    None => five.conclude(self.d2(j), q)?.value,
-                },
+            let value = match self.exact_value(j, q).or_else(|| self.plain(j, q)) {
+                Some(value) => value,
+                None => five.conclude(self.d2(j), q)?.value,
             };
             values.push(value);
         }
@@ -99,6 +96,19 @@ impl BestActionCache {
     fn exact_value(&self, j: usize, q: &[f64]) -> Option<f64> {
         let exact = &self.exact[j];
         (!exact.is_empty()).then(|| exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64)
+    }
+
+    /// The weight each rule at the point of action `j` gets, if there are any (eq. 7's first
+    /// case: they share it; the others have none).
+    fn share(&self, j: usize) -> Option<f64> {
+        let exact = &self.exact[j];
+        (!exact.is_empty()).then(|| 1.0 / exact.len() as f64)
+    }
+
+    /// What turns action `j`'s raw weights into normalised ones: the inverse of their sum, as
+    /// [`Five::normalise_weighted`] makes them.
+    fn inverse_sum(&self, j: usize) -> f64 {
+        1.0 / self.sum[j]
     }
 
     /// The conclusion of action `j` with the plain weights, when their sums are finite.
@@ -253,16 +263,17 @@ impl QFunction {
             self.weights.clear();
             self.weights.resize(m, 0.0);
             if let Some(entry) = self.states.get(&self.weights_key[..]) {
-                let exact = &entry.exact[action];
-                if exact.is_empty() {
-                    let inverse = 1.0 / entry.sum[action];
-                    for (w, &r) in self.weights.iter_mut().zip(entry.raw(action)) {
-                        *w = r * inverse;
+                match entry.share(action) {
+                    Some(share) => {
+                        for &i in &entry.exact[action] {
+                            self.weights[i] = share;
+                        }
                     }
-                } else {
-                    let share = 1.0 / exact.len() as f64;
-                    for &i in exact {
-                        self.weights[i] = share;
+                    None => {
+                        let inverse = entry.inverse_sum(action);
+                        for (w, &r) in self.weights.iter_mut().zip(entry.raw(action)) {
+                            *w = r * inverse;
+                        }
                     }
                 }
             }
@@ -283,11 +294,9 @@ impl QFunction {
             WeightsAt::Own => None,
         };
         // Normalised weights are raw weights times `scale`: the cached raw ones times the
-        // inverse of their sum, as `Five::normalise_weighted` makes them, or our own times 1.
+        // inverse of their sum, or our own times 1.
         let (raw, scale) = match entry {
-            Some((entry, j)) if !entry.exact[j].is_empty() => {
-                // The coinciding rules share the weight (eq. 7's first case); the others have none.
-                let share = 1.0 / entry.exact[j].len() as f64;
+            Some((entry, j)) if let Some(share) = entry.share(j) => {
                 let mut bad = None;
                 if share > threshold {
                     for &i in entry.exact[j].iter().filter(|&&i| i < limit) {
@@ -301,7 +310,7 @@ impl QFunction {
                 }
                 return bad.map_or(Ok(()), Err);
             }
-            Some((entry, j)) => (&entry.raw(j)[..limit], 1.0 / entry.sum[j]),
+            Some((entry, j)) => (&entry.raw(j)[..limit], entry.inverse_sum(j)),
             None => (&self.weights[..limit], 1.0),
         };
         let q = &mut self.base.consequents_mut()[..limit];
@@ -402,11 +411,7 @@ impl QFunction {
             self.point[k] = dims[k].scaled(x)?;
         }
         let m = self.base.len();
-        self.state_d2.clear();
-        self.state_d2.resize(m, 0.0);
-        for (&o, column) in self.point[..n - 1].iter().zip(&self.scaled) {
-            add_squared_offsets(&mut self.state_d2, column, o);
-        }
+        self.five.squared_distances(&self.point[..n - 1], &self.scaled[..n - 1], &mut self.state_d2);
         let action_column = &self.scaled[n - 1];
         entry.version = Some(self.version);
         entry.actions.clear();
@@ -423,7 +428,7 @@ impl QFunction {
             let exact = &mut entry.exact[j];
             exact.clear();
             if squared_offsets_from(&self.state_d2, action_column, sa, d2) {
-                // A rule at this point decides it: no weights needed.
+                // A rule at this point decides it: its action's weights go unused.
                 exact.extend(d2.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| i));
             }
         }
