@@ -2,7 +2,7 @@
 //! 2 and 6 dimensions), the best-action query, one learning step, a tuning-and-merging step,
 //! and whole case-I runs (directly and inside the experiment harness).
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hfriq::env::{Environment, MountainCar};
 use hfriq::experiment::{plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
@@ -67,6 +67,7 @@ fn best_action(c: &mut Criterion) {
     group.finish();
 }
 
+/// The learner at the end of a run of `params` (to convergence or `max_episodes`).
 fn learned_base(params: &hfriq::learn::FriqParams) -> (FriqLearner, MountainCar) {
     let mut env = MountainCar::new();
     let config = params.clone().check(2, &env.spec().actions).unwrap_or_else(|_| unreachable!());
@@ -76,34 +77,40 @@ fn learned_base(params: &hfriq::learn::FriqParams) -> (FriqLearner, MountainCar)
     (trainer.into_learner(), env)
 }
 
+/// A trainer after `episodes` episodes of `params`, and its environment.
+fn trained(params: &hfriq::learn::FriqParams, episodes: usize) -> (Trainer, MountainCar) {
+    let mut env = MountainCar::new();
+    let config = params.clone().check(2, &env.spec().actions).unwrap_or_else(|_| unreachable!());
+    let initial = config.corner_rule_base();
+    let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap_or_else(|_| unreachable!()), 0);
+    for _ in 0..episodes {
+        trainer.run_episode(&mut env).unwrap_or_else(|_| unreachable!());
+    }
+    (trainer, env)
+}
+
+/// One learning episode of the training loop (`Trainer::run_episode`: act, step, learn, the
+/// stop test), from the same trainer each time, per environment step: the reference's grid
+/// run at its last episode, and continuous observations with about 100 rules (episode 7 of
+/// `paper-normalised`, 2 000 steps from 86 to 129 rules) and with about 190 (episode 11).
 fn learning_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("learning_step");
-    group.throughput(Throughput::Elements(1));
     let spec = MountainCar::new().spec().clone();
-    // The reference's grid run past convergence, and continuous observations with about 100
-    // rules (6 episodes) and with 263 (30 episodes).
-    for (name, episodes) in [("friq-reference", 30), ("paper-normalised", 6), ("paper-normalised", 30)] {
-        let mut params = preset(name, &spec).unwrap_or_else(|_| unreachable!());
-        params.max_episodes = episodes;
-        let (learner, _) = learned_base(&params);
-        let rules = learner.rule_base().len();
-        group.bench_function(format!("{name}-{rules}-rules"), |b| {
-            let mut learner = learner.clone();
-            let mut env = MountainCar::new();
-            let mut obs = [0.0; 2];
-            env.reset(None, &mut obs);
-            let mut state = obs;
-            b.iter(|| {
-                let (a, _) = learner.greedy(&state, &spec.actions).unwrap_or((0, 0.0));
-                let out = env.step(a, &mut obs);
-                learner.config().quantise(&mut obs);
-                let (_, q_next) = learner.greedy(&obs, &spec.actions).unwrap_or((0, 0.0));
-                black_box(learner.update(&state, spec.actions[a], out.reward, q_next).ok());
-                state = if out.terminated { [-0.5, 0.0] } else { obs };
-                if out.terminated {
-                    env.reset(None, &mut obs);
-                }
-            })
+    for (name, episode) in [("friq-reference", 29), ("paper-normalised", 7), ("paper-normalised", 11)] {
+        let params = preset(name, &spec).unwrap_or_else(|_| unreachable!());
+        let (trainer, env) = trained(&params, episode - 1);
+        let before = trainer.learner().rule_base().len();
+        let fresh = || (Trainer::resume(trainer.learner().clone(), trainer.state()), env.clone());
+        let (mut probe, mut probe_env) = fresh();
+        let record = probe.run_episode(&mut probe_env).unwrap_or_else(|_| unreachable!());
+        group.throughput(Throughput::Elements(record.steps as u64));
+        let id = format!("{name}-episode-{episode}-{before}-to-{}-rules", record.rules);
+        group.bench_function(id, |b| {
+            b.iter_batched(
+                fresh,
+                |(mut t, mut e)| black_box(t.run_episode(&mut e).map(|r| r.steps).ok()),
+                BatchSize::LargeInput,
+            )
         });
     }
     group.finish();

@@ -18,6 +18,7 @@ mod learner;
 mod observer;
 mod presets;
 mod qfunction;
+mod state_cache;
 mod trainer;
 
 pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint};

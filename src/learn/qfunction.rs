@@ -1,7 +1,7 @@
-use crate::fri::kernels::{lane_dot, lane_sum, shift_consequents, squared_offsets_from};
+use super::state_cache::{Rules, ScaledActions, StateCache};
+use crate::fri::kernels::shift_consequents;
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
-use rustc_hash::FxHashMap;
 
 /// The Q-function: a rule base, its FIVE interpolator and the rules' coordinates in the vague
 /// environment, kept in step, plus scratch buffers so queries do not allocate.
@@ -29,96 +29,22 @@ pub struct QFunction {
     /// Bumped whenever a rule appears, goes or moves (not when a consequent changes), so
     /// cached weights know when they are stale.
     version: u64,
-    states: FxHashMap<Vec<u64>, BestActionCache>,
+    /// Distances and raw weights of the states queried.
+    cache: StateCache,
+    /// The bits of the state being queried (scratch).
     key: Vec<u64>,
-    /// The state of the last best-action query (its key in `states`).
-    last: Vec<u64>,
-    /// Keep every state's entry (for quantised observations), or only the last two.
-    cache_states: bool,
+    /// The actions of the last query, scaled.
+    scaled_actions: ScaledActions,
     /// Where the weights of the last [`QFunction::value_and_weights`] are.
     weights_at: WeightsAt,
-    /// The state key of `WeightsAt::Cached`.
-    weights_key: Vec<u64>,
 }
 
-/// Where the normalised weights of the last evaluation are: in a cache entry (raw weights and
-/// their sum, or the rules at the point), or written out in `weights`.
+/// Where the normalised weights of the last evaluation are: in the cache's held entry (raw
+/// weights and their sum, or the rules at the point), or written out in `weights`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum WeightsAt {
     Cached { action: usize },
     Own,
-}
-
-/// Distances and raw weights from one state, the actions one after the other in one buffer
-/// (one long loop keeps more weights in flight than one per action). They depend on the rules'
-/// positions only, so they stay good until a rule appears, goes or moves; quantised states
-/// repeat, and the learner's next update evaluates one of the points of the last query.
-#[derive(Debug, Clone, Default)]
-struct BestActionCache {
-    version: Option<u64>,
-    actions: Vec<f64>,
-    /// Rules per action: action `j`'s part of `d2` and `raw` starts at `j * rules`.
-    rules: usize,
-    d2: Vec<f64>,
-    /// Raw weights (infinite where a rule coincides with the point).
-    raw: Vec<f64>,
-    /// The sum of `raw`, in the lanes the uncached conclusion adds them in.
-    sum: Vec<f64>,
-    /// Indices of the rules at distance zero.
-    exact: Vec<Vec<usize>>,
-}
-
-impl BestActionCache {
-    /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives.
-    fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
-        values.clear();
-        for j in 0..self.actions.len() {
-            let value = match self.exact_value(j, q).or_else(|| self.plain(j, q)) {
-                Some(value) => value,
-                None => five.conclude(self.d2(j), q)?.value,
-            };
-            values.push(value);
-        }
-        Ok(())
-    }
-
-    /// The squared distances of action `j`.
-    fn d2(&self, j: usize) -> &[f64] {
-        &self.d2[j * self.rules..(j + 1) * self.rules]
-    }
-
-    /// The raw weights of action `j`.
-    fn raw(&self, j: usize) -> &[f64] {
-        &self.raw[j * self.rules..(j + 1) * self.rules]
-    }
-
-    /// The mean consequent of the rules at the point of action `j`, if there are any.
-    fn exact_value(&self, j: usize, q: &[f64]) -> Option<f64> {
-        let exact = &self.exact[j];
-        (!exact.is_empty()).then(|| exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64)
-    }
-
-    /// The weight each rule at the point of action `j` gets, if there are any (eq. 7's first
-    /// case: they share it; the others have none).
-    fn share(&self, j: usize) -> Option<f64> {
-        let exact = &self.exact[j];
-        (!exact.is_empty()).then(|| 1.0 / exact.len() as f64)
-    }
-
-    /// What turns action `j`'s raw weights into normalised ones: the inverse of their sum, as
-    /// [`Five::normalise_weighted`] makes them.
-    fn inverse_sum(&self, j: usize) -> f64 {
-        1.0 / self.sum[j]
-    }
-
-    /// The conclusion of action `j` with the plain weights, when their sums are finite.
-    fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
-        Five::plain_value(self.sum[j], lane_dot(self.raw(j), q))
-    }
-
-    fn bytes(&self) -> usize {
-        8 * (self.d2.len() + self.raw.len() + self.exact.iter().map(Vec::len).sum::<usize>())
-    }
 }
 
 /// How a consequent update moves each rule: by `dq` times its weight, from its own consequent
@@ -150,10 +76,6 @@ impl Shift {
     }
 }
 
-/// Memory the cached distances may take: quantised observations repeat and are worth keeping,
-/// but a large rule base over many grid cells would fill the machine.
-const CACHE_BUDGET_BYTES: usize = 64 << 20;
-
 impl QFunction {
     /// # Errors
     /// [`FriError`] when a rule lies outside the interpolator's universes or the dimension
@@ -171,19 +93,19 @@ impl QFunction {
             weights: Vec::new(),
             scratch: Vec::new(),
             version: 0,
-            states: FxHashMap::default(),
+            cache: StateCache::default(),
             key: Vec::new(),
-            last: Vec::new(),
-            cache_states: false,
+            scaled_actions: ScaledActions::default(),
             weights_at: WeightsAt::Own,
-            weights_key: Vec::new(),
         })
     }
 
     /// Keep the distances of every state queried (worth it when observations are quantised
     /// and repeat), not only of the last one.
     pub fn cache_every_state(&mut self, on: bool) {
-        self.cache_states = on;
+        // Write out weights an update may still take from an entry about to go.
+        self.keep_weights();
+        self.cache.keep_all(on);
     }
 
     /// The rule base.
@@ -229,23 +151,26 @@ impl QFunction {
     pub fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
         let n = point.len();
         if n == self.point.len() {
-            self.weights_key.clear();
-            self.weights_key.extend(point[..n - 1].iter().map(|x| x.to_bits()));
-            let cached = self
-                .states
-                .get(&self.weights_key[..])
-                .filter(|e| e.version == Some(self.version))
-                .and_then(|e| e.actions.iter().position(|&a| a == point[n - 1]).map(|j| (e, j)));
-            if let Some((entry, j)) = cached {
+            self.key.clear();
+            self.key.extend(point[..n - 1].iter().map(|x| x.to_bits()));
+            let version = self.version;
+            let cached = self.cache.find(&self.key).and_then(|slot| {
+                let entry = self.cache.get(slot);
+                let j = entry.action_index(point[n - 1]).filter(|_| entry.is_current(version))?;
+                Some((slot, j))
+            });
+            if let Some((slot, j)) = cached {
+                let entry = self.cache.get(slot);
                 let q = self.base.consequents();
                 // Where the plain sums overflow, the careful path below writes the weights out.
-                let value = entry.exact_value(j, q).or_else(|| entry.plain(j, q));
-                if let Some(value) = value {
+                if let Some(value) = entry.exact_value(j, q).or_else(|| entry.plain(j, q)) {
+                    self.cache.hold(Some(slot));
                     self.weights_at = WeightsAt::Cached { action: j };
                     return Ok(value);
                 }
             }
         }
+        self.cache.hold(None);
         self.weights_at = WeightsAt::Own;
         let m = self.base.len();
         self.weights.resize(m, 0.0);
@@ -258,27 +183,27 @@ impl QFunction {
     /// Write the weights of the last [`QFunction::value_and_weights`] out, so they survive rule
     /// moves (gradient tuning moves rules before the consequent update that uses them).
     pub fn keep_weights(&mut self) {
-        if let WeightsAt::Cached { action } = self.weights_at {
+        if let (WeightsAt::Cached { action }, Some(slot)) = (self.weights_at, self.cache.held()) {
             let m = self.base.len();
             self.weights.clear();
             self.weights.resize(m, 0.0);
-            if let Some(entry) = self.states.get(&self.weights_key[..]) {
-                match entry.share(action) {
-                    Some(share) => {
-                        for &i in &entry.exact[action] {
-                            self.weights[i] = share;
-                        }
+            let entry = self.cache.get(slot);
+            match entry.share(action) {
+                Some(share) => {
+                    for &i in entry.exact(action) {
+                        self.weights[i] = share;
                     }
-                    None => {
-                        let inverse = entry.inverse_sum(action);
-                        for (w, &r) in self.weights.iter_mut().zip(entry.raw(action)) {
-                            *w = r * inverse;
-                        }
+                }
+                None => {
+                    let inverse = entry.inverse_sum(action);
+                    for (w, &r) in self.weights.iter_mut().zip(entry.raw(action)) {
+                        *w = r * inverse;
                     }
                 }
             }
-            self.weights_at = WeightsAt::Own;
         }
+        self.cache.hold(None);
+        self.weights_at = WeightsAt::Own;
     }
 
     /// Move the consequents of the rules `i < limit` whose normalised weight `w_i` at the last
@@ -289,9 +214,9 @@ impl QFunction {
     /// such a consequent keeps its old value (the caller stops the run).
     pub fn update_weighted(&mut self, limit: usize, threshold: f64, shift: Shift) -> Result<(), (usize, f64)> {
         let limit = limit.min(self.base.len());
-        let entry = match self.weights_at {
-            WeightsAt::Cached { action } => self.states.get(&self.weights_key[..]).map(|e| (e, action)),
-            WeightsAt::Own => None,
+        let entry = match (self.weights_at, self.cache.held()) {
+            (WeightsAt::Cached { action }, Some(slot)) => Some((self.cache.get(slot), action)),
+            _ => None,
         };
         // Normalised weights are raw weights times `scale`: the cached raw ones times the
         // inverse of their sum, or our own times 1.
@@ -299,7 +224,7 @@ impl QFunction {
             Some((entry, j)) if let Some(share) = entry.share(j) => {
                 let mut bad = None;
                 if share > threshold {
-                    for &i in entry.exact[j].iter().filter(|&&i| i < limit) {
+                    for &i in entry.exact(j).iter().filter(|&&i| i < limit) {
                         let v = shift.apply(self.base.q(i), share);
                         if v.is_finite() {
                             self.base.set_q(i, v);
@@ -310,10 +235,11 @@ impl QFunction {
                 }
                 return bad.map_or(Ok(()), Err);
             }
-            Some((entry, j)) => (&entry.raw(j)[..limit], entry.inverse_sum(j)),
-            None => (&self.weights[..limit], 1.0),
+            Some((entry, j)) => (entry.raw(j), entry.inverse_sum(j)),
+            None => (&self.weights[..], 1.0),
         };
-        let q = &mut self.base.consequents_mut()[..limit];
+        let raw = &raw[..limit.min(raw.len())];
+        let q = &mut self.base.consequents_mut()[..raw.len()];
         let (own, start, dq) = match shift {
             Shift::Own { dq } => (true, 0.0, dq),
             Shift::From { start, dq } => (false, start, dq),
@@ -352,18 +278,14 @@ impl QFunction {
         }
         self.key.clear();
         self.key.extend(state.iter().map(|x| x.to_bits()));
-        let version = self.version;
-        let fresh = self.states.get(&self.key[..]).filter(|e| e.version == Some(version) && e.actions == actions);
-        if let Some(entry) = fresh {
-            entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
-        } else {
-            // Concluded before it goes into the cache: no second look-up.
-            let recycled = self.make_room();
-            let entry = self.distances_at(state, actions, recycled.unwrap_or_default())?;
-            entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
-            self.states.insert(self.key.clone(), entry);
+        let (slot, entry) = self.cache.slot_for(&self.key);
+        if !entry.is_fresh(self.version, actions) {
+            let scaled_actions = self.scaled_actions.of(actions, &self.five.dims()[n - 1])?;
+            let rules = Rules { five: &self.five, scaled: &self.scaled, version: self.version };
+            entry.fill(&rules, state, actions, scaled_actions, &mut self.point, &mut self.state_d2)?;
         }
-        self.last.clone_from(&self.key);
+        entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
+        self.cache.set_last(slot);
         let mut best: Option<(usize, f64)> = None;
         for (j, &value) in self.scratch.iter().enumerate() {
             if best.is_none_or(|(_, b)| value > b) {
@@ -373,71 +295,11 @@ impl QFunction {
         best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
     }
 
-    /// Take the entry of the state being queried out of the cache for reuse, and keep the cache
-    /// bounded: only the last queried state besides it for continuous observations (the update
-    /// that follows evaluates it), everything within [`CACHE_BUDGET_BYTES`] for quantised ones.
-    fn make_room(&mut self) -> Option<BestActionCache> {
-        if let Some(entry) = self.states.remove(&self.key[..]) {
-            return Some(entry);
-        }
-        let full = if self.cache_states {
-            let per_entry = self.states.values().next().map_or(0, BestActionCache::bytes);
-            per_entry * (self.states.len() + 1) > CACHE_BUDGET_BYTES
-        } else {
-            self.states.len() >= 2
-        };
-        if !full {
-            return None;
-        }
-        let keep = self.states.remove(&self.last[..]);
-        let recycled = self.states.drain().next().map(|(_, e)| e);
-        if let Some(entry) = keep {
-            self.states.insert(self.last.clone(), entry);
-        }
-        recycled
-    }
-
-    /// Squared distances and raw weights of every rule from `(state, a)` for each action: the
-    /// state part once, shared by the actions.
-    fn distances_at(
-        &mut self,
-        state: &[f64],
-        actions: &[f64],
-        mut entry: BestActionCache,
-    ) -> Result<BestActionCache, FriError> {
-        let n = self.point.len();
-        let dims = self.five.dims();
-        for (k, &x) in state.iter().enumerate() {
-            self.point[k] = dims[k].scaled(x)?;
-        }
-        let m = self.base.len();
-        self.five.squared_distances(&self.point[..n - 1], &self.scaled[..n - 1], &mut self.state_d2);
-        let action_column = &self.scaled[n - 1];
-        entry.version = Some(self.version);
-        entry.actions.clear();
-        entry.actions.extend_from_slice(actions);
-        entry.rules = m;
-        // Every element is written below, so buffers of the right length are not cleared.
-        entry.d2.resize(m * actions.len(), 0.0);
-        entry.raw.resize(m * actions.len(), 0.0);
-        entry.exact.resize_with(actions.len(), Vec::new);
-        entry.sum.resize(actions.len(), 0.0);
-        for (j, &a) in actions.iter().enumerate() {
-            let sa = dims[n - 1].scaled(a)?;
-            let d2 = &mut entry.d2[j * m..(j + 1) * m];
-            let exact = &mut entry.exact[j];
-            exact.clear();
-            if squared_offsets_from(&self.state_d2, action_column, sa, d2) {
-                // A rule at this point decides it: its action's weights go unused.
-                exact.extend(d2.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| i));
-            }
-        }
-        self.five.raw_weights(&entry.d2, &mut entry.raw);
-        for j in 0..actions.len() {
-            // The actions with coinciding rules need no sum.
-            entry.sum[j] = if entry.exact[j].is_empty() { lane_sum(entry.raw(j)) } else { 0.0 };
-        }
-        Ok(entry)
+    /// Before a rule appears, goes or moves: the cached distances go stale, so the weights an
+    /// update may still take from them are written out first.
+    fn rules_change(&mut self) {
+        self.keep_weights();
+        self.version += 1;
     }
 
     /// Append a rule.
@@ -453,8 +315,8 @@ impl QFunction {
     ) -> Result<RuleId, RuleError> {
         let mut scaled = vec![0.0; point.len()];
         self.five.scale_point(point, &mut scaled).map_err(|e| RuleError::invalid("antecedent", e.to_string()))?;
+        self.rules_change();
         let id = self.base.push(kind, point, q, injected)?;
-        self.version += 1;
         for (column, s) in self.scaled.iter_mut().zip(scaled) {
             column.push(s);
         }
@@ -471,8 +333,8 @@ impl QFunction {
     /// # Errors
     /// The clamped value outside the universe (cannot happen for a checked configuration).
     pub fn set_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
+        self.rules_change();
         self.base.set_coordinate(index, k, x);
-        self.version += 1;
         self.scaled[k][index] = self.five.dims()[k].scaled(self.base.coordinate(index, k))?;
         Ok(())
     }
@@ -494,10 +356,10 @@ impl QFunction {
 
     /// Remove rule `index`.
     pub fn remove(&mut self, index: usize) -> Rule {
+        self.rules_change();
         for column in &mut self.scaled {
             column.remove(index);
         }
-        self.version += 1;
         self.base.remove(index)
     }
 }
@@ -534,6 +396,24 @@ mod tests {
         let bits = |q: &QFunction| q.base().consequents().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&cached), bits(&fresh));
         assert_ne!(cached.base().q(2), 5.0, "the near rule moved");
+    }
+
+    #[test]
+    fn weights_taken_before_a_rule_appears_are_the_ones_an_update_uses() {
+        let rules = [([0.0, 0.0], 1.0), ([1.0, 0.0], -2.0), ([0.3, 1.0], 5.0), ([0.9, 1.0], 0.5)];
+        let (mut moved, mut still) = (q_function(&rules), q_function(&rules));
+        for q in [&mut moved, &mut still] {
+            q.best_action(&[0.4], &[0.0, 1.0]).unwrap();
+            q.value_and_weights(&[0.4, 1.0]).unwrap();
+        }
+        // A new rule at the point would take all the weight, were the weights taken again.
+        moved.push(RuleKind::Learned, &[0.4, 1.0], 0.0, None).unwrap();
+        moved.best_action(&[0.4], &[0.0, 1.0]).unwrap();
+        moved.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
+        still.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
+        let bits = |q: &QFunction| q.base().consequents().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&moved)[..4], bits(&still)[..]);
+        assert_eq!(moved.base().q(4), 0.0, "the new rule was not there to take a share");
     }
 
     #[test]

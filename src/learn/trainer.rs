@@ -30,6 +30,7 @@ use std::collections::VecDeque;
 /// assert_eq!(summary.episodes, 3);
 /// assert_eq!(summary.rules, 29);
 /// ```
+#[derive(Debug, Clone)]
 pub struct Trainer {
     learner: FriqLearner,
     protocol: EpisodeProtocol,

@@ -1,0 +1,356 @@
+//! What the Q-function remembers of the states it was asked about: each state's squared
+//! distances and raw weights to every rule, for each action. They depend on the rules'
+//! positions only, so they stay good until a rule appears, goes or moves; quantised states
+//! repeat, and the learner's next update evaluates one of the points of the last query.
+
+use crate::fri::kernels::{lane_dot, lane_sum, squared_offsets_from};
+use crate::fri::{Five, FriError, VagueDimension};
+use rustc_hash::FxHashMap;
+
+/// Memory the cached distances may take: quantised observations repeat and are worth keeping,
+/// but a large rule base over many grid cells would fill the machine.
+const CACHE_BUDGET_BYTES: usize = 64 << 20;
+
+/// States kept for continuous observations, which rarely repeat: the last query's (the next
+/// update evaluates it), the one whose weights an update may still use, and the one being
+/// filled.
+const RECENT_SLOTS: usize = 3;
+
+/// Distances and raw weights from one state, the actions one after the other in one buffer
+/// (one long loop keeps more weights in flight than one per action).
+#[derive(Debug, Clone, Default)]
+pub(super) struct CachedState {
+    /// The state's coordinates, bit for bit.
+    key: Vec<u64>,
+    /// The rule-base version the distances were computed for; `None` while unfilled.
+    version: Option<u64>,
+    actions: Vec<f64>,
+    /// Rules per action: action `j`'s part of `d2` and `raw` starts at `j * rules`.
+    rules: usize,
+    d2: Vec<f64>,
+    /// Raw weights (infinite where a rule coincides with the point).
+    raw: Vec<f64>,
+    /// The sum of `raw`, in the lanes the uncached conclusion adds them in.
+    sum: Vec<f64>,
+    /// Indices of the rules at distance zero.
+    exact: Vec<Vec<usize>>,
+}
+
+/// The rules as a filling needs them: the interpolator, the rules' scaled coordinates (one
+/// column per dimension, the action last) and the rule-base version.
+pub(super) struct Rules<'a> {
+    pub five: &'a Five,
+    pub scaled: &'a [Vec<f64>],
+    pub version: u64,
+}
+
+/// The actions of a query and their coordinates in the vague environment, scaled once for
+/// as long as the actions stay the same.
+#[derive(Debug, Clone, Default)]
+pub(super) struct ScaledActions {
+    actions: Vec<f64>,
+    scaled: Vec<f64>,
+}
+
+impl ScaledActions {
+    /// The scaled coordinates of `actions` in action dimension `dim`.
+    ///
+    /// # Errors
+    /// An action outside its universe.
+    pub(super) fn of(&mut self, actions: &[f64], dim: &VagueDimension) -> Result<&[f64], FriError> {
+        if self.actions != actions {
+            self.actions.clear();
+            self.scaled.clear();
+            for &a in actions {
+                self.scaled.push(dim.scaled(a)?);
+                self.actions.push(a);
+            }
+        }
+        Ok(&self.scaled)
+    }
+}
+
+impl CachedState {
+    /// Whether the entry holds distances for the rule-base `version`.
+    pub(super) fn is_current(&self, version: u64) -> bool {
+        self.version == Some(version)
+    }
+
+    /// Whether the entry holds distances for the rule-base `version` and these `actions`.
+    pub(super) fn is_fresh(&self, version: u64, actions: &[f64]) -> bool {
+        self.is_current(version) && self.actions == actions
+    }
+
+    /// Squared distances and raw weights of every rule from `(state, a)` for each action: the
+    /// state part once (into `state_d2`, scratch), shared by the actions.
+    ///
+    /// # Errors
+    /// A coordinate of `state` or an action outside its universe.
+    pub(super) fn fill(
+        &mut self,
+        rules: &Rules,
+        state: &[f64],
+        actions: &[f64],
+        scaled_actions: &[f64],
+        scaled_state: &mut [f64],
+        state_d2: &mut Vec<f64>,
+    ) -> Result<(), FriError> {
+        self.version = None;
+        let dims = rules.five.dims();
+        let n = dims.len();
+        for ((o, &x), dim) in scaled_state.iter_mut().zip(state).zip(dims) {
+            *o = dim.scaled(x)?;
+        }
+        let m = rules.scaled.first().map_or(0, Vec::len);
+        rules.five.squared_distances(&scaled_state[..n - 1], &rules.scaled[..n - 1], state_d2);
+        let action_column = &rules.scaled[n - 1];
+        self.actions.clear();
+        self.actions.extend_from_slice(actions);
+        self.rules = m;
+        // Every element is written below, so buffers of the right length are not cleared.
+        self.d2.resize(m * actions.len(), 0.0);
+        self.raw.resize(m * actions.len(), 0.0);
+        self.exact.resize_with(actions.len(), Vec::new);
+        self.sum.resize(actions.len(), 0.0);
+        for (j, &sa) in scaled_actions.iter().enumerate() {
+            let d2 = &mut self.d2[j * m..(j + 1) * m];
+            let exact = &mut self.exact[j];
+            exact.clear();
+            if squared_offsets_from(state_d2, action_column, sa, d2) {
+                // A rule at this point decides it: its action's weights go unused.
+                exact.extend(d2.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| i));
+            }
+        }
+        rules.five.raw_weights(&self.d2, &mut self.raw);
+        for j in 0..actions.len() {
+            // The actions with coinciding rules need no sum.
+            self.sum[j] = if self.exact[j].is_empty() { lane_sum(self.raw(j)) } else { 0.0 };
+        }
+        self.version = Some(rules.version);
+        Ok(())
+    }
+
+    /// `Q` of every action into `values`, bit for bit what [`Five::conclude`] gives.
+    ///
+    /// # Errors
+    /// [`FriError::EmptyRuleBase`] when there are no rules.
+    pub(super) fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
+        values.clear();
+        for j in 0..self.actions.len() {
+            let value = match self.exact_value(j, q).or_else(|| self.plain(j, q)) {
+                Some(value) => value,
+                None => five.conclude(self.d2(j), q)?.value,
+            };
+            values.push(value);
+        }
+        Ok(())
+    }
+
+    /// The index of `action` among the entry's actions.
+    pub(super) fn action_index(&self, action: f64) -> Option<usize> {
+        self.actions.iter().position(|&a| a == action)
+    }
+
+    /// The squared distances of action `j`.
+    pub(super) fn d2(&self, j: usize) -> &[f64] {
+        &self.d2[j * self.rules..(j + 1) * self.rules]
+    }
+
+    /// The raw weights of action `j`.
+    pub(super) fn raw(&self, j: usize) -> &[f64] {
+        &self.raw[j * self.rules..(j + 1) * self.rules]
+    }
+
+    /// The indices of the rules at the point of action `j`.
+    pub(super) fn exact(&self, j: usize) -> &[usize] {
+        &self.exact[j]
+    }
+
+    /// The mean consequent of the rules at the point of action `j`, if there are any.
+    pub(super) fn exact_value(&self, j: usize, q: &[f64]) -> Option<f64> {
+        let exact = &self.exact[j];
+        (!exact.is_empty()).then(|| exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64)
+    }
+
+    /// The weight each rule at the point of action `j` gets, if there are any (eq. 7's first
+    /// case: they share it; the others have none).
+    pub(super) fn share(&self, j: usize) -> Option<f64> {
+        let exact = &self.exact[j];
+        (!exact.is_empty()).then(|| 1.0 / exact.len() as f64)
+    }
+
+    /// What turns action `j`'s raw weights into normalised ones: the inverse of their sum, as
+    /// [`Five::normalise_weighted`] makes them.
+    pub(super) fn inverse_sum(&self, j: usize) -> f64 {
+        1.0 / self.sum[j]
+    }
+
+    /// The conclusion of action `j` with the plain weights, when their sums are finite.
+    pub(super) fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
+        Five::plain_value(self.sum[j], lane_dot(self.raw(j), q))
+    }
+
+    fn bytes(&self) -> usize {
+        8 * (self.d2.len() + self.raw.len() + self.exact.iter().map(Vec::len).sum::<usize>())
+    }
+}
+
+/// The cached states: slots found by their state's bits, through an index when every state
+/// is kept (quantised observations), by comparing with the few recent ones otherwise. A slot
+/// is refilled in place, so its buffers are allocated once.
+#[derive(Debug, Clone)]
+pub(super) struct StateCache {
+    slots: Vec<CachedState>,
+    index: FxHashMap<Vec<u64>, usize>,
+    keep_all: bool,
+    /// Bytes the kept states may take.
+    budget: usize,
+    /// The slot of the last best-action query.
+    last: Option<usize>,
+    /// The slot whose weights the last evaluation took (an update may still use them).
+    held: Option<usize>,
+}
+
+impl Default for StateCache {
+    fn default() -> Self {
+        Self {
+            slots: Vec::new(),
+            index: FxHashMap::default(),
+            keep_all: false,
+            budget: CACHE_BUDGET_BYTES,
+            last: None,
+            held: None,
+        }
+    }
+}
+
+impl StateCache {
+    /// Keep every state (within the memory budget), or only the recent ones.
+    pub(super) fn keep_all(&mut self, on: bool) {
+        if on != self.keep_all {
+            *self = Self { keep_all: on, budget: self.budget, ..Self::default() };
+        }
+    }
+
+    /// The slot of the state with coordinates `key`, if it is cached.
+    pub(super) fn find(&self, key: &[u64]) -> Option<usize> {
+        if self.keep_all {
+            return self.index.get(key).copied();
+        }
+        // The first coordinates differ for almost every other state: a cheap test first.
+        self.slots.iter().position(|s| s.key.first() == key.first() && s.key == key)
+    }
+
+    /// The entry in `slot`.
+    pub(super) fn get(&self, slot: usize) -> &CachedState {
+        &self.slots[slot]
+    }
+
+    /// Mark `slot` as the last query's.
+    pub(super) fn set_last(&mut self, slot: usize) {
+        self.last = Some(slot);
+    }
+
+    /// Say which slot's weights the last evaluation took, if any.
+    pub(super) fn hold(&mut self, slot: Option<usize>) {
+        self.held = slot;
+    }
+
+    /// The slot whose weights the last evaluation took.
+    pub(super) fn held(&self) -> Option<usize> {
+        self.held
+    }
+
+    /// The slot for the state `key`, to be filled: its own if it is cached, else a new or
+    /// recycled one (never the last query's or the held one), marked unfilled.
+    pub(super) fn slot_for(&mut self, key: &[u64]) -> (usize, &mut CachedState) {
+        if let Some(slot) = self.find(key) {
+            return (slot, &mut self.slots[slot]);
+        }
+        let slot = if self.keep_all {
+            let per_entry = self.slots.first().map_or(0, CachedState::bytes);
+            if per_entry * (self.slots.len() + 1) > self.budget {
+                self.keep_only_protected();
+            }
+            self.index.insert(key.to_vec(), self.slots.len());
+            self.slots.push(CachedState::default());
+            self.slots.len() - 1
+        } else if self.slots.len() < RECENT_SLOTS {
+            self.slots.push(CachedState::default());
+            self.slots.len() - 1
+        } else {
+            // Three slots and at most two protected: one is always free.
+            let protected = |i: usize| Some(i) == self.last || Some(i) == self.held;
+            (0..RECENT_SLOTS).find(|&i| !protected(i)).unwrap_or(RECENT_SLOTS - 1)
+        };
+        let entry = &mut self.slots[slot];
+        entry.key.clear();
+        entry.key.extend_from_slice(key);
+        entry.version = None;
+        (slot, entry)
+    }
+
+    /// Drop every kept state but the last query's and the held one (renumbered).
+    fn keep_only_protected(&mut self) {
+        let mut keep: Vec<usize> = [self.last, self.held].into_iter().flatten().collect();
+        keep.dedup();
+        let renumbered = |slot: Option<usize>| slot.and_then(|s| keep.iter().position(|&k| k == s));
+        (self.last, self.held) = (renumbered(self.last), renumbered(self.held));
+        let mut old = std::mem::take(&mut self.slots);
+        self.slots = keep.iter().map(|&k| std::mem::take(&mut old[k])).collect();
+        self.index = self.slots.iter().enumerate().map(|(i, e)| (e.key.clone(), i)).collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// Mark `slot` filled with `bytes / 8` distances, as a filling would.
+    fn filled(cache: &mut StateCache, key: u64, bytes: usize) -> usize {
+        let (slot, entry) = cache.slot_for(&[key]);
+        entry.version = Some(0);
+        entry.d2 = vec![0.0; bytes / 8];
+        slot
+    }
+
+    #[test]
+    fn recent_states_never_recycle_the_last_or_the_held_one() {
+        let mut cache = StateCache::default();
+        let held = filled(&mut cache, 1, 8);
+        cache.hold(Some(held));
+        for key in 2..20 {
+            let slot = filled(&mut cache, key, 8);
+            cache.set_last(slot);
+            assert_eq!(cache.find(&[1]), Some(held), "the held state stays");
+            assert_eq!(cache.find(&[key]), Some(slot));
+            if key > 2 {
+                assert!(cache.find(&[key - 1]).is_some(), "the previous query stays");
+            }
+        }
+        assert_eq!(cache.slots.len(), RECENT_SLOTS);
+    }
+
+    #[test]
+    fn kept_states_stay_within_the_budget_and_keep_the_protected_ones() {
+        let mut cache = StateCache::default();
+        cache.keep_all(true);
+        cache.budget = 10 * 64;
+        let held = filled(&mut cache, 100, 64);
+        cache.hold(Some(held));
+        for key in 0..40 {
+            let slot = filled(&mut cache, key, 64);
+            cache.set_last(slot);
+            assert!(cache.slots.len() * 64 <= cache.budget, "{} slots", cache.slots.len());
+            let held = cache.held().unwrap();
+            assert_eq!(cache.find(&[100]), Some(held), "the held state survives, renumbered");
+            assert_eq!(cache.get(held).key, vec![100]);
+            assert_eq!(cache.find(&[key]), Some(slot));
+            assert_eq!(cache.index.len(), cache.slots.len());
+        }
+        // A state seen before comes back to its own slot, unfilled entries aside.
+        let again = cache.find(&[39]).unwrap();
+        assert_eq!(cache.slot_for(&[39]).0, again);
+    }
+}
