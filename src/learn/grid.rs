@@ -48,8 +48,8 @@ impl GridQuantiser {
         if self.points.len() == 1 {
             return 0;
         }
-        let t = ((x - self.points[0]) / self.step).round();
-        if t <= 0.0 { 0 } else { (t as usize).min(self.points.len() - 1) }
+        let t = round_half_away(((x - self.points[0]) / self.step).clamp(-1e15, 1e15));
+        if t <= 0 { 0 } else { (t as usize).min(self.points.len() - 1) }
     }
 
     /// The grid point nearest to `x`.
@@ -61,5 +61,61 @@ impl GridQuantiser {
     /// The grid points.
     pub fn points(&self) -> &[f64] {
         &self.points
+    }
+}
+
+/// `x.round()` (half away from zero) as an integer, for `|x| <= 1e15` (NaN gives 0), without
+/// the library call `round` is on baseline x86-64: the truncation and the remainder `x -
+/// trunc(x)` are exact below 2^52.
+#[inline]
+fn round_half_away(x: f64) -> i64 {
+    #[allow(clippy::cast_possible_truncation)] // |x| <= 1e15, and NaN goes to 0 as it should
+    let whole = x as i64;
+    let rest = x - whole as f64;
+    whole + i64::from(rest >= 0.5) - i64::from(rest <= -0.5)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    #[test]
+    fn rounding_is_the_library_round() {
+        let mut rng = Pcg64::seed_from_u64(7);
+        let halves = (-40..40).map(|k| f64::from(k) + 0.5);
+        let near = [0.5f64, 1.5, 2.5, -0.5, -2.5].into_iter().flat_map(|h| [h.next_down(), h, h.next_up()]);
+        let random = (0..100_000).map(|_| rng.random_range(-1e6..1e6) * 10f64.powi(rng.random_range(-8..9)));
+        for x in
+            halves.chain(near).chain(random).chain([0.0, -0.0, 0.49999999999999994, 1e15, -1e15, 4503599627370497.0])
+        {
+            if x.abs() <= 1e15 {
+                #[allow(clippy::cast_possible_truncation)]
+                let expected = x.round() as i64;
+                assert_eq!(round_half_away(x), expected, "{x:e}");
+            }
+        }
+        assert_eq!(round_half_away(f64::NAN), 0);
+    }
+
+    #[test]
+    fn the_index_clamps_and_ignores_nan() {
+        let g = GridQuantiser::new(&GridParams { points: vec![0.0, 0.5, 1.0], step: 0.5 }, "g")
+            .unwrap_or_else(|_| unreachable!());
+        for (x, i) in [
+            (-1e300, 0),
+            (-0.3, 0),
+            (0.24, 0),
+            (0.25, 1),
+            (0.74, 1),
+            (0.75, 2),
+            (1e300, 2),
+            (f64::INFINITY, 2),
+            (f64::NEG_INFINITY, 0),
+            (f64::NAN, 0),
+        ] {
+            assert_eq!(g.index(x), i, "{x}");
+        }
     }
 }

@@ -178,7 +178,7 @@ impl FriqLearner {
                     }
                 }
                 self.grid_point[n - 1] = self.point[n - 1];
-                if self.q.base().find_exact(&self.grid_point).is_some() {
+                if self.q.find_rule_at(&self.grid_point).is_some() {
                     return Ok(None);
                 }
                 let grid_point = self.grid_point.clone();

@@ -256,6 +256,24 @@ impl QFunction {
         bad.map_or(Ok(()), Err)
     }
 
+    /// The index of the first rule whose antecedent is exactly `point`. When `point` is where
+    /// the last [`QFunction::value_and_weights`] took cached weights, only the rules at
+    /// distance zero there can be it (equal coordinates have equal scaled ones), so the search
+    /// looks at those alone.
+    pub fn find_rule_at(&self, point: &[f64]) -> Option<usize> {
+        let n = self.point.len();
+        if let (WeightsAt::Cached { action }, Some(slot), Some((&a, state))) =
+            (self.weights_at, self.cache.held(), point.split_last())
+        {
+            let entry = self.cache.get(slot);
+            if point.len() == n && entry.is_current(self.version) && entry.is_at(state, action, a) {
+                let at_point = |&i: &usize| (0..n).all(|k| self.base.coordinate(i, k) == point[k]);
+                return entry.exact(action).iter().copied().find(at_point);
+            }
+        }
+        self.base.find_exact(point)
+    }
+
     /// `Q(point)` and its derivatives with respect to every rule's consequent and antecedent
     /// coordinates (see [`Five::gradient`]).
     ///
@@ -414,6 +432,20 @@ mod tests {
         let bits = |q: &QFunction| q.base().consequents().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&moved)[..4], bits(&still)[..]);
         assert_eq!(moved.base().q(4), 0.0, "the new rule was not there to take a share");
+    }
+
+    #[test]
+    fn the_rule_at_a_point_is_found_through_the_cache_as_by_a_scan() {
+        let rules = [([0.0, 0.0], 1.0), ([0.4, 1.0], -2.0), ([0.4, 0.0], 5.0), ([0.4, 1.0], 0.5)];
+        let mut q = q_function(&rules);
+        for point in [[0.4, 1.0], [0.4, 0.0], [0.0, 1.0], [0.7, 0.0]] {
+            q.best_action(&point[..1], &[0.0, 1.0]).unwrap();
+            q.value_and_weights(&point).unwrap();
+            assert_eq!(q.find_rule_at(&point), q.base().find_exact(&point), "{point:?}");
+            // Another point than the evaluated one is searched for by a scan.
+            assert_eq!(q.find_rule_at(&[0.0, 0.0]), Some(0));
+        }
+        assert_eq!(q.find_rule_at(&[0.4, 1.0]), Some(1), "the first of two coinciding rules");
     }
 
     #[test]

@@ -146,6 +146,14 @@ impl CachedState {
         Ok(())
     }
 
+    /// Whether the entry is for the state with coordinates `state` and has action `action`
+    /// at index `j`.
+    pub(super) fn is_at(&self, state: &[f64], j: usize, action: f64) -> bool {
+        self.actions.get(j) == Some(&action)
+            && self.key.len() == state.len()
+            && self.key.iter().zip(state).all(|(&k, x)| k == x.to_bits())
+    }
+
     /// The index of `action` among the entry's actions.
     pub(super) fn action_index(&self, action: f64) -> Option<usize> {
         self.actions.iter().position(|&a| a == action)
