@@ -215,6 +215,8 @@ pub(super) struct StateCache {
     budget: usize,
     /// The slot of the last best-action query.
     last: Option<usize>,
+    /// The slot of the query before it (the learner's update evaluates that state).
+    previous: Option<usize>,
     /// The slot whose weights the last evaluation took (an update may still use them).
     held: Option<usize>,
 }
@@ -227,6 +229,7 @@ impl Default for StateCache {
             keep_all: false,
             budget: CACHE_BUDGET_BYTES,
             last: None,
+            previous: None,
             held: None,
         }
     }
@@ -242,11 +245,14 @@ impl StateCache {
 
     /// The slot of the state with coordinates `key`, if it is cached.
     pub(super) fn find(&self, key: &[u64]) -> Option<usize> {
-        if self.keep_all {
-            return self.index.get(key).copied();
-        }
         // The first coordinates differ for almost every other state: a cheap test first.
-        self.slots.iter().position(|s| s.key.first() == key.first() && s.key == key)
+        let is = |s: &CachedState| s.key.first() == key.first() && s.key == key;
+        if !self.keep_all {
+            return self.slots.iter().position(is);
+        }
+        // The learner asks for the last two queries' states most: no hashing for those.
+        let recent = [self.last, self.previous].into_iter().flatten().find(|&s| is(&self.slots[s]));
+        recent.or_else(|| self.index.get(key).copied())
     }
 
     /// The entry in `slot`.
@@ -256,7 +262,10 @@ impl StateCache {
 
     /// Mark `slot` as the last query's.
     pub(super) fn set_last(&mut self, slot: usize) {
-        self.last = Some(slot);
+        if self.last != Some(slot) {
+            self.previous = self.last;
+            self.last = Some(slot);
+        }
     }
 
     /// Say which slot's weights the last evaluation took, if any.
@@ -304,6 +313,7 @@ impl StateCache {
         keep.dedup();
         let renumbered = |slot: Option<usize>| slot.and_then(|s| keep.iter().position(|&k| k == s));
         (self.last, self.held) = (renumbered(self.last), renumbered(self.held));
+        self.previous = None;
         let mut old = std::mem::take(&mut self.slots);
         self.slots = keep.iter().map(|&k| std::mem::take(&mut old[k])).collect();
         self.index = self.slots.iter().enumerate().map(|(i, e)| (e.key.clone(), i)).collect();
