@@ -1,4 +1,4 @@
-use super::state_cache::{Rules, ScaledActions, StateCache};
+use super::state_cache::{Rules, ScaledActions, StateCache, StateKey};
 use crate::fri::kernels::shift_consequents;
 use crate::fri::{Five, FriError, Gradient};
 use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
@@ -31,8 +31,8 @@ pub struct QFunction {
     version: u64,
     /// Distances and raw weights of the states queried.
     cache: StateCache,
-    /// The bits of the state being queried (scratch).
-    key: Vec<u64>,
+    /// The key of the state being queried (scratch).
+    key: StateKey,
     /// The actions of the last query, scaled.
     scaled_actions: ScaledActions,
     /// Where the weights of the last [`QFunction::value_and_weights`] are.
@@ -94,7 +94,7 @@ impl QFunction {
             scratch: Vec::new(),
             version: 0,
             cache: StateCache::default(),
-            key: Vec::new(),
+            key: StateKey::default(),
             scaled_actions: ScaledActions::default(),
             weights_at: WeightsAt::Own,
         })
@@ -151,8 +151,7 @@ impl QFunction {
     pub fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
         let n = point.len();
         if n == self.point.len() {
-            self.key.clear();
-            self.key.extend(point[..n - 1].iter().map(|x| x.to_bits()));
+            self.key.set(&point[..n - 1]);
             let version = self.version;
             let cached = self.cache.find(&self.key).and_then(|slot| {
                 let entry = self.cache.get(slot);
@@ -294,8 +293,7 @@ impl QFunction {
         if state.len() + 1 != n {
             return Err(FriError::DimensionMismatch { expected: n - 1, found: state.len() });
         }
-        self.key.clear();
-        self.key.extend(state.iter().map(|x| x.to_bits()));
+        self.key.set(state);
         let (slot, entry) = self.cache.slot_for(&self.key);
         if !entry.is_fresh(self.version, actions) {
             let scaled_actions = self.scaled_actions.of(actions, &self.five.dims()[n - 1])?;

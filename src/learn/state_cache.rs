@@ -16,12 +16,48 @@ const CACHE_BUDGET_BYTES: usize = 64 << 20;
 /// filled.
 const RECENT_SLOTS: usize = 3;
 
+/// A state's coordinates, bit for bit: what the cache finds a state by. Compared element by
+/// element (two or three words), not through `memcmp` as slices of integers are.
+#[derive(Debug, Clone, Default)]
+pub(super) struct StateKey(Vec<u64>);
+
+impl StateKey {
+    /// Make this the key of `state`.
+    pub(super) fn set(&mut self, state: &[f64]) {
+        self.0.clear();
+        self.0.extend(state.iter().map(|x| x.to_bits()));
+    }
+
+    /// Whether this is the key of `state`.
+    pub(super) fn is(&self, state: &[f64]) -> bool {
+        self.0.len() == state.len() && self.0.iter().zip(state).all(|(&k, x)| k == x.to_bits())
+    }
+}
+
+impl PartialEq for StateKey {
+    fn eq(&self, other: &Self) -> bool {
+        // The first coordinates differ for almost every other state: a cheap test first.
+        self.0.first() == other.0.first()
+            && self.0.len() == other.0.len()
+            && self.0.iter().zip(&other.0).all(|(a, b)| a == b)
+    }
+}
+
+impl Eq for StateKey {}
+
+impl std::hash::Hash for StateKey {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        // Equal keys have equal words, so they hash alike.
+        self.0.hash(state);
+    }
+}
+
 /// Distances and raw weights from one state, the actions one after the other in one buffer
 /// (one long loop keeps more weights in flight than one per action).
 #[derive(Debug, Clone, Default)]
 pub(super) struct CachedState {
     /// The state's coordinates, bit for bit.
-    key: Vec<u64>,
+    key: StateKey,
     /// The rule-base version the distances were computed for; `None` while unfilled.
     version: Option<u64>,
     actions: Vec<f64>,
@@ -149,9 +185,7 @@ impl CachedState {
     /// Whether the entry is for the state with coordinates `state` and has action `action`
     /// at index `j`.
     pub(super) fn is_at(&self, state: &[f64], j: usize, action: f64) -> bool {
-        self.actions.get(j) == Some(&action)
-            && self.key.len() == state.len()
-            && self.key.iter().zip(state).all(|(&k, x)| k == x.to_bits())
+        self.actions.get(j) == Some(&action) && self.key.is(state)
     }
 
     /// The index of `action` among the entry's actions.
@@ -209,7 +243,7 @@ impl CachedState {
 #[derive(Debug, Clone)]
 pub(super) struct StateCache {
     slots: Vec<CachedState>,
-    index: FxHashMap<Vec<u64>, usize>,
+    index: FxHashMap<StateKey, usize>,
     keep_all: bool,
     /// Bytes the kept states may take.
     budget: usize,
@@ -244,9 +278,8 @@ impl StateCache {
     }
 
     /// The slot of the state with coordinates `key`, if it is cached.
-    pub(super) fn find(&self, key: &[u64]) -> Option<usize> {
-        // The first coordinates differ for almost every other state: a cheap test first.
-        let is = |s: &CachedState| s.key.first() == key.first() && s.key == key;
+    pub(super) fn find(&self, key: &StateKey) -> Option<usize> {
+        let is = |s: &CachedState| s.key == *key;
         if !self.keep_all {
             return self.slots.iter().position(is);
         }
@@ -280,7 +313,7 @@ impl StateCache {
 
     /// The slot for the state `key`, to be filled: its own if it is cached, else a new or
     /// recycled one (never the last query's or the held one), marked unfilled.
-    pub(super) fn slot_for(&mut self, key: &[u64]) -> (usize, &mut CachedState) {
+    pub(super) fn slot_for(&mut self, key: &StateKey) -> (usize, &mut CachedState) {
         if let Some(slot) = self.find(key) {
             return (slot, &mut self.slots[slot]);
         }
@@ -289,7 +322,7 @@ impl StateCache {
             if per_entry * (self.slots.len() + 1) > self.budget {
                 self.keep_only_protected();
             }
-            self.index.insert(key.to_vec(), self.slots.len());
+            self.index.insert(key.clone(), self.slots.len());
             self.slots.push(CachedState::default());
             self.slots.len() - 1
         } else if self.slots.len() < RECENT_SLOTS {
@@ -301,8 +334,7 @@ impl StateCache {
             (0..RECENT_SLOTS).find(|&i| !protected(i)).unwrap_or(RECENT_SLOTS - 1)
         };
         let entry = &mut self.slots[slot];
-        entry.key.clear();
-        entry.key.extend_from_slice(key);
+        entry.key.clone_from(key);
         entry.version = None;
         (slot, entry)
     }
@@ -326,8 +358,14 @@ mod tests {
     use super::*;
 
     /// Mark `slot` filled with `bytes / 8` distances, as a filling would.
-    fn filled(cache: &mut StateCache, key: u64, bytes: usize) -> usize {
-        let (slot, entry) = cache.slot_for(&[key]);
+    fn key(x: u64) -> StateKey {
+        let mut key = StateKey::default();
+        key.set(&[x as f64]);
+        key
+    }
+
+    fn filled(cache: &mut StateCache, x: u64, bytes: usize) -> usize {
+        let (slot, entry) = cache.slot_for(&key(x));
         entry.version = Some(0);
         entry.d2 = vec![0.0; bytes / 8];
         slot
@@ -338,13 +376,13 @@ mod tests {
         let mut cache = StateCache::default();
         let held = filled(&mut cache, 1, 8);
         cache.hold(Some(held));
-        for key in 2..20 {
-            let slot = filled(&mut cache, key, 8);
+        for x in 2..20 {
+            let slot = filled(&mut cache, x, 8);
             cache.set_last(slot);
-            assert_eq!(cache.find(&[1]), Some(held), "the held state stays");
-            assert_eq!(cache.find(&[key]), Some(slot));
-            if key > 2 {
-                assert!(cache.find(&[key - 1]).is_some(), "the previous query stays");
+            assert_eq!(cache.find(&key(1)), Some(held), "the held state stays");
+            assert_eq!(cache.find(&key(x)), Some(slot));
+            if x > 2 {
+                assert!(cache.find(&key(x - 1)).is_some(), "the previous query stays");
             }
         }
         assert_eq!(cache.slots.len(), RECENT_SLOTS);
@@ -357,18 +395,18 @@ mod tests {
         cache.budget = 10 * 64;
         let held = filled(&mut cache, 100, 64);
         cache.hold(Some(held));
-        for key in 0..40 {
-            let slot = filled(&mut cache, key, 64);
+        for x in 0..40 {
+            let slot = filled(&mut cache, x, 64);
             cache.set_last(slot);
             assert!(cache.slots.len() * 64 <= cache.budget, "{} slots", cache.slots.len());
             let held = cache.held().unwrap();
-            assert_eq!(cache.find(&[100]), Some(held), "the held state survives, renumbered");
-            assert_eq!(cache.get(held).key, vec![100]);
-            assert_eq!(cache.find(&[key]), Some(slot));
+            assert_eq!(cache.find(&key(100)), Some(held), "the held state survives, renumbered");
+            assert_eq!(cache.get(held).key, key(100));
+            assert_eq!(cache.find(&key(x)), Some(slot));
             assert_eq!(cache.index.len(), cache.slots.len());
         }
         // A state seen before comes back to its own slot, unfilled entries aside.
-        let again = cache.find(&[39]).unwrap();
-        assert_eq!(cache.slot_for(&[39]).0, again);
+        let again = cache.find(&key(39)).unwrap();
+        assert_eq!(cache.slot_for(&key(39)).0, again);
     }
 }
