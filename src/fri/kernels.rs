@@ -94,6 +94,17 @@ fn inverse_cube_fast(d2: f64) -> f64 {
 }
 
 simd_kernel! {
+    /// `out_i = (at - column_i)^2`: the first dimension's share of the squared distances (the
+    /// bits of adding it to zero).
+    pub fn squared_offsets(column: &[f64], at: f64, out: &mut [f64]) {
+        for (o, &c) in out.iter_mut().zip(column) {
+            let diff = at - c;
+            *o = diff * diff;
+        }
+    }
+}
+
+simd_kernel! {
     /// `acc_i += (at - column_i)^2`: one dimension's share of the squared distances.
     pub fn add_squared_offsets(acc: &mut [f64], column: &[f64], at: f64) {
         for (a, &c) in acc.iter_mut().zip(column) {
@@ -274,6 +285,8 @@ mod tests {
         let mut acc = [1.0, 2.0];
         add_squared_offsets(&mut acc, &[0.5, -1.0], 1.0);
         assert_eq!(acc, [1.25, 6.0]);
+        squared_offsets(&[0.5, -1.0], 1.0, &mut acc);
+        assert_eq!(acc, [0.25, 4.0]);
         let mut near = [true, true, false];
         keep_within(&[0.0, 0.5, 0.0], 0.1, 0.2, &mut near);
         assert_eq!(near, [true, false, false]);

@@ -1,4 +1,6 @@
-use super::kernels::{add_squared_offsets, inverse_cube, inverse_cubes, lane_dot, lane_sum, weighted_lane_sums};
+use super::kernels::{
+    add_squared_offsets, inverse_cube, inverse_cubes, lane_dot, lane_sum, squared_offsets, weighted_lane_sums,
+};
 use super::{FriError, VagueDimension, VagueMode};
 
 /// The FIVE interpolator: one [`VagueDimension`] per antecedent dimension and the Shepard
@@ -250,9 +252,15 @@ impl Five {
     /// Squared scaled distance between a scaled observation and each rule of scaled columns.
     pub fn squared_distances(&self, scaled_observation: &[f64], scaled_columns: &[Vec<f64>], out: &mut Vec<f64>) {
         let m = scaled_columns.first().map_or(0, Vec::len);
-        out.clear();
+        // Every element is written by the first dimension, so a buffer of the right length is
+        // not cleared; the first dimension's squares are the bits of adding them to zero.
         out.resize(m, 0.0);
-        for (&o, column) in scaled_observation.iter().zip(scaled_columns) {
+        let mut dims = scaled_observation.iter().zip(scaled_columns);
+        match dims.next() {
+            Some((&o, column)) => squared_offsets(column, o, out),
+            None => out.fill(0.0),
+        }
+        for (&o, column) in dims {
             add_squared_offsets(out, column, o);
         }
     }
