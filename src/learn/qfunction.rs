@@ -388,8 +388,12 @@ mod tests {
     use crate::rules::Dimension;
 
     fn q_function(rules: &[([f64; 2], f64)]) -> QFunction {
+        q_function_in(VagueMode::Exact, rules)
+    }
+
+    fn q_function_in(mode: VagueMode, rules: &[([f64; 2], f64)]) -> QFunction {
         let unit = ScalingFunction::constant(1.0).unwrap();
-        let dim = |k| VagueDimension::new(k, 0.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
+        let dim = |k| VagueDimension::new(k, 0.0, 1.0, unit.clone(), mode.clone()).unwrap();
         let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
         let mut base = RuleBase::new(vec![Dimension::new("x", 0.0, 1.0), Dimension::new("a", 0.0, 1.0)]).unwrap();
         for (point, q) in rules {
@@ -444,6 +448,19 @@ mod tests {
             assert_eq!(q.find_rule_at(&[0.0, 0.0]), Some(0));
         }
         assert_eq!(q.find_rule_at(&[0.4, 1.0]), Some(1), "the first of two coinciding rules");
+    }
+
+    #[test]
+    fn in_sampled_mode_a_rule_at_distance_zero_need_not_be_at_the_point() {
+        // 0.40 and 0.41 fall on the same sample (step 0.1): both are at distance zero from
+        // 0.41, and only the second is there.
+        let mut q = q_function_in(VagueMode::Sampled { step: 0.1 }, &[([0.40, 1.0], 1.0), ([0.41, 1.0], 2.0)]);
+        q.best_action(&[0.41], &[0.0, 1.0]).unwrap();
+        q.value_and_weights(&[0.41, 1.0]).unwrap();
+        assert_eq!(q.find_rule_at(&[0.41, 1.0]), Some(1));
+        q.best_action(&[0.42], &[0.0, 1.0]).unwrap();
+        q.value_and_weights(&[0.42, 1.0]).unwrap();
+        assert_eq!(q.find_rule_at(&[0.42, 1.0]), None, "two rules at distance zero, neither at the point");
     }
 
     #[test]
