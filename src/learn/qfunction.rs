@@ -24,6 +24,9 @@ pub struct QFunction {
     point: Vec<f64>,
     d2: Vec<f64>,
     state_d2: Vec<f64>,
+    /// The normalised weights of the last [`QFunction::value_and_weights`], unless the cache
+    /// holds them (its held slot and action: raw weights and their sum, or the rules at the
+    /// point).
     weights: Vec<f64>,
     scratch: Vec<f64>,
     /// Bumped whenever a rule appears, goes or moves (not when a consequent changes), so
@@ -35,16 +38,6 @@ pub struct QFunction {
     key: StateKey,
     /// The actions of the last query, scaled.
     scaled_actions: ScaledActions,
-    /// Where the weights of the last [`QFunction::value_and_weights`] are.
-    weights_at: WeightsAt,
-}
-
-/// Where the normalised weights of the last evaluation are: in the cache's held entry (raw
-/// weights and their sum, or the rules at the point), or written out in `weights`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum WeightsAt {
-    Cached { action: usize },
-    Own,
 }
 
 /// How a consequent update moves each rule: by `dq` times its weight, from its own consequent
@@ -96,7 +89,6 @@ impl QFunction {
             cache: StateCache::default(),
             key: StateKey::default(),
             scaled_actions: ScaledActions::default(),
-            weights_at: WeightsAt::Own,
         })
     }
 
@@ -163,14 +155,12 @@ impl QFunction {
                 let q = self.base.consequents();
                 // Where the plain sums overflow, the careful path below writes the weights out.
                 if let Some(value) = entry.exact_value(j, q).or_else(|| entry.plain(j, q)) {
-                    self.cache.hold(Some(slot));
-                    self.weights_at = WeightsAt::Cached { action: j };
+                    self.cache.hold(Some((slot, j)));
                     return Ok(value);
                 }
             }
         }
         self.cache.hold(None);
-        self.weights_at = WeightsAt::Own;
         let m = self.base.len();
         self.weights.resize(m, 0.0);
         self.five.scale_point(point, &mut self.point)?;
@@ -182,7 +172,7 @@ impl QFunction {
     /// Write the weights of the last [`QFunction::value_and_weights`] out, so they survive rule
     /// moves (gradient tuning moves rules before the consequent update that uses them).
     pub fn keep_weights(&mut self) {
-        if let (WeightsAt::Cached { action }, Some(slot)) = (self.weights_at, self.cache.held()) {
+        if let Some((slot, action)) = self.cache.held() {
             let m = self.base.len();
             self.weights.clear();
             self.weights.resize(m, 0.0);
@@ -202,7 +192,6 @@ impl QFunction {
             }
         }
         self.cache.hold(None);
-        self.weights_at = WeightsAt::Own;
     }
 
     /// Move the consequents of the rules `i < limit` whose normalised weight `w_i` at the last
@@ -213,10 +202,7 @@ impl QFunction {
     /// such a consequent keeps its old value (the caller stops the run).
     pub fn update_weighted(&mut self, limit: usize, threshold: f64, shift: Shift) -> Result<(), (usize, f64)> {
         let limit = limit.min(self.base.len());
-        let entry = match (self.weights_at, self.cache.held()) {
-            (WeightsAt::Cached { action }, Some(slot)) => Some((self.cache.get(slot), action)),
-            _ => None,
-        };
+        let entry = self.cache.held().map(|(slot, action)| (self.cache.get(slot), action));
         // Normalised weights are raw weights times `scale`: the cached raw ones times the
         // inverse of their sum, or our own times 1.
         let (raw, scale) = match entry {
@@ -261,9 +247,7 @@ impl QFunction {
     /// looks at those alone.
     pub fn find_rule_at(&self, point: &[f64]) -> Option<usize> {
         let n = self.point.len();
-        if let (WeightsAt::Cached { action }, Some(slot), Some((&a, state))) =
-            (self.weights_at, self.cache.held(), point.split_last())
-        {
+        if let (Some((slot, action)), Some((&a, state))) = (self.cache.held(), point.split_last()) {
             let entry = self.cache.get(slot);
             if point.len() == n && entry.is_current(self.version) && entry.is_at(state, action, a) {
                 let at_point = |&i: &usize| (0..n).all(|k| self.base.coordinate(i, k) == point[k]);

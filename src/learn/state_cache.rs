@@ -251,8 +251,9 @@ pub(super) struct StateCache {
     last: Option<usize>,
     /// The slot of the query before it (the learner's update evaluates that state).
     previous: Option<usize>,
-    /// The slot whose weights the last evaluation took (an update may still use them).
-    held: Option<usize>,
+    /// The slot and the action index whose weights the last evaluation took (an update may
+    /// still use them).
+    held: Option<(usize, usize)>,
 }
 
 impl Default for StateCache {
@@ -301,14 +302,19 @@ impl StateCache {
         }
     }
 
-    /// Say which slot's weights the last evaluation took, if any.
-    pub(super) fn hold(&mut self, slot: Option<usize>) {
-        self.held = slot;
+    /// Say which slot's weights, of which action index, the last evaluation took, if any.
+    pub(super) fn hold(&mut self, slot_and_action: Option<(usize, usize)>) {
+        self.held = slot_and_action;
     }
 
-    /// The slot whose weights the last evaluation took.
-    pub(super) fn held(&self) -> Option<usize> {
+    /// The slot and the action index whose weights the last evaluation took.
+    pub(super) fn held(&self) -> Option<(usize, usize)> {
         self.held
+    }
+
+    /// The slot of [`StateCache::held`].
+    fn held_slot(&self) -> Option<usize> {
+        self.held.map(|(slot, _)| slot)
     }
 
     /// The slot for the state `key`, to be filled: its own if it is cached, else a new or
@@ -330,7 +336,7 @@ impl StateCache {
             self.slots.len() - 1
         } else {
             // Three slots and at most two protected: one is always free.
-            let protected = |i: usize| Some(i) == self.last || Some(i) == self.held;
+            let protected = |i: usize| Some(i) == self.last || Some(i) == self.held_slot();
             (0..RECENT_SLOTS).find(|&i| !protected(i)).unwrap_or(RECENT_SLOTS - 1)
         };
         let entry = &mut self.slots[slot];
@@ -341,10 +347,11 @@ impl StateCache {
 
     /// Drop every kept state but the last query's and the held one (renumbered).
     fn keep_only_protected(&mut self) {
-        let mut keep: Vec<usize> = [self.last, self.held].into_iter().flatten().collect();
+        let mut keep: Vec<usize> = [self.last, self.held_slot()].into_iter().flatten().collect();
         keep.dedup();
-        let renumbered = |slot: Option<usize>| slot.and_then(|s| keep.iter().position(|&k| k == s));
-        (self.last, self.held) = (renumbered(self.last), renumbered(self.held));
+        let renumbered = |slot: usize| keep.iter().position(|&k| k == slot);
+        self.last = self.last.and_then(renumbered);
+        self.held = self.held.and_then(|(slot, action)| Some((renumbered(slot)?, action)));
         self.previous = None;
         let mut old = std::mem::take(&mut self.slots);
         self.slots = keep.iter().map(|&k| std::mem::take(&mut old[k])).collect();
@@ -375,7 +382,7 @@ mod tests {
     fn recent_states_never_recycle_the_last_or_the_held_one() {
         let mut cache = StateCache::default();
         let held = filled(&mut cache, 1, 8);
-        cache.hold(Some(held));
+        cache.hold(Some((held, 0)));
         for x in 2..20 {
             let slot = filled(&mut cache, x, 8);
             cache.set_last(slot);
@@ -394,12 +401,12 @@ mod tests {
         cache.keep_all(true);
         cache.budget = 10 * 64;
         let held = filled(&mut cache, 100, 64);
-        cache.hold(Some(held));
+        cache.hold(Some((held, 0)));
         for x in 0..40 {
             let slot = filled(&mut cache, x, 64);
             cache.set_last(slot);
             assert!(cache.slots.len() * 64 <= cache.budget, "{} slots", cache.slots.len());
-            let held = cache.held().unwrap();
+            let (held, _) = cache.held().unwrap();
             assert_eq!(cache.find(&key(100)), Some(held), "the held state survives, renumbered");
             assert_eq!(cache.get(held).key, key(100));
             assert_eq!(cache.find(&key(x)), Some(slot));
