@@ -128,7 +128,7 @@ impl FriqLearner {
             }
             if let Some(tuning) = self.config.params.tuning.clone() {
                 let point = self.point.clone();
-                self.q.keep_weights();
+                // The first rule tuning moves writes the weights of (s, a) out of the cache first.
                 let moved = tune(&mut self.q, &point, td, &tuning).map_err(|e| match e {
                     FriError::NotFiniteGradient { index, value } => self.not_finite(format!(
                         "the gradient with respect to rule {} is {value}",

@@ -169,9 +169,10 @@ impl QFunction {
         Ok(self.five.normalise_weighted(&self.d2, &mut self.weights, self.base.consequents())?.value)
     }
 
-    /// Write the weights of the last [`QFunction::value_and_weights`] out, so they survive rule
-    /// moves (gradient tuning moves rules before the consequent update that uses them).
-    pub fn keep_weights(&mut self) {
+    /// Write the weights of the last [`QFunction::value_and_weights`] out of the cache, so they
+    /// survive the entry's going stale or being recycled (every rule change does this first:
+    /// gradient tuning moves rules before the consequent update that uses them).
+    fn keep_weights(&mut self) {
         if let Some((slot, action)) = self.cache.held() {
             let m = self.base.len();
             self.weights.clear();
