@@ -67,22 +67,24 @@ fn best_action(c: &mut Criterion) {
     group.finish();
 }
 
-/// The learner at the end of a run of `params` (to convergence or `max_episodes`).
-fn learned_base(params: &hfriq::learn::FriqParams) -> (FriqLearner, MountainCar) {
-    let mut env = MountainCar::new();
+/// A fresh trainer for `params` on Mountain car (corner rules, seed 0), and its environment.
+fn trainer_for(params: &hfriq::learn::FriqParams) -> (Trainer, MountainCar) {
+    let env = MountainCar::new();
     let config = params.clone().check(2, &env.spec().actions).unwrap_or_else(|_| unreachable!());
     let initial = config.corner_rule_base();
-    let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap_or_else(|_| unreachable!()), 0);
+    (Trainer::new(FriqLearner::new(config, initial).unwrap_or_else(|_| unreachable!()), 0), env)
+}
+
+/// The learner at the end of a run of `params` (to convergence or `max_episodes`).
+fn learned_base(params: &hfriq::learn::FriqParams) -> (FriqLearner, MountainCar) {
+    let (mut trainer, mut env) = trainer_for(params);
     trainer.run(&mut env, &mut []).unwrap_or_else(|_| unreachable!());
     (trainer.into_learner(), env)
 }
 
 /// A trainer after `episodes` episodes of `params`, and its environment.
 fn trained(params: &hfriq::learn::FriqParams, episodes: usize) -> (Trainer, MountainCar) {
-    let mut env = MountainCar::new();
-    let config = params.clone().check(2, &env.spec().actions).unwrap_or_else(|_| unreachable!());
-    let initial = config.corner_rule_base();
-    let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap_or_else(|_| unreachable!()), 0);
+    let (mut trainer, mut env) = trainer_for(params);
     for _ in 0..episodes {
         trainer.run_episode(&mut env).unwrap_or_else(|_| unreachable!());
     }
@@ -100,7 +102,7 @@ fn learning_step(c: &mut Criterion) {
         let params = preset(name, &spec).unwrap_or_else(|_| unreachable!());
         let (trainer, env) = trained(&params, episode - 1);
         let before = trainer.learner().rule_base().len();
-        let fresh = || (Trainer::resume(trainer.learner().clone(), trainer.state()), env.clone());
+        let fresh = || (trainer.clone(), env.clone());
         let (mut probe, mut probe_env) = fresh();
         let record = probe.run_episode(&mut probe_env).unwrap_or_else(|_| unreachable!());
         group.throughput(Throughput::Elements(record.steps as u64));
