@@ -1,6 +1,6 @@
 use super::MergingParams;
+use super::RuleEditor;
 use crate::fri::FriError;
-use crate::learn::QFunction;
 use crate::rules::{MergeRecord, RuleKind};
 
 /// Which rule of a close pair survives a merge, and how (paper eq. 28).
@@ -53,22 +53,22 @@ pub fn merge_type(first: RuleKind, second: RuleKind, first_older: bool) -> Optio
 ///
 /// # Errors
 /// [`FriError`] when a merged antecedent cannot be scaled (cannot happen inside the ranges).
-pub fn merge_close(
-    q: &mut QFunction,
+pub fn merge_close<E: RuleEditor + ?Sized>(
+    q: &mut E,
     candidates: &[usize],
     params: &MergingParams,
     episode: usize,
     step: usize,
 ) -> Result<Vec<usize>, FriError> {
-    let thresholds: Vec<f64> = q.base().dimensions().iter().zip(&params.rates).map(|(d, r)| d.length() / r).collect();
-    let mut pending: Vec<_> = candidates.iter().map(|&i| q.base().id(i)).collect();
+    let thresholds: Vec<f64> = q.rules().dimensions().iter().zip(&params.rates).map(|(d, r)| d.length() / r).collect();
+    let mut pending: Vec<_> = candidates.iter().map(|&i| q.rules().id(i)).collect();
     let mut removed = Vec::new();
     while let Some(id) = pending.pop() {
-        let Some(c) = q.base().index_of(id) else { continue };
-        let consequents = q.base().consequents();
+        let Some(c) = q.rules().index_of(id) else { continue };
+        let consequents = q.rules().consequents();
         let (lo, hi) = consequents.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
         let q_threshold = (hi - lo) / params.q_rate;
-        let base = q.base();
+        let base = q.rules();
         let close = (0..base.len()).find(|&p| {
             p != c
                 && (base.q(p) - base.q(c)).abs() < q_threshold
@@ -94,17 +94,50 @@ pub fn merge_close(
             let mean: Vec<f64> = (0..n).map(|k| (base.coordinate(c, k) + base.coordinate(p, k)) / 2.0).collect();
             let q_mean = (base.q(c) + base.q(p)) / 2.0;
             for (k, x) in mean.into_iter().enumerate() {
-                q.set_coordinate(survivor, k, x)?;
+                q.move_coordinate(survivor, k, x)?;
             }
-            q.set_q(survivor, q_mean);
-            q.set_kind(survivor, kind);
+            q.set_consequent(survivor, q_mean);
+            q.set_rule_kind(survivor, kind);
         }
-        let survivor_id = q.base().id(survivor);
-        let absorbed = q.remove(gone);
-        q.record_merge(MergeRecord { episode, step, survivor: survivor_id, absorbed });
+        let survivor_id = q.rules().id(survivor);
+        let absorbed = q.remove_rule(gone);
+        q.log_merge(MergeRecord { episode, step, survivor: survivor_id, absorbed });
         removed.push(gone);
         // The merged rule may now be close to another.
         pending.push(survivor_id);
     }
     Ok(removed)
+}
+
+/// Merging of close rules as one part of the learning step (paper 3.2), built once from its
+/// parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DistanceMerging {
+    params: MergingParams,
+}
+
+impl DistanceMerging {
+    /// Merging with `params` (checked by the learner's parameters).
+    pub fn new(params: MergingParams) -> Self {
+        Self { params }
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &MergingParams {
+        &self.params
+    }
+
+    /// Merge the rules at `candidates` with close ones; see [`merge_close`].
+    ///
+    /// # Errors
+    /// As [`merge_close`].
+    pub fn merge<E: RuleEditor + ?Sized>(
+        &self,
+        q: &mut E,
+        candidates: &[usize],
+        episode: usize,
+        step: usize,
+    ) -> Result<Vec<usize>, FriError> {
+        merge_close(q, candidates, &self.params, episode, step)
+    }
 }

@@ -3,6 +3,7 @@
 //! observation (paper 3.1), merging of close rules with the rule-type algebra of eq. 28
 //! (paper 3.2), and the validation report that says what became of each injected rule.
 
+mod editor;
 mod expert_bases;
 mod hyperparams;
 mod injection;
@@ -10,9 +11,10 @@ mod merging;
 mod report;
 mod tuning;
 
+pub use editor::RuleEditor;
 pub use expert_bases::{fragment, partial, random_base};
 pub use hyperparams::{MergingParams, TunedConsequents, TuningParams};
 pub use injection::inject;
-pub use merging::{MergeType, merge_close, merge_type};
+pub use merging::{DistanceMerging, MergeType, merge_close, merge_type};
 pub use report::{ExpertFate, Fate, report_csv, report_markdown, report_svg, validation_report};
-pub use tuning::tune;
+pub use tuning::{GradientTuning, tune};

@@ -1,6 +1,6 @@
+use super::RuleEditor;
 use super::{TunedConsequents, TuningParams};
 use crate::fri::FriError;
-use crate::learn::QFunction;
 use crate::rules::RuleKind;
 
 /// Halvings of a tuning step tried before it is given up.
@@ -38,8 +38,13 @@ const MAX_HALVINGS: u32 = 8;
 /// tune(&mut q, &point, target - before, &params).unwrap();
 /// assert!((q.value(&point).unwrap() - target).abs() < (before - target).abs());
 /// ```
-pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) -> Result<Vec<usize>, FriError> {
-    let gradient = q.gradient(point)?;
+pub fn tune<E: RuleEditor + ?Sized>(
+    q: &mut E,
+    point: &[f64],
+    td: f64,
+    params: &TuningParams,
+) -> Result<Vec<usize>, FriError> {
+    let gradient = q.gradient_at(point)?;
     let not_finite = gradient
         .d_consequent
         .iter()
@@ -48,15 +53,15 @@ pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) ->
     if let Some((index, &value)) = not_finite.into_iter().find(|(_, v)| !v.is_finite()) {
         return Err(FriError::NotFiniteGradient { index, value });
     }
-    let lengths: Vec<f64> = q.base().dimensions().iter().map(|d| d.length()).collect();
-    let target = q.value(point)? + td;
+    let lengths: Vec<f64> = q.rules().dimensions().iter().map(|d| d.length()).collect();
+    let target = q.value_at(point)? + td;
     let mut steps: Vec<RuleStep> = Vec::new();
     for (i, &w) in gradient.d_consequent.iter().enumerate() {
         if w <= params.weight_threshold {
             continue;
         }
         let dq = if params.consequents == TunedConsequents::Gradient { 2.0 * params.eta * td * w } else { 0.0 };
-        let dx: Vec<f64> = if q.base().kind(i) == RuleKind::Corner {
+        let dx: Vec<f64> = if q.rules().kind(i) == RuleKind::Corner {
             vec![0.0; lengths.len()]
         } else {
             lengths
@@ -69,7 +74,7 @@ pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) ->
                 .collect()
         };
         if dq != 0.0 || dx.iter().any(|&s| s != 0.0) {
-            steps.push(RuleStep { index: i, x0: q.base().antecedent(i), q0: q.base().q(i), dx, dq });
+            steps.push(RuleStep { index: i, x0: q.rules().antecedent(i), q0: q.rules().q(i), dx, dq });
         }
     }
     // A step whose first-order change of Q(point) passes the target overshoots however FIVE
@@ -86,20 +91,20 @@ pub fn tune(q: &mut QFunction, point: &[f64], td: f64, params: &TuningParams) ->
     for _ in 0..=MAX_HALVINGS {
         for s in &steps {
             for (k, (&x, &dx)) in s.x0.iter().zip(&s.dx).enumerate() {
-                q.set_coordinate(s.index, k, x + scale * dx)?;
+                q.move_coordinate(s.index, k, x + scale * dx)?;
             }
-            q.set_q(s.index, s.q0 + scale * s.dq);
+            q.set_consequent(s.index, s.q0 + scale * s.dq);
         }
-        if (target - q.value(point)?).abs() <= td.abs() {
+        if (target - q.value_at(point)?).abs() <= td.abs() {
             return Ok(steps.iter().map(|s| s.index).collect());
         }
         scale /= 2.0;
     }
     for s in &steps {
         for (k, &x) in s.x0.iter().enumerate() {
-            q.set_coordinate(s.index, k, x)?;
+            q.move_coordinate(s.index, k, x)?;
         }
-        q.set_q(s.index, s.q0);
+        q.set_consequent(s.index, s.q0);
     }
     Ok(Vec::new())
 }
@@ -111,4 +116,37 @@ struct RuleStep {
     q0: f64,
     dx: Vec<f64>,
     dq: f64,
+}
+
+/// Gradient tuning as one part of the learning step (paper 3.1), built once from its
+/// parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GradientTuning {
+    params: TuningParams,
+}
+
+impl GradientTuning {
+    /// Tuning with `params` (checked by the learner's parameters).
+    pub fn new(params: TuningParams) -> Self {
+        Self { params }
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &TuningParams {
+        &self.params
+    }
+
+    /// Whether the tuned rules' consequents take the learner's consequent update (the
+    /// gradient step then moves antecedents only).
+    pub fn leaves_consequents_to_learner(&self) -> bool {
+        self.params.consequents == TunedConsequents::Update
+    }
+
+    /// One tuning step at `point` for the TD error `td`; see [`tune`].
+    ///
+    /// # Errors
+    /// As [`tune`].
+    pub fn step<E: RuleEditor + ?Sized>(&self, q: &mut E, point: &[f64], td: f64) -> Result<Vec<usize>, FriError> {
+        tune(q, point, td, &self.params)
+    }
 }

@@ -1,6 +1,6 @@
 //! One episode of the protocol of SPEC §3, written once for learning and for greedy evaluation.
 
-use super::{FriqConfig, GridQuantiser, LearnError, QFunction};
+use super::{FriqConfig, LearnError, ObservationGrid, QFunction};
 use crate::env::Environment;
 use crate::fri::FriError;
 use serde::Serialize;
@@ -10,7 +10,7 @@ use serde::Serialize;
 pub struct EpisodeProtocol {
     max_steps: usize,
     quantise_start: bool,
-    grid: Option<Vec<GridQuantiser>>,
+    grid: Option<ObservationGrid>,
     /// `(lo, hi)` per state dimension when observations are clipped into the universes.
     clip: Option<Vec<(f64, f64)>>,
     zero_terminal_value: bool,
@@ -41,9 +41,7 @@ impl EpisodeProtocol {
 
     fn quantise(&self, state: &mut [f64]) {
         if let Some(grid) = &self.grid {
-            for (x, g) in state.iter_mut().zip(grid) {
-                *x = g.snap(*x);
-            }
+            grid.quantise(state);
         }
     }
 }

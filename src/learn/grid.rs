@@ -64,6 +64,45 @@ impl GridQuantiser {
     }
 }
 
+/// One [`GridQuantiser`] per state dimension: how observations are quantised, written once
+/// for the episode protocol and the grid insertion test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObservationGrid {
+    dimensions: Vec<GridQuantiser>,
+}
+
+impl ObservationGrid {
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `observation_grid[k]` for a bad grid.
+    pub fn new(grids: &[GridParams]) -> Result<Self, LearnError> {
+        let dimensions = grids
+            .iter()
+            .enumerate()
+            .map(|(k, g)| GridQuantiser::new(g, &format!("observation_grid[{k}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { dimensions })
+    }
+
+    /// The number of state dimensions.
+    pub fn len(&self) -> usize {
+        self.dimensions.len()
+    }
+
+    /// Whether it has no dimension.
+    pub fn is_empty(&self) -> bool {
+        self.dimensions.is_empty()
+    }
+
+    /// Snap each coordinate of `state` to its grid point (extra coordinates, such as an action
+    /// after the states, stay as they are).
+    #[inline]
+    pub fn quantise(&self, state: &mut [f64]) {
+        for (x, g) in state.iter_mut().zip(&self.dimensions) {
+            *x = g.snap(*x);
+        }
+    }
+}
+
 /// `x.round()` (half away from zero) as an integer, for `|x| <= 1e15` (NaN gives 0), without
 /// the library call `round` is on baseline x86-64: the truncation and the remainder `x -
 /// trunc(x)` are exact below 2^52.

@@ -1,7 +1,7 @@
 //! Learner parameters: [`FriqParams`] as written by a user or a preset, and the validated
 //! [`FriqConfig`] that [`FriqParams::check`] turns them into (linfa's params → valid params).
 
-use super::{GridQuantiser, LearnError};
+use super::{InsertionTest, LearnError, ObservationGrid};
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use crate::knowledge::{MergingParams, TuningParams};
 use crate::rules::{Dimension, RuleBase};
@@ -139,9 +139,9 @@ pub struct FriqParams {
 pub struct FriqConfig {
     pub(crate) params: FriqParams,
     pub(crate) five: Five,
-    pub(crate) observation_grid: Option<Vec<GridQuantiser>>,
-    /// `length_k / rate_k` for the distance insertion test.
-    pub(crate) closeness: Option<Vec<f64>>,
+    pub(crate) observation_grid: Option<ObservationGrid>,
+    /// The insertion test the parameters ask for.
+    pub(crate) insertion: InsertionTest,
     corner_base: RuleBase,
 }
 
@@ -266,21 +266,13 @@ impl FriqParams {
                     format!("has {} grids for {state_dims} states", grids.len()),
                 ));
             }
-            Some(grids) => Some(
-                grids
-                    .iter()
-                    .enumerate()
-                    .map(|(k, g)| GridQuantiser::new(g, &format!("observation_grid[{k}]")))
-                    .collect::<Result<Vec<_>, _>>()?,
-            ),
+            Some(grids) => Some(ObservationGrid::new(grids)?),
         };
-        let closeness = match &p.insertion {
-            Insertion::Grid => {
-                if observation_grid.is_none() {
-                    return Err(LearnError::param("insertion", "grid insertion needs an observation_grid"));
-                }
-                None
-            }
+        let insertion = match &p.insertion {
+            Insertion::Grid => match &observation_grid {
+                None => return Err(LearnError::param("insertion", "grid insertion needs an observation_grid")),
+                Some(grid) => InsertionTest::grid(grid.clone(), n),
+            },
             Insertion::Distance { rates } => {
                 if rates.len() != n {
                     return Err(LearnError::param(
@@ -291,7 +283,7 @@ impl FriqParams {
                 if let Some(r) = rates.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
                     return Err(LearnError::param("insertion.rates", format!("{r} must be positive")));
                 }
-                Some(p.dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
+                InsertionTest::distance(p.dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
             }
         };
         if !p.initial_q.is_finite() {
@@ -302,7 +294,7 @@ impl FriqParams {
         for i in 0..corner_base.len() {
             corner_base.set_q(i, p.initial_q);
         }
-        Ok(FriqConfig { params: p, five, observation_grid, closeness, corner_base })
+        Ok(FriqConfig { params: p, five, observation_grid, insertion, corner_base })
     }
 }
 
@@ -322,12 +314,8 @@ impl FriqConfig {
         self.corner_base.clone()
     }
 
-    /// Quantise a state with the observation grid (unchanged when there is none).
-    pub fn quantise(&self, state: &mut [f64]) {
-        if let Some(grids) = &self.observation_grid {
-            for (x, g) in state.iter_mut().zip(grids) {
-                *x = g.snap(*x);
-            }
-        }
+    /// The observation grid, when observations are quantised.
+    pub fn observation_grid(&self) -> Option<&ObservationGrid> {
+        self.observation_grid.as_ref()
     }
 }

@@ -3,7 +3,8 @@
 //! - [`FriqParams`] (unchecked, serialisable) turn into a validated [`FriqConfig`] by
 //!   [`FriqParams::check`]; [`preset`] gives the named configurations.
 //! - [`QFunction`] keeps a [`crate::rules::RuleBase`] and its scaled coordinates in step.
-//! - [`FriqLearner`] is one learner step (TD error, insertion, consequent update).
+//! - [`FriqLearner`] is one learner step (`step/`): the TD error handed to its parts, an
+//!   [`InsertionTest`], a [`ConsequentStep`] and the optional tuning and merging.
 //! - [`Trainer`] runs episodes with any [`crate::env::Environment`], asks the convergence
 //!   test after each, and tells [`Observer`]s what happened. It is written once: FRIQ, HFRIQ
 //!   and the optimised HFRIQ differ only in configuration and initial rule base.
@@ -14,22 +15,22 @@ mod errors;
 mod grid;
 mod gym_presets;
 mod hyperparams;
-mod learner;
 mod observer;
 mod presets;
 mod qfunction;
 mod state_cache;
+mod step;
 mod trainer;
 
 pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint};
 pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
-pub use grid::GridQuantiser;
+pub use grid::{GridQuantiser, ObservationGrid};
 pub use hyperparams::{
     ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion, UniverseParams,
 };
-pub use learner::{FriqLearner, StepReport};
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use presets::{PRESETS, default_preset, preset};
 pub use qfunction::{QFunction, Shift};
+pub use step::{ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, StepReport, UpdateLimit};
 pub use trainer::{Flow, Trainer, TrainerState};

@@ -1,7 +1,8 @@
 use super::state_cache::{Rules, ScaledActions, StateCache, StateKey};
 use crate::fri::kernels::shift_consequents;
 use crate::fri::{Five, FriError, Gradient};
-use crate::rules::{Rule, RuleBase, RuleError, RuleId, RuleKind};
+use crate::knowledge::RuleEditor;
+use crate::rules::{MergeRecord, Rule, RuleBase, RuleError, RuleId, RuleKind};
 
 /// The Q-function: a rule base, its FIVE interpolator and the rules' coordinates in the vague
 /// environment, kept in step, plus scratch buffers so queries do not allocate.
@@ -351,7 +352,7 @@ impl QFunction {
     }
 
     /// Record a merge in the rule base's log.
-    pub fn record_merge(&mut self, record: crate::rules::MergeRecord) {
+    pub fn record_merge(&mut self, record: MergeRecord) {
         self.base.record_merge(record);
     }
 
@@ -362,6 +363,40 @@ impl QFunction {
             column.remove(index);
         }
         self.base.remove(index)
+    }
+}
+
+impl RuleEditor for QFunction {
+    fn rules(&self) -> &RuleBase {
+        &self.base
+    }
+
+    fn value_at(&mut self, point: &[f64]) -> Result<f64, FriError> {
+        self.value(point)
+    }
+
+    fn gradient_at(&mut self, point: &[f64]) -> Result<Gradient, FriError> {
+        self.gradient(point)
+    }
+
+    fn move_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
+        self.set_coordinate(index, k, x)
+    }
+
+    fn set_consequent(&mut self, index: usize, q: f64) {
+        self.set_q(index, q);
+    }
+
+    fn set_rule_kind(&mut self, index: usize, kind: RuleKind) {
+        self.set_kind(index, kind);
+    }
+
+    fn remove_rule(&mut self, index: usize) -> Rule {
+        self.remove(index)
+    }
+
+    fn log_merge(&mut self, record: MergeRecord) {
+        self.record_merge(record);
     }
 }
 

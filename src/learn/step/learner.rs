@@ -1,0 +1,174 @@
+use super::{ConsequentStep, InsertionTest};
+use crate::fri::FriError;
+use crate::knowledge::{DistanceMerging, GradientTuning};
+use crate::learn::{FriqConfig, LearnError, QFunction};
+use crate::rules::{RuleBase, RuleId};
+
+/// What one learner update did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The TD update `dQ = alpha (r + gamma Q(s', a') - Q(s, a))`.
+    pub dq: f64,
+    /// The rule inserted, if one was.
+    pub inserted: Option<RuleId>,
+}
+
+/// The FRIQ learner: a Q-function and the parts of its learning step, each chosen once from a
+/// validated configuration.
+///
+/// One update (SPEC §3/§4) computes the TD error and `dQ = alpha TD`. When `dQ` is large
+/// (`dQ > dq_upper` or `dQ < dq_lower`) the [`InsertionTest`] may add a rule; where it does
+/// not and [`GradientTuning`] is on, the rules near `(s, a)` are tuned and then
+/// [`DistanceMerging`] merges those that came close to others. Otherwise the
+/// [`ConsequentStep`] moves the consequents of the rules near `(s, a)`.
+#[derive(Debug, Clone)]
+pub struct FriqLearner {
+    config: FriqConfig,
+    q: QFunction,
+    insertion: InsertionTest,
+    consequents: ConsequentStep,
+    tuning: Option<GradientTuning>,
+    merging: Option<DistanceMerging>,
+    /// (s, a) of the current update (scratch).
+    point: Vec<f64>,
+    /// Episode and step of the current update, for the merge log.
+    episode: usize,
+    step: usize,
+}
+
+impl FriqLearner {
+    /// A learner starting from `initial` (the corner rules, perhaps with expert rules).
+    ///
+    /// # Errors
+    /// [`LearnError::Five`] when a rule of `initial` lies outside the universes.
+    pub fn new(config: FriqConfig, initial: RuleBase) -> Result<Self, LearnError> {
+        let consequents = ConsequentStep::of(&config, initial.len());
+        let mut q = QFunction::new(initial, config.five().clone())?;
+        q.cache_every_state(config.observation_grid().is_some());
+        let n = config.five().dims().len();
+        Ok(Self {
+            insertion: config.insertion.clone(),
+            consequents,
+            tuning: config.params.tuning.clone().map(GradientTuning::new),
+            merging: config.params.merging.clone().map(DistanceMerging::new),
+            config,
+            q,
+            point: vec![0.0; n],
+            episode: 0,
+            step: 0,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &FriqConfig {
+        &self.config
+    }
+
+    /// The Q-function.
+    pub fn q_function(&self) -> &QFunction {
+        &self.q
+    }
+
+    /// Mutable Q-function (for queries, which use scratch space).
+    pub fn q_function_mut(&mut self) -> &mut QFunction {
+        &mut self.q
+    }
+
+    /// The rule base.
+    pub fn rule_base(&self) -> &RuleBase {
+        self.q.base()
+    }
+
+    /// The reference quirk's current update limit.
+    pub fn update_limit(&self) -> usize {
+        self.consequents.limit_count()
+    }
+
+    /// Restore the reference quirk's update limit (resuming from a checkpoint).
+    pub fn set_update_limit(&mut self, limit: usize) {
+        self.consequents.restore_limit_count(limit, self.q.base().len());
+    }
+
+    /// Start episode `episode` (numbers the steps of the merge log).
+    pub fn begin_episode(&mut self, episode: usize) {
+        self.episode = episode;
+        self.step = 0;
+    }
+
+    /// The greedy action in `state` and its Q value.
+    ///
+    /// # Errors
+    /// The state outside a universe.
+    pub fn greedy(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        self.q.best_action(state, actions)
+    }
+
+    /// One TD update for the transition `(s, a) -> r, s'` where the greedy value at `s'` is
+    /// `q_next` (`Q(s', a')`, computed by the caller's action selection).
+    ///
+    /// # Errors
+    /// [`FriError`] for a point outside its universe; [`LearnError::NotFinite`] when the TD
+    /// update, a gradient or a consequent is not finite; [`LearnError::Rules`] if an inserted
+    /// rule cannot be built.
+    pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
+        self.step += 1;
+        let n = self.point.len();
+        self.point[..n - 1].copy_from_slice(state);
+        self.point[n - 1] = action;
+        let p = &self.config.params;
+        let q_sa = self.q.value_and_weights(&self.point)?;
+        let td = reward + p.gamma * q_next - q_sa;
+        let dq = p.alpha * td;
+        if !dq.is_finite() {
+            return Err(self
+                .not_finite(format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})")));
+        }
+        if dq > p.dq_upper || dq < p.dq_lower {
+            self.consequents.limit_mut().on_large_update(self.q.base().len());
+            if let Some(id) = self.insertion.insert(&mut self.q, &self.point, q_sa, dq)? {
+                return Ok(StepReport { dq, inserted: Some(id) });
+            }
+            if self.tuning.is_some() {
+                self.tune_and_merge(q_sa, td, dq)?;
+                return Ok(StepReport { dq, inserted: None });
+            }
+        }
+        self.update_consequents(q_sa, dq)?;
+        Ok(StepReport { dq, inserted: None })
+    }
+
+    /// Tune the rules near the point, give them the consequent update if tuning leaves it to
+    /// the learner, and merge the moved rules with close ones.
+    fn tune_and_merge(&mut self, q_sa: f64, td: f64, dq: f64) -> Result<(), LearnError> {
+        let Some(tuning) = &self.tuning else { return Ok(()) };
+        // The first rule tuning moves writes the weights of (s, a) out of the cache first.
+        let moved = tuning.step(&mut self.q, &self.point, td).map_err(|e| match e {
+            FriError::NotFiniteGradient { index, value } => {
+                self.not_finite(format!("the gradient with respect to rule {} is {value}", self.q.base().id(index)))
+            }
+            other => other.into(),
+        })?;
+        if tuning.leaves_consequents_to_learner() {
+            // The weights of (s, a) from before the move: indices are unchanged until the merge.
+            self.update_consequents(q_sa, dq)?;
+        }
+        if let Some(merging) = &self.merging {
+            for removed in merging.merge(&mut self.q, &moved, self.episode, self.step)? {
+                self.consequents.limit_mut().on_removed(removed);
+            }
+        }
+        Ok(())
+    }
+
+    /// A numerical failure at the current episode and step.
+    fn not_finite(&self, what: String) -> LearnError {
+        LearnError::NotFinite { episode: self.episode, step: self.step, what }
+    }
+
+    /// The consequent step, with a consequent that would overflow named.
+    fn update_consequents(&mut self, q_sa: f64, dq: f64) -> Result<(), LearnError> {
+        self.consequents.apply(&mut self.q, q_sa, dq).map_err(|(index, value)| {
+            self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))
+        })
+    }
+}
