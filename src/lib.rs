@@ -7,8 +7,20 @@
 //! The crate is laid out by room:
 //! - [`fri`]: FIVE interpolation (vague environment, scaled distance, Shepard conclusion).
 //! - [`rules`]: rules with unique ids, the rule base, corner rules, file formats.
-//! - [`env`]: the [`env::Environment`] trait and the environments.
-//! - [`learn`]: parameters and presets, the Q-function, the learner step, the trainer.
+//! - [`env`](mod@env): the [`env::Environment`] trait, the reference Mountain car and the
+//!   Gymnasium-exact classic-control environments.
+//! - [`learn`]: parameters and presets, the Q-function, the learning step and its parts
+//!   (insertion test, consequent update), the episode protocol, the trainer, checkpoints.
+//! - [`knowledge`]: expert rules (HFRIQ) and the knowledge-base optimisation: injection, the
+//!   expert bases of Table 1, gradient tuning, merging by eq. 28, the validation report.
+//! - [`reduce`]: offline reduction of a learned rule base and its distillation into expert
+//!   rules.
+//! - [`experiment`]: run specs, named seeds, the parallel executor, Table 1, sweeps,
+//!   statistics, tables and plots.
+//! - [`seeds`]: every random stream derived from a seed and a name.
+//! - [`cli`]: the `hfriq` commands (clap).
+//!
+//! Arrows run one way: `cli` → `experiment` → `learn` → `knowledge` → `rules`, `fri`.
 
 #![warn(missing_docs)]
 

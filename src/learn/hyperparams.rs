@@ -7,7 +7,7 @@ use crate::knowledge::{MergingParams, TuningParams};
 use crate::rules::{Dimension, RuleBase};
 use serde::{Deserialize, Serialize};
 
-/// A grid of points with its step (decimal literals; see [`GridQuantiser`]).
+/// A grid of points with its step (decimal literals; see [`super::GridQuantiser`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GridParams {

@@ -1,4 +1,4 @@
-//! Offline reduction of a learned rule base (paper refs [32], [37], [38]) and distillation of
+//! Offline reduction of a learned rule base (paper refs \[32\], \[37\], \[38\]) and distillation of
 //! a rule base into state → action expert rules.
 //!
 //! Reduction runs with learning off: rules are removed in the order a [`Strategy`] gives, and a
