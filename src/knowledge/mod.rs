@@ -16,5 +16,8 @@ pub use expert_bases::{fragment, partial, random_base};
 pub use hyperparams::{MergingParams, TunedConsequents, TuningParams};
 pub use injection::inject;
 pub use merging::{DistanceMerging, MergeType, merge_close, merge_type};
-pub use report::{ExpertFate, Fate, report_csv, report_markdown, report_svg, validation_report};
+pub use report::{
+    ExpertFate, Fate, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary, report_svg,
+    validation_report,
+};
 pub use tuning::{GradientTuning, tune};

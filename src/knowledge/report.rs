@@ -5,14 +5,26 @@ use crate::rules::{RuleBase, RuleId};
 use serde::Serialize;
 use std::fmt::Write;
 
-/// What happened to an injected expert rule.
+/// A rule counts as moved when it left the box of `length_k / MOVED_RATE` around its injected
+/// antecedent in some dimension `k`: the paper's insertion distance (dR = 40), inside which the
+/// learner itself treats two points as one place.
+pub const MOVED_RATE: f64 = 40.0;
+
+/// What became of an injected expert rule, judged against the learned Q-function.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "fate", rename_all = "snake_case")]
 pub enum Fate {
-    /// Still in the rule base, at its injected antecedent.
-    Unchanged,
-    /// Still in the rule base, moved by tuning or merging.
-    Tuned,
+    /// Still in the rule base, where it was injected, and the learned greedy action at its
+    /// injected state is its action.
+    Confirmed,
+    /// Still in the rule base, but moved away from where it was injected, or its injected
+    /// state now prefers another action (or both).
+    Corrected {
+        /// Whether it moved (see [`MOVED_RATE`]).
+        moved: bool,
+        /// The learned greedy action at its injected state, when it is not the rule's action.
+        prefers: Option<f64>,
+    },
     /// Merged away: it went into the rule `into` (the final survivor of the merge chain),
     /// the `into_number`-th injected rule if that is an injected expert rule.
     Merged {
@@ -21,6 +33,17 @@ pub enum Fate {
         /// Its number among the injected rules (R#), if it is one.
         into_number: Option<usize>,
     },
+}
+
+impl Fate {
+    /// The fate's one word: `confirmed`, `corrected` or `merged`.
+    pub fn word(&self) -> &'static str {
+        match self {
+            Fate::Confirmed => "confirmed",
+            Fate::Corrected { .. } => "corrected",
+            Fate::Merged { .. } => "merged",
+        }
+    }
 }
 
 /// One row of the report.
@@ -39,58 +62,115 @@ pub struct ExpertFate {
     /// Distance between the original and the tuned antecedent in the continuous vague
     /// environment (the exact integral of the scaling functions).
     pub moved: f64,
+    /// Its consequent at the end (for a merged rule: when it was merged away).
+    pub final_q: f64,
+    /// The learned greedy action at its injected state (ties to the first action).
+    pub greedy_action: f64,
     /// What became of it.
     pub fate: Fate,
 }
 
 /// The fate of every injected expert rule of `base`, found among its rules and in its merge
-/// log, in injection order.
+/// log, in injection order; the greedy actions are those of `base` interpolated by `five`
+/// over `actions`.
 ///
 /// # Errors
-/// [`FriError`] when an antecedent lies outside the interpolator's universes.
+/// [`FriError`] when an antecedent lies outside the interpolator's universes, or `actions` is
+/// empty.
 pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Result<Vec<ExpertFate>, FriError> {
-    // (id, injected, final antecedent, alive)
-    let mut injected: Vec<(RuleId, Vec<f64>, Vec<f64>, bool)> = (0..base.len())
-        .filter_map(|i| base.injected(i).map(|inj| (base.id(i), inj.to_vec(), base.antecedent(i), true)))
+    struct Injected {
+        id: RuleId,
+        original: Vec<f64>,
+        last: Vec<f64>,
+        q: f64,
+        alive: bool,
+    }
+    let mut injected: Vec<Injected> = (0..base.len())
+        .filter_map(|i| {
+            base.injected(i).map(|inj| Injected {
+                id: base.id(i),
+                original: inj.to_vec(),
+                last: base.antecedent(i),
+                q: base.q(i),
+                alive: true,
+            })
+        })
         .collect();
     for m in base.merges() {
         if let Some(inj) = &m.absorbed.injected {
-            injected.push((m.absorbed.id, inj.clone(), m.absorbed.antecedent.clone(), false));
+            injected.push(Injected {
+                id: m.absorbed.id,
+                original: inj.clone(),
+                last: m.absorbed.antecedent.clone(),
+                q: m.absorbed.q,
+                alive: false,
+            });
         }
     }
-    injected.sort_by_key(|r| r.0);
-    let number_of = |id: RuleId| injected.iter().position(|r| r.0 == id).map(|p| p + 1);
+    injected.sort_by_key(|r| r.id);
+    let number_of = |id: RuleId| injected.iter().position(|r| r.id == id).map(|p| p + 1);
+    let dims = base.dimensions();
     let n = five.dims().len();
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     let mut rows = Vec::with_capacity(injected.len());
-    for (index, (id, original, tuned, alive)) in injected.iter().enumerate() {
+    for (index, r) in injected.iter().enumerate() {
         for (k, dim) in five.dims().iter().enumerate() {
-            a[k] = dim.scaled_exact(original[k])?;
-            b[k] = dim.scaled_exact(tuned[k])?;
+            a[k] = dim.scaled_exact(r.original[k])?;
+            b[k] = dim.scaled_exact(r.last[k])?;
         }
         let moved = a.iter().zip(&b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
-        let fate = if !alive {
-            let into = final_survivor(base, *id);
+        let action = r.original[n - 1];
+        let greedy_action = greedy_at(base, five, &r.original[..n - 1], actions)?;
+        let fate = if !r.alive {
+            let into = final_survivor(base, r.id);
             Fate::Merged { into, into_number: number_of(into) }
-        } else if original == tuned {
-            Fate::Unchanged
         } else {
-            Fate::Tuned
+            let moved = (0..n).any(|k| (r.last[k] - r.original[k]).abs() > dims[k].length() / MOVED_RATE);
+            let prefers = (greedy_action != action).then_some(greedy_action);
+            if moved || prefers.is_some() { Fate::Corrected { moved, prefers } } else { Fate::Confirmed }
         };
-        let action = tuned[n - 1];
-        let tuned_action =
-            actions.iter().copied().min_by(|x, y| (x - action).abs().total_cmp(&(y - action).abs())).unwrap_or(action);
+        let last_action = r.last[n - 1];
+        let tuned_action = actions
+            .iter()
+            .copied()
+            .min_by(|x, y| (x - last_action).abs().total_cmp(&(y - last_action).abs()))
+            .unwrap_or(last_action);
         rows.push(ExpertFate {
             number: index + 1,
-            id: *id,
-            original: original.clone(),
-            tuned: tuned.clone(),
+            id: r.id,
+            original: r.original.clone(),
+            tuned: r.last.clone(),
             tuned_action,
             moved,
+            final_q: r.q,
+            greedy_action,
             fate,
         });
     }
     Ok(rows)
+}
+
+/// The greedy action of `base` at `state` (ties to the first of `actions`).
+fn greedy_at(base: &RuleBase, five: &Five, state: &[f64], actions: &[f64]) -> Result<f64, FriError> {
+    let mut point = state.to_vec();
+    point.push(0.0);
+    let mut best: Option<(f64, f64)> = None;
+    for &a in actions {
+        if let Some(last) = point.last_mut() {
+            *last = a;
+        }
+        let value = five.conclusion(&point, base.columns(), base.consequents())?;
+        if best.is_none_or(|(_, b)| value > b) {
+            best = Some((a, value));
+        }
+    }
+    best.map(|(a, _)| a).ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+}
+
+/// The counts of the three fates: (confirmed, corrected, merged).
+pub fn fate_counts(rows: &[ExpertFate]) -> (usize, usize, usize) {
+    let count = |word: &str| rows.iter().filter(|r| r.fate.word() == word).count();
+    (count("confirmed"), count("corrected"), count("merged"))
 }
 
 /// Follow the merge log from `id` to the rule it finally went into.
@@ -106,10 +186,20 @@ fn final_survivor(base: &RuleBase, id: RuleId) -> RuleId {
     current
 }
 
-fn fate_text(f: &Fate) -> String {
+/// The fate column: the word, and for a correction what changed.
+fn fate_text(f: &Fate, action_name: &dyn Fn(f64) -> String) -> String {
     match f {
-        Fate::Unchanged => "kept unchanged".into(),
-        Fate::Tuned => "tuned".into(),
+        Fate::Confirmed => "confirmed".into(),
+        Fate::Corrected { moved, prefers } => {
+            let mut what = Vec::new();
+            if *moved {
+                what.push("moved".to_string());
+            }
+            if let Some(a) = prefers {
+                what.push(format!("its state prefers {}", action_name(*a)));
+            }
+            format!("corrected ({})", what.join("; "))
+        }
         Fate::Merged { into, into_number: Some(k) } => format!("merged into R#{k} (id {})", into.0),
         Fate::Merged { into, into_number: None } => format!("merged into rule id {}", into.0),
     }
@@ -119,6 +209,12 @@ fn number(x: f64) -> String {
     let s = format!("{x:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.into() }
+}
+
+/// The summary line: "k of n expert rules confirmed, j corrected, m merged."
+pub fn report_summary(rows: &[ExpertFate]) -> String {
+    let (confirmed, corrected, merged) = fate_counts(rows);
+    format!("{confirmed} of {} expert rules confirmed, {corrected} corrected, {merged} merged.", rows.len())
 }
 
 /// The report as a Markdown table; `names` are the antecedent dimensions' names.
@@ -132,8 +228,13 @@ pub fn report_markdown(rows: &[ExpertFate], names: &[String], title: &str) -> St
     for name in &names[..n - 1] {
         let _ = write!(out, " tuned {name} |");
     }
-    let _ = writeln!(out, " tuned {} | moved | fate |", names[n - 1]);
-    let _ = writeln!(out, "|{}", "---|".repeat(2 * n + 4));
+    let _ = writeln!(
+        out,
+        " tuned {} | moved (vague distance) | final q | greedy {} at its state | fate |",
+        names[n - 1],
+        names[n - 1]
+    );
+    let _ = writeln!(out, "|{}", "---|".repeat(2 * n + 6));
     for r in rows {
         let _ = write!(out, "| {} | {} |", r.number, r.id.0);
         for x in &r.original {
@@ -142,22 +243,22 @@ pub fn report_markdown(rows: &[ExpertFate], names: &[String], title: &str) -> St
         for x in &r.tuned[..n - 1] {
             let _ = write!(out, " {} |", number(*x));
         }
-        let _ = writeln!(out, " {} | {} | {} |", number(r.tuned_action), number(r.moved), fate_text(&r.fate));
+        let _ = writeln!(
+            out,
+            " {} | {} | {:.1} | {} | {} |",
+            number(r.tuned_action),
+            number(r.moved),
+            r.final_q,
+            number(r.greedy_action),
+            fate_text(&r.fate, &|a| number(a))
+        );
     }
-    let kept = rows.iter().filter(|r| !matches!(r.fate, Fate::Merged { .. })).count();
-    let unchanged = rows.iter().filter(|r| r.fate == Fate::Unchanged).count();
-    let _ = writeln!(
-        out,
-        "\n{kept} of {} injected rules remain ({unchanged} unchanged); merged away: {}.",
-        rows.len(),
-        rows.len() - kept
-    );
+    let _ = writeln!(out, "\n{}", report_summary(rows));
     out
 }
 
 /// The report as CSV with full precision.
 pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
-    let n = names.len();
     let mut out = String::from("number,id");
     for name in names {
         let _ = write!(out, ",{name}");
@@ -165,20 +266,29 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
     for name in names {
         let _ = write!(out, ",tuned_{name}");
     }
-    out.push_str(",tuned_action,moved,fate,into\n");
+    out.push_str(",tuned_action,moved,final_q,greedy_action,fate,moved_away,prefers,into\n");
     for r in rows {
         let _ = write!(out, "{},{}", r.number, r.id.0);
         for x in r.original.iter().chain(&r.tuned) {
             let _ = write!(out, ",{x:?}");
         }
-        let (fate, into) = match &r.fate {
-            Fate::Unchanged => ("unchanged", String::new()),
-            Fate::Tuned => ("tuned", String::new()),
-            Fate::Merged { into, .. } => ("merged", into.0.to_string()),
+        let (moved_away, prefers, into) = match &r.fate {
+            Fate::Confirmed => (String::new(), String::new(), String::new()),
+            Fate::Corrected { moved, prefers } => {
+                (moved.to_string(), prefers.map_or(String::new(), |a| format!("{a:?}")), String::new())
+            }
+            Fate::Merged { into, .. } => (String::new(), String::new(), into.0.to_string()),
         };
-        let _ = writeln!(out, ",{:?},{:?},{fate},{into}", r.tuned_action, r.moved);
+        let _ = writeln!(
+            out,
+            ",{:?},{:?},{:?},{:?},{},{moved_away},{prefers},{into}",
+            r.tuned_action,
+            r.moved,
+            r.final_q,
+            r.greedy_action,
+            r.fate.word()
+        );
     }
-    let _ = n;
     out
 }
 
