@@ -7,7 +7,7 @@ use hfriq::env::{Environment, MountainCar};
 use hfriq::experiment::{plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
-use hfriq::learn::{FriqLearner, QFunction, Trainer, preset};
+use hfriq::learn::{FriqLearner, QFunction, RunBuilder, Trainer, preset};
 use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
 use rand::RngExt;
 use std::hint::black_box;
@@ -70,9 +70,7 @@ fn best_action(c: &mut Criterion) {
 /// A fresh trainer for `params` on Mountain car (corner rules, seed 0), and its environment.
 fn trainer_for(params: &hfriq::learn::FriqParams) -> (Trainer, MountainCar) {
     let env = MountainCar::new();
-    let config = params.clone().check(2, &env.spec().actions).unwrap_or_else(|_| unreachable!());
-    let initial = config.corner_rule_base();
-    (Trainer::new(FriqLearner::new(config, initial).unwrap_or_else(|_| unreachable!()), 0), env)
+    (RunBuilder::new(params.clone(), env.spec()).build().unwrap_or_else(|_| unreachable!()), env)
 }
 
 /// The learner at the end of a run of `params` (to convergence or `max_episodes`).

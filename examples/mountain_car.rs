@@ -3,14 +3,12 @@
 //! `cargo run --release --example mountain_car`
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{FriqLearner, Trainer, preset};
+use hfriq::learn::{RunBuilder, preset};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut env = MountainCar::new();
     let spec = env.spec().clone();
-    let config = preset("friq-reference", &spec)?.check(spec.observation.len(), &spec.actions)?;
-    let initial = config.corner_rule_base();
-    let mut trainer = Trainer::new(FriqLearner::new(config, initial)?, 0);
+    let mut trainer = RunBuilder::new(preset("friq-reference", &spec)?, &spec).seed(0).build()?;
     let summary = trainer.run(&mut env, &mut [])?;
     println!(
         "converged: {} after {} episodes with {} rules (last episode: {} steps, reward {})",

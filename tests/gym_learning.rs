@@ -3,7 +3,7 @@
 
 use hfriq::env;
 use hfriq::knowledge::inject;
-use hfriq::learn::{Checkpoint, FriqLearner, Trainer, preset};
+use hfriq::learn::{Checkpoint, FriqLearner, RunBuilder, Trainer, preset};
 use hfriq::rules::{ExpertSchema, load_expert_rules};
 use std::path::Path;
 
@@ -14,14 +14,14 @@ fn train(name: &str, expert: Option<&str>, optimize: bool, seed: u64) -> (hfriq:
     if optimize {
         params.optimize();
     }
-    let config = params.check(spec.observation.len(), &spec.actions).unwrap();
-    let mut base = config.corner_rule_base();
+    let mut run = RunBuilder::new(params, &spec).seed(seed);
     if let Some(file) = expert {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
-        let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &spec.actions };
-        inject(&mut base, &load_expert_rules(&path, schema).unwrap(), spec.expert_q).unwrap();
+        let dimensions = run.params().dimensions.clone();
+        let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+        run = run.experts(load_expert_rules(&path, schema).unwrap(), None);
     }
-    let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), seed);
+    let mut trainer = run.build().unwrap();
     let mut rewards = Vec::new();
     while !trainer.is_done() {
         rewards.push(trainer.run_episode(environment.as_mut()).unwrap().reward);

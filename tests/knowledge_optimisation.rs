@@ -3,10 +3,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::knowledge::{
-    Fate, MergingParams, TunedConsequents, TuningParams, inject, merge_close, tune, validation_report,
-};
-use hfriq::learn::{FriqConfig, FriqLearner, QFunction, Trainer, preset};
+use hfriq::knowledge::{Fate, MergingParams, TunedConsequents, TuningParams, merge_close, tune, validation_report};
+use hfriq::learn::{FriqConfig, QFunction, RunBuilder, preset};
 use hfriq::rules::{ExpertSchema, RuleKind, load_expert_rules};
 use proptest::prelude::*;
 
@@ -193,14 +191,14 @@ fn run_case(expert: Option<&str>, optimize: bool) -> (hfriq::learn::RunSummary, 
     if optimize {
         params.optimize();
     }
-    let config = params.check(2, &env.spec().actions).unwrap();
-    let mut base = config.corner_rule_base();
+    let mut run = RunBuilder::new(params, env.spec());
+    let config = run.config().unwrap();
     if let Some(name) = expert {
         let path = format!("{}/experts/mountain_car/{name}.rules", env!("CARGO_MANIFEST_DIR"));
         let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &env.spec().actions };
-        inject(&mut base, &load_expert_rules(Path::new(&path), schema).unwrap(), 1000.0).unwrap();
+        run = run.experts(load_expert_rules(Path::new(&path), schema).unwrap(), Some(1000.0));
     }
-    let mut trainer = Trainer::new(FriqLearner::new(config.clone(), base).unwrap(), 0);
+    let mut trainer = run.build().unwrap();
     let summary = trainer.run(&mut env, &mut []).unwrap();
     (summary, trainer.into_learner().rule_base().clone(), config)
 }

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{EpisodeRecord, FriqLearner, Observer, RunSummary, Trainer, preset};
+use hfriq::learn::{EpisodeRecord, Observer, RunBuilder, RunSummary, preset};
 
 #[derive(Default)]
 struct Log(Vec<EpisodeRecord>);
@@ -19,9 +19,7 @@ fn run(name: &str, adjust: impl FnOnce(&mut hfriq::learn::FriqParams)) -> (RunSu
     let mut env = MountainCar::new();
     let mut params = preset(name, env.spec()).unwrap();
     adjust(&mut params);
-    let config = params.check(2, &env.spec().actions).unwrap();
-    let initial = config.corner_rule_base();
-    let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap(), 0);
+    let mut trainer = RunBuilder::new(params, env.spec()).build().unwrap();
     let mut log = Log::default();
     let summary = trainer.run(&mut env, &mut [&mut log]).unwrap();
     (summary, log.0)

@@ -2,8 +2,7 @@ use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use crate::env;
-use crate::knowledge::inject;
-use crate::learn::{Checkpoint, Flow, FriqLearner, JsonlObserver, Observer, Trainer};
+use crate::learn::{Checkpoint, Flow, JsonlObserver, Observer, RunBuilder, Trainer};
 use crate::rules::save_rule_base;
 use clap::Args;
 use std::path::PathBuf;
@@ -164,17 +163,17 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn crate::env::Environment>, Trainer)
     if args.optimize {
         params.optimize();
     }
-    let config = params.check(spec.observation.len(), &spec.actions)?;
-    let mut initial = config.corner_rule_base();
+    let mut run = RunBuilder::new(params, &spec).seed(args.seed);
+    // Checked first, so that a bad parameter is named before the expert file is read.
+    let config = run.config()?;
     if let Some(path) = &args.expert {
         let experts = load_experts(path, config.params(), environment.as_ref())?;
-        let q_init = args.q_init.unwrap_or(spec.expert_q);
-        if !q_init.is_finite() {
-            return Err(CliError::Input(format!("--q-init {q_init} must be a finite number")));
+        if let Some(q) = args.q_init.filter(|q| !q.is_finite()) {
+            return Err(CliError::Input(format!("--q-init {q} must be a finite number")));
         }
-        inject(&mut initial, &experts, q_init)?;
+        run = run.experts(experts, args.q_init);
     }
-    Ok((environment, Trainer::new(FriqLearner::new(config, initial)?, args.seed)))
+    Ok((environment, run.build()?))
 }
 
 /// Set when SIGINT or SIGTERM arrives; the run stops after the current episode.

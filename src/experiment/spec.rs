@@ -1,7 +1,6 @@
 use super::ExperimentError;
 use crate::env;
-use crate::knowledge::inject;
-use crate::learn::{EpisodeRecord, FriqLearner, FriqParams, Observer, RunSummary, Trainer};
+use crate::learn::{EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
 use crate::rules::{ExpertBase, ExpertRule};
 use serde::{Deserialize, Serialize};
 
@@ -87,21 +86,18 @@ pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
         |source| ExperimentError::Run { case: spec.case.clone(), index: spec.index, seed: spec.seed, source };
     let mut environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let env_spec = environment.spec().clone();
-    let config = spec.params.clone().check(env_spec.observation.len(), &env_spec.actions).map_err(run_error)?;
-    let mut initial = config.corner_rule_base();
+    let mut run = RunBuilder::new(spec.params.clone(), &env_spec).seed(spec.seed);
     if let Some(experts) = &spec.experts {
         let base = ExpertBase {
             rules: experts.iter().map(|e| ExpertRule { state: e.state.clone(), action: e.action, line: 0 }).collect(),
             allow_conflicts: true,
         };
-        inject(&mut initial, &base, spec.q_init).map_err(|source| ExperimentError::Setup {
-            case: spec.case.clone(),
-            index: spec.index,
-            source,
-        })?;
+        run = run.experts(base, Some(spec.q_init));
     }
-    let learner = FriqLearner::new(config, initial).map_err(run_error)?;
-    let mut trainer = Trainer::new(learner, spec.seed);
+    let mut trainer = run.build().map_err(|e| match e {
+        LearnError::Rules(source) => ExperimentError::Setup { case: spec.case.clone(), index: spec.index, source },
+        other => run_error(other),
+    })?;
     let mut steps = Episodes(Vec::new());
     let summary = trainer.run(environment.as_mut(), &mut [&mut steps]).map_err(run_error)?;
     Ok(RunResult {

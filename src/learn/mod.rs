@@ -18,6 +18,7 @@ mod hyperparams;
 mod observer;
 mod presets;
 mod qfunction;
+mod run;
 mod state_cache;
 mod step;
 mod trainer;
@@ -32,5 +33,6 @@ pub use hyperparams::{
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use presets::{PRESETS, default_preset, preset};
 pub use qfunction::{QFunction, Shift};
+pub use run::RunBuilder;
 pub use step::{ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, StepReport, UpdateLimit};
 pub use trainer::{Flow, Trainer, TrainerState};

@@ -1,0 +1,89 @@
+use super::{FriqConfig, FriqLearner, FriqParams, LearnError, Trainer};
+use crate::env::EnvSpec;
+use crate::knowledge::inject;
+use crate::rules::ExpertBase;
+
+/// One place where a run is assembled: parameters checked against the environment, the
+/// corner rules of eq. 3, expert rules injected (HFRIQ), the learner and its trainer.
+///
+/// # Examples
+/// ```
+/// use hfriq::env::{Environment, MountainCar};
+/// use hfriq::learn::{preset, RunBuilder};
+/// let mut env = MountainCar::new();
+/// let mut params = preset("friq-reference", env.spec()).unwrap();
+/// params.max_episodes = 3;
+/// let mut trainer = RunBuilder::new(params, env.spec()).seed(0).build().unwrap();
+/// assert_eq!(trainer.run(&mut env, &mut []).unwrap().rules, 29);
+/// ```
+#[derive(Debug, Clone)]
+pub struct RunBuilder {
+    params: FriqParams,
+    state_dims: usize,
+    actions: Vec<f64>,
+    expert_q: f64,
+    experts: Option<(ExpertBase, Option<f64>)>,
+    seed: u64,
+}
+
+impl RunBuilder {
+    /// A run of `params` on the environment described by `spec`, seed 0, no expert rules.
+    pub fn new(params: FriqParams, spec: &EnvSpec) -> Self {
+        Self {
+            params,
+            state_dims: spec.observation.len(),
+            actions: spec.actions.clone(),
+            expert_q: spec.expert_q,
+            experts: None,
+            seed: 0,
+        }
+    }
+
+    /// Inject `experts` before learning, with consequent `q_init` (`None`: the environment's
+    /// expert q).
+    pub fn experts(mut self, experts: ExpertBase, q_init: Option<f64>) -> Self {
+        self.experts = Some((experts, q_init));
+        self
+    }
+
+    /// The seed of every random stream of the run.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// The parameters, unchecked.
+    pub fn params(&self) -> &FriqParams {
+        &self.params
+    }
+
+    /// The checked configuration.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming the first bad field.
+    pub fn config(&self) -> Result<FriqConfig, LearnError> {
+        self.params.clone().check(self.state_dims, &self.actions)
+    }
+
+    /// The learner, starting from the corner rules and the injected expert rules.
+    ///
+    /// # Errors
+    /// A bad parameter; [`LearnError::Rules`] for an expert rule outside the ranges or a
+    /// `q_init` that is not finite.
+    pub fn learner(&self) -> Result<FriqLearner, LearnError> {
+        let config = self.config()?;
+        let mut initial = config.corner_rule_base();
+        if let Some((experts, q_init)) = &self.experts {
+            inject(&mut initial, experts, q_init.unwrap_or(self.expert_q))?;
+        }
+        FriqLearner::new(config, initial)
+    }
+
+    /// The trainer of the run.
+    ///
+    /// # Errors
+    /// As [`RunBuilder::learner`].
+    pub fn build(&self) -> Result<Trainer, LearnError> {
+        Ok(Trainer::new(self.learner()?, self.seed))
+    }
+}
