@@ -3,7 +3,8 @@
 //! `cargo run --release --example mountain_car`
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{RunBuilder, preset};
+use hfriq::learn::RunBuilder;
+use hfriq::presets::preset;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut env = MountainCar::new();

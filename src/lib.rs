@@ -11,6 +11,8 @@
 //!   Gymnasium-exact classic-control environments.
 //! - [`learn`]: parameters and presets, the Q-function, the learning step and its parts
 //!   (insertion test, consequent update), the episode protocol, the trainer, checkpoints.
+//! - [`presets`]: the named parameter sets of each environment (Mountain car's reference and
+//!   paper presets, the Gymnasium environments' `friq`).
 //! - [`knowledge`]: expert rules (HFRIQ) and the knowledge-base optimisation: injection, the
 //!   expert bases of Table 1, gradient tuning, merging by eq. 28, the validation report.
 //! - [`reduce`]: offline reduction of a learned rule base and its distillation into expert
@@ -30,6 +32,7 @@ pub mod experiment;
 pub mod fri;
 pub mod knowledge;
 pub mod learn;
+pub mod presets;
 pub mod reduce;
 pub mod rules;
 pub mod seeds;

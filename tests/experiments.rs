@@ -4,7 +4,7 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::experiment::{RunResult, RunSpec, execute, plan_table1};
-use hfriq::learn::preset;
+use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules};
 use std::path::Path;
 use std::process::Command;

@@ -4,7 +4,8 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::knowledge::inject;
-use hfriq::learn::{FriqLearner, FriqParams, QFunction, Trainer, evaluate_greedy, preset};
+use hfriq::learn::{FriqLearner, FriqParams, QFunction, Trainer, evaluate_greedy};
+use hfriq::presets::preset;
 use hfriq::rules::{ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules};
 use proptest::prelude::*;
 
@@ -143,7 +144,7 @@ fn the_correct_base_alone_reaches_the_goal() {
     inject(&mut base, &experts("correct"), 1000.0).unwrap();
     let mut q = QFunction::new(base, config.five().clone()).unwrap();
     let outcome = evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
-    assert!(outcome.reached_goal, "{outcome:?}");
+    assert!(outcome.succeeded, "{outcome:?}");
 }
 
 #[test]

@@ -3,7 +3,8 @@
 
 use hfriq::env;
 use hfriq::knowledge::inject;
-use hfriq::learn::{Checkpoint, FriqLearner, RunBuilder, Trainer, preset};
+use hfriq::learn::{Checkpoint, FriqLearner, RunBuilder, Trainer};
+use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules};
 use std::path::Path;
 

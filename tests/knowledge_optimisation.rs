@@ -4,7 +4,8 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::knowledge::{Fate, MergingParams, TunedConsequents, TuningParams, merge_close, tune, validation_report};
-use hfriq::learn::{FriqConfig, QFunction, RunBuilder, preset};
+use hfriq::learn::{FriqConfig, QFunction, RunBuilder};
+use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, RuleKind, load_expert_rules};
 use proptest::prelude::*;
 

@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::preset;
+use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, RuleError, parse_rule_base, read_expert_rules, read_rule_base, rule_base_to_json};
 use proptest::prelude::*;
 

@@ -2,7 +2,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{FriqLearner, LearnError, preset};
+use hfriq::learn::{FriqLearner, LearnError};
+use hfriq::presets::preset;
 
 #[test]
 fn an_infinite_td_update_names_episode_step_and_values() {

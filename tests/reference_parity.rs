@@ -3,7 +3,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{EpisodeRecord, Observer, RunBuilder, RunSummary, preset};
+use hfriq::learn::{EpisodeRecord, Observer, RunBuilder, RunSummary};
+use hfriq::presets::preset;
 
 #[derive(Default)]
 struct Log(Vec<EpisodeRecord>);

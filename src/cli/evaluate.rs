@@ -42,15 +42,11 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     let rules = base.len();
     let mut q = QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;
     let outcome = evaluate_greedy(environment.as_mut(), &config, &mut q, args.seed)?;
-    let ending = match (spec.terminal, outcome.reached_goal) {
+    let ending = match (spec.terminal, outcome.terminated) {
         (terminal, true) => terminal.word(),
         (Terminal::Goal, false) => "did not reach the goal",
         (_, false) => "lasted to the end",
     };
     println!("greedy episode with {rules} rules: {} steps, reward {}, {ending}", outcome.steps, outcome.reward);
-    if spec.terminal.succeeded(outcome.reached_goal) {
-        Ok(())
-    } else {
-        Err(CliError::Run(format!("the greedy episode {ending}")))
-    }
+    if outcome.succeeded { Ok(()) } else { Err(CliError::Run(format!("the greedy episode {ending}"))) }
 }

@@ -5,7 +5,7 @@ use crate::experiment::{
     ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, TABLE1_CASES, execute, plan_sweep, plan_table1,
     read_jsonl, read_runs, write_outputs,
 };
-use crate::learn::preset;
+use crate::presets::preset;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -132,7 +132,7 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
                 None => None,
                 Some(path) => {
                     let environment = env::by_name(&sweep.env)?;
-                    let params = preset(sweep.preset_name(), environment.spec())?;
+                    let params = preset(sweep.preset_name(environment.spec()), environment.spec())?;
                     Some(load_experts(Path::new(path), &params, environment.as_ref())?)
                 }
             };

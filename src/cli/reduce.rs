@@ -1,6 +1,6 @@
 use super::CliError;
 use super::setup::Setup;
-use crate::reduce::{Acceptance, ReductionParams, Strategy, reduce};
+use crate::reduce::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, Strategy, reduce};
 use crate::rules::{load_rule_base, save_rule_base};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -16,9 +16,10 @@ pub struct ReduceArgs {
     /// Where to write the reduced rule base.
     #[arg(long, value_name = "PATH")]
     out: PathBuf,
-    /// Reward tolerance of the acceptance test.
-    #[arg(long, default_value_t = 1500.0)]
-    tolerance: f64,
+    /// Reward tolerance of the acceptance test (default: 0.15 of the environment's reward
+    /// scale; Mountain car 1500, cart-pole and Acrobot 75).
+    #[arg(long)]
+    tolerance: Option<f64>,
     /// Use the reference framework's acceptance test (steps no more than the unreduced base's,
     /// |reward change| within the tolerance) instead of "no worse than the tolerance".
     #[arg(long)]
@@ -32,10 +33,11 @@ pub struct ReduceArgs {
 
 pub fn run(args: ReduceArgs) -> Result<(), CliError> {
     let (mut environment, params) = args.setup.load()?;
-    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
-        return Err(CliError::Input(format!("--tolerance {} must be a non-negative number", args.tolerance)));
-    }
     let spec = environment.spec().clone();
+    let tolerance = args.tolerance.unwrap_or(DEFAULT_TOLERANCE_SHARE * spec.reward_scale);
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(CliError::Input(format!("--tolerance {tolerance} must be a non-negative number")));
+    }
     let config = params.check(spec.observation.len(), &spec.actions)?;
     let base = load_rule_base(&args.input)?;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
@@ -45,7 +47,7 @@ pub fn run(args: ReduceArgs) -> Result<(), CliError> {
     );
     let reduction = ReductionParams {
         strategy: args.strategy,
-        tolerance: args.tolerance,
+        tolerance,
         acceptance: if args.reference_test { Acceptance::Reference } else { Acceptance::NoWorseThan },
         remove_corners: args.remove_corners,
     };

@@ -2,7 +2,8 @@
 
 use super::CliError;
 use crate::env::{self, Environment};
-use crate::learn::{FriqParams, default_preset, preset};
+use crate::learn::FriqParams;
+use crate::presets::{default_preset, preset};
 use crate::rules::{ExpertBase, ExpertSchema, load_expert_rules};
 use clap::Args;
 use std::path::Path;
@@ -28,7 +29,7 @@ impl Setup {
         let environment = env::by_name(&self.env)?;
         let params = match &self.params {
             None => {
-                let name = self.preset.as_deref().unwrap_or_else(|| default_preset(&self.env));
+                let name = self.preset.as_deref().unwrap_or_else(|| default_preset(environment.spec()));
                 preset(name, environment.spec())?
             }
             Some(path) => {

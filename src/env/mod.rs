@@ -93,6 +93,12 @@ pub struct EnvSpec {
     pub terminal: Terminal,
     /// Steps after which the environment itself truncates an episode, if it does.
     pub time_limit: Option<usize>,
+    /// The preset it trains with when none is named.
+    pub default_preset: &'static str,
+    /// How far apart the total rewards of a bad and a good episode lie (Mountain car: 1000
+    /// steps at -10). Tolerances on rewards are fractions of it,
+    /// so they follow the environment.
+    pub reward_scale: f64,
 }
 
 /// What one step returned, besides the observation written into the caller's buffer.

@@ -45,6 +45,9 @@ impl MountainCar {
             expert_q: 1000.0,
             terminal: Terminal::Goal,
             time_limit: None,
+            default_preset: "friq-reference",
+            // 1000 steps at -10
+            reward_scale: 10000.0,
         };
         Self { spec, position: -0.5, velocity: 0.0 }
     }

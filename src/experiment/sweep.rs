@@ -1,6 +1,7 @@
 use super::{ExperimentError, PlannedExpert, RunSpec};
-use crate::env;
-use crate::learn::{FriqParams, preset};
+use crate::env::{self, EnvSpec};
+use crate::learn::FriqParams;
+use crate::presets::preset;
 use crate::rules::ExpertBase;
 use crate::seeds::derive_seed;
 use serde::Deserialize;
@@ -54,9 +55,9 @@ fn default_env() -> String {
     "mountain-car".into()
 }
 impl SweepSpec {
-    /// The preset's name: the one given, or the environment's default.
-    pub fn preset_name(&self) -> &str {
-        self.preset.as_deref().unwrap_or_else(|| crate::learn::default_preset(&self.env))
+    /// The preset's name: the one given, or the default of `env` (the sweep's environment).
+    pub fn preset_name<'a>(&'a self, env: &EnvSpec) -> &'a str {
+        self.preset.as_deref().unwrap_or(env.default_preset)
     }
 }
 
@@ -73,7 +74,7 @@ fn default_seeds() -> usize {
 pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<RunSpec>, ExperimentError> {
     let environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let env_spec = environment.spec();
-    let mut base = preset(spec.preset_name(), env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let mut base = preset(spec.preset_name(env_spec), env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     if spec.optimize {
         base.optimize();
     }

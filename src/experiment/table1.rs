@@ -1,7 +1,7 @@
 use super::{ExperimentError, PlannedExpert, RunSpec};
 use crate::env;
 use crate::knowledge::{fragment, partial, random_base};
-use crate::learn::preset;
+use crate::presets::preset;
 use crate::rules::ExpertBase;
 use crate::seeds::{derive_seed, stream};
 

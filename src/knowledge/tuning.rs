@@ -25,7 +25,8 @@ const MAX_HALVINGS: u32 = 8;
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
 /// use hfriq::knowledge::{tune, TunedConsequents, TuningParams};
-/// use hfriq::learn::{preset, QFunction};
+/// use hfriq::learn::QFunction;
+/// use hfriq::presets::preset;
 /// use hfriq::rules::RuleKind;
 /// let env = MountainCar::new();
 /// let config = preset("paper", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();

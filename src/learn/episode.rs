@@ -54,7 +54,10 @@ pub struct EpisodeOutcome {
     /// Total reward.
     pub reward: f64,
     /// Whether it ended in a terminal state.
-    pub reached_goal: bool,
+    pub terminated: bool,
+    /// Whether it succeeded as the environment counts success ([`crate::env::Terminal`]: the
+    /// goal reached; the pole still up at the end; any episode of Pendulum).
+    pub succeeded: bool,
 }
 
 /// Something that acts, and perhaps learns, in an episode.
@@ -86,7 +89,8 @@ pub(crate) fn play_episode(
     }
     let interpolation = |step: usize| move |source| LearnError::Interpolation { episode, step, source };
     let mut action = agent.act(&state, &actions).map_err(interpolation(0))?.0;
-    let mut outcome = EpisodeOutcome { steps: 0, reward: 0.0, reached_goal: false };
+    let terminal = env.spec().terminal;
+    let mut outcome = EpisodeOutcome { steps: 0, reward: 0.0, terminated: false, succeeded: terminal.succeeded(false) };
     for step in 1..=protocol.max_steps {
         let result = env.step(action, &mut next);
         check_observation(&next, episode, step)?;
@@ -108,7 +112,8 @@ pub(crate) fn play_episode(
         state.copy_from_slice(&next);
         action = next_action;
         if result.terminated || result.truncated {
-            outcome.reached_goal = result.terminated;
+            outcome.terminated = result.terminated;
+            outcome.succeeded = terminal.succeeded(result.terminated);
             break;
         }
     }
@@ -142,12 +147,13 @@ impl Agent for Greedy<'_> {
 /// # Examples
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
-/// use hfriq::learn::{evaluate_greedy, preset, QFunction};
+/// use hfriq::learn::{evaluate_greedy, QFunction};
+/// use hfriq::presets::preset;
 /// let mut env = MountainCar::new();
 /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
 /// let outcome = evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
-/// assert!(!outcome.reached_goal, "the corner rules alone know nothing");
+/// assert!(!outcome.succeeded, "the corner rules alone know nothing");
 /// assert_eq!(outcome.steps, 1000);
 /// ```
 pub fn evaluate_greedy(

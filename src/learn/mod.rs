@@ -1,7 +1,7 @@
 //! FRIQ-learning: Q-learning whose Q-function is a sparse fuzzy rule base interpolated by FIVE.
 //!
 //! - [`FriqParams`] (unchecked, serialisable) turn into a validated [`FriqConfig`] by
-//!   [`FriqParams::check`]; [`preset`] gives the named configurations.
+//!   [`FriqParams::check`]; [`crate::presets`] gives the named configurations.
 //! - [`QFunction`] keeps a [`crate::rules::RuleBase`] and its scaled coordinates in step.
 //! - [`FriqLearner`] is one learner step (`step/`): the TD error handed to its parts, an
 //!   [`InsertionTest`], a [`ConsequentStep`] and the optional tuning and merging.
@@ -13,10 +13,8 @@ mod checkpoint;
 mod episode;
 mod errors;
 mod grid;
-mod gym_presets;
 mod hyperparams;
 mod observer;
-mod presets;
 mod qfunction;
 mod run;
 mod state_cache;
@@ -31,7 +29,6 @@ pub use hyperparams::{
     ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion, UniverseParams,
 };
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
-pub use presets::{PRESETS, default_preset, preset};
 pub use qfunction::{QFunction, Shift};
 pub use run::RunBuilder;
 pub use step::{ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, StepReport, UpdateLimit};

@@ -14,7 +14,8 @@ pub struct EpisodeRecord {
     pub rules: usize,
     /// Largest consequent change of a rule since the end of the previous episode.
     pub max_q_change: f64,
-    /// Whether the episode ended in a terminal state.
+    /// Whether the episode ended in a terminal state (the goal on Mountain car; the name is
+    /// the JSONL field's).
     pub reached_goal: bool,
 }
 

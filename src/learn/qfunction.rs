@@ -9,7 +9,8 @@ use crate::rules::{MergeRecord, Rule, RuleBase, RuleError, RuleId, RuleKind};
 ///
 /// # Examples
 /// ```
-/// use hfriq::learn::{preset, QFunction};
+/// use hfriq::learn::QFunction;
+/// use hfriq::presets::preset;
 /// use hfriq::env::{Environment, MountainCar};
 /// let env = MountainCar::new();
 /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();

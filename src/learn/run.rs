@@ -9,7 +9,8 @@ use crate::rules::ExpertBase;
 /// # Examples
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
-/// use hfriq::learn::{preset, RunBuilder};
+/// use hfriq::learn::RunBuilder;
+/// use hfriq::presets::preset;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
 /// params.max_episodes = 3;

@@ -19,7 +19,8 @@ use std::collections::VecDeque;
 /// # Examples
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
-/// use hfriq::learn::{preset, FriqLearner, Trainer};
+/// use hfriq::learn::{FriqLearner, Trainer};
+/// use hfriq::presets::preset;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
 /// params.max_episodes = 3;
@@ -143,7 +144,8 @@ impl Trainer {
     /// # Examples
     /// ```
     /// use hfriq::env::{Environment, MountainCar};
-    /// use hfriq::learn::{preset, Flow, FriqLearner, LearnError, Trainer};
+    /// use hfriq::learn::{Flow, FriqLearner, LearnError, Trainer};
+    /// use hfriq::presets::preset;
     /// let mut env = MountainCar::new();
     /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
     /// let base = config.corner_rule_base();
@@ -210,7 +212,7 @@ impl Trainer {
             reward: outcome.reward,
             rules: self.learner.rule_base().len(),
             max_q_change,
-            reached_goal: outcome.reached_goal,
+            reached_goal: outcome.terminated,
         };
         let test = &self.learner.config().params().convergence;
         self.converged = match test.window {

@@ -11,4 +11,4 @@ mod strategies;
 
 pub use agreement::policy_agreement;
 pub use distill::{DistillBy, distill};
-pub use strategies::{Acceptance, ReductionParams, ReductionReport, Strategy, reduce};
+pub use strategies::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, ReductionReport, Strategy, reduce};

@@ -24,20 +24,26 @@ pub enum Strategy {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Acceptance {
-    /// The greedy episode reaches the goal with total reward at least the unreduced base's
-    /// minus the tolerance.
+    /// The greedy episode succeeds (as the environment counts success) with total reward at
+    /// least the unreduced base's minus the tolerance.
     NoWorseThan,
-    /// The reference framework's test: the goal is reached, reward above -5000, steps no more
-    /// than the unreduced base's, and |reward change| at most the tolerance.
+    /// The reference framework's test: the episode succeeds, its reward is above the stop
+    /// test's `convergence.min_reward` (Mountain car: -5000), its steps are no more than the
+    /// unreduced base's, and |reward change| is at most the tolerance.
     Reference,
 }
+
+/// The default reward tolerance as a share of [`crate::env::EnvSpec::reward_scale`]: the
+/// reference's 1500 on Mountain car's 10 000.
+pub const DEFAULT_TOLERANCE_SHARE: f64 = 0.15;
 
 /// Reduction parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ReductionParams {
     /// Removal order.
     pub strategy: Strategy,
-    /// Reward tolerance (Mountain car: 1500).
+    /// Reward tolerance (by default [`DEFAULT_TOLERANCE_SHARE`] of the environment's reward
+    /// scale: Mountain car 1500).
     pub tolerance: f64,
     /// Acceptance test.
     pub acceptance: Acceptance,
@@ -76,7 +82,7 @@ impl Evaluator<'_> {
         self.evaluations += 1;
         (self.progress)(self.evaluations);
         if base.is_empty() {
-            return Ok(EpisodeOutcome { steps: 0, reward: f64::NEG_INFINITY, reached_goal: false });
+            return Ok(EpisodeOutcome { steps: 0, reward: f64::NEG_INFINITY, terminated: false, succeeded: false });
         }
         let mut q = QFunction::new(base.clone(), self.config.five().clone())?;
         evaluate_greedy(self.env, self.config, &mut q, 0)
@@ -86,10 +92,13 @@ impl Evaluator<'_> {
         let o = self.outcome(base)?;
         let b = self.baseline;
         let t = self.params.tolerance;
-        Ok(o.reached_goal
+        let min_reward = self.config.params().convergence.min_reward;
+        Ok(o.succeeded
             && match self.params.acceptance {
                 Acceptance::NoWorseThan => o.reward >= b.reward - t,
-                Acceptance::Reference => o.reward > -5000.0 && o.steps <= b.steps && (o.reward - b.reward).abs() <= t,
+                Acceptance::Reference => {
+                    o.reward > min_reward && o.steps <= b.steps && (o.reward - b.reward).abs() <= t
+                }
             })
     }
 }
@@ -109,7 +118,7 @@ pub fn reduce(
     let mut eval = Evaluator {
         env,
         config,
-        baseline: EpisodeOutcome { steps: 0, reward: 0.0, reached_goal: false },
+        baseline: EpisodeOutcome { steps: 0, reward: 0.0, terminated: false, succeeded: false },
         params,
         evaluations: 0,
         progress,

@@ -56,6 +56,9 @@ impl GymAcrobot {
             expert_q: 10.0,
             terminal: Terminal::Goal,
             time_limit: Some(500),
+            default_preset: "friq",
+            // 500 steps at -1
+            reward_scale: 500.0,
         };
         Self { spec, random: GymRandom::new(), limit: TimeLimit::new(500), state: [0.0; 4] }
     }

@@ -54,6 +54,9 @@ impl GymCartPole {
             expert_q: 200.0,
             terminal: Terminal::Failure,
             time_limit: Some(500),
+            default_preset: "friq",
+            // 0 to 500 steps at +1
+            reward_scale: 500.0,
         };
         Self {
             spec,

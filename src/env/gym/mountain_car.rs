@@ -45,6 +45,9 @@ impl GymMountainCar {
             expert_q: 10.0,
             terminal: Terminal::Goal,
             time_limit: Some(200),
+            default_preset: "friq",
+            // 200 steps at -1
+            reward_scale: 200.0,
         };
         Self { spec, random: GymRandom::new(), limit: TimeLimit::new(200), position: -0.5, velocity: 0.0 }
     }

@@ -59,6 +59,9 @@ impl GymPendulum {
             expert_q: 10.0,
             terminal: Terminal::Never,
             time_limit: Some(200),
+            default_preset: "friq",
+            // 200 steps between about -16.3 and 0
+            reward_scale: 3300.0,
         };
         Self { spec, random: GymRandom::new(), limit: TimeLimit::new(200), theta: 0.0, theta_dot: 0.0 }
     }

@@ -4,7 +4,7 @@
 //! state is worth 0), optimistic corner rules, and a stop test at the return that counts as
 //! solving the task. The README lists the episodes and rules each reaches.
 
-use super::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, UniverseParams};
+use crate::learn::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, UniverseParams};
 use crate::rules::Dimension;
 
 /// One dimension of a preset: its name, bounds and linguistic terms for expert files.

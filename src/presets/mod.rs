@@ -10,17 +10,20 @@
 //! - `paper-normalised`: `paper` with scaling `v_k = 1 / length_k`, so every dimension counts
 //!   alike in the rule distance.
 
-use super::gym_presets;
-use super::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError, UniverseParams};
+mod gym;
+
 use crate::env::EnvSpec;
+use crate::learn::{
+    ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError, UniverseParams,
+};
 use crate::rules::Dimension;
 
 /// The preset names: Mountain car's four, and `friq` for each Gymnasium environment.
 pub const PRESETS: &[&str] = &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "friq"];
 
-/// The preset an environment trains with when none is named.
-pub fn default_preset(env: &str) -> &'static str {
-    if env == "mountain-car" { "friq-reference" } else { "friq" }
+/// The preset the environment described by `spec` trains with when none is named.
+pub fn default_preset(spec: &EnvSpec) -> &'static str {
+    spec.default_preset
 }
 
 const POSITION_GRID: [f64; 10] = [-1.5, -1.295, -1.09, -0.885, -0.68, -0.475, -0.27, -0.065, 0.14, 0.345];
@@ -38,19 +41,19 @@ const FORCE_TERMS: [&str; 3] = ["LEFT", "STOPPED", "RIGHT"];
 /// # Examples
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
-/// let p = hfriq::learn::preset("paper", MountainCar::new().spec()).unwrap();
+/// let p = hfriq::presets::preset("paper", MountainCar::new().spec()).unwrap();
 /// assert_eq!((p.alpha, p.gamma, p.max_steps), (0.5, 0.99, 2000));
-/// assert!(hfriq::learn::preset("nope", MountainCar::new().spec()).is_err());
+/// assert!(hfriq::presets::preset("nope", MountainCar::new().spec()).is_err());
 /// ```
 pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
     if !PRESETS.contains(&name) {
         return Err(LearnError::UnknownPreset { name: name.into(), available: PRESETS.join(", ") });
     }
     let for_env = match (spec.name.as_str(), name) {
-        ("gym-cart-pole", "friq") => Some(gym_presets::cart_pole()),
-        ("gym-mountain-car", "friq") => Some(gym_presets::mountain_car()),
-        ("gym-acrobot", "friq") => Some(gym_presets::acrobot()),
-        ("gym-pendulum", "friq") => Some(gym_presets::pendulum()),
+        ("gym-cart-pole", "friq") => Some(gym::cart_pole()),
+        ("gym-mountain-car", "friq") => Some(gym::mountain_car()),
+        ("gym-acrobot", "friq") => Some(gym::acrobot()),
+        ("gym-pendulum", "friq") => Some(gym::pendulum()),
         ("mountain-car", n) if n != "friq" => None,
         _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
     };
