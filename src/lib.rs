@@ -20,13 +20,12 @@
 //! - [`experiment`]: run specs, named seeds, the parallel executor, Table 1, sweeps,
 //!   statistics, tables and plots.
 //! - [`seeds`]: every random stream derived from a seed and a name.
-//! - [`cli`]: the `hfriq` commands (clap).
 //!
-//! Arrows run one way: `cli` → `experiment` → `learn` → `knowledge` → `rules`, `fri`.
+//! Arrows run one way: `experiment` → `presets`, `learn` → `knowledge` → `rules`, `fri`. The
+//! `hfriq` binary (`src/main.rs`, `src/cli/`) is a thin layer of clap commands over it.
 
 #![warn(missing_docs)]
 
-pub mod cli;
 pub mod env;
 pub mod experiment;
 pub mod fri;

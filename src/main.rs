@@ -1,3 +1,7 @@
+//! The `hfriq` command line: clap commands over the library.
+
+mod cli;
+
 fn main() -> std::process::ExitCode {
-    hfriq::cli::main()
+    cli::main()
 }

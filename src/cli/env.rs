@@ -2,8 +2,8 @@
 //! Gymnasium.
 
 use super::CliError;
-use crate::env::{self, ActionSpace, Environment, StepOutcome};
 use clap::{Args, Subcommand};
+use hfriq::env::{self, ActionSpace, Environment, StepOutcome};
 use serde::Serialize;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};

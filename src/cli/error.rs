@@ -1,6 +1,6 @@
-use crate::env::EnvError;
-use crate::learn::LearnError;
-use crate::rules::RuleError;
+use hfriq::env::EnvError;
+use hfriq::learn::LearnError;
+use hfriq::rules::RuleError;
 use thiserror::Error;
 
 /// What a command can fail with, and the exit code each gets.

@@ -1,10 +1,10 @@
 use super::CliError;
 use super::setup::{Setup, load_experts};
-use crate::env::Terminal;
-use crate::knowledge::inject;
-use crate::learn::{QFunction, evaluate_greedy};
-use crate::rules::load_rule_base;
 use clap::Args;
+use hfriq::env::Terminal;
+use hfriq::knowledge::inject;
+use hfriq::learn::{QFunction, evaluate_greedy};
+use hfriq::rules::load_rule_base;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]

@@ -1,12 +1,12 @@
 use super::CliError;
 use super::setup::load_experts;
-use crate::env;
-use crate::experiment::{
-    ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, TABLE1_CASES, execute, plan_sweep, plan_table1,
-    read_jsonl, read_runs, write_outputs,
-};
-use crate::presets::preset;
 use clap::{Args, Subcommand};
+use hfriq::env;
+use hfriq::experiment::{
+    CaseRow, ExperimentError, Manifest, RunSpec, Shard, SweepSpec, TABLE1_SEED_DERIVATION, Table1Settings,
+    collect_results, execute, plan_sweep, plan_table1, read_jsonl, read_runs, utc_timestamp, write_outputs,
+};
+use hfriq::presets::preset;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -97,8 +97,8 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
     match args.command {
         ExperimentCommand::Table1 { plan, run } => {
             let specs = table1_specs(&plan)?;
-            let config = config_json("table1", &specs, Some(&plan));
-            run_and_write(&specs, &run, "table1", &config)
+            let manifest = Manifest::of("table1", &specs, Some(plan.settings()));
+            run_and_write(&specs, &run, "table1", &manifest)
         }
         ExperimentCommand::Plan { what: PlanWhat::Table1 { plan } } => {
             let specs = table1_specs(&plan)?;
@@ -111,16 +111,13 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             Ok(())
         }
         ExperimentCommand::Run { plan, shard, run } => {
-            let all = read_plan(&plan)?;
+            let all = read_jsonl(&plan).map_err(experiment_error)?;
             let specs = match shard.as_deref() {
                 None => all.clone(),
-                Some(text) => {
-                    let (k, n) = parse_shard(text)?;
-                    all.iter().enumerate().filter(|(i, _)| i % n == k).map(|(_, s)| s.clone()).collect()
-                }
+                Some(text) => Shard::parse(text).map_err(experiment_error)?.of(&all),
             };
-            let config = config_json("run", &all, None);
-            run_and_write(&specs, &run, "results", &config)
+            let manifest = Manifest::of("run", &all, None);
+            run_and_write(&specs, &run, "results", &manifest)
         }
         ExperimentCommand::Collect { dirs, out } => collect(&dirs, &out),
         ExperimentCommand::Sweep { spec, run } => {
@@ -138,8 +135,20 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             };
             let specs = plan_sweep(&sweep, experts.as_ref())
                 .map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
-            let config = config_json("sweep", &specs, None);
-            run_and_write(&specs, &run, &sweep.name, &config)
+            let manifest = Manifest::of("sweep", &specs, None);
+            run_and_write(&specs, &run, &sweep.name, &manifest)
+        }
+    }
+}
+
+impl Table1Plan {
+    fn settings(&self) -> Table1Settings {
+        Table1Settings {
+            base_seed: self.base_seed,
+            correct: self.correct.clone(),
+            preset: self.preset.clone(),
+            seed_derivation: TABLE1_SEED_DERIVATION.into(),
+            seeds: self.seeds,
         }
     }
 }
@@ -155,78 +164,8 @@ fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
         .map_err(|e| CliError::Input(e.to_string()))
 }
 
-fn parse_shard(text: &str) -> Result<(usize, usize), CliError> {
-    let bad = || CliError::Input(format!("--shard '{text}': expected K/N with 0 <= K < N"));
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
-fn read_plan(path: &Path) -> Result<Vec<RunSpec>, CliError> {
-    read_jsonl(path).map_err(experiment_error)
-}
-
-/// The case order of a plan: order of first appearance.
-fn case_order(specs: &[RunSpec]) -> Vec<String> {
-    let mut order: Vec<String> = Vec::new();
-    for s in specs {
-        if !order.contains(&s.case) {
-            order.push(s.case.clone());
-        }
-    }
-    order
-}
-
-fn config_json(kind: &str, specs: &[RunSpec], table1: Option<&Table1Plan>) -> serde_json::Value {
-    let cases = case_order(specs);
-    let params: serde_json::Map<String, serde_json::Value> = cases
-        .iter()
-        .filter_map(|c| {
-            specs
-                .iter()
-                .find(|s| &s.case == c)
-                .map(|s| (c.clone(), serde_json::to_value(&s.params).unwrap_or_default()))
-        })
-        .collect();
-    serde_json::json!({
-        "hfriq_version": env!("CARGO_PKG_VERSION"),
-        "kind": kind,
-        "cases": cases,
-        "table1": table1.map(|p| serde_json::json!({
-            "seeds": p.seeds, "base_seed": p.base_seed, "correct": p.correct, "preset": p.preset,
-            "seed_derivation": "derive_seed(base_seed, \"table1/<case>/<index>\"); expert draws from stream(base_seed, \"table1/draw/<kind>/<index>\")",
-        })),
-        "runs": specs.iter().map(|s| serde_json::json!({"case": s.case, "index": s.index, "seed": s.seed})).collect::<Vec<_>>(),
-        "params": params,
-    })
-}
-
-fn timestamp() -> String {
-    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
-    let (days, rest) = (secs / 86_400, secs % 86_400);
-    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
-    let z = days as i64 + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!("{year:04}{month:02}{day:02}-{:02}{:02}{:02}", rest / 3600, rest % 3600 / 60, rest % 60)
-}
-
-fn run_and_write(
-    specs: &[RunSpec],
-    options: &RunOptions,
-    name: &str,
-    config: &serde_json::Value,
-) -> Result<(), CliError> {
-    let out = options.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/{name}-{}", timestamp())));
+fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {
+    let out = options.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/{name}-{}", utc_timestamp())));
     let bar = ProgressBar::with_draw_target(Some(specs.len() as u64), ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed_precise}, eta {eta}]")
@@ -235,30 +174,13 @@ fn run_and_write(
     let started = std::time::Instant::now();
     let results = execute(specs, options.jobs, &|done| bar.set_position(done as u64)).map_err(experiment_error)?;
     bar.finish_and_clear();
-    let order: Vec<String> = config["cases"]
-        .as_array()
-        .map_or_else(|| case_order(specs), |a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect());
-    let rows = write(&out, name, &results, &order, config)?;
+    let rows = write_outputs(&out, name, &results, manifest).map_err(experiment_error)?;
     print_rows(&rows);
     println!("{} runs in {:.1} s; results in {}", results.len(), started.elapsed().as_secs_f64(), out.display());
     Ok(())
 }
 
-fn write(
-    out: &Path,
-    name: &str,
-    results: &[RunResult],
-    order: &[String],
-    config: &serde_json::Value,
-) -> Result<Vec<crate::experiment::CaseRow>, CliError> {
-    let is_table1 = order.iter().all(|c| TABLE1_CASES.contains(&c.as_str()));
-    let (name, title) =
-        if is_table1 { ("table1", "Table 1: FRIQ, HFRIQ and optimised HFRIQ on Mountain car") } else { (name, name) };
-    write_outputs(out, name, title, results, order, if is_table1 { &PAPER_TABLE1 } else { &[] }, config)
-        .map_err(experiment_error)
-}
-
-fn print_rows(rows: &[crate::experiment::CaseRow]) {
+fn print_rows(rows: &[CaseRow]) {
     println!(
         "{:<8} {:>5} {:>6} {:>16} {:>16} {:>7} {:>14}",
         "case", "runs", "unconv", "episodes", "rules", "stable", "paper"
@@ -288,27 +210,11 @@ fn experiment_error(e: ExperimentError) -> CliError {
 }
 
 fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
-    let mut results: Vec<RunResult> = Vec::new();
-    for dir in dirs {
-        for r in read_runs(&dir.join("runs.jsonl")).map_err(experiment_error)? {
-            if !results.iter().any(|x| x.case == r.case && x.index == r.index) {
-                results.push(r);
-            }
-        }
-    }
-    let config_path = dirs[0].join("config.json");
-    let text = std::fs::read_to_string(&config_path)
-        .map_err(|e| CliError::Input(format!("{}: {e}", config_path.display())))?;
-    let config: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", config_path.display())))?;
-    let order: Vec<String> = config["cases"]
-        .as_array()
-        .map_or_else(Vec::new, |a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect());
-    let rank = |case: &str| order.iter().position(|c| c == case).unwrap_or(usize::MAX);
-    results.sort_by_key(|r| (rank(&r.case), r.index));
-    let planned = config["runs"].as_array().map_or(0, Vec::len);
-    let rows = write(out, "results", &results, &order, &config)?;
+    let parts = dirs.iter().map(|dir| read_runs(&dir.join("runs.jsonl"))).collect::<Result<Vec<_>, _>>();
+    let manifest = Manifest::read(&dirs[0].join("config.json")).map_err(experiment_error)?;
+    let results = collect_results(parts.map_err(experiment_error)?, &manifest);
+    let rows = write_outputs(out, "results", &results, &manifest).map_err(experiment_error)?;
     print_rows(&rows);
-    println!("{} of {planned} planned runs collected into {}", results.len(), out.display());
+    println!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());
     Ok(())
 }

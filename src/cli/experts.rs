@@ -1,11 +1,11 @@
 use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
-use crate::knowledge::{fragment, partial, random_base};
-use crate::learn::QFunction;
-use crate::reduce::{DistillBy, distill};
-use crate::rules::{load_rule_base, render_expert_rules};
-use crate::seeds::stream;
 use clap::{Args, Subcommand};
+use hfriq::knowledge::{fragment, partial, random_base};
+use hfriq::learn::QFunction;
+use hfriq::reduce::{DistillBy, distill};
+use hfriq::rules::{load_rule_base, render_expert_rules};
+use hfriq::seeds::stream;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
@@ -20,9 +20,27 @@ pub struct DistillArgs {
     include_corners: bool,
     /// How a state's action is chosen: the interpolated greedy action, or the best rule's.
     #[arg(long, value_enum, default_value = "greedy")]
-    by: DistillBy,
+    by: ByArg,
     #[command(flatten)]
     setup: Setup,
+}
+
+/// `--by`: the library's [`DistillBy`] as a command-line value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ByArg {
+    /// The greedy action of the interpolated Q-function at the state.
+    Greedy,
+    /// The action of the rule with the largest q at exactly that state.
+    RuleQ,
+}
+
+impl From<ByArg> for DistillBy {
+    fn from(b: ByArg) -> Self {
+        match b {
+            ByArg::Greedy => DistillBy::Greedy,
+            ByArg::RuleQ => DistillBy::RuleQ,
+        }
+    }
 }
 
 pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
@@ -32,9 +50,9 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     let base = load_rule_base(&args.input)?;
     let mut q = QFunction::new(base.clone(), config.five().clone())
         .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;
-    let experts =
-        distill(&mut q, &spec.actions, args.by, args.include_corners).map_err(|e| CliError::Input(e.to_string()))?;
-    let how = match args.by {
+    let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let how = match args.by.into() {
         DistillBy::Greedy => "the greedy action of the interpolated Q-function",
         DistillBy::RuleQ => "the action of the rule with the largest q",
     };

@@ -52,7 +52,7 @@ enum Command {
 
 /// Write `bytes` to `path` atomically, an error naming the path.
 fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    crate::write_atomic(path, bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+    hfriq::write_atomic(path, bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }
 
 /// Parse the arguments, run the command, and turn the outcome into an exit code:

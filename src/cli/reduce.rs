@@ -1,10 +1,34 @@
 use super::CliError;
 use super::setup::Setup;
-use crate::reduce::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, Strategy, reduce};
-use crate::rules::{load_rule_base, save_rule_base};
 use clap::Args;
+use hfriq::reduce::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, Strategy, reduce};
+use hfriq::rules::{load_rule_base, save_rule_base};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
+
+/// `--strategy`: the library's [`Strategy`] as a command-line value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum StrategyArg {
+    /// One rule at a time, smallest |q| first.
+    SmallestQ,
+    /// One rule at a time, largest |q| first.
+    LargestQ,
+    /// A whole group, then its halves, recursively.
+    HalfGroup,
+    /// The fewest clusters of rules whose representatives pass the test.
+    Cluster,
+}
+
+impl From<StrategyArg> for Strategy {
+    fn from(s: StrategyArg) -> Self {
+        match s {
+            StrategyArg::SmallestQ => Strategy::SmallestQ,
+            StrategyArg::LargestQ => Strategy::LargestQ,
+            StrategyArg::HalfGroup => Strategy::HalfGroup,
+            StrategyArg::Cluster => Strategy::Cluster,
+        }
+    }
+}
 
 #[derive(Debug, Args)]
 pub struct ReduceArgs {
@@ -12,7 +36,7 @@ pub struct ReduceArgs {
     input: PathBuf,
     /// Removal order.
     #[arg(long, value_enum, default_value = "smallest-q")]
-    strategy: Strategy,
+    strategy: StrategyArg,
     /// Where to write the reduced rule base.
     #[arg(long, value_name = "PATH")]
     out: PathBuf,
@@ -46,7 +70,7 @@ pub fn run(args: ReduceArgs) -> Result<(), CliError> {
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
     let reduction = ReductionParams {
-        strategy: args.strategy,
+        strategy: args.strategy.into(),
         tolerance,
         acceptance: if args.reference_test { Acceptance::Reference } else { Acceptance::NoWorseThan },
         remove_corners: args.remove_corners,

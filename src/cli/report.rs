@@ -1,9 +1,9 @@
 use super::setup::Setup;
 use super::{CliError, write_file};
-use crate::fri::Five;
-use crate::knowledge::{report_csv, report_markdown, report_svg, validation_report};
-use crate::rules::{RuleBase, load_rule_base};
 use clap::Args;
+use hfriq::fri::Five;
+use hfriq::knowledge::{report_csv, report_markdown, report_svg, validation_report};
+use hfriq::rules::{RuleBase, load_rule_base};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]

@@ -1,11 +1,11 @@
 //! What several commands share: the environment and preset flags, and loading expert files.
 
 use super::CliError;
-use crate::env::{self, Environment};
-use crate::learn::FriqParams;
-use crate::presets::{default_preset, preset};
-use crate::rules::{ExpertBase, ExpertSchema, load_expert_rules};
 use clap::Args;
+use hfriq::env::{self, Environment};
+use hfriq::learn::FriqParams;
+use hfriq::presets::{default_preset, preset};
+use hfriq::rules::{ExpertBase, ExpertSchema, load_expert_rules};
 use std::path::Path;
 
 /// `--env` and `--preset`.

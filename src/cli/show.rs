@@ -1,6 +1,6 @@
 use super::CliError;
-use crate::rules::{load_rule_base, render_csv, render_table};
 use clap::Args;
+use hfriq::rules::{load_rule_base, render_csv, render_table};
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]

@@ -1,10 +1,10 @@
 use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
-use crate::env;
-use crate::learn::{Checkpoint, Flow, JsonlObserver, Observer, RunBuilder, Trainer};
-use crate::rules::save_rule_base;
 use clap::Args;
+use hfriq::env;
+use hfriq::learn::{Checkpoint, Flow, JsonlObserver, Observer, RunBuilder, Trainer};
+use hfriq::rules::save_rule_base;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -151,7 +151,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
 const CHECKPOINT_FILE: &str = "checkpoint.json";
 
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.
-fn fresh(args: &TrainArgs) -> Result<(Box<dyn crate::env::Environment>, Trainer), CliError> {
+fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer), CliError> {
     let (environment, mut params) = args.setup.load()?;
     let spec = environment.spec().clone();
     if let Some(n) = args.max_episodes {

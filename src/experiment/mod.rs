@@ -8,6 +8,7 @@
 
 mod errors;
 mod executor;
+mod manifest;
 mod outputs;
 mod spec;
 mod stats;
@@ -16,6 +17,9 @@ mod table1;
 
 pub use errors::ExperimentError;
 pub use executor::execute;
+pub use manifest::{
+    Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
+};
 pub use outputs::{
     CaseRow, case_rows, learning_curves_svg, read_jsonl, read_runs, table_csv, table_markdown, write_outputs,
 };

@@ -1,4 +1,4 @@
-use super::{ExperimentError, RunResult, Summary};
+use super::{ExperimentError, Manifest, PAPER_TABLE1, RunResult, Summary};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -180,20 +180,24 @@ pub fn read_jsonl<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>,
         .collect()
 }
 
-/// Write `runs.jsonl`, `<name>.md`, `<name>.csv`, `learning_curves.svg` and `config.json`
-/// into `dir` (created if needed), each atomically.
+/// Write `runs.jsonl`, `<name>.md`, `<name>.csv`, `learning_curves.svg` and the manifest
+/// `config.json` into `dir` (created if needed), each atomically; the cases in the manifest's
+/// order. A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
 ///
 /// # Errors
 /// [`ExperimentError::File`] when a file cannot be written.
 pub fn write_outputs(
     dir: &Path,
     name: &str,
-    title: &str,
     results: &[RunResult],
-    order: &[String],
-    paper: &[(&str, f64, f64)],
-    config: &serde_json::Value,
+    config: &Manifest,
 ) -> Result<Vec<CaseRow>, ExperimentError> {
+    let (name, title, paper): (&str, &str, &[(&str, f64, f64)]) = if config.is_table1() {
+        ("table1", "Table 1: FRIQ, HFRIQ and optimised HFRIQ on Mountain car", &PAPER_TABLE1)
+    } else {
+        (name, name, &[])
+    };
+    let order = &config.cases;
     let file_error = |path: &Path, e: String| ExperimentError::File { path: path.into(), message: e };
     std::fs::create_dir_all(dir).map_err(|e| file_error(dir, e.to_string()))?;
     let write = |file: &str, text: &str| {

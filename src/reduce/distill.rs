@@ -3,7 +3,7 @@ use crate::learn::QFunction;
 use crate::rules::{ExpertBase, ExpertRule, RuleBase, RuleKind};
 
 /// How distillation picks the action of a state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DistillBy {
     /// The greedy action of the interpolated Q-function at the state (the policy the rule
     /// base acts out).

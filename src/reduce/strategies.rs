@@ -4,7 +4,7 @@ use crate::rules::{RuleBase, RuleId, RuleKind};
 use serde::{Deserialize, Serialize};
 
 /// The order in which rules are tried for removal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Strategy {
     /// One rule at a time, smallest |q| first.

@@ -1,0 +1,181 @@
+//! The manifest of an experiment (`config.json`): what was planned, with which parameters and
+//! seeds; and what a plan becomes on a cluster: shards and the collection of their results.
+
+use super::{ExperimentError, RunResult, RunSpec, TABLE1_CASES};
+use crate::learn::FriqParams;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// How a Table 1 plan was made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Table1Settings {
+    /// The base seed.
+    pub base_seed: u64,
+    /// The correct expert base's file.
+    pub correct: PathBuf,
+    /// The parameter preset.
+    pub preset: String,
+    /// How the run seeds and expert draws derive from the base seed.
+    pub seed_derivation: String,
+    /// Runs per case.
+    pub seeds: usize,
+}
+
+/// One planned run, as the manifest lists it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlannedRun {
+    /// Its case.
+    pub case: String,
+    /// Its index within the case.
+    pub index: usize,
+    /// Its seed.
+    pub seed: u64,
+}
+
+/// An experiment's `config.json`: the version that planned it, its kind (`table1`, `run`,
+/// `sweep`), the cases in order, every planned run's seed and each case's full parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Cases, in the order of first appearance in the plan.
+    pub cases: Vec<String>,
+    /// The hfriq version.
+    pub hfriq_version: String,
+    /// `table1`, `run` or `sweep`.
+    pub kind: String,
+    /// The parameters of each case.
+    pub params: BTreeMap<String, FriqParams>,
+    /// Every planned run.
+    pub runs: Vec<PlannedRun>,
+    /// How a Table 1 plan was made, when it is one.
+    pub table1: Option<Table1Settings>,
+}
+
+/// The derivation of Table 1's seeds, as the manifest records it.
+pub const TABLE1_SEED_DERIVATION: &str = "derive_seed(base_seed, \"table1/<case>/<index>\"); expert draws from stream(base_seed, \"table1/draw/<kind>/<index>\")";
+
+impl Manifest {
+    /// The manifest of the plan `specs`.
+    pub fn of(kind: &str, specs: &[RunSpec], table1: Option<Table1Settings>) -> Self {
+        let cases = case_order(specs);
+        let params = cases
+            .iter()
+            .filter_map(|c| specs.iter().find(|s| &s.case == c).map(|s| (c.clone(), s.params.clone())))
+            .collect();
+        Self {
+            cases,
+            hfriq_version: env!("CARGO_PKG_VERSION").into(),
+            kind: kind.into(),
+            params,
+            runs: specs.iter().map(|s| PlannedRun { case: s.case.clone(), index: s.index, seed: s.seed }).collect(),
+            table1,
+        }
+    }
+
+    /// Read a manifest.
+    ///
+    /// # Errors
+    /// [`ExperimentError::File`] for a file that cannot be read or is not a manifest.
+    pub fn read(path: &Path) -> Result<Self, ExperimentError> {
+        let file_error = |message: String| ExperimentError::File { path: path.into(), message };
+        let text = std::fs::read_to_string(path).map_err(|e| file_error(e.to_string()))?;
+        serde_json::from_str(&text).map_err(|e| file_error(e.to_string()))
+    }
+
+    /// Whether its cases are Table 1's.
+    pub fn is_table1(&self) -> bool {
+        self.cases.iter().all(|c| TABLE1_CASES.contains(&c.as_str()))
+    }
+}
+
+/// The cases of `specs` in the order of their first appearance.
+pub fn case_order(specs: &[RunSpec]) -> Vec<String> {
+    let mut order: Vec<String> = Vec::new();
+    for s in specs {
+        if !order.contains(&s.case) {
+            order.push(s.case.clone());
+        }
+    }
+    order
+}
+
+/// Shard `k` of `n` of a plan: runs `k`, `k + n`, `k + 2n`, … .
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    k: usize,
+    n: usize,
+}
+
+impl Shard {
+    /// Read `K/N`.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Invalid`] unless `0 <= K < N`.
+    pub fn parse(text: &str) -> Result<Self, ExperimentError> {
+        let bad = || ExperimentError::Invalid(format!("--shard '{text}': expected K/N with 0 <= K < N"));
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if n == 0 || k >= n {
+            return Err(bad());
+        }
+        Ok(Self { k, n })
+    }
+
+    /// The runs of `plan` in this shard.
+    pub fn of(self, plan: &[RunSpec]) -> Vec<RunSpec> {
+        plan.iter().enumerate().filter(|(i, _)| i % self.n == self.k).map(|(_, s)| s.clone()).collect()
+    }
+}
+
+/// The results of several shards as one: the first result of each (case, index), in the
+/// manifest's case order and then by index.
+pub fn collect_results(parts: Vec<Vec<RunResult>>, manifest: &Manifest) -> Vec<RunResult> {
+    let mut results: Vec<RunResult> = Vec::new();
+    for r in parts.into_iter().flatten() {
+        if !results.iter().any(|x| x.case == r.case && x.index == r.index) {
+            results.push(r);
+        }
+    }
+    let rank = |case: &str| manifest.cases.iter().position(|c| c == case).unwrap_or(usize::MAX);
+    results.sort_by_key(|r| (rank(&r.case), r.index));
+    results
+}
+
+/// The UTC time as `YYYYMMDD-hhmmss`, for default output folder names.
+pub fn utc_timestamp() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    let (days, rest) = (secs / 86_400, secs % 86_400);
+    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}{month:02}{day:02}-{:02}{:02}{:02}", rest / 3600, rest % 3600 / 60, rest % 60)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_split_a_plan_without_overlap() {
+        assert!(Shard::parse("3/3").is_err());
+        assert!(Shard::parse("1/0").is_err());
+        assert!(Shard::parse("x").is_err());
+        let s = Shard::parse(" 1 / 3 ").unwrap_or_else(|_| unreachable!());
+        assert_eq!(s, Shard { k: 1, n: 3 });
+    }
+
+    #[test]
+    fn the_timestamp_has_its_shape() {
+        let t = utc_timestamp();
+        assert_eq!(t.len(), 15);
+        assert_eq!(t.as_bytes()[8], b'-');
+        assert!(t.starts_with("20"));
+    }
+}
