@@ -3,7 +3,9 @@ use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
 use hfriq::env;
-use hfriq::learn::{Checkpoint, Flow, JsonlObserver, Observer, RunBuilder, Trainer};
+use hfriq::learn::{
+    CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RunBuilder, RunFolder, Trainer,
+};
 use hfriq::rules::save_rule_base;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -58,7 +60,7 @@ pub struct TrainArgs {
 }
 
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
-    let (mut environment, mut trainer, mut episodes, out) = match &args.resume {
+    let (mut environment, mut trainer, episodes, out) = match &args.resume {
         Some(dir) => {
             let path = dir.join(CHECKPOINT_FILE);
             let checkpoint = Checkpoint::read(&path)?;
@@ -77,9 +79,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     };
     let spec = environment.spec().clone();
     let max_episodes = trainer.learner().config().params().max_episodes;
-    if let Some(dir) = &out {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
-    }
+    let mut folder = out.as_deref().map(|dir| RunFolder::create(dir, args.checkpoint_every, episodes)).transpose()?;
     let interrupted = interrupt_flag();
 
     let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
@@ -89,47 +89,35 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let mut jsonl = args.jsonl.as_ref().map(|_| {
         JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
     });
-    let summary = {
+    let outcome = {
         let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
         if let Some(j) = jsonl.as_mut() {
             observers.push(j);
         }
-        let checkpoint_path = out.as_ref().map(|dir| dir.join(CHECKPOINT_FILE));
-        let outcome = trainer.run_until(environment.as_mut(), &mut observers, |trainer, environment, record| {
-            episodes.push(record.clone());
-            let due = args.checkpoint_every.is_some_and(|every| (trainer.episodes() as u64).is_multiple_of(every));
+        trainer.run_until(environment.as_mut(), &mut observers, |trainer, environment, record| {
             let stop = !trainer.is_done() && interrupted.load(Ordering::SeqCst);
-            if let Some(path) = checkpoint_path.as_ref().filter(|_| due || stop) {
-                Checkpoint::of(trainer, environment, &episodes).save(path)?;
+            if let Some(folder) = folder.as_mut() {
+                folder.after_episode(trainer, environment, record, stop)?;
             }
             Ok::<_, CliError>(if stop { Flow::Stop } else { Flow::Continue })
-        })?;
-        let Some(summary) = outcome else {
-            return Err(CliError::Interrupted(format!(
-                "interrupted after episode {}{}",
-                trainer.episodes(),
-                out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()))
-            )));
-        };
-        summary
+        })?
     };
+    if outcome.reason == EndReason::Stopped {
+        return Err(CliError::Interrupted(format!(
+            "interrupted after episode {}{}",
+            trainer.episodes(),
+            out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()))
+        )));
+    }
+    let summary = outcome.summary;
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
         let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
         if let Sink::Buffer(bytes) = out {
             write_file(path, &bytes)?;
         }
     }
-    if let Some(dir) = &out {
-        let mut log = JsonlObserver::new(Vec::new());
-        for record in &episodes {
-            log.on_episode(record);
-        }
-        log.on_end(&summary);
-        let bytes = log.finish().map_err(|e| CliError::Run(e.to_string()))?;
-        let path = dir.join("episodes.jsonl");
-        write_file(&path, &bytes)?;
-        save_rule_base(trainer.learner().rule_base(), &dir.join("rules.json"))?;
-        Checkpoint::of(&trainer, environment.as_ref(), &episodes).save(&dir.join(CHECKPOINT_FILE))?;
+    if let Some(folder) = &folder {
+        folder.finish(&trainer, environment.as_ref(), &summary)?;
     }
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;
@@ -146,9 +134,6 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     }
     Ok(())
 }
-
-/// The checkpoint file in a run's folder.
-const CHECKPOINT_FILE: &str = "checkpoint.json";
 
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.
 fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer), CliError> {

@@ -17,6 +17,7 @@ mod hyperparams;
 mod observer;
 mod qfunction;
 mod run;
+mod run_folder;
 mod state_cache;
 mod step;
 mod trainer;
@@ -31,5 +32,6 @@ pub use hyperparams::{
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{QFunction, Shift};
 pub use run::RunBuilder;
+pub use run_folder::{CHECKPOINT_FILE, RunFolder};
 pub use step::{ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, StepReport, UpdateLimit};
-pub use trainer::{Flow, Trainer, TrainerState};
+pub use trainer::{EndReason, Flow, RunOutcome, Trainer, TrainerState};

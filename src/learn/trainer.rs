@@ -127,16 +127,15 @@ impl Trainer {
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
     ) -> Result<RunSummary, LearnError> {
-        let outcome = self.run_until(env, observers, |_, _, _| Ok::<_, LearnError>(Flow::Continue))?;
-        Ok(outcome.unwrap_or_else(|| self.summary()))
+        Ok(self.run_until(env, observers, |_, _, _| Ok::<_, LearnError>(Flow::Continue))?.summary)
     }
 
     /// The training loop, written once: run episodes until the stop test passes or
     /// `max_episodes` have run, telling `observers` of each, and after each call
     /// `after_episode` with the trainer and the environment as they stand (to checkpoint them,
     /// or to stop early).
-    /// Returns the summary, or `None` when `after_episode` stopped the run (the observers then
-    /// hear no end).
+    /// Returns why the run ended, with its summary; when `after_episode` stopped it, the
+    /// observers hear no end.
     ///
     /// # Errors
     /// What `after_episode` returns, and the learning errors of [`Trainer::run`].
@@ -144,7 +143,7 @@ impl Trainer {
     /// # Examples
     /// ```
     /// use hfriq::env::{Environment, MountainCar};
-    /// use hfriq::learn::{Flow, FriqLearner, LearnError, Trainer};
+    /// use hfriq::learn::{EndReason, Flow, FriqLearner, LearnError, Trainer};
     /// use hfriq::presets::preset;
     /// let mut env = MountainCar::new();
     /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
@@ -153,7 +152,7 @@ impl Trainer {
     /// let outcome = trainer.run_until(&mut env, &mut [], |t, _, _| {
     ///     Ok::<_, LearnError>(if t.episodes() == 3 { Flow::Stop } else { Flow::Continue })
     /// });
-    /// assert!(outcome.unwrap().is_none());
+    /// assert_eq!(outcome.unwrap().reason, EndReason::Stopped);
     /// assert_eq!(trainer.episodes(), 3);
     /// ```
     pub fn run_until<E: From<LearnError>>(
@@ -161,21 +160,22 @@ impl Trainer {
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
         mut after_episode: impl FnMut(&Trainer, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
-    ) -> Result<Option<RunSummary>, E> {
+    ) -> Result<RunOutcome, E> {
         while !self.is_done() {
             let record = self.run_episode(env)?;
             for o in observers.iter_mut() {
                 o.on_episode(&record);
             }
             if after_episode(self, env, &record)? == Flow::Stop {
-                return Ok(None);
+                return Ok(RunOutcome { reason: EndReason::Stopped, summary: self.summary() });
             }
         }
         let summary = self.summary();
         for o in observers.iter_mut() {
             o.on_end(&summary);
         }
-        Ok(Some(summary))
+        let reason = if self.converged { EndReason::Converged } else { EndReason::EpisodeLimit };
+        Ok(RunOutcome { reason, summary })
     }
 
     /// The summary of the episodes run so far.
@@ -235,6 +235,27 @@ impl Trainer {
         self.previous = Some(record.clone());
         Ok(record)
     }
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    /// The stop test passed.
+    Converged,
+    /// `max_episodes` ran without the stop test passing.
+    EpisodeLimit,
+    /// The caller stopped it between two episodes (an interrupt); it can be resumed.
+    Stopped,
+}
+
+/// How a run ended: why, and its summary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutcome {
+    /// Why it ended.
+    pub reason: EndReason,
+    /// Its episodes and rules so far.
+    pub summary: RunSummary,
 }
 
 /// What the hook of [`Trainer::run_until`] tells the loop after an episode.

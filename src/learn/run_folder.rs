@@ -1,0 +1,77 @@
+use super::{Checkpoint, EpisodeRecord, JsonlObserver, LearnError, Observer, RunSummary, Trainer};
+use crate::env::Environment;
+use crate::rules::{RuleError, save_rule_base};
+use std::path::{Path, PathBuf};
+
+/// The checkpoint file in a run's folder.
+pub const CHECKPOINT_FILE: &str = "checkpoint.json";
+
+/// A run's folder: `checkpoint.json` every `every` episodes and whenever the run is stopped,
+/// and at its end `episodes.jsonl`, `rules.json` and the last checkpoint, each written
+/// atomically. A run resumed from the folder ends in the same files as one never stopped.
+#[derive(Debug, Clone)]
+pub struct RunFolder {
+    dir: PathBuf,
+    every: Option<u64>,
+    episodes: Vec<EpisodeRecord>,
+}
+
+impl RunFolder {
+    /// The folder `dir` (created if needed) of a run whose `episodes` have already run (none
+    /// for a new run; a checkpoint's for a resumed one), checkpointing every `every` episodes.
+    ///
+    /// # Errors
+    /// [`LearnError::Rules`] with [`RuleError::Io`] when the folder cannot be made.
+    pub fn create(dir: &Path, every: Option<u64>, episodes: Vec<EpisodeRecord>) -> Result<Self, LearnError> {
+        std::fs::create_dir_all(dir).map_err(|source| RuleError::Io { path: dir.into(), source })?;
+        Ok(Self { dir: dir.into(), every, episodes })
+    }
+
+    /// The folder's checkpoint file.
+    pub fn checkpoint_path(&self) -> PathBuf {
+        self.dir.join(CHECKPOINT_FILE)
+    }
+
+    /// The episodes so far.
+    pub fn episodes(&self) -> &[EpisodeRecord] {
+        &self.episodes
+    }
+
+    /// After an episode: keep its record, and write a checkpoint when one is due or the run
+    /// is `stopping`.
+    ///
+    /// # Errors
+    /// As [`Checkpoint::save`].
+    pub fn after_episode(
+        &mut self,
+        trainer: &Trainer,
+        env: &dyn Environment,
+        record: &EpisodeRecord,
+        stopping: bool,
+    ) -> Result<(), LearnError> {
+        self.episodes.push(record.clone());
+        let due = self.every.is_some_and(|every| (trainer.episodes() as u64).is_multiple_of(every));
+        if due || stopping {
+            Checkpoint::of(trainer, env, &self.episodes).save(&self.checkpoint_path())?;
+        }
+        Ok(())
+    }
+
+    /// At the end of the run: `episodes.jsonl` (a line per episode and the summary),
+    /// `rules.json` and the last checkpoint.
+    ///
+    /// # Errors
+    /// [`LearnError::Rules`] when a file cannot be written.
+    pub fn finish(&self, trainer: &Trainer, env: &dyn Environment, summary: &RunSummary) -> Result<(), LearnError> {
+        let mut log = JsonlObserver::new(Vec::new());
+        for record in &self.episodes {
+            log.on_episode(record);
+        }
+        log.on_end(summary);
+        let path = self.dir.join("episodes.jsonl");
+        let bytes = log.finish().map_err(|source| RuleError::Io { path: path.clone(), source })?;
+        crate::write_atomic(&path, &bytes).map_err(|source| RuleError::Io { path, source })?;
+        save_rule_base(trainer.learner().rule_base(), &self.dir.join("rules.json"))?;
+        Checkpoint::of(trainer, env, &self.episodes).save(&self.checkpoint_path())
+    }
+}
