@@ -78,7 +78,7 @@ fn hfriq_runs_with_experts_and_optimisation_on_every_gym_environment() {
         let mut params = preset("friq", &spec).unwrap();
         params.optimize();
         params.max_episodes = 3;
-        let config = params.check(spec.observation.len(), &spec.actions).unwrap();
+        let config = params.check_for(&spec).unwrap();
         let mut base = config.corner_rule_base();
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
         let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &spec.actions };
@@ -109,7 +109,7 @@ fn the_same_seed_gives_the_same_run_and_another_seed_another() {
 #[test]
 fn a_resumed_gym_run_ends_as_the_whole_run() {
     let spec = env::by_name("gym-cart-pole").unwrap().spec().clone();
-    let config = || preset("friq", &spec).unwrap().check(spec.observation.len(), &spec.actions).unwrap();
+    let config = || preset("friq", &spec).unwrap().check_for(&spec).unwrap();
     let whole = {
         let mut environment = env::by_name("gym-cart-pole").unwrap();
         let mut trainer = Trainer::new(FriqLearner::new(config(), config().corner_rule_base()).unwrap(), 3);

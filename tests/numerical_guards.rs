@@ -8,7 +8,7 @@ use hfriq::presets::preset;
 #[test]
 fn an_infinite_td_update_names_episode_step_and_values() {
     let env = MountainCar::new();
-    let config = preset("paper", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+    let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();
     let base = config.corner_rule_base();
     let mut learner = FriqLearner::new(config, base).unwrap();
     learner.begin_episode(3);

@@ -2,8 +2,7 @@ use super::CliError;
 use super::setup::{Setup, load_experts};
 use clap::Args;
 use hfriq::env::Terminal;
-use hfriq::knowledge::inject;
-use hfriq::learn::{QFunction, evaluate_greedy};
+use hfriq::learn::{RunBuilder, evaluate_greedy};
 use hfriq::rules::load_rule_base;
 use std::path::PathBuf;
 
@@ -30,18 +29,17 @@ pub struct EvaluateArgs {
 pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     let (mut environment, params) = args.setup.load()?;
     let spec = environment.spec().clone();
-    let config = params.check(spec.observation.len(), &spec.actions)?;
-    let mut base = match &args.rules {
-        Some(path) => load_rule_base(path)?,
-        None => config.corner_rule_base(),
-    };
-    if let Some(path) = &args.expert {
-        let experts = load_experts(path, config.params(), environment.as_ref())?;
-        inject(&mut base, &experts, args.q_init.unwrap_or(spec.expert_q))?;
+    let mut run = RunBuilder::new(params, &spec);
+    let config = run.config()?;
+    if let Some(path) = &args.rules {
+        run = run.starting_from(load_rule_base(path)?);
     }
-    let rules = base.len();
-    let mut q = QFunction::new(base, config.five().clone()).map_err(|e| CliError::Input(e.to_string()))?;
-    let outcome = evaluate_greedy(environment.as_mut(), &config, &mut q, args.seed)?;
+    if let Some(path) = &args.expert {
+        run = run.experts(load_experts(path, config.params(), environment.as_ref())?, args.q_init);
+    }
+    let mut learner = run.learner()?;
+    let rules = learner.rule_base().len();
+    let outcome = evaluate_greedy(environment.as_mut(), &config, learner.q_function_mut(), args.seed)?;
     let ending = match (spec.terminal, outcome.terminated) {
         (terminal, true) => terminal.word(),
         (Terminal::Goal, false) => "did not reach the goal",

@@ -46,7 +46,7 @@ impl From<ByArg> for DistillBy {
 pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     let (environment, params) = args.setup.load()?;
     let spec = environment.spec();
-    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let config = params.check_for(spec)?;
     let base = load_rule_base(&args.input)?;
     let mut q = QFunction::new(base.clone(), config.five().clone())
         .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;

@@ -62,7 +62,7 @@ pub fn run(args: ReduceArgs) -> Result<(), CliError> {
     if !(tolerance.is_finite() && tolerance >= 0.0) {
         return Err(CliError::Input(format!("--tolerance {tolerance} must be a non-negative number")));
     }
-    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let config = params.check_for(&spec)?;
     let base = load_rule_base(&args.input)?;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
     bar.set_style(

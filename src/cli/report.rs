@@ -20,7 +20,7 @@ pub struct ReportArgs {
 pub fn run(args: ReportArgs) -> Result<(), CliError> {
     let (environment, params) = args.setup.load()?;
     let spec = environment.spec();
-    let config = params.check(spec.observation.len(), &spec.actions)?;
+    let config = params.check_for(spec)?;
     let base = load_rule_base(&args.run)?;
     let title = format!("Expert validation report for {}", args.run.display());
     write_report(&base, config.five(), &spec.actions, &args.out, &title)

@@ -29,7 +29,7 @@ const MAX_HALVINGS: u32 = 8;
 /// use hfriq::presets::preset;
 /// use hfriq::rules::RuleKind;
 /// let env = MountainCar::new();
-/// let config = preset("paper", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+/// let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
 /// q.push(RuleKind::Learned, &[-0.5, 0.0, 1.0], 100.0, None).unwrap();
 /// let point = [-0.45, 0.01, 1.0];

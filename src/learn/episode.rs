@@ -64,8 +64,8 @@ pub struct EpisodeOutcome {
 pub(crate) trait Agent {
     /// The action index to take in `state` and its Q value.
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError>;
-    /// Learn from `(s, a) -> r` with greedy value `q_next` at `s'`; returns the TD update.
-    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<f64, LearnError>;
+    /// Learn from `(s, a) -> r` with greedy value `q_next` at `s'`.
+    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError>;
 }
 
 /// Play one episode: `a = act(s)`; each step `s' = step(a)`, `a' = act(s')`,
@@ -100,13 +100,11 @@ pub(crate) fn play_episode(
         if result.terminated && protocol.zero_terminal_value {
             q_next = 0.0;
         }
-        let dq = agent.learn(&state, actions[action], result.reward, q_next).map_err(|e| match e {
+        // The learner names a TD update that is not finite itself.
+        agent.learn(&state, actions[action], result.reward, q_next).map_err(|e| match e {
             LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
             other => other,
         })?;
-        if !dq.is_finite() {
-            return Err(LearnError::NotFinite { episode, step, what: format!("TD update dQ = {dq}") });
-        }
         outcome.steps = step;
         outcome.reward += result.reward;
         state.copy_from_slice(&next);
@@ -134,8 +132,8 @@ impl Agent for Greedy<'_> {
         self.0.best_action(state, actions)
     }
 
-    fn learn(&mut self, _: &[f64], _: f64, _: f64, _: f64) -> Result<f64, LearnError> {
-        Ok(0.0)
+    fn learn(&mut self, _: &[f64], _: f64, _: f64, _: f64) -> Result<(), LearnError> {
+        Ok(())
     }
 }
 
@@ -150,7 +148,7 @@ impl Agent for Greedy<'_> {
 /// use hfriq::learn::{evaluate_greedy, QFunction};
 /// use hfriq::presets::preset;
 /// let mut env = MountainCar::new();
-/// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+/// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
 /// let outcome = evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
 /// assert!(!outcome.succeeded, "the corner rules alone know nothing");

@@ -159,6 +159,15 @@ impl FriqParams {
         }
     }
 
+    /// Validate against the environment `spec` describes ([`FriqParams::check`] with its
+    /// observation count and action set).
+    ///
+    /// # Errors
+    /// As [`FriqParams::check`].
+    pub fn check_for(self, spec: &crate::env::EnvSpec) -> Result<FriqConfig, LearnError> {
+        self.check(spec.observation.len(), &spec.actions)
+    }
+
     /// Validate against an environment with `state_dims` state dimensions and the discrete
     /// `actions`.
     ///

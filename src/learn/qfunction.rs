@@ -13,7 +13,7 @@ use crate::rules::{MergeRecord, Rule, RuleBase, RuleError, RuleId, RuleKind};
 /// use hfriq::presets::preset;
 /// use hfriq::env::{Environment, MountainCar};
 /// let env = MountainCar::new();
-/// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+/// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
 /// // All corner rules have q = 0, so every action ties and the first one wins.
 /// assert_eq!(q.best_action(&[-0.5, 0.0], &[-1.0, 0.0, 1.0]).unwrap(), (0, 0.0));

@@ -1,7 +1,7 @@
 use super::{FriqConfig, FriqLearner, FriqParams, LearnError, Trainer};
 use crate::env::EnvSpec;
 use crate::knowledge::inject;
-use crate::rules::ExpertBase;
+use crate::rules::{ExpertBase, RuleBase};
 
 /// One place where a run is assembled: parameters checked against the environment, the
 /// corner rules of eq. 3, expert rules injected (HFRIQ), the learner and its trainer.
@@ -24,6 +24,7 @@ pub struct RunBuilder {
     actions: Vec<f64>,
     expert_q: f64,
     experts: Option<(ExpertBase, Option<f64>)>,
+    initial: Option<RuleBase>,
     seed: u64,
 }
 
@@ -36,6 +37,7 @@ impl RunBuilder {
             actions: spec.actions.clone(),
             expert_q: spec.expert_q,
             experts: None,
+            initial: None,
             seed: 0,
         }
     }
@@ -44,6 +46,12 @@ impl RunBuilder {
     /// expert q).
     pub fn experts(mut self, experts: ExpertBase, q_init: Option<f64>) -> Self {
         self.experts = Some((experts, q_init));
+        self
+    }
+
+    /// Start from `base` (a saved rule base) instead of the corner rules.
+    pub fn starting_from(mut self, base: RuleBase) -> Self {
+        self.initial = Some(base);
         self
     }
 
@@ -66,14 +74,15 @@ impl RunBuilder {
         self.params.clone().check(self.state_dims, &self.actions)
     }
 
-    /// The learner, starting from the corner rules and the injected expert rules.
+    /// The learner, starting from the corner rules (or the base given) and the injected
+    /// expert rules.
     ///
     /// # Errors
     /// A bad parameter; [`LearnError::Rules`] for an expert rule outside the ranges or a
     /// `q_init` that is not finite.
     pub fn learner(&self) -> Result<FriqLearner, LearnError> {
         let config = self.config()?;
-        let mut initial = config.corner_rule_base();
+        let mut initial = self.initial.clone().unwrap_or_else(|| config.corner_rule_base());
         if let Some((experts, q_init)) = &self.experts {
             inject(&mut initial, experts, q_init.unwrap_or(self.expert_q))?;
         }

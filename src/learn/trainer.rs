@@ -24,7 +24,7 @@ use std::collections::VecDeque;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
 /// params.max_episodes = 3;
-/// let config = params.check(2, &env.spec().actions).unwrap();
+/// let config = params.check_for(env.spec()).unwrap();
 /// let initial = config.corner_rule_base();
 /// let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap(), 0);
 /// let summary = trainer.run(&mut env, &mut []).unwrap();
@@ -146,7 +146,7 @@ impl Trainer {
     /// use hfriq::learn::{EndReason, Flow, FriqLearner, LearnError, Trainer};
     /// use hfriq::presets::preset;
     /// let mut env = MountainCar::new();
-    /// let config = preset("friq-reference", env.spec()).unwrap().check(2, &env.spec().actions).unwrap();
+    /// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
     /// let base = config.corner_rule_base();
     /// let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 0);
     /// let outcome = trainer.run_until(&mut env, &mut [], |t, _, _| {
@@ -309,8 +309,8 @@ impl Agent for Learning<'_> {
         Ok((greedy, value))
     }
 
-    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<f64, LearnError> {
-        Ok(self.0.learner.update(state, action, reward, q_next)?.dq)
+    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
+        self.0.learner.update(state, action, reward, q_next).map(|_| ())
     }
 }
 
