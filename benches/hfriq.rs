@@ -120,7 +120,7 @@ fn learning_step(c: &mut Criterion) {
 fn tuning_and_merging(c: &mut Criterion) {
     let spec = MountainCar::new().spec().clone();
     let mut params = preset("paper-normalised", &spec).unwrap_or_else(|_| unreachable!());
-    params.max_episodes = 30;
+    params.episode.max_episodes = 30;
     let (learner, _) = learned_base(&params);
     let q = learner.q_function().clone();
     let rules = q.base().len();

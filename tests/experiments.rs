@@ -12,14 +12,15 @@ use std::process::Command;
 fn correct() -> hfriq::rules::ExpertBase {
     let p = preset("friq-reference", MountainCar::new().spec()).unwrap();
     let path = format!("{}/experts/mountain_car/correct.rules", env!("CARGO_MANIFEST_DIR"));
-    load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] }).unwrap()
+    load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] })
+        .unwrap()
 }
 
 /// A short plan: Table 1 with 2 runs per case, each at most `episodes` episodes.
 fn short_plan(episodes: usize) -> Vec<RunSpec> {
     let mut specs = plan_table1("mountain-car", "friq-reference", &correct(), 2, 7).unwrap();
     for s in &mut specs {
-        s.params.max_episodes = episodes;
+        s.params.episode.max_episodes = episodes;
     }
     specs
 }
@@ -113,7 +114,7 @@ fn a_sweep_runs_every_grid_point() {
     let spec = dir.path().join("sweep.toml");
     std::fs::write(
         &spec,
-        "name = \"eta\"\noptimize = true\nseeds = 1\n[grid]\n\"tuning.eta\" = [0.001, 0.01]\n\"max_episodes\" = [3]\n",
+        "name = \"eta\"\noptimize = true\nseeds = 1\n[grid]\n\"tuning.eta\" = [0.001, 0.01]\n\"episode.max_episodes\" = [3]\n",
     )
     .unwrap();
     let out = dir.path().join("out");

@@ -21,7 +21,7 @@ fn parse(text: &str) -> Result<ExpertBase, hfriq::rules::ExpertFileError> {
     parse_expert_rules(
         text,
         Path::new("my.rules"),
-        ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] },
+        ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
     )
 }
 
@@ -85,10 +85,12 @@ fn printed_rules_parse_back_to_the_same() {
     let p = params();
     for name in ["correct", "fragment", "partial", "random"] {
         let path = format!("{}/experts/mountain_car/{name}.rules", env!("CARGO_MANIFEST_DIR"));
-        let base =
-            load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] })
-                .unwrap();
-        let text = render_expert_rules(&base, &p.dimensions, "round trip");
+        let base = load_expert_rules(
+            Path::new(&path),
+            ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
+        )
+        .unwrap();
+        let text = render_expert_rules(&base, &p.rules.dimensions, "round trip");
         let mut again = parse(&text).unwrap();
         let lines: Vec<usize> = base.rules.iter().map(|r| r.line).collect();
         for (r, l) in again.rules.iter_mut().zip(lines) {
@@ -102,9 +104,11 @@ fn printed_rules_parse_back_to_the_same() {
 fn the_papers_table_2_is_shipped_verbatim() {
     let p = params();
     let path = format!("{}/experts/mountain_car/random.rules", env!("CARGO_MANIFEST_DIR"));
-    let base =
-        load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] })
-            .unwrap();
+    let base = load_expert_rules(
+        Path::new(&path),
+        ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
+    )
+    .unwrap();
     let table: Vec<(f64, f64, f64)> = base.rules.iter().map(|r| (r.state[0], r.state[1], r.action)).collect();
     assert_eq!(
         table,
@@ -133,7 +137,8 @@ fn the_papers_table_2_is_shipped_verbatim() {
 fn experts(name: &str) -> ExpertBase {
     let p = params();
     let path = format!("{}/experts/mountain_car/{name}.rules", env!("CARGO_MANIFEST_DIR"));
-    load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.dimensions, actions: &[-1.0, 0.0, 1.0] }).unwrap()
+    load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] })
+        .unwrap()
 }
 
 #[test]

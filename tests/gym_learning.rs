@@ -18,7 +18,7 @@ fn train(name: &str, expert: Option<&str>, optimize: bool, seed: u64) -> (hfriq:
     let mut run = RunBuilder::new(params, &spec).seed(seed);
     if let Some(file) = expert {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
-        let dimensions = run.params().dimensions.clone();
+        let dimensions = run.params().rules.dimensions.clone();
         let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
         run = run.experts(load_expert_rules(&path, schema).unwrap(), None);
     }
@@ -77,11 +77,11 @@ fn hfriq_runs_with_experts_and_optimisation_on_every_gym_environment() {
         let spec = environment.spec().clone();
         let mut params = preset("friq", &spec).unwrap();
         params.optimize();
-        params.max_episodes = 3;
+        params.episode.max_episodes = 3;
         let config = params.check_for(&spec).unwrap();
         let mut base = config.corner_rule_base();
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
-        let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &spec.actions };
+        let schema = ExpertSchema { dimensions: &config.params().rules.dimensions, actions: &spec.actions };
         let ids = inject(&mut base, &load_expert_rules(&path, schema).unwrap(), spec.expert_q).unwrap();
         assert!(!ids.is_empty(), "{name}");
         let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 1);

@@ -196,7 +196,7 @@ fn run_case(expert: Option<&str>, optimize: bool) -> (hfriq::learn::RunSummary, 
     let config = run.config().unwrap();
     if let Some(name) = expert {
         let path = format!("{}/experts/mountain_car/{name}.rules", env!("CARGO_MANIFEST_DIR"));
-        let schema = ExpertSchema { dimensions: &config.params().dimensions, actions: &env.spec().actions };
+        let schema = ExpertSchema { dimensions: &config.params().rules.dimensions, actions: &env.spec().actions };
         run = run.experts(load_expert_rules(Path::new(&path), schema).unwrap(), Some(1000.0));
     }
     let mut trainer = run.build().unwrap();

@@ -52,7 +52,7 @@ proptest! {
     fn arbitrary_bytes_never_panic_the_expert_reader(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
         let env = MountainCar::new();
         let params = preset("friq-reference", env.spec()).unwrap();
-        let schema = ExpertSchema { dimensions: &params.dimensions, actions: &env.spec().actions };
+        let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &env.spec().actions };
         if let Err(e) = read_expert_rules(&bytes, Path::new("e.rules"), schema) {
             assert!(e.line >= 1, "{e}");
         }

@@ -53,8 +53,8 @@ fn without_the_quirk_the_run_converges_earlier() {
 #[test]
 fn with_the_quirk_gamma_099_and_2000_steps_give_the_same_as_without() {
     let (summary, _) = run("friq-reference", |p| {
-        p.gamma = 0.99;
-        p.max_steps = 2000;
+        p.update.gamma = 0.99;
+        p.episode.max_steps = 2000;
     });
     assert_eq!((summary.episodes, summary.rules), (20, 93));
 }

@@ -114,7 +114,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         ExpertsKind::Fragment(_) => fragment(&from, draw.count.unwrap_or(10), &mut rng),
         ExpertsKind::Partial(_) => partial(&from, draw.count.unwrap_or(6), actions, &mut rng),
         ExpertsKind::Random(_) => {
-            random_base(draw.count.unwrap_or(from.rules.len()), &params.dimensions, actions, &mut rng)
+            random_base(draw.count.unwrap_or(from.rules.len()), &params.rules.dimensions, actions, &mut rng)
         }
     };
     let header = format!(
@@ -123,7 +123,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         draw.seed,
         draw.count.map(|c| format!(" --count {c}")).unwrap_or_default()
     );
-    write_file(&draw.out, render_expert_rules(&drawn, &params.dimensions, &header).as_bytes())?;
+    write_file(&draw.out, render_expert_rules(&drawn, &params.rules.dimensions, &header).as_bytes())?;
     println!("{} rules written to {}", drawn.rules.len(), draw.out.display());
     Ok(())
 }

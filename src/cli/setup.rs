@@ -48,6 +48,6 @@ impl Setup {
 
 /// Read an expert file in the vocabulary of `params` and `environment`.
 pub fn load_experts(path: &Path, params: &FriqParams, environment: &dyn Environment) -> Result<ExpertBase, CliError> {
-    let schema = ExpertSchema { dimensions: &params.dimensions, actions: &environment.spec().actions };
+    let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
     load_expert_rules(path, schema).map_err(|e| CliError::Input(e.to_string()))
 }

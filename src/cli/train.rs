@@ -78,7 +78,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         }
     };
     let spec = environment.spec().clone();
-    let max_episodes = trainer.learner().config().params().max_episodes;
+    let max_episodes = trainer.learner().config().params().episode.max_episodes;
     let mut folder = out.as_deref().map(|dir| RunFolder::create(dir, args.checkpoint_every, episodes)).transpose()?;
     let interrupted = interrupt_flag();
 
@@ -140,10 +140,10 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer)
     let (environment, mut params) = args.setup.load()?;
     let spec = environment.spec().clone();
     if let Some(n) = args.max_episodes {
-        params.max_episodes = n;
+        params.episode.max_episodes = n;
     }
     if let Some(n) = args.max_steps {
-        params.max_steps = n;
+        params.episode.max_steps = n;
     }
     if args.optimize {
         params.optimize();

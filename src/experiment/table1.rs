@@ -60,7 +60,7 @@ pub fn plan_table1(
                 "a" => Some(planned(correct)),
                 "b" => Some(planned(&fragment(correct, 10, &mut draw("fragment")))),
                 "c" => Some(planned(&partial(correct, 6, &spec.actions, &mut draw("partial")))),
-                _ => Some(planned(&random_base(17, &params.dimensions, &spec.actions, &mut draw("random")))),
+                _ => Some(planned(&random_base(17, &params.rules.dimensions, &spec.actions, &mut draw("random")))),
             };
             specs.push(RunSpec {
                 version: env!("CARGO_PKG_VERSION").into(),

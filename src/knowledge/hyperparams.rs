@@ -51,3 +51,55 @@ impl MergingParams {
         Self { rates: vec![15.0; dims], q_rate: 100.0 }
     }
 }
+
+/// A tuning or merging parameter out of range: its field (within its group) and why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field}: {reason}")]
+pub struct ParamError {
+    /// The field, as `hfriq params` prints it within the group (`eta`, `rates[2]`).
+    pub field: String,
+    /// What is wrong with its value.
+    pub reason: String,
+}
+
+fn param_error(field: impl Into<String>, reason: impl Into<String>) -> ParamError {
+    ParamError { field: field.into(), reason: reason.into() }
+}
+
+impl TuningParams {
+    /// Check the ranges.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the first field out of range.
+    pub fn check(&self) -> Result<(), ParamError> {
+        if !(self.eta.is_finite() && self.eta > 0.0) {
+            return Err(param_error("eta", format!("{} must be positive", self.eta)));
+        }
+        if !(0.0..=1.0).contains(&self.weight_threshold) {
+            return Err(param_error("weight_threshold", format!("{} must lie in [0, 1]", self.weight_threshold)));
+        }
+        if !(self.max_step > 0.0 && self.max_step <= 1.0) {
+            return Err(param_error("max_step", format!("{} must lie in (0, 1]", self.max_step)));
+        }
+        Ok(())
+    }
+}
+
+impl MergingParams {
+    /// Check against `dims` antecedent dimensions.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the first field out of range.
+    pub fn check(&self, dims: usize) -> Result<(), ParamError> {
+        if self.rates.len() != dims {
+            return Err(param_error("rates", format!("has {} rates for {dims} dimensions", self.rates.len())));
+        }
+        if let Some((k, r)) = self.rates.iter().enumerate().find(|(_, r)| !(r.is_finite() && **r > 0.0)) {
+            return Err(param_error(format!("rates[{k}]"), format!("{r} must be positive")));
+        }
+        if !(self.q_rate.is_finite() && self.q_rate > 0.0) {
+            return Err(param_error("q_rate", format!("{} must be positive", self.q_rate)));
+        }
+        Ok(())
+    }
+}

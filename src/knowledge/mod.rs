@@ -13,7 +13,7 @@ mod tuning;
 
 pub use editor::RuleEditor;
 pub use expert_bases::{fragment, partial, random_base};
-pub use hyperparams::{MergingParams, TunedConsequents, TuningParams};
+pub use hyperparams::{MergingParams, ParamError, TunedConsequents, TuningParams};
 pub use injection::inject;
 pub use merging::{DistanceMerging, MergeType, merge_close, merge_type};
 pub use report::{

@@ -10,7 +10,7 @@ use std::path::Path;
 /// The value of a checkpoint's `format` field.
 pub const CHECKPOINT_FORMAT: &str = "hfriq-checkpoint";
 /// The checkpoint version this build writes and reads.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
 
 /// A run between two episodes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

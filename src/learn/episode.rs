@@ -20,14 +20,15 @@ impl EpisodeProtocol {
     /// The protocol of a checked configuration.
     pub fn of(config: &FriqConfig) -> Self {
         Self {
-            max_steps: config.params.max_steps,
-            quantise_start: config.params.quantise_start,
+            max_steps: config.params.episode.max_steps,
+            quantise_start: config.params.episode.quantise_start,
             grid: config.observation_grid.clone(),
             clip: config
                 .params
+                .episode
                 .clip_observations
-                .then(|| config.params.universes.iter().map(|u| (u.lo, u.hi)).collect()),
-            zero_terminal_value: config.params.zero_terminal_value,
+                .then(|| config.params.interpolation.universes.iter().map(|u| (u.lo, u.hi)).collect()),
+            zero_terminal_value: config.params.update.zero_terminal_value,
         }
     }
 

@@ -7,7 +7,7 @@ use thiserror::Error;
 #[allow(missing_docs)] // the variant docs name the fields
 pub enum LearnError {
     /// A parameter outside what it allows; names the field.
-    #[error("parameter {field}: {reason}")]
+    #[error("{field}: {reason}")]
     InvalidParameter { field: String, reason: String },
     /// No preset has that name.
     #[error("unknown preset '{name}' (available: {available})")]

@@ -73,12 +73,12 @@ pub struct ObservationGrid {
 
 impl ObservationGrid {
     /// # Errors
-    /// [`LearnError::InvalidParameter`] naming `observation_grid[k]` for a bad grid.
+    /// [`LearnError::InvalidParameter`] naming `episode.observation_grid[k]` for a bad grid.
     pub fn new(grids: &[GridParams]) -> Result<Self, LearnError> {
         let dimensions = grids
             .iter()
             .enumerate()
-            .map(|(k, g)| GridQuantiser::new(g, &format!("observation_grid[{k}]")))
+            .map(|(k, g)| GridQuantiser::new(g, &format!("episode.observation_grid[{k}]")))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self { dimensions })
     }

@@ -1,9 +1,12 @@
-//! Learner parameters: [`FriqParams`] as written by a user or a preset, and the validated
-//! [`FriqConfig`] that [`FriqParams::check`] turns them into (linfa's params → valid params).
+//! Learner parameters: [`FriqParams`] as written by a user or a preset, in groups (the episode
+//! protocol, interpolation, the rule base, the update, insertion, tuning, merging, the stop
+//! test), and the validated [`FriqConfig`] that [`FriqParams::check`] turns them into (linfa's
+//! params → valid params). Each group checks itself; an error names the dotted path of the
+//! field as `hfriq params` prints it (`update.alpha: 2 must lie in [0, 1]`).
 
 use super::{InsertionTest, LearnError, ObservationGrid};
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
-use crate::knowledge::{MergingParams, TuningParams};
+use crate::knowledge::{MergingParams, ParamError, TuningParams};
 use crate::rules::{Dimension, RuleBase};
 use serde::{Deserialize, Serialize};
 
@@ -56,64 +59,148 @@ pub enum ConsequentUpdate {
     Eq4,
 }
 
-/// The stop test run after each episode `k >= 2`: without a `window`, the reference's (two
-/// identical episodes in a row, reward above `min_reward`, consequents settled); with one,
-/// Gymnasium's (the mean reward of the last `window` episodes above `min_reward`), for
-/// environments whose random starts never repeat an episode.
+/// The episode protocol: how long episodes are, how actions are chosen, and what the learner
+/// sees of an observation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ConvergenceParams {
-    /// Total episode reward must exceed this.
-    pub min_reward: f64,
-    /// The largest consequent change since the previous episode must stay below this.
-    pub max_q_change: f64,
-    /// Episodes whose mean reward is tested, instead of the reference's test (`max_q_change`
-    /// then plays no part).
-    #[serde(default)]
-    pub window: Option<usize>,
-}
-
-/// The parameters of FRIQ-learning, unchecked. See the [`super::preset`]s for values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FriqParams {
-    /// Learning rate `alpha`.
-    pub alpha: f64,
-    /// Discount factor `gamma`.
-    pub gamma: f64,
+pub struct EpisodeParams {
     /// Steps per episode.
     pub max_steps: usize,
     /// Episodes at most.
     pub max_episodes: usize,
     /// Probability of a random action (0: greedy, as the reference).
     pub epsilon: f64,
-    /// Shepard exponent; `None` for the number of antecedent dimensions.
-    pub lambda: Option<f64>,
-    /// FIVE universes, one per antecedent dimension (states, then the action).
-    pub universes: Vec<UniverseParams>,
-    /// Rule-base dimensions: names, the ranges rules keep to, linguistic terms.
-    pub dimensions: Vec<Dimension>,
-    /// Corner points (min, max) per dimension for the corner rules of eq. 3.
-    pub corners: Vec<(f64, f64)>,
     /// Observation grid per state dimension (`None`: observations are used as they are).
     pub observation_grid: Option<Vec<GridParams>>,
     /// Whether the start state of an episode is quantised too (the reference: no).
     pub quantise_start: bool,
-    /// Where new rules go.
-    pub insertion: Insertion,
-    /// A TD update above this inserts a rule.
-    pub dq_upper: f64,
-    /// A TD update below this inserts a rule.
-    pub dq_lower: f64,
+    /// Clip observations into the universes before use (for environments whose observations
+    /// have no bounds, such as cart-pole's velocities); `false`: such an observation is an error.
+    #[serde(default)]
+    pub clip_observations: bool,
+}
+
+/// FIVE: the Shepard exponent and the universes with their scaling functions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InterpolationParams {
+    /// Shepard exponent; `None` for the number of antecedent dimensions.
+    pub lambda: Option<f64>,
+    /// FIVE universes, one per antecedent dimension (states, then the action).
+    pub universes: Vec<UniverseParams>,
+}
+
+/// The rule base: its dimensions and the corner rules it starts from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RuleBaseParams {
+    /// Rule-base dimensions: names, the ranges rules keep to, linguistic terms.
+    pub dimensions: Vec<Dimension>,
+    /// Corner points (min, max) per dimension for the corner rules of eq. 3.
+    pub corners: Vec<(f64, f64)>,
+    /// The consequent of the corner rules (eq. 3 uses 0; an optimistic value explores).
+    #[serde(default)]
+    pub initial_q: f64,
+}
+
+/// The TD update and how consequents take it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UpdateParams {
+    /// Learning rate `alpha`.
+    pub alpha: f64,
+    /// Discount factor `gamma`.
+    pub gamma: f64,
     /// How consequents are updated.
-    pub update: ConsequentUpdate,
+    pub rule: ConsequentUpdate,
     /// Only rules whose normalised weight exceeds this are updated.
-    pub update_weight_threshold: f64,
+    pub weight_threshold: f64,
     /// The reference's quirk: consequent updates touch only the rules that existed at the
     /// most recent large-dQ step (SPEC §3).
-    pub reference_quirk: bool,
-    /// The stop test.
-    pub convergence: ConvergenceParams,
+    pub update_limit: bool,
+    /// A terminal state is worth 0 in the TD target, as in textbook Q-learning; `false`
+    /// bootstraps through it with `Q(s', a')`, as the reference does at the goal.
+    #[serde(default)]
+    pub zero_terminal_value: bool,
+}
+
+/// When a TD update is large, and where it then puts a new rule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InsertionParams {
+    /// A TD update above this is large.
+    pub dq_upper: f64,
+    /// A TD update below this is large.
+    pub dq_lower: f64,
+    /// Where a new rule goes.
+    pub test: Insertion,
+}
+
+/// The stop test, run after each episode `k >= 2`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Convergence {
+    /// The reference's test: two identical episodes in a row (rules, steps, reward), the
+    /// reward above `min_reward`, and no consequent changed by `max_q_change` or more since
+    /// the previous episode.
+    Reference {
+        /// Total episode reward must exceed this.
+        min_reward: f64,
+        /// The largest consequent change since the previous episode must stay below this.
+        max_q_change: f64,
+    },
+    /// Gymnasium's kind of test, for environments whose random starts never repeat an
+    /// episode: the mean reward of the last `window` episodes above `min_reward`.
+    MeanReward {
+        /// Episodes whose mean reward is tested.
+        window: usize,
+        /// The mean must exceed this.
+        min_reward: f64,
+    },
+}
+
+impl Convergence {
+    /// The reward an episode (or the window's mean) must exceed.
+    pub fn min_reward(&self) -> f64 {
+        match self {
+            Convergence::Reference { min_reward, .. } | Convergence::MeanReward { min_reward, .. } => *min_reward,
+        }
+    }
+
+    /// Check the ranges.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `convergence.<field>`.
+    pub fn check(&self) -> Result<(), LearnError> {
+        if !self.min_reward().is_finite() {
+            return Err(LearnError::param("convergence.min_reward", "must be finite"));
+        }
+        match self {
+            Convergence::Reference { max_q_change, .. } if !(max_q_change.is_finite() && *max_q_change > 0.0) => {
+                Err(LearnError::param("convergence.max_q_change", format!("{max_q_change} must be positive")))
+            }
+            Convergence::MeanReward { window: 0, .. } => {
+                Err(LearnError::param("convergence.window", "must be at least 1"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The parameters of FRIQ-learning, unchecked, in groups. See [`crate::presets`] for values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FriqParams {
+    /// The episode protocol.
+    pub episode: EpisodeParams,
+    /// FIVE interpolation.
+    pub interpolation: InterpolationParams,
+    /// The rule base's dimensions and corner rules.
+    pub rules: RuleBaseParams,
+    /// The TD update and the consequent update.
+    pub update: UpdateParams,
+    /// Large updates and where they insert rules.
+    pub insertion: InsertionParams,
     /// Gradient tuning of the rules near the observation instead of a consequent update, when
     /// a large TD update meets a close rule (paper 3.1); `None`: off.
     #[serde(default)]
@@ -121,17 +208,8 @@ pub struct FriqParams {
     /// Merging of close rules after they move or appear (paper 3.2); `None`: off.
     #[serde(default)]
     pub merging: Option<MergingParams>,
-    /// The consequent of the corner rules (eq. 3 uses 0; an optimistic value explores).
-    #[serde(default)]
-    pub initial_q: f64,
-    /// A terminal state is worth 0 in the TD target, as in textbook Q-learning; `false`
-    /// bootstraps through it with `Q(s', a')`, as the reference does at the goal.
-    #[serde(default)]
-    pub zero_terminal_value: bool,
-    /// Clip observations into the universes before use (for environments whose observations
-    /// have no bounds, such as cart-pole's velocities); `false`: such an observation is an error.
-    #[serde(default)]
-    pub clip_observations: bool,
+    /// The stop test.
+    pub convergence: Convergence,
 }
 
 /// Validated parameters with the interpolator, quantisers and range data built.
@@ -145,17 +223,173 @@ pub struct FriqConfig {
     corner_base: RuleBase,
 }
 
+fn in_unit(field: &str, x: f64) -> Result<(), LearnError> {
+    if (0.0..=1.0).contains(&x) { Ok(()) } else { Err(LearnError::param(field, format!("{x} must lie in [0, 1]"))) }
+}
+
+/// A group's [`ParamError`] under its group's name.
+fn in_group(group: &'static str) -> impl Fn(ParamError) -> LearnError {
+    move |e| LearnError::param(format!("{group}.{}", e.field), e.reason)
+}
+
+impl EpisodeParams {
+    /// Check the ranges and build the observation grid, for `state_dims` state dimensions.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `episode.<field>`.
+    pub fn check(&self, state_dims: usize) -> Result<Option<ObservationGrid>, LearnError> {
+        in_unit("episode.epsilon", self.epsilon)?;
+        if self.max_steps == 0 {
+            return Err(LearnError::param("episode.max_steps", "must be at least 1"));
+        }
+        if self.max_episodes == 0 {
+            return Err(LearnError::param("episode.max_episodes", "must be at least 1"));
+        }
+        match &self.observation_grid {
+            None => Ok(None),
+            Some(grids) if grids.len() != state_dims => Err(LearnError::param(
+                "episode.observation_grid",
+                format!("has {} grids for {state_dims} states", grids.len()),
+            )),
+            Some(grids) => Ok(Some(ObservationGrid::new(grids)?)),
+        }
+    }
+}
+
+impl UpdateParams {
+    /// Check the ranges.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `update.<field>`.
+    pub fn check(&self) -> Result<(), LearnError> {
+        in_unit("update.alpha", self.alpha)?;
+        in_unit("update.gamma", self.gamma)?;
+        in_unit("update.weight_threshold", self.weight_threshold)
+    }
+}
+
+impl InsertionParams {
+    /// Check the ranges and build the insertion test for the rule-base `dimensions`, on the
+    /// observation `grid` if there is one.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `insertion.<field>`.
+    pub fn check(&self, dimensions: &[Dimension], grid: Option<&ObservationGrid>) -> Result<InsertionTest, LearnError> {
+        if !(self.dq_upper.is_finite() && self.dq_lower.is_finite() && self.dq_lower < self.dq_upper) {
+            return Err(LearnError::param(
+                "insertion.dq_lower",
+                format!("{} must be finite and below dq_upper {}", self.dq_lower, self.dq_upper),
+            ));
+        }
+        let n = dimensions.len();
+        match &self.test {
+            Insertion::Grid => match grid {
+                None => Err(LearnError::param("insertion.test", "grid insertion needs an episode.observation_grid")),
+                Some(grid) => Ok(InsertionTest::grid(grid.clone(), n)),
+            },
+            Insertion::Distance { rates } => {
+                if rates.len() != n {
+                    return Err(LearnError::param(
+                        "insertion.test.rates",
+                        format!("has {} rates for {n} dimensions", rates.len()),
+                    ));
+                }
+                if let Some((k, r)) = rates.iter().enumerate().find(|(_, r)| !(r.is_finite() && **r > 0.0)) {
+                    return Err(LearnError::param(
+                        format!("insertion.test.rates[{k}]"),
+                        format!("{r} must be positive"),
+                    ));
+                }
+                Ok(InsertionTest::distance(dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect()))
+            }
+        }
+    }
+}
+
+impl InterpolationParams {
+    /// Build the interpolator, for rule-base `dimensions` that must lie inside the universes.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `interpolation.<field>` (or `rules.dimensions[k]`
+    /// for a dimension outside its universe).
+    pub fn check(&self, dimensions: &[Dimension]) -> Result<Five, LearnError> {
+        let n = dimensions.len();
+        if self.universes.len() != n {
+            return Err(LearnError::param(
+                "interpolation.universes",
+                format!("has {} entries; the rule base has {n} dimensions", self.universes.len()),
+            ));
+        }
+        let mut dims = Vec::with_capacity(n);
+        for (k, (u, d)) in self.universes.iter().zip(dimensions).enumerate() {
+            let scaling = ScalingFunction::new(u.scaling.clone())
+                .map_err(|e| LearnError::param(format!("interpolation.universes[{k}].scaling"), e.to_string()))?;
+            let mode = match u.sampled_step {
+                Some(step) => VagueMode::Sampled { step },
+                None => VagueMode::Exact,
+            };
+            let dim = VagueDimension::new(k, u.lo, u.hi, scaling, mode)
+                .map_err(|e| LearnError::param(format!("interpolation.universes[{k}]"), e.to_string()))?;
+            if d.lo < u.lo || d.hi > u.hi {
+                return Err(LearnError::param(
+                    format!("rules.dimensions[{k}]"),
+                    format!("range [{}, {}] is not inside the universe [{}, {}]", d.lo, d.hi, u.lo, u.hi),
+                ));
+            }
+            dims.push(dim);
+        }
+        let lambda = self.lambda.unwrap_or(n as f64);
+        Five::new(dims, lambda).map_err(|e| LearnError::param("interpolation.lambda", e.to_string()))
+    }
+}
+
+impl RuleBaseParams {
+    /// Check against an environment with `state_dims` states and the discrete `actions`, and
+    /// build the corner rule base of eq. 3.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `rules.<field>`.
+    pub fn check(&self, state_dims: usize, actions: &[f64]) -> Result<RuleBase, LearnError> {
+        let n = state_dims + 1;
+        for (field, len) in [("rules.dimensions", self.dimensions.len()), ("rules.corners", self.corners.len())] {
+            if len != n {
+                return Err(LearnError::param(
+                    field,
+                    format!("has {len} entries; the environment needs {n} ({state_dims} states and the action)"),
+                ));
+            }
+        }
+        let action_dim = &self.dimensions[state_dims];
+        if let Some(a) = actions.iter().find(|&&a| a < action_dim.lo || a > action_dim.hi) {
+            return Err(LearnError::param(
+                format!("rules.dimensions[{state_dims}]"),
+                format!("action {a} lies outside the range"),
+            ));
+        }
+        if !self.initial_q.is_finite() {
+            return Err(LearnError::param("rules.initial_q", format!("{} must be finite", self.initial_q)));
+        }
+        let mut corner_base = RuleBase::with_corners_at(self.dimensions.clone(), &self.corners)
+            .map_err(|e| LearnError::param("rules.corners", e.to_string()))?;
+        for i in 0..corner_base.len() {
+            corner_base.set_q(i, self.initial_q);
+        }
+        Ok(corner_base)
+    }
+}
+
 impl FriqParams {
     /// Turn on the knowledge-base optimisation with the paper's values: gradient tuning
     /// (eta 0.01) and merging (dR_S = dR_U = 15, dR_q = 100); grid insertion becomes the
     /// paper's distance test (dR = 40).
     pub fn optimize(&mut self) {
+        let n = self.rules.dimensions.len();
         self.tuning = Some(TuningParams::default());
-        self.merging = Some(MergingParams::paper(self.dimensions.len()));
+        self.merging = Some(MergingParams::paper(n));
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
         // close to this point" (dR_S = dR_U = 40); on the grid the two agree.
-        if self.insertion == Insertion::Grid {
-            self.insertion = Insertion::Distance { rates: vec![40.0; self.dimensions.len()] };
+        if self.insertion.test == Insertion::Grid {
+            self.insertion.test = Insertion::Distance { rates: vec![40.0; n] };
         }
     }
 
@@ -169,141 +403,26 @@ impl FriqParams {
     }
 
     /// Validate against an environment with `state_dims` state dimensions and the discrete
-    /// `actions`.
+    /// `actions`, group by group.
     ///
     /// # Errors
-    /// [`LearnError::InvalidParameter`] naming the first field that is out of range or
-    /// inconsistent.
+    /// [`LearnError::InvalidParameter`] naming the dotted path of the first field that is out
+    /// of range or inconsistent.
     pub fn check(self, state_dims: usize, actions: &[f64]) -> Result<FriqConfig, LearnError> {
-        let p = self;
-        let n = state_dims + 1;
-        let in_unit = |field: &str, x: f64| {
-            if (0.0..=1.0).contains(&x) {
-                Ok(())
-            } else {
-                Err(LearnError::param(field, format!("{x} must lie in [0, 1]")))
-            }
-        };
-        in_unit("alpha", p.alpha)?;
-        in_unit("gamma", p.gamma)?;
-        in_unit("epsilon", p.epsilon)?;
-        in_unit("update_weight_threshold", p.update_weight_threshold)?;
-        if p.max_steps == 0 {
-            return Err(LearnError::param("max_steps", "must be at least 1"));
+        let observation_grid = self.episode.check(state_dims)?;
+        let corner_base = self.rules.check(state_dims, actions)?;
+        let dimensions = &self.rules.dimensions;
+        let five = self.interpolation.check(dimensions)?;
+        self.update.check()?;
+        let insertion = self.insertion.check(dimensions, observation_grid.as_ref())?;
+        if let Some(t) = &self.tuning {
+            t.check().map_err(in_group("tuning"))?;
         }
-        if p.max_episodes == 0 {
-            return Err(LearnError::param("max_episodes", "must be at least 1"));
+        if let Some(m) = &self.merging {
+            m.check(dimensions.len()).map_err(in_group("merging"))?;
         }
-        if !(p.dq_upper.is_finite() && p.dq_lower.is_finite() && p.dq_lower < p.dq_upper) {
-            return Err(LearnError::param(
-                "dq_lower",
-                format!("{} must be finite and below dq_upper {}", p.dq_lower, p.dq_upper),
-            ));
-        }
-        if !p.convergence.min_reward.is_finite() {
-            return Err(LearnError::param("convergence.min_reward", "must be finite"));
-        }
-        if p.convergence.window == Some(0) {
-            return Err(LearnError::param("convergence.window", "must be at least 1"));
-        }
-        if !(p.convergence.max_q_change.is_finite() && p.convergence.max_q_change > 0.0) {
-            return Err(LearnError::param("convergence.max_q_change", "must be positive"));
-        }
-        for (field, len) in
-            [("universes", p.universes.len()), ("dimensions", p.dimensions.len()), ("corners", p.corners.len())]
-        {
-            if len != n {
-                return Err(LearnError::param(
-                    field,
-                    format!("has {len} entries; the environment needs {n} ({state_dims} states and the action)"),
-                ));
-            }
-        }
-        if let Some(t) = &p.tuning {
-            if !(t.eta.is_finite() && t.eta > 0.0) {
-                return Err(LearnError::param("tuning.eta", format!("{} must be positive", t.eta)));
-            }
-            in_unit("tuning.weight_threshold", t.weight_threshold)?;
-            if !(t.max_step > 0.0 && t.max_step <= 1.0) {
-                return Err(LearnError::param("tuning.max_step", format!("{} must lie in (0, 1]", t.max_step)));
-            }
-        }
-        if let Some(m) = &p.merging {
-            if m.rates.len() != n {
-                return Err(LearnError::param(
-                    "merging.rates",
-                    format!("has {} rates for {n} dimensions", m.rates.len()),
-                ));
-            }
-            if let Some(r) = m.rates.iter().chain(std::iter::once(&m.q_rate)).find(|r| !(r.is_finite() && **r > 0.0)) {
-                return Err(LearnError::param("merging", format!("rate {r} must be positive")));
-            }
-        }
-        let lambda = p.lambda.unwrap_or(n as f64);
-        let mut dims = Vec::with_capacity(n);
-        for (k, u) in p.universes.iter().enumerate() {
-            let scaling = ScalingFunction::new(u.scaling.clone())
-                .map_err(|e| LearnError::param(format!("universes[{k}].scaling"), e.to_string()))?;
-            let mode = match u.sampled_step {
-                Some(step) => VagueMode::Sampled { step },
-                None => VagueMode::Exact,
-            };
-            let dim = VagueDimension::new(k, u.lo, u.hi, scaling, mode)
-                .map_err(|e| LearnError::param(format!("universes[{k}]"), e.to_string()))?;
-            let d = &p.dimensions[k];
-            if d.lo < u.lo || d.hi > u.hi {
-                return Err(LearnError::param(
-                    format!("dimensions[{k}]"),
-                    format!("range [{}, {}] is not inside the universe [{}, {}]", d.lo, d.hi, u.lo, u.hi),
-                ));
-            }
-            dims.push(dim);
-        }
-        let five = Five::new(dims, lambda).map_err(|e| LearnError::param("lambda", e.to_string()))?;
-        let action_dim = &p.dimensions[state_dims];
-        if let Some(a) = actions.iter().find(|&&a| a < action_dim.lo || a > action_dim.hi) {
-            return Err(LearnError::param(
-                format!("dimensions[{state_dims}]"),
-                format!("action {a} lies outside the range"),
-            ));
-        }
-        let observation_grid = match &p.observation_grid {
-            None => None,
-            Some(grids) if grids.len() != state_dims => {
-                return Err(LearnError::param(
-                    "observation_grid",
-                    format!("has {} grids for {state_dims} states", grids.len()),
-                ));
-            }
-            Some(grids) => Some(ObservationGrid::new(grids)?),
-        };
-        let insertion = match &p.insertion {
-            Insertion::Grid => match &observation_grid {
-                None => return Err(LearnError::param("insertion", "grid insertion needs an observation_grid")),
-                Some(grid) => InsertionTest::grid(grid.clone(), n),
-            },
-            Insertion::Distance { rates } => {
-                if rates.len() != n {
-                    return Err(LearnError::param(
-                        "insertion.rates",
-                        format!("has {} rates for {n} dimensions", rates.len()),
-                    ));
-                }
-                if let Some(r) = rates.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
-                    return Err(LearnError::param("insertion.rates", format!("{r} must be positive")));
-                }
-                InsertionTest::distance(p.dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
-            }
-        };
-        if !p.initial_q.is_finite() {
-            return Err(LearnError::param("initial_q", format!("{} must be finite", p.initial_q)));
-        }
-        let mut corner_base = RuleBase::with_corners_at(p.dimensions.clone(), &p.corners)
-            .map_err(|e| LearnError::param("corners", e.to_string()))?;
-        for i in 0..corner_base.len() {
-            corner_base.set_q(i, p.initial_q);
-        }
-        Ok(FriqConfig { params: p, five, observation_grid, insertion, corner_base })
+        self.convergence.check()?;
+        Ok(FriqConfig { params: self, five, observation_grid, insertion, corner_base })
     }
 }
 
@@ -326,5 +445,48 @@ impl FriqConfig {
     /// The observation grid, when observations are quantised.
     pub fn observation_grid(&self) -> Option<&ObservationGrid> {
         self.observation_grid.as_ref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::env::{Environment, MountainCar};
+    use crate::presets::preset;
+
+    fn error_of(change: impl FnOnce(&mut super::FriqParams)) -> String {
+        let env = MountainCar::new();
+        let mut params = preset("friq-reference", env.spec()).unwrap_or_else(|_| unreachable!());
+        change(&mut params);
+        params.check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default()
+    }
+
+    #[test]
+    fn errors_name_the_dotted_path_of_the_field() {
+        assert_eq!(error_of(|p| p.update.alpha = 2.0), "update.alpha: 2 must lie in [0, 1]");
+        assert_eq!(error_of(|p| p.episode.max_steps = 0), "episode.max_steps: must be at least 1");
+        assert_eq!(
+            error_of(|p| p.convergence = super::Convergence::MeanReward { window: 0, min_reward: 0.0 }),
+            "convergence.window: must be at least 1"
+        );
+        assert_eq!(
+            error_of(|p| {
+                p.optimize();
+                if let Some(t) = p.tuning.as_mut() {
+                    t.eta = -1.0;
+                }
+            }),
+            "tuning.eta: -1 must be positive"
+        );
+        assert_eq!(
+            error_of(|p| {
+                p.optimize();
+                if let Some(m) = p.merging.as_mut() {
+                    m.rates[2] = 0.0;
+                }
+            }),
+            "merging.rates[2]: 0 must be positive"
+        );
+        assert!(error_of(|p| p.rules.corners.pop().map_or((), |_| ())).starts_with("rules.corners: has 2 entries"));
+        assert_eq!(error_of(|_| {}), "", "the preset itself checks");
     }
 }

@@ -27,7 +27,8 @@ pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
 pub use grid::{GridQuantiser, ObservationGrid};
 pub use hyperparams::{
-    ConsequentUpdate, ConvergenceParams, FriqConfig, FriqParams, GridParams, Insertion, UniverseParams,
+    ConsequentUpdate, Convergence, EpisodeParams, FriqConfig, FriqParams, GridParams, Insertion, InsertionParams,
+    InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
 };
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{QFunction, Shift};

@@ -13,7 +13,7 @@ use crate::rules::{ExpertBase, RuleBase};
 /// use hfriq::presets::preset;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
-/// params.max_episodes = 3;
+/// params.episode.max_episodes = 3;
 /// let mut trainer = RunBuilder::new(params, env.spec()).seed(0).build().unwrap();
 /// assert_eq!(trainer.run(&mut env, &mut []).unwrap().rules, 29);
 /// ```

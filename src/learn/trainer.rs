@@ -1,5 +1,5 @@
 use super::episode::{Agent, EpisodeProtocol, play_episode};
-use super::{EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
+use super::{Convergence, EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
 use crate::env::Environment;
 use crate::fri::FriError;
 use crate::rules::RuleId;
@@ -23,7 +23,7 @@ use std::collections::VecDeque;
 /// use hfriq::presets::preset;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
-/// params.max_episodes = 3;
+/// params.episode.max_episodes = 3;
 /// let config = params.check_for(env.spec()).unwrap();
 /// let initial = config.corner_rule_base();
 /// let mut trainer = Trainer::new(FriqLearner::new(config, initial).unwrap(), 0);
@@ -66,7 +66,7 @@ impl Trainer {
 
     /// Whether the run is over: converged, or the episode budget spent.
     pub fn is_done(&self) -> bool {
-        self.converged || self.episode >= self.learner.config().params().max_episodes
+        self.converged || self.episode >= self.learner.config().params().episode.max_episodes
     }
 
     /// Everything of the trainer's own state a checkpoint needs (the learner's rule base is
@@ -215,21 +215,21 @@ impl Trainer {
             reached_goal: outcome.terminated,
         };
         let test = &self.learner.config().params().convergence;
-        self.converged = match test.window {
-            None => self.previous.as_ref().is_some_and(|prev| {
+        self.converged = match *test {
+            Convergence::Reference { min_reward, max_q_change } => self.previous.as_ref().is_some_and(|prev| {
                 prev.rules == record.rules
                     && prev.steps == record.steps
                     && prev.reward == record.reward
-                    && record.reward > test.min_reward
-                    && record.max_q_change < test.max_q_change
+                    && record.reward > min_reward
+                    && record.max_q_change < max_q_change
             }),
-            Some(window) => {
+            Convergence::MeanReward { window, min_reward } => {
                 self.recent_rewards.push_back(record.reward);
                 if self.recent_rewards.len() > window {
                     self.recent_rewards.pop_front();
                 }
                 self.recent_rewards.len() == window
-                    && self.recent_rewards.iter().sum::<f64>() / window as f64 > test.min_reward
+                    && self.recent_rewards.iter().sum::<f64>() / window as f64 > min_reward
             }
         };
         self.previous = Some(record.clone());
@@ -298,7 +298,7 @@ struct Learning<'a>(&'a mut Trainer);
 impl Agent for Learning<'_> {
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
         let t = &mut *self.0;
-        let epsilon = t.learner.config().params().epsilon;
+        let epsilon = t.learner.config().params().episode.epsilon;
         let (greedy, value) = t.learner.greedy(state, actions)?;
         if epsilon > 0.0 && t.exploration.random::<f64>() < epsilon {
             let a = t.exploration.random_range(0..actions.len());

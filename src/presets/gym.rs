@@ -4,7 +4,10 @@
 //! state is worth 0), optimistic corner rules, and a stop test at the return that counts as
 //! solving the task. The README lists the episodes and rules each reaches.
 
-use crate::learn::{ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, UniverseParams};
+use crate::learn::{
+    ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
+    InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
+};
 use crate::rules::Dimension;
 
 /// One dimension of a preset: its name, bounds and linguistic terms for expert files.
@@ -67,34 +70,32 @@ fn build(shape: Shape) -> FriqParams {
         Insertion::Distance { rates: vec![shape.insertion_rate; shape.axes.len()] }
     };
     FriqParams {
-        alpha: shape.alpha,
-        gamma: shape.gamma,
-        max_steps: shape.max_steps,
-        max_episodes: shape.max_episodes,
-        epsilon: shape.epsilon,
-        lambda: None,
-        universes,
-        corners: shape.axes.iter().map(|a| (a.lo, a.hi)).collect(),
-        dimensions,
-        observation_grid,
-        quantise_start: true,
-        insertion,
-        dq_upper: shape.dq.1,
-        dq_lower: shape.dq.0,
-        update: ConsequentUpdate::Eq4,
-        update_weight_threshold: 0.05,
-        reference_quirk: false,
-        convergence: ConvergenceParams {
-            min_reward: shape.min_reward,
-            // Unused with a window, but checked: any positive bound.
-            max_q_change: 1000.0,
-            window: Some(shape.window),
+        episode: EpisodeParams {
+            max_steps: shape.max_steps,
+            max_episodes: shape.max_episodes,
+            epsilon: shape.epsilon,
+            observation_grid,
+            quantise_start: true,
+            clip_observations: true,
         },
+        interpolation: InterpolationParams { lambda: None, universes },
+        rules: RuleBaseParams {
+            corners: shape.axes.iter().map(|a| (a.lo, a.hi)).collect(),
+            dimensions,
+            initial_q: shape.initial_q,
+        },
+        update: UpdateParams {
+            alpha: shape.alpha,
+            gamma: shape.gamma,
+            rule: ConsequentUpdate::Eq4,
+            weight_threshold: 0.05,
+            update_limit: false,
+            zero_terminal_value: true,
+        },
+        insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion },
         tuning: None,
         merging: None,
-        initial_q: shape.initial_q,
-        zero_terminal_value: true,
-        clip_observations: true,
+        convergence: Convergence::MeanReward { window: shape.window, min_reward: shape.min_reward },
     }
 }
 

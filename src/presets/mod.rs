@@ -14,7 +14,8 @@ mod gym;
 
 use crate::env::EnvSpec;
 use crate::learn::{
-    ConsequentUpdate, ConvergenceParams, FriqParams, GridParams, Insertion, LearnError, UniverseParams,
+    ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
+    InterpolationParams, LearnError, RuleBaseParams, UniverseParams, UpdateParams,
 };
 use crate::rules::Dimension;
 
@@ -42,7 +43,7 @@ const FORCE_TERMS: [&str; 3] = ["LEFT", "STOPPED", "RIGHT"];
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
 /// let p = hfriq::presets::preset("paper", MountainCar::new().spec()).unwrap();
-/// assert_eq!((p.alpha, p.gamma, p.max_steps), (0.5, 0.99, 2000));
+/// assert_eq!((p.update.alpha, p.update.gamma, p.episode.max_steps), (0.5, 0.99, 2000));
 /// assert!(hfriq::presets::preset("nope", MountainCar::new().spec()).is_err());
 /// ```
 pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
@@ -90,38 +91,41 @@ fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> 
         .collect()
 }
 
-fn convergence() -> ConvergenceParams {
-    ConvergenceParams { min_reward: -5000.0, max_q_change: 500.0, window: None }
+fn convergence() -> Convergence {
+    Convergence::Reference { min_reward: -5000.0, max_q_change: 500.0 }
 }
 
 fn mountain_car_reference(quirk: bool) -> FriqParams {
     FriqParams {
-        alpha: 0.5,
-        gamma: 1.0,
-        max_steps: 1000,
-        max_episodes: 2000,
-        epsilon: 0.0,
-        lambda: None,
-        universes: reference_universes(true, [1.0; 3]),
-        dimensions: mountain_car_dimensions(),
-        corners: vec![(-1.5, 0.345), (-0.07, 0.07), (-1.0, 1.0)],
-        observation_grid: Some(vec![
-            GridParams { points: POSITION_GRID.to_vec(), step: 0.205 },
-            GridParams { points: VELOCITY_GRID.to_vec(), step: 0.028 },
-        ]),
-        quantise_start: false,
-        insertion: Insertion::Grid,
-        dq_upper: 1.0,
-        dq_lower: -4.0,
-        update: ConsequentUpdate::Reference,
-        update_weight_threshold: 0.05,
-        reference_quirk: quirk,
-        convergence: convergence(),
+        episode: EpisodeParams {
+            max_steps: 1000,
+            max_episodes: 2000,
+            epsilon: 0.0,
+            observation_grid: Some(vec![
+                GridParams { points: POSITION_GRID.to_vec(), step: 0.205 },
+                GridParams { points: VELOCITY_GRID.to_vec(), step: 0.028 },
+            ]),
+            quantise_start: false,
+            clip_observations: false,
+        },
+        interpolation: InterpolationParams { lambda: None, universes: reference_universes(true, [1.0; 3]) },
+        rules: RuleBaseParams {
+            dimensions: mountain_car_dimensions(),
+            corners: vec![(-1.5, 0.345), (-0.07, 0.07), (-1.0, 1.0)],
+            initial_q: 0.0,
+        },
+        update: UpdateParams {
+            alpha: 0.5,
+            gamma: 1.0,
+            rule: ConsequentUpdate::Reference,
+            weight_threshold: 0.05,
+            update_limit: quirk,
+            zero_terminal_value: false,
+        },
+        insertion: InsertionParams { dq_upper: 1.0, dq_lower: -4.0, test: Insertion::Grid },
         tuning: None,
         merging: None,
-        initial_q: 0.0,
-        zero_terminal_value: false,
-        clip_observations: false,
+        convergence: convergence(),
     }
 }
 
@@ -133,28 +137,35 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
         [1.0; 3]
     };
     FriqParams {
-        alpha: 0.5,
-        gamma: 0.99,
-        max_steps: 2000,
-        max_episodes: 2000,
-        epsilon: 0.0,
-        lambda: None,
-        universes: reference_universes(false, scaling),
-        corners: dimensions.iter().map(|d| (d.lo, d.hi)).collect(),
-        dimensions,
-        observation_grid: None,
-        quantise_start: false,
-        insertion: Insertion::Distance { rates: vec![40.0; 3] },
-        dq_upper: 1.0,
-        dq_lower: -4.0,
-        update: ConsequentUpdate::Eq4,
-        update_weight_threshold: 0.0,
-        reference_quirk: false,
-        convergence: convergence(),
+        episode: EpisodeParams {
+            max_steps: 2000,
+            max_episodes: 2000,
+            epsilon: 0.0,
+            observation_grid: None,
+            quantise_start: false,
+            clip_observations: false,
+        },
+        interpolation: InterpolationParams { lambda: None, universes: reference_universes(false, scaling) },
+        rules: RuleBaseParams {
+            corners: dimensions.iter().map(|d| (d.lo, d.hi)).collect(),
+            dimensions,
+            initial_q: 0.0,
+        },
+        update: UpdateParams {
+            alpha: 0.5,
+            gamma: 0.99,
+            rule: ConsequentUpdate::Eq4,
+            weight_threshold: 0.0,
+            update_limit: false,
+            zero_terminal_value: false,
+        },
+        insertion: InsertionParams {
+            dq_upper: 1.0,
+            dq_lower: -4.0,
+            test: Insertion::Distance { rates: vec![40.0; 3] },
+        },
         tuning: None,
         merging: None,
-        initial_q: 0.0,
-        zero_terminal_value: false,
-        clip_observations: false,
+        convergence: convergence(),
     }
 }

@@ -22,10 +22,10 @@ pub fn policy_agreement(a: &RuleBase, b: &RuleBase, config: &FriqConfig, actions
 
 fn probe_states(config: &FriqConfig) -> Vec<Vec<f64>> {
     let params = config.params();
-    let axes: Vec<Vec<f64>> = match &params.observation_grid {
+    let axes: Vec<Vec<f64>> = match &params.episode.observation_grid {
         Some(grids) => grids.iter().map(|g| g.points.clone()).collect(),
         None => {
-            let states = &params.dimensions[..params.dimensions.len() - 1];
+            let states = &params.rules.dimensions[..params.rules.dimensions.len() - 1];
             states.iter().map(|d| (0..=10).map(|i| d.lo + d.length() * f64::from(i) / 10.0).collect()).collect()
         }
     };

@@ -92,7 +92,7 @@ impl Evaluator<'_> {
         let o = self.outcome(base)?;
         let b = self.baseline;
         let t = self.params.tolerance;
-        let min_reward = self.config.params().convergence.min_reward;
+        let min_reward = self.config.params().convergence.min_reward();
         Ok(o.succeeded
             && match self.params.acceptance {
                 Acceptance::NoWorseThan => o.reward >= b.reward - t,

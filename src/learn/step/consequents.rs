@@ -46,9 +46,9 @@ impl ConsequentStep {
     pub fn of(config: &FriqConfig, rule_count: usize) -> Self {
         let p = &config.params;
         Self {
-            update: p.update,
-            threshold: p.update_weight_threshold,
-            limit: UpdateLimit { rules: rule_count, on: p.reference_quirk },
+            update: p.update.rule,
+            threshold: p.update.weight_threshold,
+            limit: UpdateLimit { rules: rule_count, on: p.update.update_limit },
         }
     }
 

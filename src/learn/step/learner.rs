@@ -117,13 +117,13 @@ impl FriqLearner {
         self.point[n - 1] = action;
         let p = &self.config.params;
         let q_sa = self.q.value_and_weights(&self.point)?;
-        let td = reward + p.gamma * q_next - q_sa;
-        let dq = p.alpha * td;
+        let td = reward + p.update.gamma * q_next - q_sa;
+        let dq = p.update.alpha * td;
         if !dq.is_finite() {
             return Err(self
                 .not_finite(format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})")));
         }
-        if dq > p.dq_upper || dq < p.dq_lower {
+        if dq > p.insertion.dq_upper || dq < p.insertion.dq_lower {
             self.consequents.limit_mut().on_large_update(self.q.base().len());
             if let Some(id) = self.insertion.insert(&mut self.q, &self.point, q_sa, dq)? {
                 return Ok(StepReport { dq, inserted: Some(id) });
