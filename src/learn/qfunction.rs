@@ -327,6 +327,9 @@ impl QFunction {
     }
 
     /// Set the consequent of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn set_q(&mut self, index: usize, q: f64) {
         self.base.set_q(index, q);
     }
@@ -335,6 +338,9 @@ impl QFunction {
     ///
     /// # Errors
     /// The clamped value outside the universe (cannot happen for a checked configuration).
+    ///
+    /// # Panics
+    /// When `index` or `k` is out of bounds.
     pub fn set_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
         self.rules_change();
         self.base.set_coordinate(index, k, x);
@@ -343,11 +349,17 @@ impl QFunction {
     }
 
     /// Change the kind of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn set_kind(&mut self, index: usize, kind: RuleKind) {
         self.base.set_kind(index, kind);
     }
 
     /// Set the injected antecedent of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn set_injected(&mut self, index: usize, injected: Option<Vec<f64>>) {
         self.base.set_injected(index, injected);
     }
@@ -358,6 +370,9 @@ impl QFunction {
     }
 
     /// Remove rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn remove(&mut self, index: usize) -> Rule {
         self.rules_change();
         for column in &mut self.scaled {

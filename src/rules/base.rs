@@ -176,6 +176,9 @@ impl RuleBase {
     }
 
     /// Remove rule `index`, keeping the order of the others.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn remove(&mut self, index: usize) -> Rule {
         let rule = self.rule(index);
         self.ids.remove(index);
@@ -209,6 +212,9 @@ impl RuleBase {
     }
 
     /// Id of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn id(&self, index: usize) -> RuleId {
         self.ids[index]
     }
@@ -219,11 +225,17 @@ impl RuleBase {
     }
 
     /// Kind of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn kind(&self, index: usize) -> RuleKind {
         self.kinds[index]
     }
 
     /// Change the kind of rule `index` (an expert rule replacing a corner, a merge result).
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn set_kind(&mut self, index: usize, kind: RuleKind) {
         self.kinds[index] = kind;
     }
@@ -234,17 +246,26 @@ impl RuleBase {
     }
 
     /// Coordinate `k` of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` or `k` is out of bounds.
     pub fn coordinate(&self, index: usize, k: usize) -> f64 {
         self.columns[k][index]
     }
 
     /// Set coordinate `k` of rule `index`, clamped into the dimension's range.
+    ///
+    /// # Panics
+    /// When `index` or `k` is out of bounds.
     pub fn set_coordinate(&mut self, index: usize, k: usize, x: f64) {
         let d = &self.dimensions[k];
         self.columns[k][index] = x.clamp(d.lo, d.hi);
     }
 
     /// The antecedent point of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn antecedent(&self, index: usize) -> Vec<f64> {
         self.columns.iter().map(|c| c[index]).collect()
     }
@@ -260,21 +281,33 @@ impl RuleBase {
     }
 
     /// Consequent of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn q(&self, index: usize) -> f64 {
         self.consequents[index]
     }
 
     /// Set the consequent of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn set_q(&mut self, index: usize, q: f64) {
         self.consequents[index] = q;
     }
 
     /// The injected antecedent of an expert rule.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn injected(&self, index: usize) -> Option<&[f64]> {
         self.injected[index].as_deref()
     }
 
     /// Set the injected antecedent of rule `index`.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn set_injected(&mut self, index: usize, injected: Option<Vec<f64>>) {
         self.injected[index] = injected;
     }
@@ -313,6 +346,9 @@ impl RuleBase {
     }
 
     /// Rule `index` as an owned [`Rule`].
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
     pub fn rule(&self, index: usize) -> Rule {
         Rule {
             id: self.ids[index],
