@@ -31,8 +31,10 @@ pub use hyperparams::{
     InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
 };
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
-pub use qfunction::{QFunction, Shift};
+pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run::RunBuilder;
 pub use run_folder::{CHECKPOINT_FILE, RunFolder};
-pub use step::{ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, StepReport, UpdateLimit};
+pub use step::{
+    ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, NewRule, StepReport, UpdateLimit,
+};
 pub use trainer::{EndReason, Flow, RunOutcome, Trainer, TrainerState};

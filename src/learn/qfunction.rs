@@ -135,14 +135,21 @@ impl QFunction {
         Ok(self.five.conclude_weighted(&self.d2, &self.scratch, self.base.consequents())?.value)
     }
 
-    /// `Q(point)`, remembering its normalised weights for [`QFunction::update_weighted`]. When
-    /// the state part of `point` was queried by [`QFunction::best_action`] and no rule has moved
-    /// since, its cached weights serve (the learner's update evaluates the state of the
-    /// previous step's query).
+    /// `Q(point)` with the weights a consequent update there takes, as an [`Evaluation`] that
+    /// borrows the Q-function: no rule can appear, go or move before the update consumes it.
+    /// When the state part of `point` was queried by [`QFunction::best_action`] and no rule
+    /// has moved since, its cached weights serve (the learner's update evaluates the state of
+    /// the previous step's query).
     ///
     /// # Errors
     /// As [`QFunction::value`].
-    pub fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
+    pub fn evaluate(&mut self, point: &[f64]) -> Result<Evaluation<'_>, FriError> {
+        let value = self.value_and_weights(point)?;
+        Ok(Evaluation { q: self, value })
+    }
+
+    /// `Q(point)`, remembering its normalised weights (held in the cache, or written out).
+    fn value_and_weights(&mut self, point: &[f64]) -> Result<f64, FriError> {
         let n = point.len();
         if n == self.point.len() {
             self.key.set(&point[..n - 1]);
@@ -171,9 +178,8 @@ impl QFunction {
         Ok(self.five.normalise_weighted(&self.d2, &mut self.weights, self.base.consequents())?.value)
     }
 
-    /// Write the weights of the last [`QFunction::value_and_weights`] out of the cache, so they
-    /// survive the entry's going stale or being recycled (every rule change does this first:
-    /// gradient tuning moves rules before the consequent update that uses them).
+    /// Write the weights of the last evaluation out of the cache into `weights`, so they
+    /// survive the entry's going stale or being recycled.
     fn keep_weights(&mut self) {
         if let Some((slot, action)) = self.cache.held() {
             let m = self.base.len();
@@ -198,12 +204,8 @@ impl QFunction {
     }
 
     /// Move the consequents of the rules `i < limit` whose normalised weight `w_i` at the last
-    /// [`QFunction::value_and_weights`] exceeds `threshold`, as `shift` says.
-    ///
-    /// # Errors
-    /// The index of the first rule whose new consequent would not be finite, and that value;
-    /// such a consequent keeps its old value (the caller stops the run).
-    pub fn update_weighted(&mut self, limit: usize, threshold: f64, shift: Shift) -> Result<(), (usize, f64)> {
+    /// evaluation exceeds `threshold`, as `shift` says.
+    fn update_weighted(&mut self, limit: usize, threshold: f64, shift: Shift) -> Result<(), (usize, f64)> {
         let limit = limit.min(self.base.len());
         let entry = self.cache.held().map(|(slot, action)| (self.cache.get(slot), action));
         // Normalised weights are raw weights times `scale`: the cached raw ones times the
@@ -226,8 +228,22 @@ impl QFunction {
             Some((entry, j)) => (entry.raw(j), entry.inverse_sum(j)),
             None => (&self.weights[..], 1.0),
         };
+        Self::shift_by(&mut self.base, raw, scale, limit, threshold, shift)
+    }
+
+    /// Move the consequents of the rules `i < limit` whose normalised weight `raw_i * scale`
+    /// exceeds `threshold`, as `shift` says; the first that would not be finite keeps its
+    /// value and is returned with that value.
+    fn shift_by(
+        base: &mut RuleBase,
+        raw: &[f64],
+        scale: f64,
+        limit: usize,
+        threshold: f64,
+        shift: Shift,
+    ) -> Result<(), (usize, f64)> {
         let raw = &raw[..limit.min(raw.len())];
-        let q = &mut self.base.consequents_mut()[..raw.len()];
+        let q = &mut base.consequents_mut()[..raw.len()];
         let (own, start, dq) = match shift {
             Shift::Own { dq } => (true, 0.0, dq),
             Shift::From { start, dq } => (false, start, dq),
@@ -245,10 +261,9 @@ impl QFunction {
     }
 
     /// The index of the first rule whose antecedent is exactly `point`. When `point` is where
-    /// the last [`QFunction::value_and_weights`] took cached weights, only the rules at
-    /// distance zero there can be it (equal coordinates have equal scaled ones), so the search
-    /// looks at those alone.
-    pub fn find_rule_at(&self, point: &[f64]) -> Option<usize> {
+    /// the last evaluation took cached weights, only the rules at distance zero there can be
+    /// it (equal coordinates have equal scaled ones), so the search looks at those alone.
+    fn find_rule_at(&self, point: &[f64]) -> Option<usize> {
         let n = self.point.len();
         if let (Some((slot, action)), Some((&a, state))) = (self.cache.held(), point.split_last()) {
             let entry = self.cache.get(slot);
@@ -298,10 +313,10 @@ impl QFunction {
         best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
     }
 
-    /// Before a rule appears, goes or moves: the cached distances go stale, so the weights an
-    /// update may still take from them are written out first.
+    /// Before a rule appears, goes or moves: the cached distances go stale. No evaluation can
+    /// be alive (it borrows the Q-function), so the held weights are let go.
     fn rules_change(&mut self) {
-        self.keep_weights();
+        self.cache.hold(None);
         self.version += 1;
     }
 
@@ -382,6 +397,112 @@ impl QFunction {
     }
 }
 
+/// `Q(s, a)` at one point and the weights a consequent update there takes; it borrows the
+/// Q-function, so the compiler sees that no rule changes between the evaluation and the update
+/// that consumes it.
+///
+/// # Examples
+/// ```
+/// use hfriq::env::{Environment, MountainCar};
+/// use hfriq::learn::{QFunction, Shift};
+/// use hfriq::presets::preset;
+/// let env = MountainCar::new();
+/// let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();
+/// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
+/// let at = q.evaluate(&[-0.5, 0.0, 1.0]).unwrap();
+/// assert_eq!(at.value(), 0.0);
+/// at.update(usize::MAX, 0.0, Shift::Own { dq: -10.0 }).unwrap();
+/// assert!(q.value(&[-0.5, 0.0, 1.0]).unwrap() < 0.0);
+/// ```
+///
+/// A rule added between the evaluation and its update does not compile:
+/// ```compile_fail
+/// # use hfriq::env::{Environment, MountainCar};
+/// # use hfriq::learn::{QFunction, Shift};
+/// # use hfriq::presets::preset;
+/// # use hfriq::rules::RuleKind;
+/// # let env = MountainCar::new();
+/// # let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();
+/// # let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
+/// let at = q.evaluate(&[-0.5, 0.0, 1.0]).unwrap();
+/// q.push(RuleKind::Learned, &[-0.5, 0.0, 1.0], 0.0, None).unwrap(); // `q` is borrowed by `at`
+/// at.update(usize::MAX, 0.0, Shift::Own { dq: -10.0 }).unwrap();
+/// ```
+#[derive(Debug)]
+pub struct Evaluation<'q> {
+    q: &'q mut QFunction,
+    value: f64,
+}
+
+impl Evaluation<'_> {
+    /// `Q(s, a)`.
+    pub fn value(&self) -> f64 {
+        self.value
+    }
+
+    /// The rules as they were evaluated.
+    pub fn rules(&self) -> &RuleBase {
+        &self.q.base
+    }
+
+    /// `Q` at another point, leaving the evaluation's weights as they are.
+    ///
+    /// # Errors
+    /// As [`QFunction::value`].
+    pub fn value_elsewhere(&mut self, point: &[f64]) -> Result<f64, FriError> {
+        self.q.value(point)
+    }
+
+    /// The index of the first rule whose antecedent is exactly `point`; through the cached
+    /// distances when `point` is the evaluated one.
+    pub fn find_rule_at(&self, point: &[f64]) -> Option<usize> {
+        self.q.find_rule_at(point)
+    }
+
+    /// Move the consequents of the rules `i < limit` whose normalised weight `w_i` here
+    /// exceeds `threshold`, as `shift` says.
+    ///
+    /// # Errors
+    /// The index of the first rule whose new consequent would not be finite, and that value;
+    /// such a consequent keeps its old value (the caller stops the run).
+    pub fn update(self, limit: usize, threshold: f64, shift: Shift) -> Result<(), (usize, f64)> {
+        self.q.update_weighted(limit, threshold, shift)
+    }
+
+    /// The normalised weights here, owned, for an update after rules have moved (gradient
+    /// tuning moves them before the consequent update that uses the weights of before).
+    pub fn into_weights(self) -> Weights {
+        self.q.keep_weights();
+        Weights(self.q.weights.clone())
+    }
+}
+
+/// The normalised weights of an [`Evaluation`], kept past it; the rule indices are those of
+/// the evaluation, so they serve while no rule has been removed or added.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Weights(Vec<f64>);
+
+impl QFunction {
+    /// Move the consequents of the rules `i < limit` whose weight in `weights` exceeds
+    /// `threshold`, as `shift` says.
+    ///
+    /// # Errors
+    /// As [`Evaluation::update`].
+    ///
+    /// # Panics
+    /// When a rule was removed since `weights` were taken and `limit` reaches past the end.
+    pub fn update_with(
+        &mut self,
+        weights: &Weights,
+        limit: usize,
+        threshold: f64,
+        shift: Shift,
+    ) -> Result<(), (usize, f64)> {
+        let limit = limit.min(self.base.len());
+        Self::shift_by(&mut self.base, &weights.0, 1.0, limit, threshold, shift)
+    }
+}
+
 impl RuleEditor for QFunction {
     fn rules(&self) -> &RuleBase {
         &self.base
@@ -458,15 +579,15 @@ mod tests {
     fn weights_taken_before_a_rule_appears_are_the_ones_an_update_uses() {
         let rules = [([0.0, 0.0], 1.0), ([1.0, 0.0], -2.0), ([0.3, 1.0], 5.0), ([0.9, 1.0], 0.5)];
         let (mut moved, mut still) = (q_function(&rules), q_function(&rules));
-        for q in [&mut moved, &mut still] {
-            q.best_action(&[0.4], &[0.0, 1.0]).unwrap();
-            q.value_and_weights(&[0.4, 1.0]).unwrap();
-        }
+        moved.best_action(&[0.4], &[0.0, 1.0]).unwrap();
+        let weights = moved.evaluate(&[0.4, 1.0]).unwrap().into_weights();
+        still.best_action(&[0.4], &[0.0, 1.0]).unwrap();
+        let at = still.evaluate(&[0.4, 1.0]).unwrap();
         // A new rule at the point would take all the weight, were the weights taken again.
         moved.push(RuleKind::Learned, &[0.4, 1.0], 0.0, None).unwrap();
         moved.best_action(&[0.4], &[0.0, 1.0]).unwrap();
-        moved.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
-        still.update_weighted(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
+        moved.update_with(&weights, usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
+        at.update(usize::MAX, 0.0, Shift::Own { dq: 3.0 }).unwrap();
         let bits = |q: &QFunction| q.base().consequents().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&moved)[..4], bits(&still)[..]);
         assert_eq!(moved.base().q(4), 0.0, "the new rule was not there to take a share");

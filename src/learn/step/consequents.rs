@@ -1,4 +1,4 @@
-use crate::learn::{ConsequentUpdate, FriqConfig, QFunction, Shift};
+use crate::learn::{ConsequentUpdate, Evaluation, FriqConfig, QFunction, Shift, Weights};
 
 /// The consequent update of a learning step: the rules whose normalised weight at (s, a)
 /// exceeds a threshold move by the TD update, as [`ConsequentUpdate`] says, and with the
@@ -67,16 +67,28 @@ impl ConsequentStep {
         self.limit.rules = count.min(rule_count);
     }
 
-    /// Spread `dq` over the rules near (s, a) with the weights of the last evaluation there,
-    /// where `Q(s, a) = q_sa`.
+    /// Spread `dq` over the rules near (s, a) with the weights of its evaluation `at`.
     ///
     /// # Errors
     /// The index of the first rule whose consequent would not be finite, and that value.
-    pub fn apply(&self, q: &mut QFunction, q_sa: f64, dq: f64) -> Result<(), (usize, f64)> {
-        let shift = match self.update {
+    pub fn apply(&self, at: Evaluation<'_>, dq: f64) -> Result<(), (usize, f64)> {
+        let shift = self.shift(at.value(), dq);
+        at.update(self.limit.rules(), self.threshold, shift)
+    }
+
+    /// Spread `dq` over the rules near (s, a), where `Q(s, a) = q_sa`, with its `weights`
+    /// taken before rules moved.
+    ///
+    /// # Errors
+    /// As [`ConsequentStep::apply`].
+    pub fn apply_with(&self, q: &mut QFunction, weights: &Weights, q_sa: f64, dq: f64) -> Result<(), (usize, f64)> {
+        q.update_with(weights, self.limit.rules(), self.threshold, self.shift(q_sa, dq))
+    }
+
+    fn shift(&self, q_sa: f64, dq: f64) -> Shift {
+        match self.update {
             ConsequentUpdate::Reference => Shift::From { start: q_sa, dq },
             ConsequentUpdate::Eq4 => Shift::Own { dq },
-        };
-        q.update_weighted(self.limit.rules(), self.threshold, shift)
+        }
     }
 }

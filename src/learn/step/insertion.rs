@@ -1,6 +1,5 @@
 use crate::fri::kernels::keep_within;
-use crate::learn::{LearnError, ObservationGrid, QFunction};
-use crate::rules::{RuleId, RuleKind};
+use crate::learn::{Evaluation, LearnError, ObservationGrid};
 
 /// The insertion test of a learning step: where a large TD update puts a new rule, if
 /// anywhere. Built once from a validated configuration.
@@ -23,23 +22,26 @@ impl InsertionTest {
         Self::Distance(DistanceInsertion { closeness, near: Vec::new() })
     }
 
-    /// Insert a rule for the large update `dq` at `point` = (s, a), where `Q(s, a) = q_sa` was
-    /// just evaluated; `None` when a rule is already there (or close).
+    /// The rule a large update `dq` at the evaluated point `point` = (s, a) would add;
+    /// `None` when a rule is already there (or close).
     ///
     /// # Errors
-    /// An interpolation error, or a rule that cannot be built.
-    pub fn insert(
-        &mut self,
-        q: &mut QFunction,
-        point: &[f64],
-        q_sa: f64,
-        dq: f64,
-    ) -> Result<Option<RuleId>, LearnError> {
+    /// An interpolation error.
+    pub fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
         match self {
-            Self::Grid(grid) => grid.insert(q, point, dq),
-            Self::Distance(distance) => distance.insert(q, point, q_sa, dq),
+            Self::Grid(grid) => grid.propose(at, point, dq),
+            Self::Distance(distance) => distance.propose(at, point, dq),
         }
     }
+}
+
+/// A learned rule an insertion test proposes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewRule {
+    /// Where it goes.
+    pub antecedent: Vec<f64>,
+    /// Its consequent: `Q` there plus the TD update.
+    pub q: f64,
 }
 
 /// The reference's insertion test (SPEC §3): a new rule at the grid point nearest to (s, a)
@@ -52,14 +54,14 @@ pub struct GridInsertion {
 }
 
 impl GridInsertion {
-    fn insert(&mut self, q: &mut QFunction, point: &[f64], dq: f64) -> Result<Option<RuleId>, LearnError> {
+    fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
         self.grid_point.copy_from_slice(point);
         self.grid.quantise(&mut self.grid_point);
-        if q.find_rule_at(&self.grid_point).is_some() {
+        if at.find_rule_at(&self.grid_point).is_some() {
             return Ok(None);
         }
-        let q_new = q.value(&self.grid_point)? + dq;
-        Ok(Some(q.push(RuleKind::Learned, &self.grid_point, q_new, None)?))
+        let q = at.value_elsewhere(&self.grid_point)? + dq;
+        Ok(Some(NewRule { antecedent: self.grid_point.clone(), q }))
     }
 }
 
@@ -74,8 +76,8 @@ pub struct DistanceInsertion {
 }
 
 impl DistanceInsertion {
-    fn insert(&mut self, q: &mut QFunction, point: &[f64], q_sa: f64, dq: f64) -> Result<Option<RuleId>, LearnError> {
-        let base = q.base();
+    fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
+        let base = at.rules();
         // A box test column by column, which vectorises, rather than rule by rule.
         self.near.clear();
         self.near.resize(base.len(), true);
@@ -85,8 +87,8 @@ impl DistanceInsertion {
         if self.near.iter().fold(false, |any, &n| any | n) {
             return Ok(None);
         }
-        let clamped: Vec<f64> = point.iter().zip(base.dimensions()).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();
-        let q_new = if clamped == point { q_sa } else { q.value(&clamped)? } + dq;
-        Ok(Some(q.push(RuleKind::Learned, &clamped, q_new, None)?))
+        let antecedent: Vec<f64> = point.iter().zip(base.dimensions()).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();
+        let q = if antecedent == point { at.value() } else { at.value_elsewhere(&antecedent)? } + dq;
+        Ok(Some(NewRule { antecedent, q }))
     }
 }

@@ -1,8 +1,8 @@
 use super::{ConsequentStep, InsertionTest};
 use crate::fri::FriError;
 use crate::knowledge::{DistanceMerging, GradientTuning};
-use crate::learn::{FriqConfig, LearnError, QFunction};
-use crate::rules::{RuleBase, RuleId};
+use crate::learn::{FriqConfig, LearnError, QFunction, Weights};
+use crate::rules::{RuleBase, RuleId, RuleKind};
 
 /// What one learner update did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,41 +116,45 @@ impl FriqLearner {
         self.point[..n - 1].copy_from_slice(state);
         self.point[n - 1] = action;
         let p = &self.config.params;
-        let q_sa = self.q.value_and_weights(&self.point)?;
+        let mut at = self.q.evaluate(&self.point)?;
+        let q_sa = at.value();
         let td = reward + p.update.gamma * q_next - q_sa;
         let dq = p.update.alpha * td;
         if !dq.is_finite() {
-            return Err(self
-                .not_finite(format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})")));
+            let what = format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})");
+            return Err(LearnError::NotFinite { episode: self.episode, step: self.step, what });
         }
         if dq > p.insertion.dq_upper || dq < p.insertion.dq_lower {
-            self.consequents.limit_mut().on_large_update(self.q.base().len());
-            if let Some(id) = self.insertion.insert(&mut self.q, &self.point, q_sa, dq)? {
+            self.consequents.limit_mut().on_large_update(at.rules().len());
+            if let Some(rule) = self.insertion.propose(&mut at, &self.point, dq)? {
+                let id = self.q.push(RuleKind::Learned, &rule.antecedent, rule.q, None)?;
                 return Ok(StepReport { dq, inserted: Some(id) });
             }
-            if self.tuning.is_some() {
-                self.tune_and_merge(q_sa, td, dq)?;
+            if let Some(tuning) = &self.tuning {
+                // Tuning moves rules before the consequent update, which takes the weights of
+                // before.
+                let weights = tuning.leaves_consequents_to_learner().then(|| at.into_weights());
+                self.tune_and_merge(weights, q_sa, td, dq)?;
                 return Ok(StepReport { dq, inserted: None });
             }
         }
-        self.update_consequents(q_sa, dq)?;
+        self.consequents.apply(at, dq).map_err(|(index, value)| self.overflow(index, value))?;
         Ok(StepReport { dq, inserted: None })
     }
 
-    /// Tune the rules near the point, give them the consequent update if tuning leaves it to
-    /// the learner, and merge the moved rules with close ones.
-    fn tune_and_merge(&mut self, q_sa: f64, td: f64, dq: f64) -> Result<(), LearnError> {
+    /// Tune the rules near the point, give them the consequent update with `weights` if
+    /// tuning leaves it to the learner, and merge the moved rules with close ones.
+    fn tune_and_merge(&mut self, weights: Option<Weights>, q_sa: f64, td: f64, dq: f64) -> Result<(), LearnError> {
         let Some(tuning) = &self.tuning else { return Ok(()) };
-        // The first rule tuning moves writes the weights of (s, a) out of the cache first.
         let moved = tuning.step(&mut self.q, &self.point, td).map_err(|e| match e {
             FriError::NotFiniteGradient { index, value } => {
                 self.not_finite(format!("the gradient with respect to rule {} is {value}", self.q.base().id(index)))
             }
             other => other.into(),
         })?;
-        if tuning.leaves_consequents_to_learner() {
-            // The weights of (s, a) from before the move: indices are unchanged until the merge.
-            self.update_consequents(q_sa, dq)?;
+        if let Some(weights) = &weights {
+            // Indices are unchanged until the merge.
+            self.consequents.apply_with(&mut self.q, weights, q_sa, dq).map_err(|(i, v)| self.overflow(i, v))?;
         }
         if let Some(merging) = &self.merging {
             for removed in merging.merge(&mut self.q, &moved, self.episode, self.step)? {
@@ -165,10 +169,8 @@ impl FriqLearner {
         LearnError::NotFinite { episode: self.episode, step: self.step, what }
     }
 
-    /// The consequent step, with a consequent that would overflow named.
-    fn update_consequents(&mut self, q_sa: f64, dq: f64) -> Result<(), LearnError> {
-        self.consequents.apply(&mut self.q, q_sa, dq).map_err(|(index, value)| {
-            self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))
-        })
+    /// A consequent update that would make rule `index`'s consequent `value`, not finite.
+    fn overflow(&self, index: usize, value: f64) -> LearnError {
+        self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))
     }
 }
