@@ -105,7 +105,7 @@ impl Five {
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
-    pub fn conclude(&self, d2: &[f64], q: &[f64]) -> Result<Conclusion, FriError> {
+    pub(crate) fn conclude(&self, d2: &[f64], q: &[f64]) -> Result<Conclusion, FriError> {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
@@ -120,20 +120,20 @@ impl Five {
     /// `swq / sw` from the sums of the raw weights and of weights times consequents, when both
     /// are finite and there is weight at all; `None` sends the caller to the careful path.
     #[inline]
-    pub fn plain_value(sw: f64, swq: f64) -> Option<f64> {
+    pub(crate) fn plain_value(sw: f64, swq: f64) -> Option<f64> {
         (sw.is_finite() && sw > 0.0 && swq.is_finite()).then(|| swq / sw)
     }
 
     /// The sums of `raw` and of `raw * q`, in the lanes of [`lane_sum`].
     #[inline]
-    pub fn weighted_sums(raw: &[f64], q: &[f64]) -> (f64, f64) {
+    pub(crate) fn weighted_sums(raw: &[f64], q: &[f64]) -> (f64, f64) {
         (lane_sum(raw), lane_dot(raw, q))
     }
 
     /// The raw Shepard weights `1 / delta_i^lambda` of squared distances `d2`, into `out`
     /// (for lambda = 3 by [`inverse_cubes`], off the divider). A zero distance gives an
     /// infinite weight, which the conclusion notices.
-    pub fn raw_weights(&self, d2: &[f64], out: &mut [f64]) {
+    pub(crate) fn raw_weights(&self, d2: &[f64], out: &mut [f64]) {
         if self.lambda == 3.0 {
             inverse_cubes(d2, out);
         } else {
@@ -150,7 +150,7 @@ impl Five {
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
     #[inline]
-    pub fn conclude_weighted(&self, d2: &[f64], raw: &[f64], q: &[f64]) -> Result<Conclusion, FriError> {
+    pub(crate) fn conclude_weighted(&self, d2: &[f64], raw: &[f64], q: &[f64]) -> Result<Conclusion, FriError> {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
@@ -180,7 +180,7 @@ impl Five {
 
     /// The mean consequent of the rules at distance zero, if there are any (eq. 7, first case).
     #[inline]
-    pub fn exact_match(d2: &[f64], q: &[f64]) -> Option<Conclusion> {
+    pub(crate) fn exact_match(d2: &[f64], q: &[f64]) -> Option<Conclusion> {
         // A cheap scan first: in sampled mode most queries have no coinciding rule or one.
         if !d2.contains(&0.0) {
             return None;
@@ -196,7 +196,7 @@ impl Five {
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
     #[inline]
-    pub fn normalise_weighted(&self, d2: &[f64], raw: &mut [f64], q: &[f64]) -> Result<Conclusion, FriError> {
+    pub(crate) fn normalise_weighted(&self, d2: &[f64], raw: &mut [f64], q: &[f64]) -> Result<Conclusion, FriError> {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
@@ -219,7 +219,7 @@ impl Five {
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
-    pub fn normalised_weights(&self, d2: &[f64], q: &[f64], out: &mut [f64]) -> Result<Conclusion, FriError> {
+    pub(crate) fn normalised_weights(&self, d2: &[f64], q: &[f64], out: &mut [f64]) -> Result<Conclusion, FriError> {
         if d2.is_empty() {
             return Err(FriError::EmptyRuleBase);
         }
@@ -250,7 +250,12 @@ impl Five {
     }
 
     /// Squared scaled distance between a scaled observation and each rule of scaled columns.
-    pub fn squared_distances(&self, scaled_observation: &[f64], scaled_columns: &[Vec<f64>], out: &mut Vec<f64>) {
+    pub(crate) fn squared_distances(
+        &self,
+        scaled_observation: &[f64],
+        scaled_columns: &[Vec<f64>],
+        out: &mut Vec<f64>,
+    ) {
         let m = scaled_columns.first().map_or(0, Vec::len);
         // Every element is written by the first dimension, so a buffer of the right length is
         // not cleared; the first dimension's squares are the bits of adding them to zero.
@@ -265,11 +270,12 @@ impl Five {
         }
     }
 
-    /// The conclusion at a raw observation over rules given as raw columns.
+    /// The conclusion at a raw observation over rules given as raw columns (eq. 7): the
+    /// public conclusion path; the Q-function reaches the same arithmetic through its cache.
     ///
     /// # Errors
-    /// As [`Five::scale_point`] (the observation or a rule coordinate outside its universe)
-    /// and [`Five::conclude`].
+    /// As [`Five::scale_point`] (the observation or a rule coordinate outside its universe),
+    /// or [`FriError`] for an empty rule base.
     pub fn conclusion(&self, observation: &[f64], columns: &[Vec<f64>], q: &[f64]) -> Result<f64, FriError> {
         let scaled = self.scale_columns(columns)?;
         let mut o = vec![0.0; self.dims.len()];
@@ -322,7 +328,7 @@ impl Five {
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
-    pub fn gradient_scaled(
+    pub(crate) fn gradient_scaled(
         &self,
         scaled_observation: &[f64],
         scaled_columns: &[Vec<f64>],

@@ -18,7 +18,6 @@ mod observer;
 mod qfunction;
 mod run;
 mod run_folder;
-mod state_cache;
 mod step;
 mod trainer;
 

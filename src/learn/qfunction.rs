@@ -1,6 +1,5 @@
-use super::state_cache::{Rules, ScaledActions, StateCache, StateKey};
-use crate::fri::kernels::shift_consequents;
-use crate::fri::{Five, FriError, Gradient};
+use crate::fri::state_cache::{Rules, ScaledActions, StateCache, StateKey};
+use crate::fri::{Five, FriError, Gradient, shift_by_weight};
 use crate::knowledge::RuleEditor;
 use crate::rules::{MergeRecord, Rule, RuleBase, RuleError, RuleId, RuleKind};
 
@@ -248,7 +247,7 @@ impl QFunction {
             Shift::Own { dq } => (true, 0.0, dq),
             Shift::From { start, dq } => (false, start, dq),
         };
-        if shift_consequents(raw, scale, threshold, own, start, dq, q) {
+        if shift_by_weight(raw, scale, threshold, own, start, dq, q) {
             return Ok(());
         }
         // The bad consequents kept their values: find the first again.

@@ -1,4 +1,4 @@
-use crate::fri::kernels::keep_within;
+use crate::fri::within_box;
 use crate::learn::{Evaluation, LearnError, ObservationGrid};
 
 /// The insertion test of a learning step: where a large TD update puts a new rule, if
@@ -78,13 +78,7 @@ pub struct DistanceInsertion {
 impl DistanceInsertion {
     fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
         let base = at.rules();
-        // A box test column by column, which vectorises, rather than rule by rule.
-        self.near.clear();
-        self.near.resize(base.len(), true);
-        for ((column, &x), &c) in base.columns().iter().zip(point).zip(&self.closeness) {
-            keep_within(column, x, c, &mut self.near);
-        }
-        if self.near.iter().fold(false, |any, &n| any | n) {
+        if within_box(base.columns(), point, &self.closeness, &mut self.near) {
             return Ok(None);
         }
         let antecedent: Vec<f64> = point.iter().zip(base.dimensions()).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();

@@ -3,8 +3,8 @@
 //! positions only, so they stay good until a rule appears, goes or moves; quantised states
 //! repeat, and the learner's next update evaluates one of the points of the last query.
 
-use crate::fri::kernels::{lane_dot, lane_sum, squared_offsets_from};
-use crate::fri::{Five, FriError, VagueDimension};
+use super::kernels::{lane_dot, lane_sum, squared_offsets_from};
+use super::{Five, FriError, VagueDimension};
 use rustc_hash::FxHashMap;
 
 /// Memory the cached distances may take: quantised observations repeat and are worth keeping,
@@ -19,17 +19,17 @@ const RECENT_SLOTS: usize = 3;
 /// A state's coordinates, bit for bit: what the cache finds a state by. Compared element by
 /// element (two or three words), not through `memcmp` as slices of integers are.
 #[derive(Debug, Clone, Default)]
-pub(super) struct StateKey(Vec<u64>);
+pub(crate) struct StateKey(Vec<u64>);
 
 impl StateKey {
     /// Make this the key of `state`.
-    pub(super) fn set(&mut self, state: &[f64]) {
+    pub(crate) fn set(&mut self, state: &[f64]) {
         self.0.clear();
         self.0.extend(state.iter().map(|x| x.to_bits()));
     }
 
     /// Whether this is the key of `state`.
-    pub(super) fn is(&self, state: &[f64]) -> bool {
+    pub(crate) fn is(&self, state: &[f64]) -> bool {
         self.0.len() == state.len() && self.0.iter().zip(state).all(|(&k, x)| k == x.to_bits())
     }
 }
@@ -55,7 +55,7 @@ impl std::hash::Hash for StateKey {
 /// Distances and raw weights from one state, the actions one after the other in one buffer
 /// (one long loop keeps more weights in flight than one per action).
 #[derive(Debug, Clone, Default)]
-pub(super) struct CachedState {
+pub(crate) struct CachedState {
     /// The state's coordinates, bit for bit.
     key: StateKey,
     /// The rule-base version the distances were computed for; `None` while unfilled.
@@ -74,7 +74,7 @@ pub(super) struct CachedState {
 
 /// The rules as a filling needs them: the interpolator, the rules' scaled coordinates (one
 /// column per dimension, the action last) and the rule-base version.
-pub(super) struct Rules<'a> {
+pub(crate) struct Rules<'a> {
     pub five: &'a Five,
     pub scaled: &'a [Vec<f64>],
     pub version: u64,
@@ -83,7 +83,7 @@ pub(super) struct Rules<'a> {
 /// The actions of a query and their coordinates in the vague environment, scaled once for
 /// as long as the actions stay the same.
 #[derive(Debug, Clone, Default)]
-pub(super) struct ScaledActions {
+pub(crate) struct ScaledActions {
     actions: Vec<f64>,
     scaled: Vec<f64>,
 }
@@ -93,7 +93,7 @@ impl ScaledActions {
     ///
     /// # Errors
     /// An action outside its universe.
-    pub(super) fn of(&mut self, actions: &[f64], dim: &VagueDimension) -> Result<&[f64], FriError> {
+    pub(crate) fn of(&mut self, actions: &[f64], dim: &VagueDimension) -> Result<&[f64], FriError> {
         if self.actions != actions {
             self.actions.clear();
             self.scaled.clear();
@@ -108,12 +108,12 @@ impl ScaledActions {
 
 impl CachedState {
     /// Whether the entry holds distances for the rule-base `version`.
-    pub(super) fn is_current(&self, version: u64) -> bool {
+    pub(crate) fn is_current(&self, version: u64) -> bool {
         self.version == Some(version)
     }
 
     /// Whether the entry holds distances for the rule-base `version` and these `actions`.
-    pub(super) fn is_fresh(&self, version: u64, actions: &[f64]) -> bool {
+    pub(crate) fn is_fresh(&self, version: u64, actions: &[f64]) -> bool {
         self.is_current(version) && self.actions == actions
     }
 
@@ -122,7 +122,7 @@ impl CachedState {
     ///
     /// # Errors
     /// A coordinate of `state` or an action outside its universe.
-    pub(super) fn fill(
+    pub(crate) fn fill(
         &mut self,
         rules: &Rules,
         state: &[f64],
@@ -170,7 +170,7 @@ impl CachedState {
     ///
     /// # Errors
     /// [`FriError::EmptyRuleBase`] when there are no rules.
-    pub(super) fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
+    pub(crate) fn conclude_all(&self, five: &Five, q: &[f64], values: &mut Vec<f64>) -> Result<(), FriError> {
         values.clear();
         for j in 0..self.actions.len() {
             let value = match self.exact_value(j, q).or_else(|| self.plain(j, q)) {
@@ -184,51 +184,51 @@ impl CachedState {
 
     /// Whether the entry is for the state with coordinates `state` and has action `action`
     /// at index `j`.
-    pub(super) fn is_at(&self, state: &[f64], j: usize, action: f64) -> bool {
+    pub(crate) fn is_at(&self, state: &[f64], j: usize, action: f64) -> bool {
         self.actions.get(j) == Some(&action) && self.key.is(state)
     }
 
     /// The index of `action` among the entry's actions.
-    pub(super) fn action_index(&self, action: f64) -> Option<usize> {
+    pub(crate) fn action_index(&self, action: f64) -> Option<usize> {
         self.actions.iter().position(|&a| a == action)
     }
 
     /// The squared distances of action `j`.
-    pub(super) fn d2(&self, j: usize) -> &[f64] {
+    pub(crate) fn d2(&self, j: usize) -> &[f64] {
         &self.d2[j * self.rules..(j + 1) * self.rules]
     }
 
     /// The raw weights of action `j`.
-    pub(super) fn raw(&self, j: usize) -> &[f64] {
+    pub(crate) fn raw(&self, j: usize) -> &[f64] {
         &self.raw[j * self.rules..(j + 1) * self.rules]
     }
 
     /// The indices of the rules at the point of action `j`.
-    pub(super) fn exact(&self, j: usize) -> &[usize] {
+    pub(crate) fn exact(&self, j: usize) -> &[usize] {
         &self.exact[j]
     }
 
     /// The mean consequent of the rules at the point of action `j`, if there are any.
-    pub(super) fn exact_value(&self, j: usize, q: &[f64]) -> Option<f64> {
+    pub(crate) fn exact_value(&self, j: usize, q: &[f64]) -> Option<f64> {
         let exact = &self.exact[j];
         (!exact.is_empty()).then(|| exact.iter().fold(0.0, |s, &i| s + q[i]) / exact.len() as f64)
     }
 
     /// The weight each rule at the point of action `j` gets, if there are any (eq. 7's first
     /// case: they share it; the others have none).
-    pub(super) fn share(&self, j: usize) -> Option<f64> {
+    pub(crate) fn share(&self, j: usize) -> Option<f64> {
         let exact = &self.exact[j];
         (!exact.is_empty()).then(|| 1.0 / exact.len() as f64)
     }
 
     /// What turns action `j`'s raw weights into normalised ones: the inverse of their sum, as
     /// [`Five::normalise_weighted`] makes them.
-    pub(super) fn inverse_sum(&self, j: usize) -> f64 {
+    pub(crate) fn inverse_sum(&self, j: usize) -> f64 {
         1.0 / self.sum[j]
     }
 
     /// The conclusion of action `j` with the plain weights, when their sums are finite.
-    pub(super) fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
+    pub(crate) fn plain(&self, j: usize, q: &[f64]) -> Option<f64> {
         Five::plain_value(self.sum[j], lane_dot(self.raw(j), q))
     }
 
@@ -241,7 +241,7 @@ impl CachedState {
 /// is kept (quantised observations), by comparing with the few recent ones otherwise. A slot
 /// is refilled in place, so its buffers are allocated once.
 #[derive(Debug, Clone)]
-pub(super) struct StateCache {
+pub(crate) struct StateCache {
     slots: Vec<CachedState>,
     index: FxHashMap<StateKey, usize>,
     keep_all: bool,
@@ -272,14 +272,14 @@ impl Default for StateCache {
 
 impl StateCache {
     /// Keep every state (within the memory budget), or only the recent ones.
-    pub(super) fn keep_all(&mut self, on: bool) {
+    pub(crate) fn keep_all(&mut self, on: bool) {
         if on != self.keep_all {
             *self = Self { keep_all: on, budget: self.budget, ..Self::default() };
         }
     }
 
     /// The slot of the state with coordinates `key`, if it is cached.
-    pub(super) fn find(&self, key: &StateKey) -> Option<usize> {
+    pub(crate) fn find(&self, key: &StateKey) -> Option<usize> {
         let is = |s: &CachedState| s.key == *key;
         if !self.keep_all {
             return self.slots.iter().position(is);
@@ -290,12 +290,12 @@ impl StateCache {
     }
 
     /// The entry in `slot`.
-    pub(super) fn get(&self, slot: usize) -> &CachedState {
+    pub(crate) fn get(&self, slot: usize) -> &CachedState {
         &self.slots[slot]
     }
 
     /// Mark `slot` as the last query's.
-    pub(super) fn set_last(&mut self, slot: usize) {
+    pub(crate) fn set_last(&mut self, slot: usize) {
         if self.last != Some(slot) {
             self.previous = self.last;
             self.last = Some(slot);
@@ -303,12 +303,12 @@ impl StateCache {
     }
 
     /// Say which slot's weights, of which action index, the last evaluation took, if any.
-    pub(super) fn hold(&mut self, slot_and_action: Option<(usize, usize)>) {
+    pub(crate) fn hold(&mut self, slot_and_action: Option<(usize, usize)>) {
         self.held = slot_and_action;
     }
 
     /// The slot and the action index whose weights the last evaluation took.
-    pub(super) fn held(&self) -> Option<(usize, usize)> {
+    pub(crate) fn held(&self) -> Option<(usize, usize)> {
         self.held
     }
 
@@ -319,7 +319,7 @@ impl StateCache {
 
     /// The slot for the state `key`, to be filled: its own if it is cached, else a new or
     /// recycled one (never the last query's or the held one), marked unfilled.
-    pub(super) fn slot_for(&mut self, key: &StateKey) -> (usize, &mut CachedState) {
+    pub(crate) fn slot_for(&mut self, key: &StateKey) -> (usize, &mut CachedState) {
         if let Some(slot) = self.find(key) {
             return (slot, &mut self.slots[slot]);
         }
