@@ -103,3 +103,61 @@ impl MergingParams {
         Ok(())
     }
 }
+
+/// How expert rules become Q rules (HFRIQ, paper eq. 2).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InjectionParams {
+    /// Beside each expert rule (s, A), a learned rule (s, a') with this consequent for every
+    /// other action a' (a corner rule there is replaced; another rule there is kept), so the
+    /// expert's preference survives interpolation along the action axis: without them
+    /// Q(s, a') is about the expert's own value. `None`: the expert rule alone.
+    #[serde(default)]
+    pub alternatives_q: Option<f64>,
+}
+
+impl InjectionParams {
+    /// Check the ranges.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the field.
+    pub fn check(&self) -> Result<(), ParamError> {
+        match self.alternatives_q {
+            Some(q) if !q.is_finite() => Err(param_error("alternatives_q", format!("{q} must be finite"))),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Removal of redundant learned rules at the end of each episode (the grid protocol's form of
+/// the paper's rule-base reduction during learning, 3.2): a learned rule goes when, without
+/// it, the greedy action at every observation-grid state is the same and no Q value there
+/// moves by more than `q_tolerance`. On the grid the greedy actions decide the trajectory, so
+/// the policy is kept; grid neighbours are farther apart than the merging distance, so
+/// pairwise merging never meets them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PruningParams {
+    /// The largest change of a Q value at a grid state that a removal may cause.
+    pub q_tolerance: f64,
+}
+
+impl Default for PruningParams {
+    fn default() -> Self {
+        Self { q_tolerance: 50.0 }
+    }
+}
+
+impl PruningParams {
+    /// Check the ranges.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the field.
+    pub fn check(&self) -> Result<(), ParamError> {
+        if self.q_tolerance.is_finite() && self.q_tolerance >= 0.0 {
+            Ok(())
+        } else {
+            Err(param_error("q_tolerance", format!("{} must be a non-negative number", self.q_tolerance)))
+        }
+    }
+}

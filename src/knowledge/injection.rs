@@ -1,3 +1,4 @@
+use super::InjectionParams;
 use crate::rules::{ExpertBase, RuleBase, RuleError, RuleId, RuleKind};
 
 /// Inject expert rules (eq. 2) into `base` as Q rules (SPEC §5): antecedent = state and action,
@@ -30,6 +31,54 @@ pub fn inject(base: &mut RuleBase, experts: &ExpertBase, q_init: f64) -> Result<
             base.remove(i);
         }
         ids.push(base.push(RuleKind::Expert, &point, q_init, Some(point.clone()))?);
+    }
+    Ok(ids)
+}
+
+/// [`inject`], then with `params.alternatives_q` a learned rule for each other action of
+/// `actions` at each expert state, with that consequent (a corner rule there is replaced, any
+/// other rule there is kept): the expert's preference of its action at its state. Returns the
+/// ids of the expert rules.
+///
+/// # Errors
+/// As [`inject`].
+///
+/// # Examples
+/// ```
+/// use hfriq::knowledge::{inject_with, InjectionParams};
+/// use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
+/// let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
+/// let mut base = RuleBase::with_corners(dims).unwrap();
+/// let experts = ExpertBase { rules: vec![ExpertRule { state: vec![0.0], action: 1.0, line: 1 }], allow_conflicts: false };
+/// let params = InjectionParams { alternatives_q: Some(-500.0) };
+/// inject_with(&mut base, &experts, 1000.0, &params, &[-1.0, 0.0, 1.0]).unwrap();
+/// assert_eq!(base.len(), 4 + 1 + 2, "the expert and its two alternatives");
+/// let at = |a: f64| base.find_exact(&[0.0, a]).map(|i| (base.kind(i), base.q(i)));
+/// assert_eq!(at(1.0), Some((RuleKind::Expert, 1000.0)));
+/// assert_eq!(at(-1.0), Some((RuleKind::Learned, -500.0)));
+/// ```
+pub fn inject_with(
+    base: &mut RuleBase,
+    experts: &ExpertBase,
+    q_init: f64,
+    params: &InjectionParams,
+    actions: &[f64],
+) -> Result<Vec<RuleId>, RuleError> {
+    let ids = inject(base, experts, q_init)?;
+    let Some(q_other) = params.alternatives_q else { return Ok(ids) };
+    for rule in &experts.rules {
+        for &a in actions {
+            let mut point = rule.state.clone();
+            point.push(a);
+            match base.find_exact(&point) {
+                Some(i) if base.kind(i) == RuleKind::Corner => {
+                    base.remove(i);
+                }
+                Some(_) => continue,
+                None => {}
+            }
+            base.push(RuleKind::Learned, &point, q_other, None)?;
+        }
     }
     Ok(ids)
 }

@@ -93,6 +93,19 @@ impl ObservationGrid {
         self.dimensions.is_empty()
     }
 
+    /// Every grid state: the cartesian product of the dimensions' points, the last dimension
+    /// fastest.
+    pub fn states(&self) -> Vec<Vec<f64>> {
+        let mut states: Vec<Vec<f64>> = vec![Vec::new()];
+        for g in &self.dimensions {
+            states = states
+                .iter()
+                .flat_map(|s| g.points().iter().map(move |&x| s.iter().copied().chain([x]).collect()))
+                .collect();
+        }
+        states
+    }
+
     /// Snap each coordinate of `state` to its grid point (extra coordinates, such as an action
     /// after the states, stay as they are).
     #[inline]

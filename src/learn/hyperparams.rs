@@ -6,7 +6,7 @@
 
 use super::{InsertionTest, LearnError, ObservationGrid};
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
-use crate::knowledge::{MergingParams, ParamError, TuningParams};
+use crate::knowledge::{InjectionParams, MergingParams, ParamError, PruningParams, TuningParams};
 use crate::rules::{Dimension, RuleBase};
 use serde::{Deserialize, Serialize};
 
@@ -208,6 +208,13 @@ pub struct FriqParams {
     /// Merging of close rules after they move or appear (paper 3.2); `None`: off.
     #[serde(default)]
     pub merging: Option<MergingParams>,
+    /// Removal of redundant learned rules at the end of each episode, on the observation
+    /// grid (the grid protocol's rule-base reduction); `None`: off.
+    #[serde(default)]
+    pub pruning: Option<PruningParams>,
+    /// How expert rules are injected (only used when there are expert rules).
+    #[serde(default)]
+    pub injection: InjectionParams,
     /// The stop test.
     pub convergence: Convergence,
 }
@@ -381,11 +388,16 @@ impl RuleBaseParams {
 impl FriqParams {
     /// Turn on the knowledge-base optimisation with the paper's values: gradient tuning
     /// (eta 0.01) and merging (dR_S = dR_U = 15, dR_q = 100); grid insertion becomes the
-    /// paper's distance test (dR = 40).
+    /// paper's distance test (dR = 40). With an observation grid, redundant learned rules are
+    /// also removed at the end of each episode ([`PruningParams`]), since grid neighbours never
+    /// come close enough to merge.
     pub fn optimize(&mut self) {
         let n = self.rules.dimensions.len();
         self.tuning = Some(TuningParams::default());
         self.merging = Some(MergingParams::paper(n));
+        if self.episode.observation_grid.is_some() {
+            self.pruning = Some(PruningParams::default());
+        }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
         // close to this point" (dR_S = dR_U = 40); on the grid the two agree.
         if self.insertion.test == Insertion::Grid {
@@ -421,6 +433,13 @@ impl FriqParams {
         if let Some(m) = &self.merging {
             m.check(dimensions.len()).map_err(in_group("merging"))?;
         }
+        if let Some(p) = &self.pruning {
+            p.check().map_err(in_group("pruning"))?;
+            if observation_grid.is_none() {
+                return Err(LearnError::param("pruning", "needs an episode.observation_grid to judge rules on"));
+            }
+        }
+        self.injection.check().map_err(in_group("injection"))?;
         self.convergence.check()?;
         Ok(FriqConfig { params: self, five, observation_grid, insertion, corner_base })
     }

@@ -1,6 +1,6 @@
 use super::{FriqConfig, FriqLearner, FriqParams, LearnError, Trainer};
 use crate::env::EnvSpec;
-use crate::knowledge::inject;
+use crate::knowledge::inject_with;
 use crate::rules::{ExpertBase, RuleBase};
 
 /// One place where a run is assembled: parameters checked against the environment, the
@@ -84,7 +84,8 @@ impl RunBuilder {
         let config = self.config()?;
         let mut initial = self.initial.clone().unwrap_or_else(|| config.corner_rule_base());
         if let Some((experts, q_init)) = &self.experts {
-            inject(&mut initial, experts, q_init.unwrap_or(self.expert_q))?;
+            let q = q_init.unwrap_or(self.expert_q);
+            inject_with(&mut initial, experts, q, &config.params().injection, &self.actions)?;
         }
         FriqLearner::new(config, initial)
     }

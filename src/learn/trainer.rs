@@ -202,6 +202,7 @@ impl Trainer {
         let protocol = self.protocol.clone();
         self.learner.begin_episode(episode);
         let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
+        self.learner.end_episode(&env.spec().actions)?;
         self.total_steps += outcome.steps;
         let now = snapshot(&self.learner);
         let max_q_change = max_change(&self.snapshot, &now);

@@ -4,6 +4,7 @@
 //! state is worth 0), optimistic corner rules, and a stop test at the return that counts as
 //! solving the task. The README lists the episodes and rules each reaches.
 
+use crate::knowledge::InjectionParams;
 use crate::learn::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
     InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
@@ -95,6 +96,8 @@ fn build(shape: Shape) -> FriqParams {
         insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion },
         tuning: None,
         merging: None,
+        pruning: None,
+        injection: InjectionParams::default(),
         convergence: Convergence::MeanReward { window: shape.window, min_reward: shape.min_reward },
     }
 }

@@ -13,6 +13,7 @@
 mod gym;
 
 use crate::env::EnvSpec;
+use crate::knowledge::InjectionParams;
 use crate::learn::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
     InterpolationParams, LearnError, RuleBaseParams, UniverseParams, UpdateParams,
@@ -91,6 +92,12 @@ fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> 
         .collect()
 }
 
+/// Each expert rule comes with rules for the other actions at its state at -500: the
+/// expert's preference kept (30 seeds of Table 1: II.a 27 -> 2 episodes; see the README).
+fn mountain_car_injection() -> InjectionParams {
+    InjectionParams { alternatives_q: Some(-500.0) }
+}
+
 fn convergence() -> Convergence {
     Convergence::Reference { min_reward: -5000.0, max_q_change: 500.0 }
 }
@@ -125,6 +132,8 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -4.0, test: Insertion::Grid },
         tuning: None,
         merging: None,
+        pruning: None,
+        injection: mountain_car_injection(),
         convergence: convergence(),
     }
 }
@@ -166,6 +175,8 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
         },
         tuning: None,
         merging: None,
+        pruning: None,
+        injection: mountain_car_injection(),
         convergence: convergence(),
     }
 }

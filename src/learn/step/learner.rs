@@ -1,6 +1,6 @@
 use super::{ConsequentStep, InsertionTest};
 use crate::fri::FriError;
-use crate::knowledge::{DistanceMerging, GradientTuning};
+use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant};
 use crate::learn::{FriqConfig, LearnError, QFunction, Weights};
 use crate::rules::{RuleBase, RuleId, RuleKind};
 
@@ -29,6 +29,8 @@ pub struct FriqLearner {
     consequents: ConsequentStep,
     tuning: Option<GradientTuning>,
     merging: Option<DistanceMerging>,
+    /// Redundant-rule removal at the end of an episode, with the grid states it judges on.
+    pruning: Option<(PruningParams, Vec<Vec<f64>>)>,
     /// (s, a) of the current update (scratch).
     point: Vec<f64>,
     /// Episode and step of the current update, for the merge log.
@@ -51,6 +53,11 @@ impl FriqLearner {
             consequents,
             tuning: config.params.tuning.clone().map(GradientTuning::new),
             merging: config.params.merging.clone().map(DistanceMerging::new),
+            pruning: config
+                .params
+                .pruning
+                .clone()
+                .and_then(|p| config.observation_grid().map(|grid| (p, grid.states()))),
             config,
             q,
             point: vec![0.0; n],
@@ -93,6 +100,22 @@ impl FriqLearner {
     pub fn begin_episode(&mut self, episode: usize) {
         self.episode = episode;
         self.step = 0;
+    }
+
+    /// End the current episode: remove the redundant learned rules, if pruning is on,
+    /// keeping the quirk's update limit pointing at the same rules.
+    ///
+    /// # Errors
+    /// [`LearnError::Five`] when a grid state lies outside the universes (cannot happen for a
+    /// checked configuration).
+    pub fn end_episode(&mut self, actions: &[f64]) -> Result<(), LearnError> {
+        if let Some((params, states)) = &self.pruning {
+            let five = self.config.five();
+            for removed in prune_redundant(&mut self.q, five, states, actions, params)? {
+                self.consequents.limit_mut().on_removed(removed);
+            }
+        }
+        Ok(())
     }
 
     /// The greedy action in `state` and its Q value.
