@@ -4,7 +4,8 @@ use clap::{Args, Subcommand};
 use hfriq::env;
 use hfriq::experiment::{
     CaseRow, ExperimentError, Manifest, RunSpec, Shard, SweepSpec, TABLE1_SEED_DERIVATION, Table1Settings,
-    collect_results, execute, plan_sweep, plan_table1, read_jsonl, read_runs, utc_timestamp, write_outputs,
+    collect_results, execute, plan_sweep, plan_table1, read_jsonl, read_runs, set_parameters, utc_timestamp,
+    write_outputs,
 };
 use hfriq::presets::preset;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -81,6 +82,27 @@ struct Table1Plan {
     /// Parameter preset.
     #[arg(long, default_value = "friq-reference")]
     preset: String,
+    /// Set a parameter of every case (a dotted path as `hfriq params` prints it, and a JSON
+    /// value), e.g. `--set injection.alternatives_q=-1000`; repeatable.
+    #[arg(long = "set", value_name = "KEY=JSON")]
+    set: Vec<String>,
+    /// Set a parameter of the optimised cases III.x only, e.g.
+    /// `--set-optimised pruning.q_tolerance=20`; repeatable.
+    #[arg(long = "set-optimised", value_name = "KEY=JSON")]
+    set_optimised: Vec<String>,
+}
+
+/// `KEY=JSON` settings.
+fn settings(items: &[String]) -> Result<Vec<(String, serde_json::Value)>, CliError> {
+    items
+        .iter()
+        .map(|item| {
+            let (key, value) =
+                item.split_once('=').ok_or_else(|| CliError::Input(format!("--set '{item}': expected KEY=JSON")))?;
+            let value = serde_json::from_str(value).map_err(|e| CliError::Input(format!("--set '{item}': {e}")))?;
+            Ok((key.trim().to_string(), value))
+        })
+        .collect()
 }
 
 #[derive(Debug, Clone, Args)]
@@ -160,8 +182,20 @@ fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
     let environment = env::by_name("mountain-car")?;
     let params = preset(&plan.preset, environment.spec())?;
     let correct = load_experts(&plan.correct, &params, environment.as_ref())?;
-    plan_table1("mountain-car", &plan.preset, &correct, plan.seeds, plan.base_seed)
-        .map_err(|e| CliError::Input(e.to_string()))
+    let mut specs = plan_table1("mountain-car", &plan.preset, &correct, plan.seeds, plan.base_seed)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let (all, optimised) = (settings(&plan.set)?, settings(&plan.set_optimised)?);
+    for spec in &mut specs {
+        let mut changes = all.clone();
+        if spec.case.starts_with("III") {
+            changes.extend(optimised.iter().cloned());
+        }
+        if !changes.is_empty() {
+            spec.params =
+                set_parameters(&spec.params, &changes).map_err(|e| CliError::Input(format!("{}: {e}", spec.case)))?;
+        }
+    }
+    Ok(specs)
 }
 
 fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {

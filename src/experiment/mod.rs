@@ -25,5 +25,5 @@ pub use outputs::{
 };
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec};
 pub use stats::Summary;
-pub use sweep::{SweepSpec, plan_sweep};
+pub use sweep::{SweepSpec, plan_sweep, set_parameters};
 pub use table1::{PAPER_TABLE1, TABLE1_CASES, plan_table1, run_seed};

@@ -65,6 +65,31 @@ fn default_seeds() -> usize {
     5
 }
 
+/// The value at the dotted path `key` of parameters as JSON.
+fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Result<&'a mut serde_json::Value, ExperimentError> {
+    key.split('.')
+        .try_fold(params, |v, part| v.get_mut(part))
+        .ok_or_else(|| ExperimentError::Invalid(format!("'{key}' is not a parameter here (see `hfriq params`)")))
+}
+
+/// `params` with the parameter at each dotted path `key` (as `hfriq params` prints them) set
+/// to its JSON value.
+///
+/// # Errors
+/// [`ExperimentError::Invalid`] naming a key that is not a parameter of `params` (a field of a
+/// group that is off, such as `pruning.q_tolerance` without pruning, is not), or a value the
+/// parameter does not take.
+pub fn set_parameters(
+    params: &FriqParams,
+    settings: &[(String, serde_json::Value)],
+) -> Result<FriqParams, ExperimentError> {
+    let mut json = serde_json::to_value(params).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    for (key, value) in settings {
+        *slot_of(&mut json, key)? = value.clone();
+    }
+    serde_json::from_value(json).map_err(|e| ExperimentError::Invalid(format!("parameters: {e}")))
+}
+
 /// Plan a sweep: the cartesian product of the grid (keys in sorted order), each point a case
 /// labelled `key=value,…`, each run seeded by `derive_seed(base_seed, "sweep/<case>/<index>")`.
 ///
@@ -102,10 +127,7 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
                     json.as_f64().ok_or_else(|| ExperimentError::Invalid(format!("q_init: {json} is not a number")))?;
                 continue;
             }
-            let slot = key.split('.').try_fold(&mut params, |v, part| v.get_mut(part)).ok_or_else(|| {
-                ExperimentError::Invalid(format!("sweep grid: '{key}' is not a parameter (see `hfriq params`)"))
-            })?;
-            *slot = json;
+            *slot_of(&mut params, key)? = json;
         }
         let params: FriqParams = serde_json::from_value(params)
             .map_err(|e| ExperimentError::Invalid(format!("sweep point {}: {e}", label.join(","))))?;

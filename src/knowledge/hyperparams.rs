@@ -10,7 +10,9 @@ pub struct TuningParams {
     pub weight_threshold: f64,
     /// Largest move of an antecedent coordinate in one step, as a fraction of its dimension's
     /// length. Q values are in the hundreds, so a raw gradient step can cross a whole universe;
-    /// this bounds it (hfriq's choice: 1/40, the paper's insertion distance).
+    /// this bounds it (hfriq's choice: 1/250; with 1/40 tuned rules leave holes that insertion
+    /// fills, and `paper-normalised --optimize` grows past 3 000 rules; README, *Knowledge-base
+    /// optimisation*).
     pub max_step: f64,
     /// How the tuned rules' consequents change: by the gradient step (eq. 16 as written) or by
     /// the learner's consequent update (eq. 4 or the reference's), which learns at the TD rate
@@ -30,7 +32,7 @@ pub enum TunedConsequents {
 
 impl Default for TuningParams {
     fn default() -> Self {
-        Self { eta: 0.01, weight_threshold: 0.05, max_step: 1.0 / 40.0, consequents: TunedConsequents::Update }
+        Self { eta: 0.01, weight_threshold: 0.05, max_step: 1.0 / 250.0, consequents: TunedConsequents::Update }
     }
 }
 
@@ -140,11 +142,14 @@ impl InjectionParams {
 pub struct PruningParams {
     /// The largest change of a Q value at a grid state that a removal may cause.
     pub q_tolerance: f64,
+    /// The largest change at the grid states the episode visited (any action): below the TD
+    /// update that inserts a rule, so that the next episode does not put back what was taken.
+    pub path_tolerance: f64,
 }
 
 impl Default for PruningParams {
     fn default() -> Self {
-        Self { q_tolerance: 50.0 }
+        Self { q_tolerance: 50.0, path_tolerance: 20.0 }
     }
 }
 
@@ -154,10 +159,11 @@ impl PruningParams {
     /// # Errors
     /// [`ParamError`] naming the field.
     pub fn check(&self) -> Result<(), ParamError> {
-        if self.q_tolerance.is_finite() && self.q_tolerance >= 0.0 {
-            Ok(())
-        } else {
-            Err(param_error("q_tolerance", format!("{} must be a non-negative number", self.q_tolerance)))
+        for (field, t) in [("q_tolerance", self.q_tolerance), ("path_tolerance", self.path_tolerance)] {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(param_error(field, format!("{t} must be a non-negative number")));
+            }
         }
+        Ok(())
     }
 }

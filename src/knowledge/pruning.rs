@@ -46,21 +46,21 @@ impl Table<'_> {
     }
 
     /// Whether, without `skip`, every greedy action is `greedy` and every value within
-    /// `tolerance` of `values`; stops at the first state that differs.
+    /// `tolerance[s]` of `values` (state `s`); stops at the first state that differs.
     fn keeps(
         &mut self,
         active: &[usize],
         skip: usize,
         values: &[f64],
         greedy: &[usize],
-        tolerance: f64,
+        tolerance: &[f64],
     ) -> Result<bool, FriError> {
         let mut state_values = vec![0.0; self.actions];
         for (s, &g) in greedy.iter().enumerate() {
             for (j, v) in state_values.iter_mut().enumerate() {
                 let p = s * self.actions + j;
                 *v = self.value(p, active, Some(skip))?;
-                if (*v - values[p]).abs() > tolerance {
+                if (*v - values[p]).abs() > tolerance[s] {
                     return Ok(false);
                 }
             }
@@ -86,8 +86,9 @@ fn argmax(values: &[f64]) -> usize {
 /// Remove the redundant learned rules of `editor` (see [`PruningParams`]), newest first, each
 /// judged on the base as the removals before it left it: without the rule, the greedy action
 /// at every one of `states` is the same and no Q value at `states` × `actions` moves by more
-/// than `params.q_tolerance` from what it was before any removal. Returns the indices
-/// removed, each as it was at its removal.
+/// than `params.q_tolerance` from what it was before any removal (`params.path_tolerance` at
+/// the states whose `visited` flag is set). Returns the indices removed, each as it was at
+/// its removal.
 ///
 /// # Errors
 /// [`FriError`] when a state lies outside the interpolator's universes.
@@ -108,13 +109,15 @@ fn argmax(values: &[f64]) -> usize {
 /// let mut q = QFunction::new(base, five.clone()).unwrap();
 /// let states = vec![vec![0.0], vec![0.5], vec![1.0]];
 /// // Without the first, Q(0.5, 0) is about 9.4 instead of 0; the second holds a value of its own.
-/// let removed = prune_redundant(&mut q, &five, &states, &[0.0, 1.0], &PruningParams { q_tolerance: 20.0 }).unwrap();
+/// let params = PruningParams { q_tolerance: 20.0, path_tolerance: 1.0 };
+/// let removed = prune_redundant(&mut q, &five, &states, &[false; 3], &[0.0, 1.0], &params).unwrap();
 /// assert_eq!(removed, vec![4], "the rule at (0.5, 0) goes; the one at (0.5, 1) stays");
 /// ```
 pub fn prune_redundant<E: RuleEditor + ?Sized>(
     editor: &mut E,
     five: &Five,
     states: &[Vec<f64>],
+    visited: &[bool],
     actions: &[f64],
     params: &PruningParams,
 ) -> Result<Vec<usize>, FriError> {
@@ -128,9 +131,12 @@ pub fn prune_redundant<E: RuleEditor + ?Sized>(
     let mut active: Vec<usize> = (0..base.len()).collect();
     let values = (0..d2.len()).map(|p| table.value(p, &active, None)).collect::<Result<Vec<_>, _>>()?;
     let greedy: Vec<usize> = values.chunks(actions.len()).map(argmax).collect();
+    let tolerance: Vec<f64> = (0..states.len())
+        .map(|s| if visited.get(s).copied().unwrap_or(false) { params.path_tolerance } else { params.q_tolerance })
+        .collect();
     let mut gone = Vec::new();
     for i in (0..base.len()).rev() {
-        if base.kind(i) == RuleKind::Learned && table.keeps(&active, i, &values, &greedy, params.q_tolerance)? {
+        if base.kind(i) == RuleKind::Learned && table.keeps(&active, i, &values, &greedy, &tolerance)? {
             active.retain(|&j| j != i);
             gone.push(i);
         }

@@ -106,6 +106,11 @@ impl ObservationGrid {
         states
     }
 
+    /// The position in [`ObservationGrid::states`] of the grid state nearest to `state`.
+    pub fn state_index(&self, state: &[f64]) -> usize {
+        self.dimensions.iter().zip(state).fold(0, |index, (g, &x)| index * g.points().len() + g.index(x))
+    }
+
     /// Snap each coordinate of `state` to its grid point (extra coordinates, such as an action
     /// after the states, stay as they are).
     #[inline]

@@ -31,6 +31,8 @@ pub struct FriqLearner {
     merging: Option<DistanceMerging>,
     /// Redundant-rule removal at the end of an episode, with the grid states it judges on.
     pruning: Option<(PruningParams, Vec<Vec<f64>>)>,
+    /// Which grid states the episode visited (for pruning).
+    visited: Vec<bool>,
     /// (s, a) of the current update (scratch).
     point: Vec<f64>,
     /// Episode and step of the current update, for the merge log.
@@ -58,6 +60,7 @@ impl FriqLearner {
                 .pruning
                 .clone()
                 .and_then(|p| config.observation_grid().map(|grid| (p, grid.states()))),
+            visited: vec![false; config.observation_grid().map_or(0, |g| g.states().len())],
             config,
             q,
             point: vec![0.0; n],
@@ -111,10 +114,11 @@ impl FriqLearner {
     pub fn end_episode(&mut self, actions: &[f64]) -> Result<(), LearnError> {
         if let Some((params, states)) = &self.pruning {
             let five = self.config.five();
-            for removed in prune_redundant(&mut self.q, five, states, actions, params)? {
+            for removed in prune_redundant(&mut self.q, five, states, &self.visited, actions, params)? {
                 self.consequents.limit_mut().on_removed(removed);
             }
         }
+        self.visited.fill(false);
         Ok(())
     }
 
@@ -135,6 +139,11 @@ impl FriqLearner {
     /// rule cannot be built.
     pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
         self.step += 1;
+        if self.pruning.is_some()
+            && let Some(grid) = self.config.observation_grid()
+        {
+            self.visited[grid.state_index(state)] = true;
+        }
         let n = self.point.len();
         self.point[..n - 1].copy_from_slice(state);
         self.point[n - 1] = action;
