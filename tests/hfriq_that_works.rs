@@ -88,5 +88,5 @@ fn the_continuous_protocol_converges_optimised_with_fewer_rules() {
     let (plain, _) = run("paper-normalised", None, false);
     let (optimised, _) = run("paper-normalised", None, true);
     assert_eq!((plain.episodes, plain.rules), (69, 409));
-    assert_eq!((optimised.episodes, optimised.rules), (41, 171));
+    assert_eq!((optimised.episodes, optimised.rules), (29, 165));
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-const RUN: [&str; 7] = ["train", "-q", "--preset", "paper-normalised", "--optimize", "--max-episodes", "40"];
+const RUN: [&str; 7] = ["train", "-q", "--preset", "paper-normalised", "--optimize", "--max-episodes", "25"];
 
 fn start(out: &Path) -> Child {
     Command::new(env!("CARGO_BIN_EXE_hfriq"))
@@ -63,7 +63,7 @@ fn a_killed_run_resumes_to_the_same_end() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let log = std::fs::read_to_string(whole.join("episodes.jsonl")).unwrap();
-    assert_eq!(log.lines().count(), 41);
+    assert_eq!(log.lines().count(), 26);
     resume_and_compare(&part, &whole);
 }
 

@@ -82,6 +82,9 @@ struct Table1Plan {
     /// Parameter preset.
     #[arg(long, default_value = "friq-reference")]
     preset: String,
+    /// The expert rules' initial consequent (default: the environment's expert q, 1000).
+    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    q_init: Option<f64>,
     /// Set a parameter of every case (a dotted path as `hfriq params` prints it, and a JSON
     /// value), e.g. `--set injection.alternatives_q=-1000`; repeatable.
     #[arg(long = "set", value_name = "KEY=JSON")]
@@ -185,6 +188,12 @@ fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
     let mut specs = plan_table1("mountain-car", &plan.preset, &correct, plan.seeds, plan.base_seed)
         .map_err(|e| CliError::Input(e.to_string()))?;
     let (all, optimised) = (settings(&plan.set)?, settings(&plan.set_optimised)?);
+    if let Some(q) = plan.q_init {
+        if !q.is_finite() {
+            return Err(CliError::Input(format!("--q-init {q} must be a finite number")));
+        }
+        specs.iter_mut().for_each(|s| s.q_init = q);
+    }
     for spec in &mut specs {
         let mut changes = all.clone();
         if spec.case.starts_with("III") {

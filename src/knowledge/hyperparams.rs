@@ -10,7 +10,7 @@ pub struct TuningParams {
     pub weight_threshold: f64,
     /// Largest move of an antecedent coordinate in one step, as a fraction of its dimension's
     /// length. Q values are in the hundreds, so a raw gradient step can cross a whole universe;
-    /// this bounds it (hfriq's choice: 1/250; with 1/40 tuned rules leave holes that insertion
+    /// this bounds it (hfriq's choice: 1/100; with 1/40 tuned rules leave holes that insertion
     /// fills, and `paper-normalised --optimize` grows past 3 000 rules; README, *Knowledge-base
     /// optimisation*).
     pub max_step: f64,
@@ -32,7 +32,7 @@ pub enum TunedConsequents {
 
 impl Default for TuningParams {
     fn default() -> Self {
-        Self { eta: 0.01, weight_threshold: 0.05, max_step: 1.0 / 250.0, consequents: TunedConsequents::Update }
+        Self { eta: 0.01, weight_threshold: 0.05, max_step: 1.0 / 100.0, consequents: TunedConsequents::Update }
     }
 }
 
