@@ -109,17 +109,17 @@ fn the_same_seed_gives_the_same_run_and_another_seed_another() {
 #[test]
 fn a_resumed_gym_run_ends_as_the_whole_run() {
     let spec = env::by_name("gym-cart-pole").unwrap().spec().clone();
-    let config = || preset("friq", &spec).unwrap().check_for(&spec).unwrap();
+    let run = RunBuilder::new(preset("friq", &spec).unwrap(), &spec).seed(3);
     let whole = {
         let mut environment = env::by_name("gym-cart-pole").unwrap();
-        let mut trainer = Trainer::new(FriqLearner::new(config(), config().corner_rule_base()).unwrap(), 3);
+        let mut trainer = run.build().unwrap();
         trainer.run(environment.as_mut(), &mut []).unwrap()
     };
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("checkpoint.json");
     {
         let mut environment = env::by_name("gym-cart-pole").unwrap();
-        let mut first = Trainer::new(FriqLearner::new(config(), config().corner_rule_base()).unwrap(), 3);
+        let mut first = run.build().unwrap();
         let mut episodes = Vec::new();
         for _ in 0..150 {
             episodes.push(first.run_episode(environment.as_mut()).unwrap());
