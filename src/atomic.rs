@@ -1,15 +1,26 @@
 //! Atomic file writes: a temporary file in the same folder, flushed and renamed into place,
-//! so a crash leaves the old file or the new one, never a torn one.
+//! so a crash leaves the old file or the new one, never a torn one. A path that is not a
+//! regular file (a FIFO, `/dev/null`, a terminal) is written through instead: renaming over
+//! it would replace the node and its reader would get nothing.
 
 use std::io::Write;
 use std::path::Path;
 
-/// Write `bytes` to `path` atomically.
+/// Write `bytes` to `path` atomically (a path that exists and is not a regular file, such as
+/// a FIFO or a device, is written through and kept).
 ///
 /// # Errors
-/// Any I/O error of creating, writing, syncing or renaming the temporary file; the temporary
-/// file is removed on failure.
+/// Any I/O error of creating, writing, syncing or renaming the temporary file (or of writing
+/// through: `/dev/full` is full); the temporary file is removed on failure.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+        && !meta.is_dir()
+    {
+        let mut file = std::fs::OpenOptions::new().write(true).open(path)?;
+        file.write_all(bytes)?;
+        return file.flush();
+    }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -28,6 +39,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// Remove what writes of `name` into `dir` by processes that no longer run left behind (a
+/// `kill -9` between creating the temporary file and renaming it).
+pub fn remove_stale_temporaries(dir: &Path, name: &str) {
+    let prefix = format!(".{name}.tmp-");
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
+        // A temporary file of a live process is its write in progress.
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,6 +66,27 @@ mod tests {
         write_atomic(&path, b"new").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"new");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left");
+    }
+
+    #[test]
+    fn a_device_is_written_through_and_kept() {
+        write_atomic(Path::new("/dev/null"), b"x").unwrap();
+        assert!(!std::fs::metadata("/dev/null").unwrap().is_file(), "/dev/null is still a device");
+        let full = write_atomic(Path::new("/dev/full"), b"x").unwrap_err();
+        assert_eq!(full.raw_os_error(), Some(28), "ENOSPC: {full}");
+    }
+
+    #[test]
+    fn stale_temporaries_of_dead_processes_go() {
+        let dir = tempfile::tempdir().unwrap();
+        // No process has pid 4194305 (above Linux's largest).
+        let stale = dir.path().join(".checkpoint.json.tmp-4194305");
+        let mine = dir.path().join(format!(".checkpoint.json.tmp-{}", std::process::id()));
+        for p in [&stale, &mine] {
+            std::fs::write(p, b"x").unwrap();
+        }
+        remove_stale_temporaries(dir.path(), "checkpoint.json");
+        assert!(!stale.exists() && mine.exists());
     }
 
     #[test]

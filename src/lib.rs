@@ -37,4 +37,4 @@ pub mod rules;
 pub mod seeds;
 
 mod atomic;
-pub use atomic::write_atomic;
+pub use atomic::{remove_stale_temporaries, write_atomic};

@@ -42,15 +42,12 @@ struct RolloutArgs {
 
 pub fn run(args: EnvArgs) -> Result<(), CliError> {
     match args.command {
-        EnvCommand::List => {
-            list();
-            Ok(())
-        }
+        EnvCommand::List => list(),
         EnvCommand::Rollout(args) => rollout(&args),
     }
 }
 
-fn list() {
+fn list() -> Result<(), CliError> {
     for name in env::ENVIRONMENTS {
         let Ok(environment) = env::by_name(name) else { continue };
         let spec = environment.spec();
@@ -62,9 +59,10 @@ fn list() {
             }
         };
         let limit = spec.time_limit.map_or("none".to_string(), |l| l.to_string());
-        println!("{name:<18} {}", env::describe(name));
-        println!("{:<18} observation ({}), action {actions}, time limit {limit}", "", observation.join(", "));
+        outln!("{name:<18} {}", env::describe(name));
+        outln!("{:<18} observation ({}), action {actions}, time limit {limit}", "", observation.join(", "));
     }
+    Ok(())
 }
 
 /// An action as Gymnasium takes it.
@@ -162,14 +160,11 @@ fn rollout(args: &RolloutArgs) -> Result<(), CliError> {
             break;
         }
     }
-    out.flush().map_err(broken)
-}
-
-fn broken(e: impl std::fmt::Display) -> CliError {
-    CliError::Run(format!("writing the rollout: {e}"))
+    out.flush().map_err(super::stdout_error)
 }
 
 fn json_line(out: &mut impl Write, value: &impl Serialize) -> Result<(), CliError> {
-    serde_json::to_writer(&mut *out, value).map_err(broken)?;
-    out.write_all(b"\n").map_err(broken)
+    let mut line = serde_json::to_string(value).map_err(|e| CliError::Run(format!("writing the rollout: {e}")))?;
+    line.push('\n');
+    out.write_all(line.as_bytes()).map_err(super::stdout_error)
 }

@@ -15,6 +15,9 @@ pub enum CliError {
     /// Stopped by SIGINT or SIGTERM (exit 130).
     #[error("{0}")]
     Interrupted(String),
+    /// The reader of standard output went away (`| head`): the command ends quietly (exit 0).
+    #[error("standard output closed")]
+    ClosedPipe,
 }
 
 impl CliError {
@@ -24,6 +27,7 @@ impl CliError {
             CliError::Input(_) => 2,
             CliError::Run(_) => 1,
             CliError::Interrupted(_) => 130,
+            CliError::ClosedPipe => 0,
         }
     }
 }

@@ -45,6 +45,6 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
         (Terminal::Goal, false) => "did not reach the goal",
         (_, false) => "lasted to the end",
     };
-    println!("greedy episode with {rules} rules: {} steps, reward {}, {ending}", outcome.steps, outcome.reward);
+    outln!("greedy episode with {rules} rules: {} steps, reward {}, {ending}", outcome.steps, outcome.reward);
     if outcome.succeeded { Ok(()) } else { Err(CliError::Run(format!("the greedy episode {ending}"))) }
 }

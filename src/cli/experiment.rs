@@ -132,7 +132,7 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
                 out.push_str(&serde_json::to_string(s).map_err(|e| CliError::Run(e.to_string()))?);
                 out.push('\n');
             }
-            print!("{out}");
+            crate::cli::print_out(&out)?;
             Ok(())
         }
         ExperimentCommand::Run { plan, shard, run } => {
@@ -218,19 +218,25 @@ fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: 
     let results = execute(specs, options.jobs, &|done| bar.set_position(done as u64)).map_err(experiment_error)?;
     bar.finish_and_clear();
     let rows = write_outputs(&out, name, &results, manifest).map_err(experiment_error)?;
-    print_rows(&rows);
-    println!("{} runs in {:.1} s; results in {}", results.len(), started.elapsed().as_secs_f64(), out.display());
+    print_rows(&rows)?;
+    outln!("{} runs in {:.1} s; results in {}", results.len(), started.elapsed().as_secs_f64(), out.display());
     Ok(())
 }
 
-fn print_rows(rows: &[CaseRow]) {
-    println!(
+fn print_rows(rows: &[CaseRow]) -> Result<(), CliError> {
+    outln!(
         "{:<8} {:>5} {:>6} {:>16} {:>16} {:>7} {:>14}",
-        "case", "runs", "unconv", "episodes", "rules", "stable", "paper"
+        "case",
+        "runs",
+        "unconv",
+        "episodes",
+        "rules",
+        "stable",
+        "paper"
     );
     for r in rows {
         let paper = r.paper.map_or(String::new(), |(e, q)| format!("{e} / {q}"));
-        println!(
+        outln!(
             "{:<8} {:>5} {:>6} {:>7.1} ± {:<6.1} {:>7.1} ± {:<6.1} {:>7.1} {:>14}",
             r.case,
             r.runs,
@@ -243,6 +249,7 @@ fn print_rows(rows: &[CaseRow]) {
             paper
         );
     }
+    Ok(())
 }
 
 fn experiment_error(e: ExperimentError) -> CliError {
@@ -257,7 +264,7 @@ fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
     let manifest = Manifest::read(&dirs[0].join("config.json")).map_err(experiment_error)?;
     let results = collect_results(parts.map_err(experiment_error)?, &manifest);
     let rows = write_outputs(out, "results", &results, &manifest).map_err(experiment_error)?;
-    print_rows(&rows);
-    println!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());
+    print_rows(&rows)?;
+    outln!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());
     Ok(())
 }

@@ -62,7 +62,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         base.len()
     );
     write_file(&args.out, render_expert_rules(&experts, base.dimensions(), &header).as_bytes())?;
-    println!("{} expert rules from {} rules", experts.rules.len(), base.len());
+    outln!("{} expert rules from {} rules", experts.rules.len(), base.len());
     Ok(())
 }
 
@@ -124,6 +124,6 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         draw.count.map(|c| format!(" --count {c}")).unwrap_or_default()
     );
     write_file(&draw.out, render_expert_rules(&drawn, &params.rules.dimensions, &header).as_bytes())?;
-    println!("{} rules written to {}", drawn.rules.len(), draw.out.display());
+    outln!("{} rules written to {}", drawn.rules.len(), draw.out.display());
     Ok(())
 }

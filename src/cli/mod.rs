@@ -1,5 +1,13 @@
 //! The `hfriq` command line: each command is a thin call into the library.
 
+/// `println!` that returns from the command instead of panicking when standard output fails:
+/// quietly when its reader went away, with an error (exit 1) on a full disk.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::print_out(&format!("{}\n", format_args!($($arg)*)))?
+    };
+}
+
 mod env;
 mod error;
 mod evaluate;
@@ -50,9 +58,30 @@ enum Command {
     Env(env::EnvArgs),
 }
 
+/// Write `text` to standard output: a closed pipe is [`CliError::ClosedPipe`], another
+/// failure (a full disk) a failed run.
+fn print_out(text: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(stdout_error)
+}
+
+/// What a failed write to standard output means for the command.
+fn stdout_error(e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        CliError::ClosedPipe
+    } else {
+        CliError::Run(format!("standard output: {e}"))
+    }
+}
+
 /// Write `bytes` to `path` atomically, an error naming the path.
 fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    hfriq::write_atomic(path, bytes).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+    hfriq::write_atomic(path, bytes).map_err(|e| {
+        let message = format!("{}: {e}", path.display());
+        // A full disk fails the run; a path that cannot be written is bad input.
+        if e.kind() == std::io::ErrorKind::StorageFull { CliError::Run(message) } else { CliError::Input(message) }
+    })
 }
 
 /// Parse the arguments, run the command, and turn the outcome into an exit code:
@@ -78,7 +107,7 @@ pub fn main() -> ExitCode {
         Command::Env(args) => env::run(args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) | Err(CliError::ClosedPipe) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("hfriq: error: {e}");
             ExitCode::from(e.exit_code())

@@ -18,6 +18,6 @@ pub fn run(args: ParamsArgs) -> Result<(), CliError> {
         params.optimize();
     }
     let text = serde_json::to_string_pretty(&params).map_err(|e| CliError::Run(e.to_string()))?;
-    println!("{text}");
+    outln!("{text}");
     Ok(())
 }

@@ -9,6 +9,8 @@ pub struct ProgressObserver {
     lines_to_stderr: bool,
     quiet: bool,
     terminal_mark: &'static str,
+    /// The first failure to write a line to stdout; no line is written after it.
+    failure: Option<std::io::Error>,
 }
 
 impl ProgressObserver {
@@ -23,20 +25,30 @@ impl ProgressObserver {
             ProgressStyle::with_template("{spinner} episode {pos}/{len} {msg} [{elapsed_precise}]")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
-        Self { bar, lines_to_stderr, quiet, terminal_mark }
+        Self { bar, lines_to_stderr, quiet, terminal_mark, failure: None }
     }
 
-    fn say(&self, line: &str) {
-        if self.quiet {
+    /// What went wrong writing to stdout, if anything (a closed pipe, a full disk).
+    pub fn take_failure(&mut self) -> Option<std::io::Error> {
+        self.failure.take()
+    }
+
+    fn say(&mut self, line: &str) {
+        if self.quiet || self.failure.is_some() {
             return;
         }
-        self.bar.suspend(|| {
-            if self.lines_to_stderr {
+        let to_stderr = self.lines_to_stderr;
+        let written = self.bar.suspend(|| {
+            use std::io::Write;
+            if to_stderr {
                 eprintln!("{line}");
+                Ok(())
             } else {
-                println!("{line}");
+                let mut out = std::io::stdout().lock();
+                writeln!(out, "{line}").and_then(|()| out.flush())
             }
         });
+        self.failure = written.err();
     }
 }
 

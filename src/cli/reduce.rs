@@ -79,7 +79,7 @@ pub fn run(args: ReduceArgs) -> Result<(), CliError> {
         reduce(&base, &config, environment.as_mut(), reduction, &mut |n| bar.set_position(n as u64))?;
     bar.finish_and_clear();
     save_rule_base(&reduced, &args.out)?;
-    println!(
+    outln!(
         "{} -> {} rules; greedy episode {} steps, reward {} -> {} steps, reward {}; same greedy action on {:.1}% of probe states ({} evaluations)",
         report.rules_before,
         report.rules_after,

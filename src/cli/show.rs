@@ -14,6 +14,6 @@ pub struct ShowArgs {
 
 pub fn run(args: ShowArgs) -> Result<(), CliError> {
     let base = load_rule_base(&args.path)?;
-    print!("{}", if args.csv { render_csv(&base) } else { render_table(&base) });
+    crate::cli::print_out(&if args.csv { render_csv(&base) } else { render_table(&base) })?;
     Ok(())
 }

@@ -132,7 +132,8 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         let learner = trainer.learner();
         super::report::write_report(learner.rule_base(), learner.config().five(), &spec.actions, path, &title)?;
     }
-    Ok(())
+    // The run's files are written first: what it did is kept whoever stopped reading.
+    progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))
 }
 
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.

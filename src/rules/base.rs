@@ -129,7 +129,8 @@ impl RuleBase {
     ///
     /// # Errors
     /// [`RuleError::Invalid`] when the point has the wrong length, is not finite or lies
-    /// outside the ranges, or `q` is not finite.
+    /// outside the ranges, `q` is not finite, or the ids are exhausted (ids are never reused,
+    /// so `next_id` cannot wrap around).
     pub fn push(
         &mut self,
         kind: RuleKind,
@@ -142,7 +143,9 @@ impl RuleBase {
             return Err(RuleError::invalid("q", format!("{q} is not finite")));
         }
         let id = RuleId(self.next_id);
-        self.next_id += 1;
+        self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
+            RuleError::invalid("next_id", format!("rule ids are exhausted: {} has no successor", self.next_id))
+        })?;
         self.append(id, kind, antecedent, q, injected);
         Ok(id)
     }
@@ -407,5 +410,15 @@ mod tests {
         assert!(RuleBase::from_rules(dims(), rules.clone(), 8).is_err());
         rules[1].id = rules[0].id;
         assert!(RuleBase::from_rules(dims(), rules, 9).is_err());
+    }
+
+    #[test]
+    fn exhausted_ids_are_an_error_not_a_wrap() {
+        let rules = RuleBase::with_corners(dims()).unwrap().rules();
+        let mut base = RuleBase::from_rules(dims(), rules, u64::MAX).unwrap();
+        let err = base.push(RuleKind::Learned, &[0.0, 0.0, 0.0], 0.0, None).unwrap_err();
+        assert!(err.to_string().contains("exhausted"), "{err}");
+        assert_eq!(base.len(), 8, "nothing was added");
+        assert_eq!(base.next_id(), u64::MAX);
     }
 }

@@ -1,0 +1,63 @@
+//! Where the command line's output goes when it is not a plain file: a closed pipe ends a
+//! command quietly, a full disk is exit 1 with one line, and a FIFO or a device is written
+//! through, never replaced by a regular file.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use std::io::Read;
+use std::process::{Command, Stdio};
+
+fn hfriq() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hfriq"))
+}
+
+fn base() -> String {
+    format!("{}/experts/mountain_car/correct-reduced.json", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn a_closed_pipe_ends_a_command_quietly() {
+    for args in [vec!["show", &base()], vec!["params"], vec!["env", "list"], vec!["train", "--max-episodes", "3"]] {
+        let mut child = hfriq().args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take()); // the reader is gone before the first line
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn a_full_disk_is_exit_1_with_one_line() {
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    for args in [vec!["params"], vec!["show", &base()], vec!["experiment", "plan", "table1", "--seeds", "1"]] {
+        let out = hfriq().current_dir(env!("CARGO_MANIFEST_DIR")).args(&args).stdout(full()).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked") && stderr.trim().lines().count() == 1, "{args:?}: {stderr}");
+        assert!(stderr.contains("No space left on device"), "{stderr}");
+    }
+    let out = hfriq().args(["train", "-q", "--max-episodes", "2", "--jsonl", "/dev/full"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_fifo_and_a_device_are_written_through_not_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("episodes");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            std::fs::File::open(&fifo).unwrap().read_to_string(&mut text).unwrap();
+            text
+        })
+    };
+    let out = hfriq().args(["train", "-q", "--max-episodes", "3", "--jsonl", fifo.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(reader.join().unwrap().lines().count(), 4, "three episodes and the summary");
+    assert!(!std::fs::metadata(&fifo).unwrap().is_file(), "the FIFO is still a FIFO");
+    let out = hfriq().args(["train", "-q", "--max-episodes", "2", "--save", "/dev/null"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!std::fs::metadata("/dev/null").unwrap().is_file(), "/dev/null is still a device");
+}
