@@ -22,6 +22,7 @@ run q-init-0-alternatives-1000 --q-init 0 --set injection.alternatives_q=-1000
 run pruning-off --set-optimised pruning=null
 run path-tolerance-1 --set-optimised pruning.path_tolerance=1
 run path-tolerance-5 --set-optimised pruning.path_tolerance=5
+run path-tolerance-20 --set-optimised pruning.path_tolerance=20
 run path-tolerance-50 --set-optimised pruning.path_tolerance=50
 run q-tolerance-100 --set-optimised pruning.q_tolerance=100
 # Tuning's step bound (III only): on the grid it changes nothing.

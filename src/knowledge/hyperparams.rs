@@ -149,7 +149,7 @@ pub struct PruningParams {
 
 impl Default for PruningParams {
     fn default() -> Self {
-        Self { q_tolerance: 50.0, path_tolerance: 20.0 }
+        Self { q_tolerance: 50.0, path_tolerance: 10.0 }
     }
 }
 

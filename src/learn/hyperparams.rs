@@ -390,13 +390,16 @@ impl FriqParams {
     /// (eta 0.01) and merging (dR_S = dR_U = 15, dR_q = 100); grid insertion becomes the
     /// paper's distance test (dR = 40). With an observation grid, redundant learned rules are
     /// also removed at the end of each episode ([`PruningParams`]), since grid neighbours never
-    /// come close enough to merge.
+    /// come close enough to merge, and the start state is quantised too, so that every
+    /// observation is on the grid (the reference uses it as it is, and the distance test would
+    /// put the first rules off the grid).
     pub fn optimize(&mut self) {
         let n = self.rules.dimensions.len();
         self.tuning = Some(TuningParams::default());
         self.merging = Some(MergingParams::paper(n));
         if self.episode.observation_grid.is_some() {
             self.pruning = Some(PruningParams::default());
+            self.episode.quantise_start = true;
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
         // close to this point" (dR_S = dR_U = 40); on the grid the two agree.

@@ -87,7 +87,9 @@ impl RunBuilder {
             let q = q_init.unwrap_or(self.expert_q);
             inject_with(&mut initial, experts, q, &config.params().injection, &self.actions)?;
         }
-        FriqLearner::new(config, initial)
+        let mut learner = FriqLearner::new(config, initial)?;
+        learner.merge_initial()?;
+        Ok(learner)
     }
 
     /// The trainer of the run.

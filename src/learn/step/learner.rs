@@ -50,11 +50,12 @@ impl FriqLearner {
         let mut q = QFunction::new(initial, config.five().clone())?;
         q.cache_every_state(config.observation_grid().is_some());
         let n = config.five().dims().len();
+        let merging = config.params.merging.clone().map(DistanceMerging::new);
         Ok(Self {
             insertion: config.insertion.clone(),
             consequents,
             tuning: config.params.tuning.clone().map(GradientTuning::new),
-            merging: config.params.merging.clone().map(DistanceMerging::new),
+            merging,
             pruning: config
                 .params
                 .pruning
@@ -103,6 +104,21 @@ impl FriqLearner {
     pub fn begin_episode(&mut self, episode: usize) {
         self.episode = episode;
         self.step = 0;
+    }
+
+    /// Before a fresh run (not a resumed one): rules that start out close, such as an expert
+    /// rule given twice, are one rule, merged at episode 0 if merging is on.
+    ///
+    /// # Errors
+    /// As [`crate::knowledge::merge_close`].
+    pub fn merge_initial(&mut self) -> Result<(), LearnError> {
+        if let Some(merging) = &self.merging {
+            let all: Vec<usize> = (0..self.q.base().len()).collect();
+            for removed in merging.merge(&mut self.q, &all, 0, 0)? {
+                self.consequents.limit_mut().on_removed(removed);
+            }
+        }
+        Ok(())
     }
 
     /// End the current episode: remove the redundant learned rules, if pruning is on,
