@@ -130,3 +130,26 @@ fn a_sweep_runs_every_grid_point() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("'no.such.key' is not a parameter"));
 }
+
+#[test]
+fn work_beyond_what_a_plan_can_hold_is_refused_up_front() {
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["experiment", "plan", "table1", "--seeds", "100000000"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("at most 1000000 runs"));
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("big.toml");
+    std::fs::write(&spec, "name = \"big\"\nseeds = 1000000000000\n[grid]\n\"update.alpha\" = [0.5, 0.4]\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["experiment", "sweep", spec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let cores = std::thread::available_parallelism().unwrap().get();
+    assert_eq!(hfriq::experiment::useful_jobs(1000, 10), 10.min(4 * cores), "no more threads than runs");
+    assert_eq!(hfriq::experiment::useful_jobs(1000, 1_000_000), 4 * cores, "nor than four per core");
+    assert_eq!(hfriq::experiment::useful_jobs(0, 1_000_000), cores);
+}

@@ -16,7 +16,7 @@ mod sweep;
 mod table1;
 
 pub use errors::ExperimentError;
-pub use executor::execute;
+pub use executor::{MAX_RUNS, execute, useful_jobs};
 pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };

@@ -106,6 +106,14 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
     if spec.grid.values().any(Vec::is_empty) {
         return Err(ExperimentError::Invalid("sweep grid: every key needs at least one value".into()));
     }
+    let points = spec.grid.values().fold(1usize, |n, values| n.saturating_mul(values.len()));
+    if points.saturating_mul(spec.seeds) > super::MAX_RUNS {
+        return Err(ExperimentError::Invalid(format!(
+            "seeds = {} over {points} grid points: at most {} runs",
+            spec.seeds,
+            super::MAX_RUNS
+        )));
+    }
     let keys: Vec<&String> = spec.grid.keys().collect();
     let mut points: Vec<Vec<&toml::Value>> = vec![Vec::new()];
     for key in &keys {

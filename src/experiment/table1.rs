@@ -43,6 +43,14 @@ pub fn plan_table1(
     seeds: usize,
     base_seed: u64,
 ) -> Result<Vec<RunSpec>, ExperimentError> {
+    if seeds.saturating_mul(TABLE1_CASES.len()) > super::MAX_RUNS {
+        return Err(ExperimentError::Invalid(format!(
+            "--seeds {seeds}: a plan of {} runs; at most {} runs ({} seeds)",
+            seeds.saturating_mul(TABLE1_CASES.len()),
+            super::MAX_RUNS,
+            super::MAX_RUNS / TABLE1_CASES.len()
+        )));
+    }
     let environment = env::by_name(env_name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let spec = environment.spec();
     let params = preset(preset_name, spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
