@@ -153,3 +153,38 @@ fn work_beyond_what_a_plan_can_hold_is_refused_up_front() {
     assert_eq!(hfriq::experiment::useful_jobs(1000, 1_000_000), 4 * cores, "nor than four per core");
     assert_eq!(hfriq::experiment::useful_jobs(0, 1_000_000), cores);
 }
+
+#[test]
+fn names_that_leave_the_output_folder_and_plans_that_differ_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["../../evil", "", ".hidden", "/abs/olute"] {
+        let spec = dir.path().join("s.toml");
+        std::fs::write(&spec, format!("name = {name:?}\nseeds = 1\n[grid]\n\"episode.max_episodes\" = [2]\n")).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+            .args(["experiment", "sweep", spec.to_str().unwrap(), "--out", dir.path().join("out").to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{name:?}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert!(!dir.path().join("evil.md").exists() && !dir.path().parent().unwrap().join("evil.md").exists());
+    let run = |base_seed: &str| {
+        let plan = dir.path().join(format!("plan{base_seed}.jsonl"));
+        let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["experiment", "plan", "table1", "--seeds", "1", "--base-seed", base_seed])
+            .output()
+            .unwrap();
+        std::fs::write(&plan, &o.stdout).unwrap();
+        let out = dir.path().join(format!("results{base_seed}"));
+        hfriq(&["experiment", "run", plan.to_str().unwrap(), "--shard", "0/9", "--out", out.to_str().unwrap()]);
+        out
+    };
+    let (zero, nine) = (run("0"), run("9"));
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["experiment", "collect", zero.to_str().unwrap(), nine.to_str().unwrap(), "--out"])
+        .arg(dir.path().join("all"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another plan"));
+}

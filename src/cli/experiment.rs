@@ -262,7 +262,17 @@ fn experiment_error(e: ExperimentError) -> CliError {
 fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
     let parts = dirs.iter().map(|dir| read_runs(&dir.join("runs.jsonl"))).collect::<Result<Vec<_>, _>>();
     let manifest = Manifest::read(&dirs[0].join("config.json")).map_err(experiment_error)?;
-    let results = collect_results(parts.map_err(experiment_error)?, &manifest);
+    for dir in &dirs[1..] {
+        let other = Manifest::read(&dir.join("config.json")).map_err(experiment_error)?;
+        if other.runs != manifest.runs || other.params != manifest.params {
+            return Err(CliError::Input(format!(
+                "{}: another plan than {}'s (its config.json lists other runs or parameters)",
+                dir.display(),
+                dirs[0].display()
+            )));
+        }
+    }
+    let results = collect_results(parts.map_err(experiment_error)?, &manifest).map_err(experiment_error)?;
     let rows = write_outputs(out, "results", &results, &manifest).map_err(experiment_error)?;
     print_rows(&rows)?;
     outln!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());

@@ -129,7 +129,19 @@ impl Shard {
 
 /// The results of several shards as one: the first result of each (case, index), in the
 /// manifest's case order and then by index.
-pub fn collect_results(parts: Vec<Vec<RunResult>>, manifest: &Manifest) -> Vec<RunResult> {
+///
+/// # Errors
+/// [`ExperimentError::Invalid`] for a result that is not a run of `manifest`'s plan (another
+/// case, index or seed: the shards of different plans).
+pub fn collect_results(parts: Vec<Vec<RunResult>>, manifest: &Manifest) -> Result<Vec<RunResult>, ExperimentError> {
+    let planned: std::collections::HashSet<(&str, usize, u64)> =
+        manifest.runs.iter().map(|r| (r.case.as_str(), r.index, r.seed)).collect();
+    if let Some(r) = parts.iter().flatten().find(|r| !planned.contains(&(r.case.as_str(), r.index, r.seed))) {
+        return Err(ExperimentError::Invalid(format!(
+            "run {} #{} (seed {}) is not in the plan of the first folder: the folders hold different plans",
+            r.case, r.index, r.seed
+        )));
+    }
     let mut results: Vec<RunResult> = Vec::new();
     for r in parts.into_iter().flatten() {
         if !results.iter().any(|x| x.case == r.case && x.index == r.index) {
@@ -138,7 +150,7 @@ pub fn collect_results(parts: Vec<Vec<RunResult>>, manifest: &Manifest) -> Vec<R
     }
     let rank = |case: &str| manifest.cases.iter().position(|c| c == case).unwrap_or(usize::MAX);
     results.sort_by_key(|r| (rank(&r.case), r.index));
-    results
+    Ok(results)
 }
 
 /// The UTC time as `YYYYMMDD-hhmmss`, for default output folder names.

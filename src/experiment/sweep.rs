@@ -106,6 +106,15 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
     if spec.grid.values().any(Vec::is_empty) {
         return Err(ExperimentError::Invalid("sweep grid: every key needs at least one value".into()));
     }
+    let name = &spec.name;
+    let plain = !name.is_empty()
+        && !name.starts_with('.')
+        && name.chars().all(|c| c.is_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if !plain {
+        return Err(ExperimentError::Invalid(format!(
+            "name '{name}': a sweep's name names its output files, so it must be a plain file name (letters, digits, '-', '_', '.'; not starting with '.')"
+        )));
+    }
     let points = spec.grid.values().fold(1usize, |n, values| n.saturating_mul(values.len()));
     if points.saturating_mul(spec.seeds) > super::MAX_RUNS {
         return Err(ExperimentError::Invalid(format!(
