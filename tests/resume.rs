@@ -81,3 +81,42 @@ fn sigint_writes_a_checkpoint_and_exits_130() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
     resume_and_compare(&part, &whole);
 }
+
+/// A checkpoint that disagrees with itself, or lacks the environment's random stream, is
+/// refused with the field named (exit 2), not resumed to a wrong result.
+#[test]
+fn a_checkpoint_that_disagrees_with_itself_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--env", "gym-pendulum", "--max-episodes", "6", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
+    let random_start = text.find("\"env_random\":{").unwrap();
+    let random_end = random_start + text[random_start..].find('}').unwrap() + 1;
+    let without_random = format!("{}\"env_random\":null{}", &text[..random_start], &text[random_end..]);
+    for (tampered, field) in [
+        (
+            text.replace("\"trainer\":{\"seed\":0,\"episode\":6,", "\"trainer\":{\"seed\":0,\"episode\":1000000000,"),
+            "trainer.episode",
+        ),
+        (
+            text.replace("\"trainer\":{\"seed\":0,\"episode\":6,", "\"trainer\":{\"seed\":0,\"episode\":3,"),
+            "trainer.episode",
+        ),
+        (text.replace("\"total_steps\":1200,", "\"total_steps\":1000,"), "trainer.total_steps"),
+        (without_random, "env_random"),
+    ] {
+        assert_ne!(tampered, text, "the edit for {field} took");
+        std::fs::write(out.join("checkpoint.json"), &tampered).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+            .args(["train", "-q", "--resume", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{field}: {stderr}");
+        assert!(stderr.contains(field) && stderr.contains("checkpoint.json"), "{field}: {stderr}");
+    }
+}

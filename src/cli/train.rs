@@ -65,6 +65,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             let path = dir.join(CHECKPOINT_FILE);
             let checkpoint = Checkpoint::read(&path)?;
             let mut environment = env::by_name(&checkpoint.env)?;
+            checkpoint.check_environment(&path, environment.as_ref())?;
             if let Some(random) = &checkpoint.env_random {
                 environment.set_random_state(random.clone());
             }

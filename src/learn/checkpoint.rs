@@ -87,7 +87,61 @@ impl Checkpoint {
         }
         // From the text, not the value: the random stream's 128-bit state does not fit a JSON value.
         let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| content("(checkpoint)", e.to_string()))?;
+        checkpoint.agrees_with_itself().map_err(|(field, reason)| content(field, reason))?;
         Ok(checkpoint)
+    }
+
+    /// Whether the trainer's state agrees with the episodes recorded (a hand-edited or
+    /// truncated checkpoint would resume to a wrong result): the field that does not, and why.
+    fn agrees_with_itself(&self) -> Result<(), (&'static str, String)> {
+        let t = &self.trainer;
+        let n = self.episodes.len();
+        if t.episode != n {
+            return Err(("trainer.episode", format!("{} but {n} episodes are recorded", t.episode)));
+        }
+        if let Some((k, e)) = self.episodes.iter().enumerate().find(|(k, e)| e.episode != k + 1) {
+            return Err(("episodes", format!("entry {k} is episode {}, not {}", e.episode, k + 1)));
+        }
+        let steps: usize = self.episodes.iter().map(|e| e.steps).sum();
+        if t.total_steps != steps {
+            return Err(("trainer.total_steps", format!("{} but the episodes took {steps}", t.total_steps)));
+        }
+        if t.previous.as_ref() != self.episodes.last() {
+            return Err(("trainer.previous", "is not the last episode recorded".into()));
+        }
+        if n > self.params.episode.max_episodes {
+            return Err((
+                "trainer.episode",
+                format!("{n} is past episode.max_episodes {}", self.params.episode.max_episodes),
+            ));
+        }
+        if let super::Convergence::MeanReward { window, .. } = self.params.convergence {
+            let expected: Vec<f64> = self.episodes.iter().rev().take(window).rev().map(|e| e.reward).collect();
+            if t.recent_rewards != expected {
+                return Err(("trainer.recent_rewards", "are not the rewards of the last episodes recorded".into()));
+            }
+        }
+        Ok(())
+    }
+
+    /// Check that `env`, the environment the checkpoint names, can continue it: an
+    /// environment with a random stream of its own needs the stream the checkpoint kept.
+    ///
+    /// # Errors
+    /// [`LearnError::Rules`] naming `env_random` in `path` when it is missing.
+    pub fn check_environment(&self, path: &Path, env: &dyn Environment) -> Result<(), LearnError> {
+        if env.random_state().is_some() && self.env_random.is_none() {
+            return Err(RuleError::Content {
+                path: path.into(),
+                field: "env_random".into(),
+                reason: format!(
+                    "{} draws its start states from a random stream, and the checkpoint has none",
+                    self.env
+                ),
+            }
+            .into());
+        }
+        Ok(())
     }
 
     /// The trainer this checkpoint continues, for an environment with `state_dims` states and
