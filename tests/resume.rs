@@ -72,13 +72,23 @@ fn sigint_writes_a_checkpoint_and_exits_130() {
     let dir = tempfile::tempdir().unwrap();
     let whole = uninterrupted(dir.path());
     let part = dir.path().join("part");
-    let mut child = start(&part);
+    let (log, saved) = (dir.path().join("interrupted.jsonl"), dir.path().join("interrupted.json"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(RUN)
+        .args(["--checkpoint-every", "1", "--out", part.to_str().unwrap()])
+        .args(["--jsonl", log.to_str().unwrap(), "--save", saved.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     wait_for_checkpoint(&mut child, &part, 2);
     let pid = child.id().to_string();
     assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+    assert!(std::fs::read_to_string(&log).unwrap().lines().count() >= 2, "the log so far is written");
+    assert!(std::fs::read_to_string(&saved).unwrap().contains("hfriq-rule-base"), "and the rule base");
     resume_and_compare(&part, &whole);
 }
 
@@ -119,4 +129,36 @@ fn a_checkpoint_that_disagrees_with_itself_is_refused() {
         assert_eq!(o.status.code(), Some(2), "{field}: {stderr}");
         assert!(stderr.contains(field) && stderr.contains("checkpoint.json"), "{field}: {stderr}");
     }
+}
+
+/// Resuming honours what it can and refuses what it cannot: the run's own flags are refused,
+/// more episodes are allowed, the checkpoint interval is kept, and --jsonl covers the whole run.
+#[test]
+fn resume_refuses_what_it_cannot_honour() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let train =
+        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_hfriq")).args(["train", "-q"]).args(args).output().unwrap();
+    let o = train(&["--max-episodes", "3", "--checkpoint-every", "1", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for flag in
+        [&["--seed", "3"][..], &["--optimize"], &["--env", "gym-pendulum"], &["--max-steps", "10"], &["--q-init", "5"]]
+    {
+        let o = train(&[&["--resume", out.to_str().unwrap()][..], flag].concat());
+        assert_eq!(o.status.code(), Some(2), "{flag:?}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(flag[0]),
+            "{flag:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let o = train(&["--resume", out.to_str().unwrap(), "--max-episodes", "2"]);
+    assert_eq!(o.status.code(), Some(2), "fewer episodes than were run");
+    let log = dir.path().join("all.jsonl");
+    let o = train(&["--resume", out.to_str().unwrap(), "--max-episodes", "5", "--jsonl", log.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(&log).unwrap().lines().count(), 6, "five episodes and the summary");
+    let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
+    assert!(checkpoint.contains("\"checkpoint_every\":1"), "the interval is kept");
+    assert_eq!(std::fs::read_to_string(out.join("episodes.jsonl")).unwrap().lines().count(), 6);
 }

@@ -47,9 +47,14 @@ pub struct TrainArgs {
     /// Write a checkpoint every K episodes (needs --out).
     #[arg(long, value_name = "K", requires = "out", value_parser = clap::value_parser!(u64).range(1..))]
     checkpoint_every: Option<u64>,
-    /// Continue the run saved in DIR (its parameters and state; other flags but the outputs
-    /// are ignored) to the same end as if it had never stopped.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "expert"])]
+    /// Continue the run saved in DIR (its parameters, state and checkpoint interval) to the
+    /// same end as if it had never stopped. Of the run's flags only --max-episodes may change
+    /// (to go on further); the outputs (--jsonl, --save, --report) are the resumed run's.
+    #[arg(
+        long,
+        value_name = "DIR",
+        conflicts_with_all = ["out", "expert", "optimize", "q_init", "seed", "max_steps", "env", "preset", "params"]
+    )]
     resume: Option<PathBuf>,
     /// Save the final rule base (JSON, see `hfriq show`).
     #[arg(long, value_name = "PATH")]
@@ -60,10 +65,20 @@ pub struct TrainArgs {
 }
 
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
-    let (mut environment, mut trainer, episodes, out) = match &args.resume {
+    let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
             let path = dir.join(CHECKPOINT_FILE);
-            let checkpoint = Checkpoint::read(&path)?;
+            let mut checkpoint = Checkpoint::read(&path)?;
+            if let Some(n) = args.max_episodes {
+                if n < checkpoint.episodes.len() {
+                    return Err(CliError::Input(format!(
+                        "--max-episodes {n}: the run in {} has already run {} episodes",
+                        dir.display(),
+                        checkpoint.episodes.len()
+                    )));
+                }
+                checkpoint.params.episode.max_episodes = n;
+            }
             let mut environment = env::by_name(&checkpoint.env)?;
             checkpoint.check_environment(&path, environment.as_ref())?;
             if let Some(random) = &checkpoint.env_random {
@@ -71,16 +86,19 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             }
             let spec = environment.spec();
             let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
-            (environment, trainer, checkpoint.episodes, Some(dir.clone()))
+            let every = args.checkpoint_every.or(checkpoint.checkpoint_every);
+            (environment, trainer, checkpoint.episodes, Some(dir.clone()), every)
         }
         None => {
             let (environment, trainer) = fresh(&args)?;
-            (environment, trainer, Vec::new(), args.out.clone())
+            (environment, trainer, Vec::new(), args.out.clone(), args.checkpoint_every)
         }
     };
     let spec = environment.spec().clone();
     let max_episodes = trainer.learner().config().params().episode.max_episodes;
-    let mut folder = out.as_deref().map(|dir| RunFolder::create(dir, args.checkpoint_every, episodes)).transpose()?;
+    // The JSONL log covers the whole run, the episodes before a resume too.
+    let earlier = episodes.clone();
+    let mut folder = out.as_deref().map(|dir| RunFolder::create(dir, every, episodes)).transpose()?;
     let interrupted = interrupt_flag();
 
     let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
@@ -90,6 +108,11 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let mut jsonl = args.jsonl.as_ref().map(|_| {
         JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
     });
+    if let Some(j) = jsonl.as_mut() {
+        for record in &earlier {
+            j.on_episode(record);
+        }
+    }
     let outcome = {
         let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
         if let Some(j) = jsonl.as_mut() {
@@ -104,6 +127,15 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         })?
     };
     if outcome.reason == EndReason::Stopped {
+        // What the run did is kept: the log so far and the rule base as it stands.
+        if let (Some(path), Some(j)) = (&args.jsonl, jsonl)
+            && let Ok(Sink::Buffer(bytes)) = j.finish()
+        {
+            write_file(path, &bytes)?;
+        }
+        if let Some(path) = &args.save {
+            save_rule_base(trainer.learner().rule_base(), path)?;
+        }
         return Err(CliError::Interrupted(format!(
             "interrupted after episode {}{}",
             trainer.episodes(),

@@ -34,6 +34,9 @@ pub struct Checkpoint {
     pub rule_base: String,
     /// Every episode so far.
     pub episodes: Vec<EpisodeRecord>,
+    /// The run's checkpoint interval in episodes, kept so a resumed run goes on with it.
+    #[serde(default)]
+    pub checkpoint_every: Option<u64>,
 }
 
 impl Checkpoint {
@@ -48,6 +51,7 @@ impl Checkpoint {
             trainer: trainer.state(),
             rule_base: rule_base_to_json(trainer.learner().rule_base()),
             episodes: episodes.to_vec(),
+            checkpoint_every: None,
         }
     }
 

@@ -54,7 +54,7 @@ impl RunFolder {
         self.episodes.push(record.clone());
         let due = self.every.is_some_and(|every| (trainer.episodes() as u64).is_multiple_of(every));
         if due || stopping {
-            Checkpoint::of(trainer, env, &self.episodes).save(&self.checkpoint_path())?;
+            self.checkpoint(trainer, env).save(&self.checkpoint_path())?;
         }
         Ok(())
     }
@@ -74,6 +74,11 @@ impl RunFolder {
         let bytes = log.finish().map_err(|source| RuleError::Io { path: path.clone(), source })?;
         crate::write_atomic(&path, &bytes).map_err(|source| RuleError::Io { path, source })?;
         save_rule_base(trainer.learner().rule_base(), &self.dir.join("rules.json"))?;
-        Checkpoint::of(trainer, env, &self.episodes).save(&self.checkpoint_path())
+        self.checkpoint(trainer, env).save(&self.checkpoint_path())
+    }
+
+    /// The checkpoint of the run as it stands, with the folder's interval.
+    fn checkpoint(&self, trainer: &Trainer, env: &dyn Environment) -> Checkpoint {
+        Checkpoint { checkpoint_every: self.every, ..Checkpoint::of(trainer, env, &self.episodes) }
     }
 }
