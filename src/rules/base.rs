@@ -27,6 +27,9 @@ pub struct RuleBase {
     injected: Vec<Option<Vec<f64>>>,
     next_id: u64,
     merges: Vec<MergeRecord>,
+    /// Merges that absorbed a rule other than an expert rule: counted, not kept, so the log
+    /// follows the rule count rather than the run's length.
+    other_merges: u64,
 }
 
 impl RuleBase {
@@ -57,6 +60,7 @@ impl RuleBase {
             injected: Vec::new(),
             next_id: 1,
             merges: Vec::new(),
+            other_merges: 0,
         })
     }
 
@@ -333,14 +337,29 @@ impl RuleBase {
             .find(|&i| rest.iter().zip(tail).all(|(c, &x)| c[i] == x))
     }
 
-    /// The merges so far, in order.
+    /// The merges that absorbed an expert rule, in order: the lineage the validation report
+    /// follows (an expert rule is absorbed only into an expert rule, eq. 28).
     pub fn merges(&self) -> &[MergeRecord] {
         &self.merges
     }
 
-    /// Record a merge.
+    /// How many merges absorbed a learned rule (counted, not logged).
+    pub fn other_merges(&self) -> u64 {
+        self.other_merges
+    }
+
+    /// Set the count of [`RuleBase::other_merges`] (as read from a file).
+    pub fn set_other_merges(&mut self, count: u64) {
+        self.other_merges = count;
+    }
+
+    /// Record a merge: logged when it absorbed an expert rule, counted otherwise.
     pub fn record_merge(&mut self, record: MergeRecord) {
-        self.merges.push(record);
+        if record.absorbed.injected.is_some() {
+            self.merges.push(record);
+        } else {
+            self.other_merges += 1;
+        }
     }
 
     /// Replace the merge log (as read from a file).
@@ -410,6 +429,28 @@ mod tests {
         assert!(RuleBase::from_rules(dims(), rules.clone(), 8).is_err());
         rules[1].id = rules[0].id;
         assert!(RuleBase::from_rules(dims(), rules, 9).is_err());
+    }
+
+    #[test]
+    fn merges_of_learned_rules_are_counted_and_those_of_experts_logged() {
+        let mut base = RuleBase::with_corners(dims()).unwrap();
+        let record = |injected: Option<Vec<f64>>| MergeRecord {
+            episode: 1,
+            step: 1,
+            survivor: RuleId(1),
+            absorbed: Rule {
+                id: RuleId(9),
+                kind: if injected.is_some() { RuleKind::Expert } else { RuleKind::Learned },
+                antecedent: vec![0.0, 0.0, 0.0],
+                q: 0.0,
+                injected,
+            },
+        };
+        for _ in 0..1000 {
+            base.record_merge(record(None));
+        }
+        base.record_merge(record(Some(vec![0.0, 0.0, 0.0])));
+        assert_eq!((base.merges().len(), base.other_merges()), (1, 1000));
     }
 
     #[test]

@@ -30,6 +30,13 @@ struct RuleBaseFile {
     rules: Vec<Rule>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     merges: Vec<MergeRecord>,
+    /// Merges of learned rules, counted.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    other_merges: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// The rule base as pretty JSON text.
@@ -41,6 +48,7 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
         next_id: base.next_id(),
         rules: base.rules(),
         merges: base.merges().to_vec(),
+        other_merges: base.other_merges(),
     };
     // Serialising plain data with finite numbers cannot fail.
     let mut text = serde_json::to_string_pretty(&file).unwrap_or_default();
@@ -142,6 +150,7 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         }
     }
     base.set_merges(file.merges);
+    base.set_other_merges(file.other_merges);
     Ok(base)
 }
 
