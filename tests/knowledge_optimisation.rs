@@ -52,7 +52,7 @@ fn eq28_learned_and_learned_make_a_learned_rule_at_their_mean() {
     assert_eq!(b.id(i).0, 9, "the older id survives");
     assert_eq!(b.antecedent(i), vec![(-0.5 + -0.45) / 2.0, 0.001, 1.0]);
     assert_eq!(b.q(i), 10.25);
-    assert_eq!(b.merges()[0].absorbed.id.0, 10);
+    assert_eq!((b.merges().len(), b.other_merges()), (0, 1), "a learned rule's merge is counted, not logged");
 }
 
 #[test]
@@ -62,7 +62,7 @@ fn eq28_expert_and_learned_make_an_expert_rule() {
     let i = b.len() - 1;
     assert_eq!((b.kind(i), b.id(i).0), (RuleKind::Expert, 10), "the expert's id survives, though younger");
     assert_eq!(b.injected(i), Some(&[-0.45, 0.002, 1.0][..]));
-    assert_eq!(b.merges()[0].survivor.0, 10);
+    assert_eq!((b.merges().len(), b.other_merges()), (0, 1), "the learned rule went; no expert lineage to log");
 }
 
 #[test]
@@ -82,7 +82,7 @@ fn eq28_corner_absorbs_a_learned_rule_unchanged() {
     assert_eq!(b.len(), 8);
     assert_eq!(b.antecedent(0), vec![-1.5, -0.07, -1.0]);
     assert_eq!(b.q(0), 0.0);
-    assert_eq!(b.merges()[0].survivor.0, 1);
+    assert_eq!(b.other_merges(), 1);
 }
 
 #[test]
