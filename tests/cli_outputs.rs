@@ -61,3 +61,33 @@ fn a_fifo_and_a_device_are_written_through_not_replaced() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(!std::fs::metadata("/dev/null").unwrap().is_file(), "/dev/null is still a device");
 }
+
+#[test]
+fn an_output_into_a_missing_folder_fails_before_the_run() {
+    for flag in ["--save", "--jsonl", "--report"] {
+        let mut args = vec!["train", "--max-episodes", "5", flag, "no/such/folder/out"];
+        if flag == "--report" {
+            args.extend(["--expert", "experts/mountain_car/correct.rules"]);
+        }
+        let out = hfriq().current_dir(env!("CARGO_MANIFEST_DIR")).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{flag}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr)
+                .contains("no/such/folder/out: the folder no/such/folder does not exist")
+        );
+        assert!(out.stdout.is_empty(), "{flag}: no episode ran");
+    }
+}
+
+#[test]
+fn a_byte_order_mark_is_not_part_of_an_expert_file_and_a_missing_file_has_no_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bom.rules");
+    std::fs::write(&file, b"\xEF\xBB\xBFif position is -0.475 and velocity is 0.014 then force is 1\n").unwrap();
+    let out = hfriq().args(["evaluate", "--expert", file.to_str().unwrap()]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("greedy episode with 11 rules"), "{out:?}");
+    let out = hfriq().args(["train", "--expert", "nope.rules"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr.contains("nope.rules: No such file") && !stderr.contains(":0:0"), "{stderr}");
+}

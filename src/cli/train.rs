@@ -65,6 +65,14 @@ pub struct TrainArgs {
 }
 
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
+    // An output that cannot be written fails now, not after the run.
+    let outputs =
+        [args.save.as_deref(), args.report.as_deref(), args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")];
+    for path in outputs.into_iter().flatten() {
+        if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.is_dir()) {
+            return Err(CliError::Input(format!("{}: the folder {} does not exist", path.display(), folder.display())));
+        }
+    }
     let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
             let path = dir.join(CHECKPOINT_FILE);

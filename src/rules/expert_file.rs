@@ -43,9 +43,10 @@ pub struct ExpertBase {
     pub allow_conflicts: bool,
 }
 
-/// A parse error with its place.
+/// A parse error with its place (`file:line:column: message`, or `file: message` for an error
+/// about the whole file, such as a file that cannot be read).
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{path}:{line}:{column}: {message}", path = .path.display())]
+#[error("{}", self.located())]
 pub struct ExpertFileError {
     /// The file.
     pub path: PathBuf,
@@ -55,6 +56,16 @@ pub struct ExpertFileError {
     pub column: usize,
     /// What was expected and what was found.
     pub message: String,
+}
+
+impl ExpertFileError {
+    fn located(&self) -> String {
+        if self.line == 0 {
+            format!("{}: {}", self.path.display(), self.message)
+        } else {
+            format!("{}:{}:{}: {}", self.path.display(), self.line, self.column, self.message)
+        }
+    }
 }
 
 /// The vocabulary of a file: the state dimensions, the action dimension and the action set.

@@ -27,6 +27,8 @@ pub use table::{render_csv, render_table};
 
 /// `bytes` as UTF-8 text, or the line and column (1-based) of the first byte that is not.
 fn utf8_text(bytes: &[u8]) -> Result<&str, (usize, usize)> {
+    // A byte-order mark, as some editors write it, is not part of the text.
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     std::str::from_utf8(bytes).map_err(|e| {
         let prefix = &bytes[..e.valid_up_to()];
         let line = prefix.iter().filter(|&&b| b == b'\n').count() + 1;
