@@ -162,3 +162,30 @@ fn resume_refuses_what_it_cannot_honour() {
     assert!(checkpoint.contains("\"checkpoint_every\":1"), "the interval is kept");
     assert_eq!(std::fs::read_to_string(out.join("episodes.jsonl")).unwrap().lines().count(), 6);
 }
+
+/// A signal inside a long episode is honoured at the next step: the run ends with exit 130
+/// and a checkpoint of where it stood before the episode.
+#[test]
+fn sigint_inside_a_long_episode_ends_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("long");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--preset", "paper", "--max-steps", "1000000000", "--max-episodes", "2"])
+        .args(["--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(child.try_wait().unwrap().is_none(), "a billion steps are still running");
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while child.try_wait().unwrap().is_none() {
+        assert!(Instant::now() < deadline, "the signal was not honoured inside the episode");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let out_put = child.wait_with_output().unwrap();
+    assert_eq!(out_put.status.code(), Some(130), "{}", String::from_utf8_lossy(&out_put.stderr));
+    let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
+    assert!(checkpoint.contains("\"trainer\":{\"seed\":0,\"episode\":0,"), "the state before the episode");
+}

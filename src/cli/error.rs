@@ -36,6 +36,7 @@ impl From<LearnError> for CliError {
     fn from(e: LearnError) -> Self {
         match e {
             LearnError::NotFinite { .. } | LearnError::Interpolation { .. } => CliError::Run(e.to_string()),
+            LearnError::Interrupted { .. } => CliError::Interrupted(e.to_string()),
             LearnError::Rules(r) => r.into(),
             other => CliError::Input(other.to_string()),
         }

@@ -107,7 +107,12 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     // The JSONL log covers the whole run, the episodes before a resume too.
     let earlier = episodes.clone();
     let mut folder = out.as_deref().map(|dir| RunFolder::create(dir, every, episodes)).transpose()?;
+    if let Some(folder) = folder.as_mut() {
+        folder.remember(&trainer, environment.as_ref());
+    }
     let interrupted = interrupt_flag();
+    // A signal inside a long episode ends it at the next step.
+    trainer.set_interrupt(Arc::clone(&interrupted));
 
     let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
     let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet, environment.spec().terminal);
@@ -132,7 +137,26 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 folder.after_episode(trainer, environment, record, stop)?;
             }
             Ok::<_, CliError>(if stop { Flow::Stop } else { Flow::Continue })
-        })?
+        })
+    };
+    let outcome = match outcome {
+        Err(CliError::Interrupted(message)) => {
+            // Inside an episode: the run resumes from where it stood before it.
+            if let Some(folder) = &folder {
+                folder.save_last_checkpoint()?;
+            }
+            if let (Some(path), Some(j)) = (&args.jsonl, jsonl)
+                && let Ok(Sink::Buffer(bytes)) = j.finish()
+            {
+                write_file(path, &bytes)?;
+            }
+            if let Some(path) = &args.save {
+                save_rule_base(trainer.learner().rule_base(), path)?;
+            }
+            let resume = out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()));
+            return Err(CliError::Interrupted(format!("{message}{resume}")));
+        }
+        other => other?,
     };
     if outcome.reason == EndReason::Stopped {
         // What the run did is kept: the log so far and the rule base as it stands.

@@ -12,6 +12,31 @@ pub const CHECKPOINT_FORMAT: &str = "hfriq-checkpoint";
 /// The checkpoint version this build writes and reads.
 pub const CHECKPOINT_VERSION: u32 = 2;
 
+/// What a checkpoint holds of a run between two episodes, kept in memory (a rule base, not its
+/// JSON text), so a run interrupted inside the next episode can still be checkpointed as it
+/// stood before it.
+#[derive(Debug, Clone)]
+pub struct RunState {
+    env: String,
+    env_random: Option<rand_pcg::Pcg64>,
+    params: FriqParams,
+    trainer: TrainerState,
+    rule_base: RuleBase,
+}
+
+impl RunState {
+    /// The state of `trainer` on `env`, between two episodes.
+    pub fn of(trainer: &Trainer, env: &dyn Environment) -> Self {
+        Self {
+            env: env.spec().name.clone(),
+            env_random: env.random_state(),
+            params: trainer.learner().config().params().clone(),
+            trainer: trainer.state(),
+            rule_base: trainer.learner().rule_base().clone(),
+        }
+    }
+}
+
 /// A run between two episodes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -42,14 +67,19 @@ pub struct Checkpoint {
 impl Checkpoint {
     /// The checkpoint of `trainer` on `env` after `episodes`.
     pub fn of(trainer: &Trainer, env: &dyn Environment, episodes: &[EpisodeRecord]) -> Self {
+        Self::of_state(&RunState::of(trainer, env), episodes)
+    }
+
+    /// The checkpoint of a run's `state` between two episodes, after `episodes`.
+    pub fn of_state(state: &RunState, episodes: &[EpisodeRecord]) -> Self {
         Self {
             format: CHECKPOINT_FORMAT.into(),
             version: CHECKPOINT_VERSION,
-            env: env.spec().name.clone(),
-            env_random: env.random_state(),
-            params: trainer.learner().config().params().clone(),
-            trainer: trainer.state(),
-            rule_base: rule_base_to_json(trainer.learner().rule_base()),
+            env: state.env.clone(),
+            env_random: state.env_random.clone(),
+            params: state.params.clone(),
+            trainer: state.trainer.clone(),
+            rule_base: rule_base_to_json(&state.rule_base),
             episodes: episodes.to_vec(),
             checkpoint_every: None,
         }

@@ -18,6 +18,9 @@ pub enum LearnError {
     /// A value became NaN or infinite during learning.
     #[error("numerical failure at episode {episode}, step {step}: {what}")]
     NotFinite { episode: usize, step: usize, what: String },
+    /// The run was interrupted inside an episode (the trainer's interrupt flag was set).
+    #[error("interrupted during episode {episode}")]
+    Interrupted { episode: usize },
     /// Interpolation failed (an observation outside its universe, an empty rule base).
     #[error("interpolation at episode {episode}, step {step}: {source}")]
     Interpolation { episode: usize, step: usize, source: FriError },

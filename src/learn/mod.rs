@@ -21,7 +21,7 @@ mod run_folder;
 mod step;
 mod trainer;
 
-pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint};
+pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, RunState};
 pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
 pub use grid::{GridQuantiser, ObservationGrid};

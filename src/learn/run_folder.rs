@@ -1,4 +1,4 @@
-use super::{Checkpoint, EpisodeRecord, JsonlObserver, LearnError, Observer, RunSummary, Trainer};
+use super::{Checkpoint, EpisodeRecord, JsonlObserver, LearnError, Observer, RunState, RunSummary, Trainer};
 use crate::env::Environment;
 use crate::rules::{RuleError, save_rule_base};
 use std::path::{Path, PathBuf};
@@ -14,6 +14,8 @@ pub struct RunFolder {
     dir: PathBuf,
     every: Option<u64>,
     episodes: Vec<EpisodeRecord>,
+    /// The run as it stood after the last episode (or at its start).
+    last: Option<RunState>,
 }
 
 impl RunFolder {
@@ -26,12 +28,31 @@ impl RunFolder {
     pub fn create(dir: &Path, every: Option<u64>, episodes: Vec<EpisodeRecord>) -> Result<Self, LearnError> {
         std::fs::create_dir_all(dir).map_err(|source| RuleError::Io { path: dir.into(), source })?;
         crate::remove_stale_temporaries(dir, CHECKPOINT_FILE);
-        Ok(Self { dir: dir.into(), every, episodes })
+        Ok(Self { dir: dir.into(), every, episodes, last: None })
     }
 
     /// The folder's checkpoint file.
     pub fn checkpoint_path(&self) -> PathBuf {
         self.dir.join(CHECKPOINT_FILE)
+    }
+
+    /// Remember the run as it stands, between two episodes (at its start; after each episode
+    /// [`RunFolder::after_episode`] does it).
+    pub fn remember(&mut self, trainer: &Trainer, env: &dyn Environment) {
+        self.last = Some(RunState::of(trainer, env));
+    }
+
+    /// Write the checkpoint of the run as it stood after its last whole episode: for a run
+    /// interrupted inside an episode, which resumes from there.
+    ///
+    /// # Errors
+    /// As [`Checkpoint::save`].
+    pub fn save_last_checkpoint(&self) -> Result<(), LearnError> {
+        match &self.last {
+            Some(state) => Checkpoint { checkpoint_every: self.every, ..Checkpoint::of_state(state, &self.episodes) }
+                .save(&self.checkpoint_path()),
+            None => Ok(()),
+        }
     }
 
     /// The episodes so far.
@@ -52,6 +73,7 @@ impl RunFolder {
         stopping: bool,
     ) -> Result<(), LearnError> {
         self.episodes.push(record.clone());
+        self.remember(trainer, env);
         let due = self.every.is_some_and(|every| (trainer.episodes() as u64).is_multiple_of(every));
         if due || stopping {
             self.checkpoint(trainer, env).save(&self.checkpoint_path())?;

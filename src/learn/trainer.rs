@@ -7,6 +7,8 @@ use rand::RngExt;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Runs episodes of a [`FriqLearner`] in an [`Environment`] until the stop test passes or the
 /// episode budget is spent (SPEC §3).
@@ -43,6 +45,8 @@ pub struct Trainer {
     snapshot: Vec<(RuleId, f64)>,
     converged: bool,
     recent_rewards: VecDeque<f64>,
+    /// Set from outside (a signal handler) to end the run inside an episode.
+    interrupt: Option<Arc<AtomicBool>>,
 }
 
 impl Trainer {
@@ -61,7 +65,15 @@ impl Trainer {
             snapshot,
             converged: false,
             recent_rewards: VecDeque::new(),
+            interrupt: None,
         }
+    }
+
+    /// Let `flag` interrupt the run inside an episode: the next step returns
+    /// [`LearnError::Interrupted`], and the trainer is then mid-episode, to be dropped (resume
+    /// from the last checkpoint between episodes).
+    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
+        self.interrupt = Some(flag);
     }
 
     /// Whether the run is over: converged, or the episode budget spent.
@@ -100,6 +112,7 @@ impl Trainer {
             snapshot: state.snapshot,
             converged: state.converged,
             recent_rewards: state.recent_rewards.into(),
+            interrupt: None,
         }
     }
 
@@ -311,6 +324,9 @@ impl Agent for Learning<'_> {
     }
 
     fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
+        if self.0.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Err(LearnError::Interrupted { episode: self.0.episode });
+        }
         self.0.learner.update(state, action, reward, q_next).map(|_| ())
     }
 }
