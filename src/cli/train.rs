@@ -139,12 +139,24 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             Ok::<_, CliError>(if stop { Flow::Stop } else { Flow::Continue })
         })
     };
-    let outcome = match outcome {
+    // Interrupted between two episodes (the hook stopped the run; its checkpoint is written)
+    // or inside one (the run resumes from where it stood before it).
+    let interruption = match outcome {
         Err(CliError::Interrupted(message)) => {
-            // Inside an episode: the run resumes from where it stood before it.
             if let Some(folder) = &folder {
                 folder.save_last_checkpoint()?;
             }
+            Err(message)
+        }
+        Ok(outcome) if outcome.reason == EndReason::Stopped => {
+            Err(format!("interrupted after episode {}", trainer.episodes()))
+        }
+        other => Ok(other?),
+    };
+    let summary = match interruption {
+        Ok(outcome) => outcome.summary,
+        Err(message) => {
+            // What the run did is kept: the log so far and the rule base as it stands.
             if let (Some(path), Some(j)) = (&args.jsonl, jsonl)
                 && let Ok(Sink::Buffer(bytes)) = j.finish()
             {
@@ -156,25 +168,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             let resume = out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()));
             return Err(CliError::Interrupted(format!("{message}{resume}")));
         }
-        other => other?,
     };
-    if outcome.reason == EndReason::Stopped {
-        // What the run did is kept: the log so far and the rule base as it stands.
-        if let (Some(path), Some(j)) = (&args.jsonl, jsonl)
-            && let Ok(Sink::Buffer(bytes)) = j.finish()
-        {
-            write_file(path, &bytes)?;
-        }
-        if let Some(path) = &args.save {
-            save_rule_base(trainer.learner().rule_base(), path)?;
-        }
-        return Err(CliError::Interrupted(format!(
-            "interrupted after episode {}{}",
-            trainer.episodes(),
-            out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()))
-        )));
-    }
-    let summary = outcome.summary;
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
         let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
         if let Sink::Buffer(bytes) = out {
