@@ -175,7 +175,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             write_file(path, &bytes)?;
         }
     }
-    if let Some(folder) = &folder {
+    if let Some(folder) = folder.as_mut() {
         folder.finish(&trainer, environment.as_ref(), &summary)?;
     }
     if let Some(path) = &args.save {

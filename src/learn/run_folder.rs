@@ -42,8 +42,8 @@ impl RunFolder {
         self.last = Some(RunState::of(trainer, env));
     }
 
-    /// Write the checkpoint of the run as it stood after its last whole episode: for a run
-    /// interrupted inside an episode, which resumes from there.
+    /// Write the checkpoint of the run as it was last remembered: after its last whole
+    /// episode (so a run interrupted inside an episode resumes from there).
     ///
     /// # Errors
     /// As [`Checkpoint::save`].
@@ -75,10 +75,7 @@ impl RunFolder {
         self.episodes.push(record.clone());
         self.remember(trainer, env);
         let due = self.every.is_some_and(|every| (trainer.episodes() as u64).is_multiple_of(every));
-        if due || stopping {
-            self.checkpoint(trainer, env).save(&self.checkpoint_path())?;
-        }
-        Ok(())
+        if due || stopping { self.save_last_checkpoint() } else { Ok(()) }
     }
 
     /// At the end of the run: `episodes.jsonl` (a line per episode and the summary),
@@ -86,7 +83,7 @@ impl RunFolder {
     ///
     /// # Errors
     /// [`LearnError::Rules`] when a file cannot be written.
-    pub fn finish(&self, trainer: &Trainer, env: &dyn Environment, summary: &RunSummary) -> Result<(), LearnError> {
+    pub fn finish(&mut self, trainer: &Trainer, env: &dyn Environment, summary: &RunSummary) -> Result<(), LearnError> {
         let mut log = JsonlObserver::new(Vec::new());
         for record in &self.episodes {
             log.on_episode(record);
@@ -96,11 +93,7 @@ impl RunFolder {
         let bytes = log.finish().map_err(|source| RuleError::Io { path: path.clone(), source })?;
         crate::write_atomic(&path, &bytes).map_err(|source| RuleError::Io { path, source })?;
         save_rule_base(trainer.learner().rule_base(), &self.dir.join("rules.json"))?;
-        self.checkpoint(trainer, env).save(&self.checkpoint_path())
-    }
-
-    /// The checkpoint of the run as it stands, with the folder's interval.
-    fn checkpoint(&self, trainer: &Trainer, env: &dyn Environment) -> Checkpoint {
-        Checkpoint { checkpoint_every: self.every, ..Checkpoint::of(trainer, env, &self.episodes) }
+        self.remember(trainer, env);
+        self.save_last_checkpoint()
     }
 }
