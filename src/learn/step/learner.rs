@@ -50,18 +50,15 @@ impl FriqLearner {
         let mut q = QFunction::new(initial, config.five().clone())?;
         q.cache_every_state(config.observation_grid().is_some());
         let n = config.five().dims().len();
-        let merging = config.params.merging.clone().map(DistanceMerging::new);
+        let pruning: Option<(PruningParams, Vec<Vec<f64>>)> =
+            config.params.pruning.clone().and_then(|p| config.observation_grid().map(|grid| (p, grid.states())));
         Ok(Self {
             insertion: config.insertion.clone(),
             consequents,
             tuning: config.params.tuning.clone().map(GradientTuning::new),
-            merging,
-            pruning: config
-                .params
-                .pruning
-                .clone()
-                .and_then(|p| config.observation_grid().map(|grid| (p, grid.states()))),
-            visited: vec![false; config.observation_grid().map_or(0, |g| g.states().len())],
+            merging: config.params.merging.clone().map(DistanceMerging::new),
+            visited: vec![false; pruning.as_ref().map_or(0, |(_, states)| states.len())],
+            pruning,
             config,
             q,
             point: vec![0.0; n],
