@@ -27,9 +27,7 @@ pub fn inject(base: &mut RuleBase, experts: &ExpertBase, q_init: f64) -> Result<
     for rule in &experts.rules {
         let mut point = rule.state.clone();
         point.push(rule.action);
-        if let Some(i) = base.find_exact(&point).filter(|&i| base.kind(i) == RuleKind::Corner) {
-            base.remove(i);
-        }
+        take_corner_at(base, &point);
         ids.push(base.push(RuleKind::Expert, &point, q_init, Some(point.clone()))?);
     }
     Ok(ids)
@@ -70,15 +68,24 @@ pub fn inject_with(
         for &a in actions {
             let mut point = rule.state.clone();
             point.push(a);
-            match base.find_exact(&point) {
-                Some(i) if base.kind(i) == RuleKind::Corner => {
-                    base.remove(i);
-                }
-                Some(_) => continue,
-                None => {}
+            if take_corner_at(base, &point) {
+                continue;
             }
             base.push(RuleKind::Learned, &point, q_other, None)?;
         }
     }
     Ok(ids)
+}
+
+/// Make room at exactly `point` for an injected rule: the first rule there, if a corner rule,
+/// is removed (an injected rule replaces it, SPEC §5). Returns whether another rule is there.
+fn take_corner_at(base: &mut RuleBase, point: &[f64]) -> bool {
+    match base.find_exact(point) {
+        Some(i) if base.kind(i) == RuleKind::Corner => {
+            base.remove(i);
+            false
+        }
+        Some(_) => true,
+        None => false,
+    }
 }

@@ -72,8 +72,9 @@ impl Table<'_> {
     }
 }
 
-/// The index of the largest value (ties to the first).
-fn argmax(values: &[f64]) -> usize {
+/// The index of the largest value (ties to the first, as the greedy action selection breaks
+/// them).
+pub(super) fn argmax(values: &[f64]) -> usize {
     let mut best: Option<(usize, f64)> = None;
     for (j, &v) in values.iter().enumerate() {
         if best.is_none_or(|(_, b)| v > b) {

@@ -1,5 +1,6 @@
 //! The expert validation report (paper Tables 2 and 3): what became of each injected rule.
 
+use super::pruning::argmax;
 use crate::fri::{Five, FriError};
 use crate::rules::{RuleBase, RuleId};
 use serde::Serialize;
@@ -152,19 +153,19 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
 
 /// The greedy action of `base` at `state` (ties to the first of `actions`).
 fn greedy_at(base: &RuleBase, five: &Five, state: &[f64], actions: &[f64]) -> Result<f64, FriError> {
+    if actions.is_empty() {
+        return Err(FriError::DimensionMismatch { expected: 1, found: 0 });
+    }
     let mut point = state.to_vec();
     point.push(0.0);
-    let mut best: Option<(f64, f64)> = None;
+    let mut values = Vec::with_capacity(actions.len());
     for &a in actions {
         if let Some(last) = point.last_mut() {
             *last = a;
         }
-        let value = five.conclusion(&point, base.columns(), base.consequents())?;
-        if best.is_none_or(|(_, b)| value > b) {
-            best = Some((a, value));
-        }
+        values.push(five.conclusion(&point, base.columns(), base.consequents())?);
     }
-    best.map(|(a, _)| a).ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+    Ok(actions[argmax(&values)])
 }
 
 /// The counts of the three fates: (confirmed, corrected, merged).
