@@ -1,9 +1,8 @@
 use super::CliError;
-use super::setup::{Setup, load_experts};
+use super::setup::{Setup, load_experts, load_rule_base_for};
 use clap::Args;
 use hfriq::env::Terminal;
 use hfriq::learn::{RunBuilder, evaluate_greedy};
-use hfriq::rules::load_rule_base;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
@@ -32,7 +31,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     let mut run = RunBuilder::new(params, &spec);
     let config = run.config()?;
     if let Some(path) = &args.rules {
-        run = run.starting_from(load_rule_base(path)?);
+        run = run.starting_from(load_rule_base_for(path, config.params())?);
     }
     if let Some(path) = &args.expert {
         run = run.experts(load_experts(path, config.params(), environment.as_ref())?, args.q_init);

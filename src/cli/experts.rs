@@ -1,10 +1,10 @@
-use super::setup::{Setup, load_experts};
+use super::setup::{Setup, load_experts, load_rule_base_for};
 use super::{CliError, write_file};
 use clap::{Args, Subcommand};
 use hfriq::knowledge::{fragment, partial, random_base};
 use hfriq::learn::QFunction;
 use hfriq::reduce::{DistillBy, distill};
-use hfriq::rules::{load_rule_base, render_expert_rules};
+use hfriq::rules::render_expert_rules;
 use hfriq::seeds::stream;
 use std::path::PathBuf;
 
@@ -47,7 +47,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     let (environment, params) = args.setup.load()?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
-    let base = load_rule_base(&args.input)?;
+    let base = load_rule_base_for(&args.input, config.params())?;
     let mut q = QFunction::new(base.clone(), config.five().clone())
         .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;
     let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners)

@@ -1,8 +1,8 @@
 use super::CliError;
-use super::setup::Setup;
+use super::setup::{Setup, load_rule_base_for};
 use clap::Args;
 use hfriq::reduce::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, Strategy, reduce};
-use hfriq::rules::{load_rule_base, save_rule_base};
+use hfriq::rules::save_rule_base;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 
@@ -63,7 +63,7 @@ pub fn run(args: ReduceArgs) -> Result<(), CliError> {
         return Err(CliError::Input(format!("--tolerance {tolerance} must be a non-negative number")));
     }
     let config = params.check_for(&spec)?;
-    let base = load_rule_base(&args.input)?;
+    let base = load_rule_base_for(&args.input, config.params())?;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{spinner} {pos} evaluations [{elapsed_precise}]")

@@ -1,9 +1,9 @@
-use super::setup::Setup;
+use super::setup::{Setup, load_rule_base_for};
 use super::{CliError, write_file};
 use clap::Args;
 use hfriq::fri::Five;
 use hfriq::knowledge::{report_csv, report_markdown, report_svg, validation_report};
-use hfriq::rules::{RuleBase, load_rule_base};
+use hfriq::rules::RuleBase;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -21,7 +21,7 @@ pub fn run(args: ReportArgs) -> Result<(), CliError> {
     let (environment, params) = args.setup.load()?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
-    let base = load_rule_base(&args.run)?;
+    let base = load_rule_base_for(&args.run, config.params())?;
     let title = format!("Expert validation report for {}", args.run.display());
     write_report(&base, config.five(), &spec.actions, &args.out, &title)
 }

@@ -5,7 +5,7 @@ use clap::Args;
 use hfriq::env::{self, Environment};
 use hfriq::learn::FriqParams;
 use hfriq::presets::{default_preset, preset};
-use hfriq::rules::{ExpertBase, ExpertSchema, load_expert_rules};
+use hfriq::rules::{ExpertBase, ExpertSchema, RuleBase, load_expert_rules, load_rule_base};
 use std::path::Path;
 
 /// `--env` and `--preset`.
@@ -50,4 +50,23 @@ impl Setup {
 pub fn load_experts(path: &Path, params: &FriqParams, environment: &dyn Environment) -> Result<ExpertBase, CliError> {
     let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
     load_expert_rules(path, schema).map_err(|e| CliError::Input(e.to_string()))
+}
+
+/// Read a rule base and check that it is one for `params`: the same dimensions, by name and
+/// in order (a rule base of another environment may have as many).
+pub fn load_rule_base_for(path: &Path, params: &FriqParams) -> Result<RuleBase, CliError> {
+    let base = load_rule_base(path)?;
+    let (found, expected) = (base.dimensions(), &params.rules.dimensions);
+    let names = |d: &[hfriq::rules::Dimension]| d.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ");
+    if let Some(k) = (0..found.len().max(expected.len()))
+        .find(|&k| found.get(k).map(|d| &d.name) != expected.get(k).map(|d| &d.name))
+    {
+        return Err(CliError::Input(format!(
+            "{}: dimensions[{k}]: the rule base has dimensions ({}), the environment and preset need ({}); it was made for another environment",
+            path.display(),
+            names(found),
+            names(expected)
+        )));
+    }
+    Ok(base)
 }

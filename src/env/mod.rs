@@ -2,9 +2,13 @@
 //! [`Environment::step`], plus an [`EnvSpec`] describing the observation, the discrete action
 //! set and the rewards a learner needs.
 
+mod acrobot;
+mod cart_pole;
 pub mod gym;
 mod mountain_car;
 
+pub use acrobot::Acrobot;
+pub use cart_pole::{CART_POLE_ACTIONS, CartPole};
 pub use mountain_car::MountainCar;
 
 use thiserror::Error;
@@ -153,11 +157,21 @@ struct Registered {
 
 /// The environments, in the order `hfriq env list` shows them: the one table the names, the
 /// descriptions and the constructors come from.
-const REGISTRY: [Registered; 5] = [
+const REGISTRY: [Registered; 7] = [
     Registered {
         name: "mountain-car",
         about: "Mountain car of the FRIQ-learning framework (the paper's benchmark)",
         make: || Box::new(MountainCar::new()),
+    },
+    Registered {
+        name: "cart-pole",
+        about: "Cart-pole of the FRIQ-learning framework (21 forces, start at x = 1)",
+        make: || Box::new(CartPole::new()),
+    },
+    Registered {
+        name: "acrobot",
+        about: "Acrobot of the FRIQ-learning framework (torque -1, 0, 1, start hanging still)",
+        make: || Box::new(Acrobot::new()),
     },
     Registered {
         name: "gym-mountain-car",

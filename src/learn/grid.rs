@@ -1,29 +1,34 @@
-use super::{GridParams, LearnError};
+use super::{GridParams, LearnError, Quantisation};
 
 /// Snaps values to a grid given by its points (decimal literals, never accumulated sums) and
-/// its step: index `round((x - first) / step)`, half away from zero, clamped at both ends
-/// (SPEC §3). On a tie this is the upper neighbour.
+/// its step, by the grid's [`Quantisation`]: by default the index `round((x - first) / step)`,
+/// half away from zero, clamped at both ends (docs/design.md §3). On a tie this is the upper
+/// neighbour.
 ///
 /// # Examples
 /// ```
-/// use hfriq::learn::{GridParams, GridQuantiser};
-/// let g = GridQuantiser::new(&GridParams { points: vec![-0.07, -0.042, -0.014, 0.014, 0.042, 0.07], step: 0.028 }, "velocity").unwrap();
+/// use hfriq::learn::{GridParams, GridQuantiser, Quantisation};
+/// let g = GridQuantiser::new(&GridParams::nearest(vec![-0.07, -0.042, -0.014, 0.014, 0.042, 0.07], 0.028), "velocity").unwrap();
 /// assert_eq!(g.snap(0.0), 0.014);   // exactly between: the upper neighbour
 /// assert_eq!(g.snap(-0.03), -0.042);
 /// assert_eq!(g.snap(5.0), 0.07);    // clamped
+/// let sign = GridQuantiser::new(&GridParams { points: vec![-1.0, 0.0, 1.0], step: 1.0, quantisation: Quantisation::Sign }, "x").unwrap();
+/// assert_eq!((sign.snap(-0.3), sign.snap(0.0), sign.snap(2.5)), (-1.0, 0.0, 1.0));
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridQuantiser {
     points: Vec<f64>,
     step: f64,
+    quantisation: Quantisation,
 }
 
 impl GridQuantiser {
     /// # Errors
     /// [`LearnError::InvalidParameter`] naming `field` when there are no points, they are not
-    /// finite and increasing, or they are not spaced by `step` (within 1e-9 of a step).
+    /// finite and increasing, they are not spaced by `step` (within 1e-9 of a step), or they
+    /// are not the points the quantisation produces.
     pub fn new(params: &GridParams, field: &str) -> Result<Self, LearnError> {
-        let GridParams { points, step } = params;
+        let GridParams { points, step, quantisation } = params;
         if points.is_empty() {
             return Err(LearnError::param(field, "a grid needs at least one point"));
         }
@@ -39,23 +44,54 @@ impl GridQuantiser {
                 ));
             }
         }
-        Ok(Self { points: points.clone(), step: *step })
+        let produced = |i: usize, p: f64| match quantisation {
+            Quantisation::Nearest => true,
+            Quantisation::Sign => points.len() == 3 && p == i as f64 - 1.0,
+            Quantisation::Round => *step == 1.0 && p.fract() == 0.0,
+            Quantisation::Floor => (p / step).round() * step == p,
+        };
+        if let Some((i, &p)) = points.iter().enumerate().find(|&(i, &p)| !produced(i, p)) {
+            let want = match quantisation {
+                Quantisation::Sign => "sign quantisation needs the points -1, 0, 1",
+                Quantisation::Round => "round quantisation needs whole numbers a step of 1 apart",
+                _ => "floor quantisation needs whole multiples of the step",
+            };
+            return Err(LearnError::param(format!("{field}.points[{i}]"), format!("{p}: {want}")));
+        }
+        Ok(Self { points: points.clone(), step: *step, quantisation: *quantisation })
     }
 
-    /// Index of the grid point nearest to `x`.
+    /// Index of the grid point `x` is quantised to.
     #[inline]
     pub fn index(&self, x: f64) -> usize {
         if self.points.len() == 1 {
             return 0;
         }
-        let t = round_half_away(((x - self.points[0]) / self.step).clamp(-1e15, 1e15));
+        match self.quantisation {
+            Quantisation::Nearest => {
+                self.clamped(round_half_away(((x - self.points[0]) / self.step).clamp(-1e15, 1e15)))
+            }
+            _ => self.clamped(round_half_away(((self.snap(x) - self.points[0]) / self.step).clamp(-1e15, 1e15))),
+        }
+    }
+
+    fn clamped(&self, t: i64) -> usize {
         if t <= 0 { 0 } else { (t as usize).min(self.points.len() - 1) }
     }
 
-    /// The grid point nearest to `x`.
+    /// The value `x` is quantised to: a grid point, or for [`Quantisation::Sign`] and
+    /// [`Quantisation::Round`] a zero of `x`'s sign.
     #[inline]
     pub fn snap(&self, x: f64) -> f64 {
-        self.points[self.index(x)]
+        let (first, last) = (self.points[0], self.points[self.points.len() - 1]);
+        match self.quantisation {
+            Quantisation::Nearest => self.points[self.index(x)],
+            Quantisation::Sign if x < 0.0 => -1.0,
+            Quantisation::Sign if x > 0.0 => 1.0,
+            Quantisation::Sign => x,
+            Quantisation::Round => x.round().clamp(first, last),
+            Quantisation::Floor => ((x / self.step).floor() * self.step).clamp(first, last),
+        }
     }
 
     /// The grid points.
@@ -158,8 +194,8 @@ mod tests {
 
     #[test]
     fn the_index_clamps_and_ignores_nan() {
-        let g = GridQuantiser::new(&GridParams { points: vec![0.0, 0.5, 1.0], step: 0.5 }, "g")
-            .unwrap_or_else(|_| unreachable!());
+        let g =
+            GridQuantiser::new(&GridParams::nearest(vec![0.0, 0.5, 1.0], 0.5), "g").unwrap_or_else(|_| unreachable!());
         for (x, i) in [
             (-1e300, 0),
             (-0.3, 0),

@@ -10,7 +10,8 @@ use crate::knowledge::{InjectionParams, MergingParams, ParamError, PruningParams
 use crate::rules::{Dimension, RuleBase};
 use serde::{Deserialize, Serialize};
 
-/// A grid of points with its step (decimal literals; see [`super::GridQuantiser`]).
+/// A grid of points with its step (decimal literals; see [`super::GridQuantiser`]) and the
+/// rule that maps an observation onto it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GridParams {
@@ -18,6 +19,42 @@ pub struct GridParams {
     pub points: Vec<f64>,
     /// The spacing of the points.
     pub step: f64,
+    /// How an observation is mapped onto the points (the nearest point unless said).
+    #[serde(default, skip_serializing_if = "Quantisation::is_nearest")]
+    pub quantisation: Quantisation,
+}
+
+impl GridParams {
+    /// A grid whose observations go to the nearest point.
+    pub fn nearest(points: Vec<f64>, step: f64) -> Self {
+        Self { points, step, quantisation: Quantisation::Nearest }
+    }
+}
+
+/// How an observation is mapped onto its grid. The reference's Mountain car and acrobot take
+/// the nearest point; its cart-pole quantises each state dimension by a rule of its own, whose
+/// results need not be the rule positions (they are measured in the universes like any point).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantisation {
+    /// The point of index `round((x - first) / step)`, half away from zero, clamped.
+    #[default]
+    Nearest,
+    /// −1 below zero, 1 above, zero as it is; the points must be −1, 0, 1.
+    Sign,
+    /// `round(x)`, half away from zero, clamped to the first and last point; the points must
+    /// be whole numbers a step of 1 apart.
+    Round,
+    /// `floor(x / step) * step`, clamped to the first and last point; the points must be
+    /// whole multiples of the step.
+    Floor,
+}
+
+impl Quantisation {
+    /// Whether this is [`Quantisation::Nearest`] (which parameter files need not name).
+    pub fn is_nearest(&self) -> bool {
+        *self == Quantisation::Nearest
+    }
 }
 
 /// One FIVE universe: bounds, scaling function and evaluation mode.
@@ -41,6 +78,11 @@ pub enum Insertion {
     /// The reference's rule: at the grid point nearest to (s, a) — the observation grid for the
     /// states, the action set for the action — unless a rule already has that antecedent.
     Grid,
+    /// The reference C port's rule: at the nearest linguistic term value of each dimension,
+    /// states and action alike (on a tie the upper one), unless a rule already has that
+    /// antecedent. Observations quantised off the terms (such as a sign that is zero) still
+    /// put their rules on them.
+    Terms,
     /// The paper's rule: at the observation, unless some rule is close, i.e. within
     /// `length_k / rates[k]` of it in every dimension `k`.
     Distance {
@@ -294,6 +336,13 @@ impl InsertionParams {
                 None => Err(LearnError::param("insertion.test", "grid insertion needs an episode.observation_grid")),
                 Some(grid) => Ok(InsertionTest::grid(grid.clone(), n)),
             },
+            Insertion::Terms => match dimensions.iter().position(|d| d.terms.is_empty()) {
+                Some(k) => Err(LearnError::param(
+                    format!("rules.dimensions[{k}].terms"),
+                    "term insertion needs the terms of every dimension",
+                )),
+                None => Ok(InsertionTest::terms(dimensions)),
+            },
             Insertion::Distance { rates } => {
                 if rates.len() != n {
                     return Err(LearnError::param(
@@ -403,7 +452,7 @@ impl FriqParams {
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
         // close to this point" (dR_S = dR_U = 40); on the grid the two agree.
-        if self.insertion.test == Insertion::Grid {
+        if matches!(self.insertion.test, Insertion::Grid | Insertion::Terms) {
             self.insertion.test = Insertion::Distance { rates: vec![40.0; n] };
         }
     }

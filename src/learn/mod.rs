@@ -27,13 +27,14 @@ pub use errors::LearnError;
 pub use grid::{GridQuantiser, ObservationGrid};
 pub use hyperparams::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqConfig, FriqParams, GridParams, Insertion, InsertionParams,
-    InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
+    InterpolationParams, Quantisation, RuleBaseParams, UniverseParams, UpdateParams,
 };
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run::RunBuilder;
 pub use run_folder::{CHECKPOINT_FILE, RunFolder};
 pub use step::{
-    ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, NewRule, StepReport, UpdateLimit,
+    ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, NewRule, StepReport, TermsInsertion,
+    UpdateLimit, snap_to_terms,
 };
 pub use trainer::{EndReason, Flow, RunOutcome, Trainer, TrainerState};

@@ -43,7 +43,7 @@ struct Shape {
 
 fn evenly(lo: f64, hi: f64, n: usize) -> GridParams {
     let step = (hi - lo) / (n - 1) as f64;
-    GridParams { points: (0..n).map(|i| if i + 1 == n { hi } else { lo + step * i as f64 }).collect(), step }
+    GridParams::nearest((0..n).map(|i| if i + 1 == n { hi } else { lo + step * i as f64 }).collect(), step)
 }
 
 fn build(shape: Shape) -> FriqParams {

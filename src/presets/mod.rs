@@ -9,8 +9,12 @@
 //!   observations, distance insertion with `dR = 40`, eq. 4 updates, exact FIVE with `v = 1`.
 //! - `paper-normalised`: `paper` with scaling `v_k = 1 / length_k`, so every dimension counts
 //!   alike in the rule distance.
+//!
+//! On `cart-pole` and `acrobot`, `friq-reference` (and `-plain`) are the framework's runs of
+//! those examples, as its C port gives them.
 
 mod gym;
+mod reference;
 
 use crate::env::EnvSpec;
 use crate::knowledge::InjectionParams;
@@ -56,6 +60,10 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         ("gym-mountain-car", "friq") => Some(gym::mountain_car()),
         ("gym-acrobot", "friq") => Some(gym::acrobot()),
         ("gym-pendulum", "friq") => Some(gym::pendulum()),
+        ("cart-pole", "friq-reference") => Some(reference::cart_pole(true)),
+        ("cart-pole", "friq-reference-plain") => Some(reference::cart_pole(false)),
+        ("acrobot", "friq-reference") => Some(reference::acrobot(true)),
+        ("acrobot", "friq-reference-plain") => Some(reference::acrobot(false)),
         ("mountain-car", n) if n != "friq" => None,
         _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
     };
@@ -109,8 +117,8 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             max_episodes: 2000,
             epsilon: 0.0,
             observation_grid: Some(vec![
-                GridParams { points: POSITION_GRID.to_vec(), step: 0.205 },
-                GridParams { points: VELOCITY_GRID.to_vec(), step: 0.028 },
+                GridParams::nearest(POSITION_GRID.to_vec(), 0.205),
+                GridParams::nearest(VELOCITY_GRID.to_vec(), 0.028),
             ]),
             quantise_start: false,
             clip_observations: false,

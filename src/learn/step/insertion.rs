@@ -1,5 +1,6 @@
 use crate::fri::within_box;
 use crate::learn::{Evaluation, LearnError, ObservationGrid};
+use crate::rules::Dimension;
 
 /// The insertion test of a learning step: where a large TD update puts a new rule, if
 /// anywhere. Built once from a validated configuration.
@@ -7,6 +8,8 @@ use crate::learn::{Evaluation, LearnError, ObservationGrid};
 pub enum InsertionTest {
     /// The reference's test: at the grid point nearest to (s, a) unless a rule is there.
     Grid(GridInsertion),
+    /// The reference C port's test: at the nearest term values unless a rule is there.
+    Terms(TermsInsertion),
     /// The paper's test: at (s, a) unless a rule is close in every dimension.
     Distance(DistanceInsertion),
 }
@@ -15,6 +18,12 @@ impl InsertionTest {
     /// The reference's grid test on `grid`, for antecedents of `dims` dimensions.
     pub fn grid(grid: ObservationGrid, dims: usize) -> Self {
         Self::Grid(GridInsertion { grid, grid_point: vec![0.0; dims] })
+    }
+
+    /// The reference C port's test on the term values of `dimensions` (each with terms).
+    pub fn terms(dimensions: &[Dimension]) -> Self {
+        let values = dimensions.iter().map(|d| d.terms.iter().map(|t| t.value).collect()).collect();
+        Self::Terms(TermsInsertion { values, point: vec![0.0; dimensions.len()] })
     }
 
     /// The paper's distance test: close means within `closeness[k]` in every dimension `k`.
@@ -30,6 +39,7 @@ impl InsertionTest {
     pub fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
         match self {
             Self::Grid(grid) => grid.propose(at, point, dq),
+            Self::Terms(terms) => terms.propose(at, point, dq),
             Self::Distance(distance) => distance.propose(at, point, dq),
         }
     }
@@ -62,6 +72,53 @@ impl GridInsertion {
         }
         let q = at.value_elsewhere(&self.grid_point)? + dq;
         Ok(Some(NewRule { antecedent: self.grid_point.clone(), q }))
+    }
+}
+
+/// The reference C port's insertion test: each coordinate of (s, a) snapped to the nearest
+/// term value of its dimension, the upper one on a tie ([`snap_to_terms`]); a new rule there
+/// with `q = Q(snapped point) + dQ`, unless a rule has exactly that antecedent.
+#[derive(Debug, Clone)]
+pub struct TermsInsertion {
+    /// The term values of each dimension, increasing.
+    values: Vec<Vec<f64>>,
+    point: Vec<f64>,
+}
+
+impl TermsInsertion {
+    fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
+        for ((p, &x), values) in self.point.iter_mut().zip(point).zip(&self.values) {
+            *p = snap_to_terms(x, values);
+        }
+        if at.find_rule_at(&self.point).is_some() {
+            return Ok(None);
+        }
+        let q = if self.point == point { at.value() } else { at.value_elsewhere(&self.point)? } + dq;
+        Ok(Some(NewRule { antecedent: self.point.clone(), q }))
+    }
+}
+
+/// The value of increasing `values` nearest to `x`, the upper one on a tie; the first or last
+/// beyond the ends. A negative zero goes to a term at zero.
+///
+/// # Examples
+/// ```
+/// use hfriq::learn::snap_to_terms;
+/// assert_eq!(snap_to_terms(0.0, &[-1.0, 1.0]), 1.0); // a tie: the upper value
+/// assert_eq!(snap_to_terms(-0.4, &[-1.0, 0.0, 1.0]), 0.0);
+/// assert_eq!(snap_to_terms(7.0, &[-1.0, 1.0]), 1.0);
+/// ```
+pub fn snap_to_terms(x: f64, values: &[f64]) -> f64 {
+    match values.iter().position(|&v| x < v) {
+        None => values[values.len() - 1],
+        Some(0) => values[0],
+        Some(i) => {
+            if x - values[i - 1] < values[i] - x {
+                values[i - 1]
+            } else {
+                values[i]
+            }
+        }
     }
 }
 

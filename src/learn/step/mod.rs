@@ -9,5 +9,5 @@ mod insertion;
 mod learner;
 
 pub use consequents::{ConsequentStep, UpdateLimit};
-pub use insertion::{DistanceInsertion, GridInsertion, InsertionTest, NewRule};
+pub use insertion::{DistanceInsertion, GridInsertion, InsertionTest, NewRule, TermsInsertion, snap_to_terms};
 pub use learner::{FriqLearner, StepReport};
