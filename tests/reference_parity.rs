@@ -1,4 +1,4 @@
-//! The reference FRIQ-learning framework's Mountain car run, episode for episode (SPEC §3;
+//! The reference FRIQ-learning framework's Mountain car run, episode for episode (docs/design.md §3.5;
 //! the paper's Table 1 row I).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 

@@ -86,7 +86,7 @@ pub struct EnvSpec {
     /// The environment's own action space.
     pub action_space: ActionSpace,
     /// The Q value an expert rule starts with unless the user sets one: above the returns the learner can see, so the expert action wins until learning
-    /// corrects it (Mountain car: `g_max`, as SPEC says; cart-pole: 200, twice its best
+    /// corrects it (Mountain car: `g_max`, docs/design.md §5.2; cart-pole: 200, twice its best
     /// discounted return; the gym environments with rewards ≤ 0: 10).
     pub expert_q: f64,
     /// What a terminal state means.

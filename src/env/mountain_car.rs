@@ -1,6 +1,6 @@
 use super::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 
-/// Mountain car with the reference framework's physics (SPEC §3): start at (−0.5, 0);
+/// Mountain car with the reference framework's physics (docs/design.md §3.2): start at (−0.5, 0);
 /// `v' = (v + 0.001 a − 0.0025 cos 3x) · 0.999` clipped to ±0.07, `x' = x + v'`, a wall at
 /// −1.5 that stops the car; reward −10 a step and +1000 on reaching `x' >= 0.45`, which ends
 /// the episode. No time limit of its own: the learner sets the episode length.

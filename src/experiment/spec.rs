@@ -68,7 +68,7 @@ impl Observer for Episodes {
 }
 
 /// The first episode from which every (greedy) episode has the same steps and reward as the
-/// last one: when the policy stopped changing (SPEC §6; the stop test needs two equal
+/// last one: when the policy stopped changing (docs/design.md §8.2; the stop test needs two equal
 /// episodes, so its count is at least 2).
 fn stable_from(episodes: &[(usize, f64)]) -> usize {
     let Some(last) = episodes.last() else { return 0 };

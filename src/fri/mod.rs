@@ -1,4 +1,4 @@
-//! FIVE: fuzzy rule interpolation based on the vague environment (paper eq. 7–8, SPEC §1).
+//! FIVE: fuzzy rule interpolation based on the vague environment (paper eq. 7–8, docs/design.md §1).
 //!
 //! This room knows nothing of learning: it turns per-dimension scaling functions into a vague
 //! environment (the primitive `V_k` of each scaling function), measures scaled distances, and

@@ -1,7 +1,7 @@
 use super::FriError;
 
 /// A scaling function `v(x) >= 0`, piecewise linear through sorted points and constant beyond
-/// the first and the last point (SPEC §1).
+/// the first and the last point (docs/design.md §1.1).
 ///
 /// # Examples
 /// ```

@@ -1,7 +1,7 @@
 use super::InjectionParams;
 use crate::rules::{ExpertBase, RuleBase, RuleError, RuleId, RuleKind};
 
-/// Inject expert rules (eq. 2) into `base` as Q rules (SPEC §5): antecedent = state and action,
+/// Inject expert rules (eq. 2) into `base` as Q rules (docs/design.md §5.2): antecedent = state and action,
 /// `q = q_init` (the paper: `g_max`, the largest reward). A corner rule with the same
 /// antecedent is replaced. Each injected rule remembers its injected antecedent.
 ///
@@ -78,7 +78,7 @@ pub fn inject_with(
 }
 
 /// Make room at exactly `point` for an injected rule: the first rule there, if a corner rule,
-/// is removed (an injected rule replaces it, SPEC §5). Returns whether another rule is there.
+/// is removed (an injected rule replaces it, docs/design.md §5.2). Returns whether another rule is there.
 fn take_corner_at(base: &mut RuleBase, point: &[f64]) -> bool {
     match base.find_exact(point) {
         Some(i) if base.kind(i) == RuleKind::Corner => {

@@ -7,7 +7,7 @@ use crate::rules::RuleKind;
 const MAX_HALVINGS: u32 = 8;
 
 /// One gradient step on the rules near `point` that shrinks the TD error `td` for a fixed
-/// target `Q(point) + td` (paper eq. 13–16 with the sign that reduces it; SPEC §5):
+/// target `Q(point) + td` (paper eq. 13–16 with the sign that reduces it; docs/design.md §6.1):
 /// `x += 2 eta td dQ(point)/dx` for each antecedent coordinate (and, with
 /// [`TunedConsequents::Gradient`], the consequent) of every rule whose normalised weight
 /// exceeds the threshold. Corner rules keep their antecedents; moved antecedents stay inside

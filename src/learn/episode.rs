@@ -1,4 +1,4 @@
-//! One episode of the protocol of SPEC §3, written once for learning and for greedy evaluation.
+//! One episode of the protocol of docs/design.md §3.1, written once for learning and for greedy evaluation.
 
 use super::{FriqConfig, LearnError, ObservationGrid, QFunction};
 use crate::env::Environment;

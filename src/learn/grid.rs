@@ -2,7 +2,7 @@ use super::{GridParams, LearnError};
 
 /// Snaps values to a grid given by its points (decimal literals, never accumulated sums) and
 /// its step: index `round((x - first) / step)`, half away from zero, clamped at both ends
-/// (SPEC §3). On a tie this is the upper neighbour.
+/// (docs/design.md §3.3). On a tie this is the upper neighbour.
 ///
 /// # Examples
 /// ```

@@ -116,7 +116,7 @@ pub struct UpdateParams {
     /// Only rules whose normalised weight exceeds this are updated.
     pub weight_threshold: f64,
     /// The reference's quirk: consequent updates touch only the rules that existed at the
-    /// most recent large-dQ step (SPEC §3).
+    /// most recent large-dQ step (docs/design.md §2.5).
     pub update_limit: bool,
     /// A terminal state is worth 0 in the TD target, as in textbook Q-learning; `false`
     /// bootstraps through it with `Q(s', a')`, as the reference does at the goal.

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Runs episodes of a [`FriqLearner`] in an [`Environment`] until the stop test passes or the
-/// episode budget is spent (SPEC §3).
+/// episode budget is spent (docs/design.md §3).
 ///
 /// Episode: `a = select(s)`; each step `s' = step(a)`, `a' = select(s')`,
 /// `update(s, a, r, s', a')`, `s = s'`, `a = a'`; it ends at a terminal state, a truncation or

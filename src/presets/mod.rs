@@ -1,11 +1,11 @@
 //! Named configurations.
 //!
-//! - `friq-reference`: the public FRIQ-learning framework's Mountain car run (SPEC §3), which
+//! - `friq-reference`: the public FRIQ-learning framework's Mountain car run (docs/design.md §3), which
 //!   reproduces the paper's Table 1 row I: a 10 × 6 observation grid, grid insertion,
 //!   `q_i = Q(s, a) + dQ w_i` for rules with weight above 0.05, the update-limit quirk,
 //!   alpha 0.5, gamma 1, 1000 steps, sampled FIVE on the reference's grids with `v = 1`.
 //! - `friq-reference-plain`: the same without the quirk.
-//! - `paper`: the paper's text (SPEC §4): alpha 0.5, gamma 0.99, 2000 steps, continuous
+//! - `paper`: the paper's text (docs/design.md §4): alpha 0.5, gamma 0.99, 2000 steps, continuous
 //!   observations, distance insertion with `dR = 40`, eq. 4 updates, exact FIVE with `v = 1`.
 //! - `paper-normalised`: `paper` with scaling `v_k = 1 / length_k`, so every dimension counts
 //!   alike in the rule distance.

@@ -1,4 +1,4 @@
-//! Rules and the rule base (SPEC §2): unique ids that are never reused, a kind, an antecedent
+//! Rules and the rule base (docs/design.md §2.1): unique ids that are never reused, a kind, an antecedent
 //! point (states, then the action), a consequent; the corner rules of eq. 3; the versioned
 //! rule-base file format and a humanised display.
 

@@ -10,7 +10,7 @@ pub struct ConsequentStep {
     limit: UpdateLimit,
 }
 
-/// The reference's quirk (SPEC §3) as a value: consequent updates touch only the first
+/// The reference's quirk (docs/design.md §2.5) as a value: consequent updates touch only the first
 /// `rules` rules, the rule count taken at the most recent large TD update before a rule was
 /// appended there. The count is kept whether or not the quirk is on (checkpoints carry it);
 /// it limits updates only when it is.

@@ -44,7 +44,7 @@ pub struct NewRule {
     pub q: f64,
 }
 
-/// The reference's insertion test (SPEC §3): a new rule at the grid point nearest to (s, a)
+/// The reference's insertion test (docs/design.md §2.3): a new rule at the grid point nearest to (s, a)
 /// (the observation grid for the states; the action as it is), with `q = Q(grid point) + dQ`,
 /// unless a rule has exactly that antecedent.
 #[derive(Debug, Clone)]
@@ -65,7 +65,7 @@ impl GridInsertion {
     }
 }
 
-/// The paper's insertion test (SPEC §4): a new rule at (s, a) (clamped into the rule ranges)
+/// The paper's insertion test (docs/design.md §4): a new rule at (s, a) (clamped into the rule ranges)
 /// with `q = Q(s, a) + dQ`, unless some rule lies within `length_k / dR_k` of it in every
 /// dimension `k`.
 #[derive(Debug, Clone)]

@@ -16,7 +16,7 @@ pub struct StepReport {
 /// The FRIQ learner: a Q-function and the parts of its learning step, each chosen once from a
 /// validated configuration.
 ///
-/// One update (SPEC §3/§4) computes the TD error and `dQ = alpha TD`. When `dQ` is large
+/// One update (docs/design.md §2, §4, §6.0) computes the TD error and `dQ = alpha TD`. When `dQ` is large
 /// (`dQ > dq_upper` or `dQ < dq_lower`) the [`InsertionTest`] may add a rule; where it does
 /// not and [`GradientTuning`] is on, the rules near `(s, a)` are tuned and then
 /// [`DistanceMerging`] merges those that came close to others. Otherwise the
