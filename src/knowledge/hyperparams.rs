@@ -11,8 +11,8 @@ pub struct TuningParams {
     /// Largest move of an antecedent coordinate in one step, as a fraction of its dimension's
     /// length. Q values are in the hundreds, so a raw gradient step can cross a whole universe;
     /// this bounds it (hfriq's choice: 1/100; with 1/40 tuned rules leave holes that insertion
-    /// fills, and `paper-normalised --optimize` grows past 3 000 rules; README, *Knowledge-base
-    /// optimisation*).
+    /// fills, and `paper-normalised --optimize` grows past 3 000 rules; docs/design.md
+    /// §6.1).
     pub max_step: f64,
     /// How the tuned rules' consequents change: by the gradient step (eq. 16 as written) or by
     /// the learner's consequent update (eq. 4 or the reference's), which learns at the TD rate
