@@ -2,7 +2,7 @@ use super::{GridParams, LearnError, Quantisation};
 
 /// Snaps values to a grid given by its points (decimal literals, never accumulated sums) and
 /// its step, by the grid's [`Quantisation`]: by default the index `round((x - first) / step)`,
-/// half away from zero, clamped at both ends (docs/design.md §3). On a tie this is the upper
+/// half away from zero, clamped at both ends (docs/design.md §3.3). On a tie this is the upper
 /// neighbour.
 ///
 /// # Examples
