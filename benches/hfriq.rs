@@ -1,9 +1,10 @@
 //! Throughput of the hot paths: one conclusion against rule count (sampled and continuous,
 //! 2 and 6 dimensions), the best-action query, one learning step, a tuning-and-merging step,
-//! and whole case-I runs (directly and inside the experiment harness).
+//! whole case-I runs (directly and inside the experiment harness), and the reference
+//! framework's cart-pole and acrobot runs (whole, and one episode at the final rule count).
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use hfriq::env::{Environment, MountainCar};
+use hfriq::env::{Acrobot, CartPole, Environment, MountainCar};
 use hfriq::experiment::{plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
@@ -150,9 +151,48 @@ fn whole_run(c: &mut Criterion) {
     group.finish();
 }
 
+/// The FRIQ-learning framework's cart-pole (58 episodes, 33 002 steps, 182 rules) and
+/// acrobot (110 episodes, 21 207 steps, 367 rules) runs: whole, per environment step, and the
+/// last episode alone (from the trainer after all the others), per step at the final rule count.
+fn reference_examples(c: &mut Criterion) {
+    fn bench<E: Environment + Clone>(c: &mut Criterion, name: &str, env: E, episodes: usize, steps: u64) {
+        let params = preset("friq-reference", env.spec()).unwrap_or_else(|_| unreachable!());
+        let fresh =
+            || (RunBuilder::new(params.clone(), env.spec()).build().unwrap_or_else(|_| unreachable!()), env.clone());
+        let mut group = c.benchmark_group(format!("{name}_run"));
+        group.sample_size(20);
+        group.throughput(Throughput::Elements(steps));
+        group.bench_function("whole", |b| {
+            b.iter(|| {
+                let (mut trainer, mut env) = fresh();
+                black_box(trainer.run(&mut env, &mut []).map(|s| s.rules).ok())
+            })
+        });
+        let (mut trainer, mut env) = fresh();
+        for _ in 1..episodes {
+            trainer.run_episode(&mut env).unwrap_or_else(|_| unreachable!());
+        }
+        let rules = trainer.learner().rule_base().len();
+        let last = (trainer, env);
+        let (mut probe, mut probe_env) = last.clone();
+        let record = probe.run_episode(&mut probe_env).unwrap_or_else(|_| unreachable!());
+        group.throughput(Throughput::Elements(record.steps as u64));
+        group.bench_function(format!("last-episode-{rules}-rules"), |b| {
+            b.iter_batched(
+                || last.clone(),
+                |(mut t, mut e)| black_box(t.run_episode(&mut e).map(|r| r.steps).ok()),
+                BatchSize::LargeInput,
+            )
+        });
+        group.finish();
+    }
+    bench(c, "cart_pole", CartPole::new(), 58, 33_002);
+    bench(c, "acrobot", Acrobot::new(), 110, 21_207);
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run
+    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run, reference_examples
 }
 criterion_main!(benches);

@@ -19,7 +19,9 @@ use std::f64::consts::PI;
 /// assert_eq!(obs, [1.0, 0.0, 0.0, 0.0]);
 /// let out = env.step(0, &mut obs); // push left with force 10
 /// assert!(obs[1] < 0.0 && !out.terminated);
-/// assert!((out.reward - 5.0).abs() < 1e-12); // 10 - 5 |x|, x = 1
+/// assert_eq!(obs[0], 1.0); // the position moves by the old velocity, 0
+/// assert!(obs[3] > 0.0); // the pole starts to fall to the right
+/// assert_eq!(out.reward, 10.0 - 5.0 - 10.0 * obs[3]);
 /// ```
 #[derive(Debug, Clone)]
 pub struct CartPole {

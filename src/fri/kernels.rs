@@ -93,6 +93,87 @@ fn inverse_cube_fast(d2: f64) -> f64 {
     y * y * y
 }
 
+/// `a^n` by repeated squaring in the order of the runtime's `__powidf2` (which `f64::powi`
+/// calls for an exponent known only at run time), so the bits are `powi`'s, without the call.
+#[inline(always)]
+pub fn powi_inline(mut a: f64, mut n: u32) -> f64 {
+    let mut r = 1.0;
+    loop {
+        if n & 1 == 1 {
+            r *= a;
+        }
+        n >>= 1;
+        if n == 0 {
+            return r;
+        }
+        a *= a;
+    }
+}
+
+/// Elements a block of [`inverse_powers`] raises together: the loop over an exponent's bits
+/// runs once a block, and its inner loops vectorise.
+const POWER_BLOCK: usize = 64;
+
+/// [`inverse_powers`] for a constant `HALF`.
+#[inline(always)]
+fn inverse_powers_of<const HALF: u32>(d2: &[f64], out: &mut [f64], odd: bool) {
+    if odd {
+        for (o, &d) in out.iter_mut().zip(d2) {
+            *o = 1.0 / (powi_inline(d, HALF) * d.sqrt());
+        }
+    } else {
+        for (o, &d) in out.iter_mut().zip(d2) {
+            *o = 1.0 / powi_inline(d, HALF);
+        }
+    }
+}
+
+simd_kernel! {
+    /// `out_i = 1 / (D_i^half sqrt(D_i))` when `odd`, else `1 / D_i^half`: the Shepard weight
+    /// `1 / delta^lambda` of squared distances `D` for a whole exponent `lambda = 2 half (+1)`,
+    /// each power the bits of [`powi_inline`] (as the scalar weight takes it).
+    pub fn inverse_powers(d2: &[f64], out: &mut [f64], half: u32, odd: bool) {
+        // The common exponents (lambda 2 to 9) with the exponent a constant: the squaring
+        // loop unrolls and the element loop vectorises.
+        match half {
+            1 => return inverse_powers_of::<1>(d2, out, odd),
+            2 => return inverse_powers_of::<2>(d2, out, odd),
+            3 => return inverse_powers_of::<3>(d2, out, odd),
+            4 => return inverse_powers_of::<4>(d2, out, odd),
+            _ => {}
+        }
+        for (d, o) in d2.chunks(POWER_BLOCK).zip(out.chunks_mut(POWER_BLOCK)) {
+            let m = d.len();
+            let mut power = [1.0; POWER_BLOCK];
+            let mut square = [0.0; POWER_BLOCK];
+            square[..m].copy_from_slice(d);
+            let mut n = half;
+            while n != 0 {
+                if n & 1 == 1 {
+                    for (p, &s) in power[..m].iter_mut().zip(&square[..m]) {
+                        *p *= s;
+                    }
+                }
+                n >>= 1;
+                if n != 0 {
+                    for s in &mut square[..m] {
+                        *s *= *s;
+                    }
+                }
+            }
+            if odd {
+                for ((o, &p), &x) in o.iter_mut().zip(&power[..m]).zip(d) {
+                    *o = 1.0 / (p * x.sqrt());
+                }
+            } else {
+                for (o, &p) in o.iter_mut().zip(&power[..m]) {
+                    *o = 1.0 / p;
+                }
+            }
+        }
+    }
+}
+
 simd_kernel! {
     /// `out_i = (at - column_i)^2`: the first dimension's share of the squared distances (the
     /// bits of adding it to zero).
@@ -220,6 +301,26 @@ mod tests {
     /// Distance in units of the last place between two positive finite doubles.
     fn ulps(a: f64, b: f64) -> u64 {
         a.to_bits().abs_diff(b.to_bits())
+    }
+
+    #[test]
+    fn inverse_powers_are_the_bits_of_powi() {
+        let mut rng = Pcg64::seed_from_u64(11);
+        let d2: Vec<f64> =
+            (0..300).map(|_| rng.random_range(0.0..10.0) * 10f64.powi(rng.random_range(-60..60))).collect();
+        let mut out = vec![0.0; d2.len()];
+        for half in 0..9 {
+            for odd in [false, true] {
+                inverse_powers(&d2, &mut out, half, odd);
+                for (&d, &o) in d2.iter().zip(&out) {
+                    #[allow(clippy::cast_possible_wrap)] // half < 9
+                    let even = d.powi(half as i32);
+                    assert_eq!(powi_inline(d, half).to_bits(), even.to_bits(), "{d:e}^{half}");
+                    let expected = 1.0 / if odd { even * d.sqrt() } else { even };
+                    assert_eq!(o.to_bits(), expected.to_bits(), "{d:e}, half {half}, odd {odd}");
+                }
+            }
+        }
     }
 
     #[test]

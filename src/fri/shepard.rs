@@ -1,5 +1,6 @@
 use super::kernels::{
-    add_squared_offsets, inverse_cube, inverse_cubes, lane_dot, lane_sum, squared_offsets, weighted_lane_sums,
+    add_squared_offsets, inverse_cube, inverse_cubes, inverse_powers, lane_dot, lane_sum, powi_inline, squared_offsets,
+    weighted_lane_sums,
 };
 use super::{FriError, VagueDimension, VagueMode};
 
@@ -27,7 +28,7 @@ pub struct Five {
     dims: Vec<VagueDimension>,
     lambda: f64,
     /// `floor(lambda / 2)` when lambda is a whole number up to 64.
-    integer_half_lambda: Option<i32>,
+    integer_half_lambda: Option<u32>,
     lambda_is_odd: bool,
 }
 
@@ -67,7 +68,7 @@ impl Five {
             });
         }
         let whole = lambda.fract() == 0.0 && lambda <= 64.0;
-        let integer_half_lambda = whole.then(|| (lambda / 2.0).floor() as i32);
+        let integer_half_lambda = whole.then(|| (lambda / 2.0).floor() as u32);
         let lambda_is_odd = whole && (lambda as i64) % 2 == 1;
         Ok(Self { dims, lambda, integer_half_lambda, lambda_is_odd })
     }
@@ -136,6 +137,8 @@ impl Five {
     pub(crate) fn raw_weights(&self, d2: &[f64], out: &mut [f64]) {
         if self.lambda == 3.0 {
             inverse_cubes(d2, out);
+        } else if let Some(half) = self.integer_half_lambda {
+            inverse_powers(d2, out, half, self.lambda_is_odd);
         } else {
             for (o, &d) in out.iter_mut().zip(d2) {
                 *o = self.raw_weight(d);
@@ -367,7 +370,7 @@ impl Five {
             inverse_cube(d2)
         } else if let Some(half) = self.integer_half_lambda {
             // An integer exponent: products of delta^2, and one square root if it is odd.
-            let even = d2.powi(half);
+            let even = powi_inline(d2, half);
             1.0 / if self.lambda_is_odd { even * d2.sqrt() } else { even }
         } else {
             1.0 / d2.sqrt().powf(self.lambda)

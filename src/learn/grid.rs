@@ -67,12 +67,14 @@ impl GridQuantiser {
         if self.points.len() == 1 {
             return 0;
         }
-        match self.quantisation {
-            Quantisation::Nearest => {
-                self.clamped(round_half_away(((x - self.points[0]) / self.step).clamp(-1e15, 1e15)))
-            }
-            _ => self.clamped(round_half_away(((self.snap(x) - self.points[0]) / self.step).clamp(-1e15, 1e15))),
-        }
+        let at = if self.quantisation == Quantisation::Nearest { x } else { self.snap(x) };
+        self.nearest(at)
+    }
+
+    /// Index of the grid point nearest to `x`, for a grid of two points or more.
+    #[inline]
+    fn nearest(&self, x: f64) -> usize {
+        self.clamped(round_half_away(((x - self.points[0]) / self.step).clamp(-1e15, 1e15)))
     }
 
     fn clamped(&self, t: i64) -> usize {
@@ -83,6 +85,9 @@ impl GridQuantiser {
     /// [`Quantisation::Round`] a zero of `x`'s sign.
     #[inline]
     pub fn snap(&self, x: f64) -> f64 {
+        if self.quantisation == Quantisation::Nearest {
+            return if self.points.len() == 1 { self.points[0] } else { self.points[self.nearest(x)] };
+        }
         let (first, last) = (self.points[0], self.points[self.points.len() - 1]);
         match self.quantisation {
             Quantisation::Nearest => self.points[self.index(x)],
