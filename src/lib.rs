@@ -17,12 +17,15 @@
 //!   expert bases of Table 1, gradient tuning, merging by eq. 28, the validation report.
 //! - [`reduce`]: offline reduction of a learned rule base and its distillation into expert
 //!   rules.
+//! - [`plot`]: figures as SVG: the policy and value maps of a rule base, a run's and an
+//!   experiment's learning curves, the validation plot of injected expert rules.
 //! - [`experiment`]: run specs, named seeds, the parallel executor, Table 1, sweeps,
-//!   statistics, tables and plots.
+//!   statistics, tables and learning curves.
 //! - [`seeds`]: every random stream derived from a seed and a name.
 //!
-//! Arrows run one way: `experiment` → `presets`, `learn` → `knowledge` → `rules`, `fri`. The
-//! `hfriq` binary (`src/main.rs`, `src/cli/`) is a thin layer of clap commands over it.
+//! Arrows run one way: `experiment` → `presets`, `plot`; `plot` → `learn`, `knowledge`;
+//! `learn` → `knowledge` → `rules`, `fri`. The `hfriq` binary (`src/main.rs`, `src/cli/`) is
+//! a thin layer of clap commands over it.
 
 #![warn(missing_docs)]
 
@@ -31,6 +34,7 @@ pub mod experiment;
 pub mod fri;
 pub mod knowledge;
 pub mod learn;
+pub mod plot;
 pub mod presets;
 pub mod reduce;
 pub mod rules;

@@ -14,6 +14,7 @@ mod evaluate;
 mod experiment;
 mod experts;
 mod params;
+mod plot;
 mod progress;
 mod reduce;
 mod report;
@@ -50,6 +51,9 @@ enum Command {
     Report(report::ReportArgs),
     /// Turn a rule base into state -> action expert rules.
     Distill(experts::DistillArgs),
+    /// Figures (SVG): policy and value maps of a rule base, a run's or an experiment's
+    /// learning curves, the expert validation plot.
+    Plot(plot::PlotArgs),
     /// Experiments: Table 1 over seeds, plans, shards, collection, sweeps.
     Experiment(experiment::ExperimentArgs),
     /// Draw expert bases from a correct one: fragment, partial, random.
@@ -103,6 +107,7 @@ pub fn main() -> ExitCode {
         Command::Report(args) => report::run(args),
         Command::Distill(args) => experts::distill_run(args),
         Command::Experts(args) => experts::experts_run(args),
+        Command::Plot(args) => plot::run(args),
         Command::Experiment(args) => experiment::run(args),
         Command::Env(args) => env::run(args),
     };

@@ -41,7 +41,8 @@ pub struct TrainArgs {
     #[arg(long, value_name = "PATH.md", requires = "expert")]
     report: Option<PathBuf>,
     /// Folder of the run: `checkpoint.json` (with --checkpoint-every, and at the end),
-    /// `episodes.jsonl` and `rules.json`.
+    /// `episodes.jsonl`, `rules.json`, and the figures `curves.svg` (steps, reward and rules
+    /// per episode) and `policy.svg` (the greedy policy over the first two state dimensions).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Write a checkpoint every K episodes (needs --out).
@@ -175,8 +176,11 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             write_file(path, &bytes)?;
         }
     }
-    if let Some(folder) = folder.as_mut() {
+    if let (Some(folder), Some(dir)) = (folder.as_mut(), out.as_deref()) {
         folder.finish(&trainer, environment.as_ref(), &summary)?;
+        let learner = trainer.learner();
+        let five = learner.config().five();
+        super::plot::write_run_figures(dir, folder.episodes(), &summary, learner.rule_base(), five, &spec)?;
     }
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;
@@ -189,7 +193,14 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             summary.rules
         );
         let learner = trainer.learner();
-        super::report::write_report(learner.rule_base(), learner.config().five(), &spec.actions, path, &title)?;
+        super::report::write_report(
+            learner.rule_base(),
+            learner.config().five(),
+            &spec.actions,
+            &spec.name,
+            path,
+            &title,
+        )?;
     }
     // The run's files are written first: what it did is kept whoever stopped reading.
     progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))

@@ -21,7 +21,8 @@ pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };
 pub use outputs::{
-    CaseRow, case_rows, learning_curves_svg, read_jsonl, read_runs, table_csv, table_markdown, write_outputs,
+    CaseRow, case_rows, learning_curves_of, learning_curves_svg, read_jsonl, read_runs, table_csv, table_markdown,
+    write_outputs,
 };
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec};
 pub use stats::Summary;

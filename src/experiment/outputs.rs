@@ -1,4 +1,5 @@
 use super::{ExperimentError, Manifest, PAPER_TABLE1, RunResult, Summary};
+use crate::plot::{CaseCurves, PlotError, RunCurve, experiment_curves_svg};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -93,63 +94,60 @@ pub fn table_csv(rows: &[CaseRow]) -> String {
     out
 }
 
-/// Steps per episode, median and inter-quartile band per case. A run that has stopped is
-/// counted at its last episode's steps (its converged policy) for later episodes.
+/// The learning curves of `results` (steps per episode), a panel per case in `order`, with
+/// the paper's episodes of `paper` marked (see [`experiment_curves_svg`]).
 ///
 /// # Errors
-/// A plotting error as text.
-pub fn learning_curves_svg(results: &[RunResult], order: &[String]) -> Result<String, String> {
-    use plotters::prelude::*;
-    let longest = results.iter().map(|r| r.steps.len()).max().unwrap_or(1).max(2);
-    let horizon = longest.min(200);
-    let max_steps = results.iter().flat_map(|r| r.steps.iter().copied()).max().unwrap_or(1).max(1) as f64;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
-            .margin(20)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .caption("steps per episode: median and inter-quartile band", ("sans-serif", 18))
-            .build_cartesian_2d(1f64..horizon as f64, 0f64..max_steps * 1.05)
-            .map_err(|e| e.to_string())?;
-        chart.configure_mesh().x_desc("episode").y_desc("steps").draw().map_err(|e| e.to_string())?;
-        for (c, case) in order.iter().enumerate() {
-            let runs: Vec<&RunResult> = results.iter().filter(|r| &r.case == case && !r.steps.is_empty()).collect();
-            if runs.is_empty() {
-                continue;
-            }
-            let colour = Palette99::pick(c);
-            let mut median = Vec::with_capacity(horizon);
-            let mut band_low = Vec::with_capacity(horizon);
-            let mut band_high = Vec::with_capacity(horizon);
-            for e in 0..horizon {
-                let mut at: Vec<f64> = runs.iter().map(|r| r.steps[e.min(r.steps.len() - 1)] as f64).collect();
-                at.sort_by(f64::total_cmp);
-                let q = |p: f64| at[((at.len() - 1) as f64 * p).round() as usize];
-                let x = (e + 1) as f64;
-                median.push((x, q(0.5)));
-                band_low.push((x, q(0.25)));
-                band_high.push((x, q(0.75)));
-            }
-            let polygon: Vec<(f64, f64)> = band_low.iter().copied().chain(band_high.iter().rev().copied()).collect();
-            chart.draw_series(std::iter::once(Polygon::new(polygon, colour.mix(0.15)))).map_err(|e| e.to_string())?;
-            chart
-                .draw_series(LineSeries::new(median, colour.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(case.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2)));
-        }
-        chart
-            .configure_series_labels()
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.8))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+/// [`PlotError::NoData`] when no run has an episode.
+pub fn learning_curves_svg(
+    results: &[RunResult],
+    order: &[String],
+    paper: &[(&str, f64, f64)],
+    title: &str,
+) -> Result<String, PlotError> {
+    let cases: Vec<CaseCurves> = order
+        .iter()
+        .map(|case| CaseCurves {
+            case,
+            runs: results
+                .iter()
+                .filter(|r| &r.case == case)
+                .map(|r| RunCurve { steps: &r.steps, converged: r.summary.converged })
+                .collect(),
+            paper_episodes: paper.iter().find(|p| p.0 == case).map(|p| p.1),
+        })
+        .collect();
+    experiment_curves_svg(&cases, title)
+}
+
+/// The learning curves of the experiment folder `dir` (its `runs.jsonl` and `config.json`),
+/// as [`write_outputs`] writes them into `learning_curves.svg`.
+///
+/// # Errors
+/// [`ExperimentError::File`] or [`ExperimentError::Line`] for a file that cannot be read;
+/// [`ExperimentError::Invalid`] when no run has an episode.
+pub fn learning_curves_of(dir: &Path) -> Result<String, ExperimentError> {
+    let results = read_runs(&dir.join("runs.jsonl"))?;
+    let config = Manifest::read(&dir.join("config.json"))?;
+    let folder = dir.file_name().map_or_else(|| dir.display().to_string(), |f| f.display().to_string());
+    let (_, title, paper) = naming(&config, &folder);
+    learning_curves_svg(&results, &config.cases, paper, &curves_title(&title))
+        .map_err(|e| ExperimentError::Invalid(format!("{}: {e}", dir.display())))
+}
+
+/// The title of an experiment's learning curves.
+fn curves_title(title: &str) -> String {
+    format!("Learning curves of {title}")
+}
+
+/// The file name and title of an experiment's tables, and the paper's figures to compare
+/// with: `table1` beside the paper's Table 1, or `name` alone.
+fn naming(config: &Manifest, name: &str) -> (String, String, &'static [(&'static str, f64, f64)]) {
+    if config.is_table1() {
+        ("table1".into(), "Table 1: FRIQ, HFRIQ and optimised HFRIQ on Mountain car".into(), &PAPER_TABLE1)
+    } else {
+        (name.into(), name.into(), &[])
     }
-    Ok(svg)
 }
 
 /// Read `runs.jsonl`.
@@ -192,11 +190,7 @@ pub fn write_outputs(
     results: &[RunResult],
     config: &Manifest,
 ) -> Result<Vec<CaseRow>, ExperimentError> {
-    let (name, title, paper): (&str, &str, &[(&str, f64, f64)]) = if config.is_table1() {
-        ("table1", "Table 1: FRIQ, HFRIQ and optimised HFRIQ on Mountain car", &PAPER_TABLE1)
-    } else {
-        (name, name, &[])
-    };
+    let (name, title, paper) = naming(config, name);
     let order = &config.cases;
     let file_error = |path: &Path, e: String| ExperimentError::File { path: path.into(), message: e };
     std::fs::create_dir_all(dir).map_err(|e| file_error(dir, e.to_string()))?;
@@ -211,9 +205,11 @@ pub fn write_outputs(
     }
     write("runs.jsonl", &jsonl)?;
     let rows = case_rows(results, order, paper);
-    write(&format!("{name}.md"), &table_markdown(&rows, title))?;
+    write(&format!("{name}.md"), &table_markdown(&rows, &title))?;
     write(&format!("{name}.csv"), &table_csv(&rows))?;
-    write("learning_curves.svg", &learning_curves_svg(results, order).map_err(|e| file_error(dir, e))?)?;
+    let curves = learning_curves_svg(results, order, paper, &curves_title(&title))
+        .map_err(|e| file_error(dir, e.to_string()))?;
+    write("learning_curves.svg", &curves)?;
     let config_text = serde_json::to_string_pretty(config).map_err(|e| file_error(dir, e.to_string()))?;
     write("config.json", &format!("{config_text}\n"))?;
     Ok(rows)

@@ -19,7 +19,6 @@ pub use injection::{inject, inject_with};
 pub use merging::{DistanceMerging, MergeType, merge_close, merge_type};
 pub use pruning::prune_redundant;
 pub use report::{
-    ExpertFate, Fate, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary, report_svg,
-    validation_report,
+    ExpertFate, Fate, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary, validation_report,
 };
 pub use tuning::{GradientTuning, tune};

@@ -2,7 +2,7 @@
 
 use super::pruning::argmax;
 use crate::fri::{Five, FriError};
-use crate::rules::{RuleBase, RuleId};
+use crate::rules::{Dimension, RuleBase, RuleId};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -69,6 +69,31 @@ pub struct ExpertFate {
     pub greedy_action: f64,
     /// What became of it.
     pub fate: Fate,
+}
+
+impl ExpertFate {
+    /// The largest shift of one coordinate from where the rule was injected, as a share (%)
+    /// of that dimension's range in `dimensions` (the rule base's), and that dimension.
+    ///
+    /// # Examples
+    /// ```
+    /// use hfriq::knowledge::{ExpertFate, Fate};
+    /// use hfriq::rules::{Dimension, RuleId};
+    /// let dims = [Dimension::new("position", -1.5, 0.5), Dimension::new("velocity", -0.07, 0.07),
+    ///             Dimension::new("force", -1.0, 1.0)];
+    /// let row = ExpertFate { number: 1, id: RuleId(9), original: vec![-0.5, 0.0, 1.0],
+    ///     tuned: vec![-0.48, 0.0, 1.0], tuned_action: 1.0, moved: 0.02, final_q: 10.0,
+    ///     greedy_action: 1.0, fate: Fate::Confirmed };
+    /// let (k, share) = row.largest_move(&dims);
+    /// assert_eq!(k, 0);
+    /// assert!((share - 1.0).abs() < 1e-9);
+    /// ```
+    pub fn largest_move(&self, dimensions: &[Dimension]) -> (usize, f64) {
+        (0..dimensions.len().min(self.tuned.len()).min(self.original.len()))
+            .map(|k| (k, (self.tuned[k] - self.original[k]).abs() / dimensions[k].length() * 100.0))
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            .unwrap_or((0, 0.0))
+    }
 }
 
 /// The fate of every injected expert rule of `base`, found among its rules and in its merge
@@ -218,12 +243,15 @@ pub fn report_summary(rows: &[ExpertFate]) -> String {
     format!("{confirmed} of {} expert rules confirmed, {corrected} corrected, {merged} merged.", rows.len())
 }
 
-/// The report as a Markdown table; `names` are the antecedent dimensions' names.
-pub fn report_markdown(rows: &[ExpertFate], names: &[String], title: &str) -> String {
+/// The report as a Markdown table; `dimensions` are the rule base's. "moved" is the vague
+/// distance between the injected and the tuned antecedent; "largest move" the largest shift
+/// of one coordinate in % of its range.
+pub fn report_markdown(rows: &[ExpertFate], dimensions: &[Dimension], title: &str) -> String {
     let mut out = format!("# {title}\n\n");
+    let names: Vec<&str> = dimensions.iter().map(|d| d.name.as_str()).collect();
     let n = names.len();
     let _ = write!(out, "| R# | id |");
-    for name in names {
+    for name in &names {
         let _ = write!(out, " {name} |");
     }
     for name in &names[..n - 1] {
@@ -231,11 +259,11 @@ pub fn report_markdown(rows: &[ExpertFate], names: &[String], title: &str) -> St
     }
     let _ = writeln!(
         out,
-        " tuned {} | moved (vague distance) | final q | greedy {} at its state | fate |",
+        " tuned {} | moved (vague distance) | largest move (% of its range) | final q | greedy {} at its state | fate |",
         names[n - 1],
         names[n - 1]
     );
-    let _ = writeln!(out, "|{}", "---|".repeat(2 * n + 6));
+    let _ = writeln!(out, "|{}", "---|".repeat(2 * n + 7));
     for r in rows {
         let _ = write!(out, "| {} | {} |", r.number, r.id.0);
         for x in &r.original {
@@ -244,9 +272,11 @@ pub fn report_markdown(rows: &[ExpertFate], names: &[String], title: &str) -> St
         for x in &r.tuned[..n - 1] {
             let _ = write!(out, " {} |", number(*x));
         }
+        let (k, share) = r.largest_move(dimensions);
+        let largest = if share < 0.005 { "0".to_string() } else { format!("{share:.2} ({})", names[k]) };
         let _ = writeln!(
             out,
-            " {} | {} | {:.1} | {} | {} |",
+            " {} | {} | {largest} | {:.1} | {} | {} |",
             number(r.tuned_action),
             number(r.moved),
             r.final_q,
@@ -291,58 +321,4 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
         );
     }
     out
-}
-
-/// An SVG of the state plane (the first two state dimensions): an arrow from each injected
-/// rule to where it ended, coloured by its injected action; merged rules end in a cross.
-///
-/// # Errors
-/// A plotting error as text (cannot happen for finite data).
-pub fn report_svg(rows: &[ExpertFate], base: &RuleBase, actions: &[f64]) -> Result<String, String> {
-    use plotters::prelude::*;
-    let dims = base.dimensions();
-    let (dx, dy) = (&dims[0], &dims[1.min(dims.len() - 2)]);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (720, 540)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
-            .margin(30)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .caption("injected expert rules -> tuned", ("sans-serif", 18))
-            .build_cartesian_2d(dx.lo..dx.hi, dy.lo..dy.hi)
-            .map_err(|e| e.to_string())?;
-        chart.configure_mesh().x_desc(dx.name.as_str()).y_desc(dy.name.as_str()).draw().map_err(|e| e.to_string())?;
-        let palette = [RED, BLACK, BLUE, GREEN, MAGENTA, CYAN];
-        let colour = |a: f64| {
-            let i = actions.iter().position(|&x| x == a).unwrap_or(0);
-            palette[i % palette.len()]
-        };
-        for r in rows {
-            let c = colour(r.original[dims.len() - 1]);
-            let from = (r.original[0], r.original[1.min(dims.len() - 2)]);
-            let to = (r.tuned[0], r.tuned[1.min(dims.len() - 2)]);
-            chart
-                .draw_series(std::iter::once(PathElement::new(vec![from, to], c.stroke_width(2))))
-                .map_err(|e| e.to_string())?;
-            chart.draw_series(std::iter::once(Circle::new(from, 4, c.filled()))).map_err(|e| e.to_string())?;
-            if matches!(r.fate, Fate::Merged { .. }) {
-                chart.draw_series(std::iter::once(Cross::new(to, 6, c.stroke_width(2)))).map_err(|e| e.to_string())?;
-            } else {
-                chart
-                    .draw_series(std::iter::once(TriangleMarker::new(to, 5, c.filled())))
-                    .map_err(|e| e.to_string())?;
-            }
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    format!("R#{}", r.number),
-                    from,
-                    ("sans-serif", 11).into_font(),
-                )))
-                .map_err(|e| e.to_string())?;
-        }
-        root.present().map_err(|e| e.to_string())?;
-    }
-    Ok(svg)
 }

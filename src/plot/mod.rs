@@ -1,0 +1,38 @@
+//! Figures as SVG: what a learned rule base does (its greedy policy and its value over a
+//! state plane), how a run and an experiment learned (steps, reward and rules per episode),
+//! and what became of injected expert rules (the validation plot).
+//!
+//! Every figure has a title, labelled axes with units, a legend, integer ticks printed as
+//! integers, and text placed so that no two labels overprint. Text is written as SVG `<text>`
+//! elements (no font is read: widths are estimated from the characters), so a figure needs no
+//! system font library to be made.
+//!
+//! - [`Plane`], [`greedy_grid`]: a state plane (two state dimensions, the others fixed) and
+//!   the greedy action and value over a grid of it.
+//! - [`policy_map_svg`], [`value_map_svg`]: the greedy action and `max_a Q` over the plane,
+//!   with the rules on top.
+//! - [`RunLog`], [`read_run_log`], [`run_curves_svg`]: a run's episodes (a `train --jsonl`
+//!   log) as small multiples.
+//! - [`CaseCurves`], [`experiment_curves_svg`]: an experiment's learning curves, a panel per
+//!   case (median and inter-quartile band).
+//! - [`validation_svg`], [`most_moved_dimensions`]: the validation report's plot.
+//!
+//! Arrows: `experiment` → `plot` → `learn`, `knowledge`, `rules`.
+
+mod errors;
+mod experiment_curves;
+mod plane;
+mod policy;
+mod run_curves;
+mod style;
+mod validation;
+mod value;
+
+pub use errors::PlotError;
+pub use experiment_curves::{CaseCurves, RunCurve, experiment_curves_svg};
+pub use plane::{GreedyGrid, Plane, greedy_grid};
+pub use policy::policy_map_svg;
+pub use run_curves::{RunLog, parse_run_log, read_run_log, run_curves_svg};
+pub use style::{axis_label, format_number, nice_ticks, unit_of};
+pub use validation::{most_moved_dimensions, validation_svg};
+pub use value::value_map_svg;

@@ -1,0 +1,227 @@
+use super::PlotError;
+use crate::fri::FriError;
+use crate::learn::QFunction;
+use crate::rules::Dimension;
+
+/// A plane through the state space: two state dimensions as axes, every other state
+/// dimension fixed at a value, and a grid of cells over the two ranges.
+///
+/// # Examples
+/// ```
+/// use hfriq::plot::Plane;
+/// use hfriq::rules::Dimension;
+/// let dims = [Dimension::new("cos_theta", -1.0, 1.0), Dimension::new("sin_theta", -1.0, 1.0),
+///             Dimension::new("velocity", -8.0, 8.0), Dimension::new("torque", -2.0, 2.0)];
+/// let plane = Plane::new(&dims, Some("sin_theta"), Some("velocity"), &[("cos_theta".into(), 1.0)]).unwrap();
+/// assert_eq!((plane.x(), plane.y()), (1, 2));
+/// assert_eq!(plane.fixed().collect::<Vec<_>>(), [(0, 1.0)]);
+/// assert!(Plane::new(&dims, Some("speed"), None, &[]).is_err());
+/// assert!(Plane::new(&dims, Some("torque"), None, &[]).is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plane {
+    x: usize,
+    y: usize,
+    /// A whole state: the fixed values (the plane's own two coordinates are set per cell).
+    state: Vec<f64>,
+    /// Grid cells along x and y.
+    cells: (usize, usize),
+}
+
+/// The index of the state dimension `name` among `dimensions` (the last is the action).
+fn state_index(dimensions: &[Dimension], name: &str) -> Result<usize, PlotError> {
+    let states = &dimensions[..dimensions.len().saturating_sub(1)];
+    let available = states.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ");
+    if let Some(k) = states.iter().position(|d| d.name == name) {
+        return Ok(k);
+    }
+    if dimensions.last().is_some_and(|d| d.name == name) {
+        return Err(PlotError::ActionDimension { name: name.into(), available });
+    }
+    Err(PlotError::UnknownDimension { name: name.into(), available })
+}
+
+impl Plane {
+    /// The plane of the state dimensions named `x` and `y` of a rule base with `dimensions`
+    /// (states, then the action): by default the first two state dimensions (with only `x`
+    /// named, `y` is the first other one). Every other state dimension is fixed at the value
+    /// `at` gives it, or the middle of its range. The grid is 200 × 150 cells.
+    ///
+    /// # Errors
+    /// [`PlotError::UnknownDimension`] or [`PlotError::ActionDimension`] for a name that is
+    /// not a state dimension, [`PlotError::SameDimension`], [`PlotError::AxisFixed`] for an
+    /// `at` of one of the two axes, [`PlotError::OutOfRange`] for a value outside its range,
+    /// [`PlotError::TooFewDimensions`].
+    pub fn new(
+        dimensions: &[Dimension],
+        x: Option<&str>,
+        y: Option<&str>,
+        at: &[(String, f64)],
+    ) -> Result<Self, PlotError> {
+        let states = dimensions.len().saturating_sub(1);
+        if states < 2 {
+            return Err(PlotError::TooFewDimensions { found: states });
+        }
+        let x = x.map(|name| state_index(dimensions, name)).transpose()?;
+        let y = y.map(|name| state_index(dimensions, name)).transpose()?;
+        let (x, y) = match (x, y) {
+            (Some(x), Some(y)) => (x, y),
+            (Some(x), None) => (x, usize::from(x == 0)),
+            (None, Some(y)) => (usize::from(y == 0), y),
+            (None, None) => (0, 1),
+        };
+        if x == y {
+            return Err(PlotError::SameDimension { name: dimensions[x].name.clone() });
+        }
+        let mut state: Vec<f64> = dimensions[..states].iter().map(|d| (d.lo + d.hi) / 2.0).collect();
+        for (name, value) in at {
+            let k = state_index(dimensions, name)?;
+            if k == x || k == y {
+                return Err(PlotError::AxisFixed { name: name.clone() });
+            }
+            let d = &dimensions[k];
+            if !(d.lo..=d.hi).contains(value) {
+                return Err(PlotError::OutOfRange { name: name.clone(), value: *value, lo: d.lo, hi: d.hi });
+            }
+            state[k] = *value;
+        }
+        Ok(Self { x, y, state, cells: (200, 150) })
+    }
+
+    /// `NAME=VALUE` as a name and a number.
+    ///
+    /// # Errors
+    /// [`PlotError::Setting`] when it is not one.
+    pub fn parse_setting(text: &str) -> Result<(String, f64), PlotError> {
+        let (name, value) = text.split_once('=').ok_or_else(|| PlotError::Setting(text.into()))?;
+        let value: f64 = value.trim().parse().map_err(|_| PlotError::Setting(text.into()))?;
+        if !value.is_finite() {
+            return Err(PlotError::Setting(text.into()));
+        }
+        Ok((name.trim().to_string(), value))
+    }
+
+    /// The same plane with a grid of `nx` × `ny` cells (at least 2 × 2).
+    #[must_use]
+    pub fn with_cells(mut self, nx: usize, ny: usize) -> Self {
+        self.cells = (nx.max(2), ny.max(2));
+        self
+    }
+
+    /// The index of the x axis's dimension.
+    pub fn x(&self) -> usize {
+        self.x
+    }
+
+    /// The index of the y axis's dimension.
+    pub fn y(&self) -> usize {
+        self.y
+    }
+
+    /// Grid cells along x and y.
+    pub fn cells(&self) -> (usize, usize) {
+        self.cells
+    }
+
+    /// The other state dimensions and the values they are fixed at.
+    pub fn fixed(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.state.iter().copied().enumerate().filter(|&(k, _)| k != self.x && k != self.y)
+    }
+
+    /// The number of state dimensions.
+    pub fn states(&self) -> usize {
+        self.state.len()
+    }
+}
+
+/// The greedy action and its value at the centre of each cell of a plane's grid, row by row
+/// from the lowest y (cell `(i, j)` at index `j * nx + i`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GreedyGrid {
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// The index of the greedy action (ties to the first).
+    pub best: Vec<usize>,
+    /// `max_a Q(s, a)`.
+    pub value: Vec<f64>,
+}
+
+/// The greedy action and value of `q` over the actions `actions` at every cell of `plane`.
+///
+/// # Errors
+/// [`PlotError::Interpolation`] when the plane's dimensions are not the rule base's or a
+/// state lies outside the interpolator's universes; [`PlotError::NoData`] without actions.
+pub fn greedy_grid(q: &mut QFunction, actions: &[f64], plane: &Plane) -> Result<GreedyGrid, PlotError> {
+    if actions.is_empty() {
+        return Err(PlotError::NoData("no actions to choose from".into()));
+    }
+    let dims = q.base().dimensions().to_vec();
+    if dims.len() != plane.states() + 1 {
+        return Err(FriError::DimensionMismatch { expected: dims.len() - 1, found: plane.states() }.into());
+    }
+    let (nx, ny) = plane.cells;
+    let (dx, dy) = (&dims[plane.x], &dims[plane.y]);
+    let mut state = plane.state.clone();
+    let (mut best, mut value) = (Vec::with_capacity(nx * ny), Vec::with_capacity(nx * ny));
+    for j in 0..ny {
+        state[plane.y] = dy.lo + (j as f64 + 0.5) / ny as f64 * dy.length();
+        for i in 0..nx {
+            state[plane.x] = dx.lo + (i as f64 + 0.5) / nx as f64 * dx.length();
+            let (a, v) = q.best_action(&state, actions)?;
+            best.push(a);
+            value.push(v);
+        }
+    }
+    Ok(GreedyGrid { nx, ny, best, value })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::{Environment, MountainCar};
+    use crate::presets::preset;
+    use crate::rules::RuleKind;
+
+    fn mountain_car() -> (QFunction, Vec<f64>) {
+        let env = MountainCar::new();
+        let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
+        let q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
+        (q, env.spec().actions.clone())
+    }
+
+    #[test]
+    fn the_grid_follows_the_rules() {
+        let (mut q, actions) = mountain_car();
+        // RIGHT is worth more everywhere right of the middle, LEFT everywhere else.
+        for (p, a, value) in [(0.3, 1.0, 100.0), (-1.3, -1.0, 100.0)] {
+            q.push(RuleKind::Learned, &[p, 0.0, a], value, None).unwrap();
+        }
+        let plane = Plane::new(q.base().dimensions(), None, None, &[]).unwrap().with_cells(20, 4);
+        let grid = greedy_grid(&mut q, &actions, &plane).unwrap();
+        assert_eq!((grid.nx, grid.ny, grid.best.len()), (20, 4, 80));
+        // The row next above velocity 0, where the two rules are.
+        let row = &grid.best[2 * 20..3 * 20];
+        assert_eq!(row[19], 2, "far right: RIGHT");
+        assert_eq!(row[1], 0, "near the left edge (beside the corners): LEFT");
+        assert!(grid.value.iter().all(|v| *v > 0.0));
+    }
+
+    #[test]
+    fn bad_names_and_values_are_named() {
+        let (q, _) = mountain_car();
+        let dims = q.base().dimensions();
+        let e = Plane::new(dims, Some("speed"), None, &[]).unwrap_err().to_string();
+        assert!(e.contains("'speed'") && e.contains("position, velocity"), "{e}");
+        let e = Plane::new(dims, Some("force"), None, &[]).unwrap_err().to_string();
+        assert!(e.contains("action dimension"), "{e}");
+        let e = Plane::new(dims, Some("position"), Some("position"), &[]).unwrap_err().to_string();
+        assert!(e.contains("both axes"), "{e}");
+        assert!(matches!(Plane::parse_setting("velocity"), Err(PlotError::Setting(_))));
+        assert!(matches!(Plane::parse_setting("velocity=fast"), Err(PlotError::Setting(_))));
+        assert_eq!(Plane::parse_setting(" velocity = 0.01").unwrap(), ("velocity".into(), 0.01));
+        let e = Plane::new(dims, None, None, &[("velocity".into(), 0.0)]).unwrap_err().to_string();
+        assert!(e.contains("velocity"), "{e}");
+    }
+}

@@ -1,0 +1,218 @@
+//! A run's curves: steps, total reward and rule count per episode, as three panels over one
+//! episode axis.
+
+use super::PlotError;
+use super::style::{
+    Axis, BLUE, Canvas, Entry, Frame, Marker, Show, Swatch, WHITE_FILL, heading, padded, render, text_height,
+};
+use crate::learn::{EpisodeRecord, RunSummary};
+use serde::Deserialize;
+use std::path::Path;
+
+/// A run's log (`hfriq train --jsonl`, or `episodes.jsonl` of a run folder): its episodes
+/// and, when the run came to its end, its summary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunLog {
+    /// The episodes, in order.
+    pub episodes: Vec<EpisodeRecord>,
+    /// The summary line, when there is one (an interrupted run's log has none).
+    pub summary: Option<RunSummary>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SummaryLine {
+    summary: RunSummary,
+}
+
+/// Read a run's log from `text` (one JSON object a line: an episode, and at the end perhaps
+/// a summary); `path` names it in errors.
+///
+/// # Errors
+/// [`PlotError::Line`] naming the first line that is not an episode or a summary, an
+/// episode out of order, or a line after the summary; [`PlotError::NoData`] for a log
+/// without episodes.
+///
+/// # Examples
+/// ```
+/// use hfriq::plot::parse_run_log;
+/// let text = "{\"episode\":1,\"steps\":1000,\"reward\":-10000.0,\"rules\":60,\"max_q_change\":282.8,\"reached_goal\":false}\n";
+/// let log = parse_run_log(text, "run.jsonl".as_ref()).unwrap();
+/// assert_eq!((log.episodes.len(), log.summary), (1, None));
+/// let e = parse_run_log("{\"episode\":1}\n", "run.jsonl".as_ref()).unwrap_err().to_string();
+/// assert!(e.starts_with("run.jsonl:1: "), "{e}");
+/// ```
+pub fn parse_run_log(text: &str, path: &Path) -> Result<RunLog, PlotError> {
+    let mut log = RunLog { episodes: Vec::new(), summary: None };
+    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let error = |message: String| PlotError::Line { path: path.into(), line: i + 1, message };
+        if log.summary.is_some() {
+            return Err(error("a line after the summary line".into()));
+        }
+        let value: serde_json::Value = serde_json::from_str(line).map_err(|e| error(e.to_string()))?;
+        if value.get("summary").is_some() {
+            let s: SummaryLine = serde_json::from_value(value).map_err(|e| error(format!("summary: {e}")))?;
+            log.summary = Some(s.summary);
+            continue;
+        }
+        let record: EpisodeRecord =
+            serde_json::from_value(value).map_err(|e| error(format!("not an episode or a summary: {e}")))?;
+        let expected = log.episodes.len() + 1;
+        if record.episode != expected {
+            return Err(error(format!("episode {} where episode {expected} was due", record.episode)));
+        }
+        if !record.reward.is_finite() {
+            return Err(error(format!("episode {}: reward {} is not a finite number", record.episode, record.reward)));
+        }
+        log.episodes.push(record);
+    }
+    if log.episodes.is_empty() {
+        return Err(PlotError::NoData(format!("{}: no episodes", path.display())));
+    }
+    Ok(log)
+}
+
+/// Read a run's log from the file `path`.
+///
+/// # Errors
+/// [`PlotError::File`] when it cannot be read, otherwise as [`parse_run_log`].
+pub fn read_run_log(path: &Path) -> Result<RunLog, PlotError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| PlotError::File { path: path.into(), message: e.to_string() })?;
+    parse_run_log(&text, path)
+}
+
+/// The size of the figure.
+const SIZE: (u32, u32) = (900, 700);
+/// Episode markers are drawn up to this many episodes (beyond, the line alone).
+const MARKED_EPISODES: usize = 300;
+
+/// Steps, total reward and rules at the end of each episode of `log`, three panels over one
+/// episode axis; up to 300 episodes each point says whether its episode ended in a terminal
+/// state (filled) or was cut at the step limit (hollow). The summary, if any, is said under
+/// the title.
+///
+/// # Errors
+/// [`PlotError::NoData`] for a log without episodes; [`PlotError::Draw`].
+///
+/// # Examples
+/// ```
+/// use hfriq::plot::{parse_run_log, run_curves_svg};
+/// let text = "{\"episode\":1,\"steps\":1000,\"reward\":-10000.0,\"rules\":60,\"max_q_change\":282.8,\"reached_goal\":false}\n\
+///             {\"episode\":2,\"steps\":400,\"reward\":-4000.0,\"rules\":64,\"max_q_change\":12.5,\"reached_goal\":true}\n";
+/// let svg = run_curves_svg(&parse_run_log(text, "run.jsonl".as_ref()).unwrap(), "A run").unwrap();
+/// assert!(svg.contains("steps") && svg.contains("total reward") && svg.contains("episode"));
+/// ```
+pub fn run_curves_svg(log: &RunLog, title: &str) -> Result<String, PlotError> {
+    let n = log.episodes.len();
+    if n == 0 {
+        return Err(PlotError::NoData("no episodes".into()));
+    }
+    let summary = match &log.summary {
+        Some(s) if s.converged => format!(
+            "converged after {} episodes with {} rules; last episode {} steps, reward {}",
+            s.episodes, s.rules, s.final_steps, s.final_reward
+        ),
+        Some(s) => format!("the stop test did not pass within {} episodes; {} rules at the end", s.episodes, s.rules),
+        None => format!("no summary line: the log ends after episode {n} (an interrupted run)"),
+    };
+    let marked = n <= MARKED_EPISODES;
+    let line = if marked { "per episode" } else { "per episode (too many episodes to mark each)" };
+    render(SIZE, |canvas| {
+        let top = heading(canvas, title, &[summary])?;
+        let mut entries = vec![Entry::new(Swatch::Line(BLUE, 2), line)];
+        if marked {
+            entries.push(Entry::new(
+                Swatch::Marker(Marker::Circle, Some(BLUE), BLUE),
+                "episode ended in a terminal state",
+            ));
+            entries.push(Entry::new(
+                Swatch::Marker(Marker::Circle, Some(WHITE_FILL), BLUE),
+                "episode cut at the step limit",
+            ));
+        }
+        let top = canvas.legend_rows(&entries, (20.0, top), canvas.width - 40.0)? + 14.0;
+        let (x_lo, x_hi) = if n > 1 { padded(1.0, n as f64, 0.02) } else { (0.5, 1.5) };
+        let x = Axis::integer(x_lo, x_hi, "episode", 10);
+        let bottom = canvas.height - 16.0 - text_height(super::style::LABEL) - text_height(super::style::TICK) - 12.0;
+        let gap = 18.0;
+        let height = (bottom - top - 2.0 * gap) / 3.0;
+        let series: [(&str, Vec<f64>, bool); 3] = [
+            ("steps", log.episodes.iter().map(|e| e.steps as f64).collect(), true),
+            ("total reward", log.episodes.iter().map(|e| e.reward).collect(), false),
+            ("rules", log.episodes.iter().map(|e| e.rules as f64).collect(), true),
+        ];
+        for (p, (label, values, counts)) in series.iter().enumerate() {
+            let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (lo, hi) = if *counts { (0f64.min(lo), hi) } else { (lo, hi) };
+            let (lo, hi) = padded(lo, hi, 0.06);
+            let y = if *counts { Axis::integer(lo, hi, *label, 6) } else { Axis::continuous(lo, hi, *label, 6) };
+            let y0 = top + p as f64 * (height + gap);
+            let frame = Frame { x0: 100.0, y0, x1: canvas.width - 30.0, y1: y0 + height, x: x.clone(), y };
+            panel(canvas, &frame, log, values, marked, p == 2)?;
+        }
+        Ok(())
+    })
+}
+
+/// One panel: its grid, the line, the markers, its axes (the episode axis labelled on the
+/// last panel only).
+fn panel(
+    canvas: &mut Canvas<'_>,
+    frame: &Frame,
+    log: &RunLog,
+    values: &[f64],
+    marked: bool,
+    last: bool,
+) -> Result<(), PlotError> {
+    frame.grid(canvas)?;
+    let points: Vec<(f64, f64)> = values.iter().enumerate().map(|(i, &v)| frame.px((i + 1) as f64, v)).collect();
+    canvas.line(&points, BLUE.into(), 2)?;
+    if marked {
+        for (p, e) in points.iter().zip(&log.episodes) {
+            let fill = if e.reached_goal { BLUE } else { WHITE_FILL };
+            canvas.marker(Marker::Circle, *p, 2.5, Some(fill), BLUE)?;
+        }
+    }
+    frame.axes(canvas, Show { x_ticks: last, y_ticks: true, x_label: last, y_label: true })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn episode(n: usize, steps: usize) -> String {
+        format!(
+            "{{\"episode\":{n},\"steps\":{steps},\"reward\":{},\"rules\":{},\"max_q_change\":1.0,\"reached_goal\":{}}}",
+            -(steps as f64),
+            60 + n,
+            steps < 1000
+        )
+    }
+
+    #[test]
+    fn a_log_reads_its_episodes_and_summary_and_names_a_bad_line() {
+        let summary = "{\"summary\":{\"episodes\":2,\"rules\":62,\"converged\":true,\"final_steps\":400,\"final_reward\":-400.0,\"total_steps\":1400}}";
+        let text = format!("{}\n{}\n{summary}\n", episode(1, 1000), episode(2, 400));
+        let log = parse_run_log(&text, Path::new("a.jsonl")).unwrap();
+        assert_eq!(log.episodes.len(), 2);
+        assert_eq!(log.summary.as_ref().map(|s| s.rules), Some(62));
+        let out_of_order = format!("{}\n{}\n", episode(1, 1000), episode(3, 400));
+        let e = parse_run_log(&out_of_order, Path::new("a.jsonl")).unwrap_err().to_string();
+        assert!(e.starts_with("a.jsonl:2: episode 3"), "{e}");
+        let after = format!("{text}{}\n", episode(3, 300));
+        let e = parse_run_log(&after, Path::new("a.jsonl")).unwrap_err().to_string();
+        assert!(e.starts_with("a.jsonl:4: a line after the summary"), "{e}");
+        let e = parse_run_log("not json\n", Path::new("a.jsonl")).unwrap_err().to_string();
+        assert!(e.starts_with("a.jsonl:1: "), "{e}");
+        assert!(matches!(parse_run_log("\n", Path::new("a.jsonl")), Err(PlotError::NoData(_))));
+    }
+
+    #[test]
+    fn one_episode_is_a_figure_too() {
+        let log = parse_run_log(&episode(1, 1000), Path::new("a.jsonl")).unwrap();
+        let svg = run_curves_svg(&log, "one").unwrap();
+        assert!(svg.contains("no summary line"));
+    }
+}
