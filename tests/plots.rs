@@ -37,6 +37,7 @@ struct Label {
     size: f64,
     anchor: String,
     rotated: bool,
+    bold: bool,
 }
 
 /// A rectangle of an SVG: its box and fill.
@@ -72,6 +73,7 @@ fn read(path: &Path) -> Figure {
                 size: number(&n, "font-size"),
                 anchor: n.attribute("text-anchor").unwrap_or("start").to_string(),
                 rotated: n.attribute("transform").is_some(),
+                bold: n.attribute("font-weight") == Some("bold"),
             }),
             "rect" if n.attribute("fill").is_some_and(|f| f != "none") => boxes.push(Box {
                 x: number(&n, "x"),
@@ -86,7 +88,7 @@ fn read(path: &Path) -> Figure {
     Figure { labels, boxes, path: path.into() }
 }
 
-/// How wide a character is, in ems (a sans-serif's widths, rounded up).
+/// How wide a character is, in ems (a sans-serif's widths, rounded up; bold is 15 % wider).
 fn em(c: char) -> f64 {
     match c {
         'i' | 'j' | 'l' | '.' | ',' | ':' | ';' | '\'' | '|' | '!' | 'I' | '·' => 0.34,
@@ -101,7 +103,7 @@ impl Label {
     /// The box the text covers (x0, y0, x1, y1), vertically centred on y as the figures draw
     /// it, turned a quarter for a rotated text.
     fn area(&self) -> (f64, f64, f64, f64) {
-        let w = self.text.chars().map(em).sum::<f64>() * self.size;
+        let w = self.text.chars().map(em).sum::<f64>() * self.size * if self.bold { 1.15 } else { 1.0 };
         let h = 1.2 * self.size;
         if self.rotated {
             return (self.x - h / 2.0, self.y - w / 2.0, self.x + h / 2.0, self.y + w / 2.0);
@@ -358,7 +360,7 @@ fn the_validation_plot_has_a_legend_the_fates_and_units() {
     assert_eq!(labelled.len(), 17, "{labelled:?}");
     f.assert_no_overprint();
     let table = std::fs::read_to_string(&report).unwrap();
-    assert!(table.contains("| moved (vague distance) | largest move (% of its range) |"), "{table}");
+    assert!(table.contains("| moved (vague distance, scaled units) | largest move (% of its range) |"), "{table}");
 
     // The axes as asked.
     let out = dir.path().join("v.svg");

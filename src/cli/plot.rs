@@ -68,7 +68,8 @@ struct ValidationArgs {
 
 #[derive(Debug, Args)]
 struct MapArgs {
-    /// A rule base saved by `hfriq train --save` (or a run folder's rules.json).
+    /// A rule base saved by `hfriq train --save` (or a run folder's rules.json), interpolated
+    /// as --env and --preset (or --params) say: give those it was trained with.
     rules: PathBuf,
     /// The state dimension along the x axis (default: the first).
     #[arg(long, value_name = "NAME")]

@@ -244,8 +244,10 @@ pub fn report_summary(rows: &[ExpertFate]) -> String {
 }
 
 /// The report as a Markdown table; `dimensions` are the rule base's. "moved" is the vague
-/// distance between the injected and the tuned antecedent; "largest move" the largest shift
-/// of one coordinate in % of its range.
+/// distance between the injected and the tuned antecedent, in the scaled units of the vague
+/// environment (each dimension's shift times its scaling factor: with `v = 1` the
+/// dimensions' own units, with `v = 1/length` fractions of their ranges); "largest move" the
+/// largest shift of one coordinate in % of its range.
 pub fn report_markdown(rows: &[ExpertFate], dimensions: &[Dimension], title: &str) -> String {
     let mut out = format!("# {title}\n\n");
     let names: Vec<&str> = dimensions.iter().map(|d| d.name.as_str()).collect();
@@ -259,7 +261,7 @@ pub fn report_markdown(rows: &[ExpertFate], dimensions: &[Dimension], title: &st
     }
     let _ = writeln!(
         out,
-        " tuned {} | moved (vague distance) | largest move (% of its range) | final q | greedy {} at its state | fate |",
+        " tuned {} | moved (vague distance, scaled units) | largest move (% of its range) | final q | greedy {} at its state | fate |",
         names[n - 1],
         names[n - 1]
     );

@@ -3,7 +3,7 @@
 
 use super::PlotError;
 use super::style::{
-    Axis, BLUE, Canvas, Entry, Frame, INK, LABEL, MUTED, SMALL, Show, Swatch, VERMILION, fit, heading, render,
+    Axis, BLUE, BOLD, Canvas, Entry, Frame, INK, LABEL, MUTED, SMALL, Show, Swatch, VERMILION, fit, heading, render,
     text_height, text_width,
 };
 use plotters::style::Color;
@@ -51,6 +51,49 @@ fn rows<'c, 'a>(cases: &'c [CaseCurves<'a>]) -> Vec<Vec<&'c CaseCurves<'a>>> {
         rows = cases.chunks(COLUMNS).map(|chunk| chunk.iter().collect()).collect();
     }
     rows
+}
+
+/// The panel names of the cases: for sweep points (`key=value,key=value`) the settings that
+/// differ between the cases, with the settings every case shares; other labels as they are.
+fn names(cases: &[CaseCurves<'_>]) -> (Vec<String>, Vec<String>) {
+    if !cases.iter().any(|c| c.case.contains('=')) {
+        return (cases.iter().map(|c| c.case.to_string()).collect(), Vec::new());
+    }
+    let parts: Vec<Vec<&str>> = cases.iter().map(|c| settings(c.case)).collect();
+    let shared: Vec<String> =
+        parts[0].iter().filter(|p| parts.iter().all(|q| q.contains(p))).map(|p| (*p).to_string()).collect();
+    let names = parts
+        .iter()
+        .zip(cases)
+        .map(|(p, c)| {
+            let own: Vec<&str> = p.iter().copied().filter(|x| !shared.iter().any(|s| s == x)).collect();
+            if own.is_empty() { c.case.to_string() } else { own.join(", ") }
+        })
+        .collect();
+    (names, shared)
+}
+
+/// A sweep point's `key=value` settings: the label split at the commas outside its JSON
+/// values.
+fn settings(label: &str) -> Vec<&str> {
+    let (mut parts, mut depth, mut quoted, mut start) = (Vec::new(), 0i32, false, 0);
+    let mut escaped = false;
+    for (i, c) in label.char_indices() {
+        match c {
+            _ if escaped => escaped = false,
+            '\\' if quoted => escaped = true,
+            '"' => quoted = !quoted,
+            '[' | '{' if !quoted => depth += 1,
+            ']' | '}' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 0 => {
+                parts.push(&label[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&label[start..]);
+    parts
 }
 
 /// The `p`-quantile of sorted `values` (linear between the order statistics).
@@ -107,10 +150,14 @@ pub fn experiment_curves_svg(cases: &[CaseCurves<'_>], title: &str) -> Result<St
         range.push_str(&format!("; {cut} {runs} that did not converge went on to episode {longest}, cut here"));
     }
     range.push('.');
-    let notes = [
+    let (names, shared) = names(&cases);
+    let mut notes = vec![
         "Steps per episode over each case's runs. A run that has stopped counts at its last episode's steps from then on (its converged greedy policy).".to_string(),
         range,
     ];
+    if !shared.is_empty() {
+        notes.push(format!("Every case: {}.", shared.join(", ")));
+    }
     let layout = rows(&cases);
     let mut entries = vec![
         Entry::new(Swatch::Line(BLUE, 2), "median of the runs"),
@@ -120,7 +167,10 @@ pub fn experiment_curves_svg(cases: &[CaseCurves<'_>], title: &str) -> Result<St
     if cases.iter().any(|c| c.paper_episodes.is_some()) {
         entries.push(Entry::new(Swatch::Dashed(VERMILION), "the paper's episodes"));
     }
-    let header = 14.0 + text_height(super::style::TITLE) + 2.0 * (text_height(super::style::SUBTITLE) + 2.0) + 44.0;
+    let header = 14.0
+        + text_height(super::style::TITLE)
+        + notes.len() as f64 * (text_height(super::style::SUBTITLE) + 2.0)
+        + 44.0;
     let height = header + layout.len() as f64 * ROW_HEIGHT + 50.0;
     render((WIDTH as u32, height.ceil() as u32), |canvas| {
         let top = heading(canvas, title, &notes)?;
@@ -140,7 +190,8 @@ pub fn experiment_curves_svg(cases: &[CaseCurves<'_>], title: &str) -> Result<St
                     x: x.clone(),
                     y: y.clone(),
                 };
-                panel(canvas, &frame, case, horizon)?;
+                let name = &names[cases.iter().position(|k| k.case == case.case).unwrap_or(0)];
+                panel(canvas, &frame, case, name, horizon)?;
             }
         }
         let bottom = top + layout.len() as f64 * ROW_HEIGHT;
@@ -153,7 +204,13 @@ pub fn experiment_curves_svg(cases: &[CaseCurves<'_>], title: &str) -> Result<St
 }
 
 /// One case's panel.
-fn panel(canvas: &mut Canvas<'_>, frame: &Frame, case: &CaseCurves<'_>, horizon: usize) -> Result<(), PlotError> {
+fn panel(
+    canvas: &mut Canvas<'_>,
+    frame: &Frame,
+    case: &CaseCurves<'_>,
+    name: &str,
+    horizon: usize,
+) -> Result<(), PlotError> {
     let runs = &case.runs;
     let not_converged = runs.iter().filter(|r| !r.converged).count();
     let mut about = format!("{} run{}", runs.len(), if runs.len() == 1 { "" } else { "s" });
@@ -163,12 +220,14 @@ fn panel(canvas: &mut Canvas<'_>, frame: &Frame, case: &CaseCurves<'_>, horizon:
     if let Some(p) = case.paper_episodes {
         about.push_str(&format!("; paper {p}"));
     }
+    // The name gets what the rest leaves, but at least half the width.
     let width = frame.x1 - frame.x0 + 40.0;
-    let name = fit(case.case, LABEL, width * 0.45);
+    let room = (width - text_width(&about, SMALL) - 8.0).max(width / 2.0);
+    let name = fit(name, LABEL, room / BOLD);
     let title_y = frame.y0 - 12.0;
     let b = canvas.styled(&name, (frame.x0 - 40.0, title_y), LABEL, HPos::Left, INK, true)?;
     let rest = fit(&about, SMALL, frame.x1 - b.x1 - 8.0);
-    if !rest.is_empty() && text_width(&rest, SMALL) > 0.0 {
+    if text_width(&rest, SMALL) > text_width("…", SMALL) {
         canvas.text(&rest, (b.x1 + 8.0, title_y), SMALL, HPos::Left, MUTED)?;
     }
     frame.grid(canvas)?;
@@ -215,6 +274,18 @@ mod tests {
         let cases: Vec<CaseCurves> =
             sweep.iter().map(|c| CaseCurves { case: c, runs: vec![], paper_episodes: None }).collect();
         assert_eq!(rows(&cases).len(), 1);
+    }
+
+    #[test]
+    fn sweep_points_are_named_by_the_settings_that_differ() {
+        let labels = ["episode.max_episodes=60,tuning.eta=0.001", "episode.max_episodes=60,tuning.eta=0.01"];
+        let cases: Vec<CaseCurves> =
+            labels.iter().map(|c| CaseCurves { case: c, runs: vec![], paper_episodes: None }).collect();
+        let (names, shared) = names(&cases);
+        assert_eq!(names, ["tuning.eta=0.001", "tuning.eta=0.01"]);
+        assert_eq!(shared, ["episode.max_episodes=60"]);
+        let label = "merging.rates=[10.0,10.0,10.0],q_init=0.0,tuning.rule=\"a,b\"";
+        assert_eq!(settings(label), ["merging.rates=[10.0,10.0,10.0]", "q_init=0.0", "tuning.rule=\"a,b\""]);
     }
 
     #[test]

@@ -45,7 +45,8 @@ impl Plane {
     /// The plane of the state dimensions named `x` and `y` of a rule base with `dimensions`
     /// (states, then the action): by default the first two state dimensions (with only `x`
     /// named, `y` is the first other one). Every other state dimension is fixed at the value
-    /// `at` gives it, or the middle of its range. The grid is 200 × 150 cells.
+    /// `at` gives it, or the middle of its range. The grid is 200 × 180 cells (see
+    /// [`Plane::with_cells`]).
     ///
     /// # Errors
     /// [`PlotError::UnknownDimension`] or [`PlotError::ActionDimension`] for a name that is
@@ -85,7 +86,7 @@ impl Plane {
             }
             state[k] = *value;
         }
-        Ok(Self { x, y, state, cells: (200, 150) })
+        Ok(Self { x, y, state, cells: (200, 180) })
     }
 
     /// `NAME=VALUE` as a name and a number.

@@ -278,6 +278,9 @@ pub(crate) fn text_width(text: &str, size: f64) -> f64 {
     text.chars().map(char_width).sum::<f64>() * size / 1.24
 }
 
+/// How much wider a bold text is than a regular one (rounded up).
+pub(crate) const BOLD: f64 = 1.15;
+
 /// The height (pixels) of a line of text of size `size`.
 pub(crate) fn text_height(size: f64) -> f64 {
     size / 1.24 * 1.2
@@ -413,7 +416,16 @@ impl Canvas<'_> {
         let font = if bold { font.style(FontStyle::Bold) } else { font };
         let style = font.color(&colour).pos(Pos::new(h, VPos::Center));
         self.area.draw(&Text::new(text.to_string(), px(at), style)).map_err(draw_error)?;
-        let b = text_box(text, size, at, h);
+        let mut b = text_box(text, size, at, h);
+        if bold {
+            let w = (b.x1 - b.x0) * BOLD;
+            b.x0 = match h {
+                HPos::Left => b.x0,
+                HPos::Center => at.0 - w / 2.0,
+                HPos::Right => at.0 - w,
+            };
+            b.x1 = b.x0 + w;
+        }
         self.texts.push(b);
         Ok(b)
     }
@@ -545,7 +557,7 @@ impl Canvas<'_> {
     ) -> Result<f64, PlotError> {
         let line = text_height(SMALL) + 5.0;
         if let Some(h) = heading {
-            self.styled(&fit(h, SMALL, max_width), (x, y + line / 2.0), SMALL, HPos::Left, INK, true)?;
+            self.styled(&fit(h, SMALL, max_width / BOLD), (x, y + line / 2.0), SMALL, HPos::Left, INK, true)?;
             y += line;
         }
         for e in entries {
@@ -752,7 +764,7 @@ impl Frame {
 pub(crate) fn heading(canvas: &mut Canvas<'_>, title: &str, lines: &[String]) -> Result<f64, PlotError> {
     let width = canvas.width - 40.0;
     let mut y = 14.0 + text_height(TITLE) / 2.0;
-    canvas.styled(&fit(title, TITLE, width), (20.0, y), TITLE, HPos::Left, INK, true)?;
+    canvas.styled(&fit(title, TITLE, width / BOLD), (20.0, y), TITLE, HPos::Left, INK, true)?;
     y += text_height(TITLE) / 2.0 + 4.0;
     for line in lines {
         y += text_height(SUBTITLE) / 2.0 + 1.0;
