@@ -34,7 +34,11 @@ pub fn most_moved_dimensions(rows: &[ExpertFate], dimensions: &[Dimension]) -> (
     let mut moved: Vec<(usize, f64)> = (0..states)
         .map(|k| {
             let length = dimensions[k].length();
-            let sum = rows.iter().map(|r| (r.tuned[k] - r.original[k]).abs() / length).sum::<f64>();
+            let shift = |r: &ExpertFate| match (r.tuned.get(k), r.original.get(k)) {
+                (Some(t), Some(o)) => (t - o).abs() / length,
+                _ => 0.0,
+            };
+            let sum = rows.iter().map(shift).sum::<f64>();
             (k, if sum.is_finite() { sum } else { 0.0 })
         })
         .collect();
@@ -114,6 +118,13 @@ pub fn validation_svg(
     }
     if kx == ky {
         return Err(PlotError::SameDimension { name: dims[kx].name.clone() });
+    }
+    if let Some(r) = rows.iter().find(|r| r.original.len() != n || r.tuned.len() != n) {
+        return Err(PlotError::NoData(format!(
+            "R#{} has {} coordinates where the rule base has {n} dimensions",
+            r.number,
+            r.original.len()
+        )));
     }
     let action_dim = &dims[n - 1];
     let palette = action_colours(actions.len());
