@@ -109,7 +109,7 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
 }
 
 /// A run folder's figures: `curves.svg` (steps, reward and rules per episode) and
-/// `policy.svg` (the greedy policy of `base` over the first two state dimensions, the others
+/// `policy.svg` (the greedy policy of `base` over the two state dimensions with the most terms, the others
 /// at the middle of their ranges).
 pub fn write_run_figures(
     dir: &Path,

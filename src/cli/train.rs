@@ -42,7 +42,7 @@ pub struct TrainArgs {
     report: Option<PathBuf>,
     /// Folder of the run: `checkpoint.json` (with --checkpoint-every, and at the end),
     /// `episodes.jsonl`, `rules.json`, and the figures `curves.svg` (steps, reward and rules
-    /// per episode) and `policy.svg` (the greedy policy over the first two state dimensions).
+    /// per episode) and `policy.svg` (the greedy policy over the two state dimensions with the most terms).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Write a checkpoint every K episodes (needs --out).

@@ -28,6 +28,14 @@ pub struct Plane {
     cells: (usize, usize),
 }
 
+/// The two of at least two state dimensions with the most terms, in their order.
+fn most_terms(states: &[Dimension]) -> (usize, usize) {
+    let mut order: Vec<usize> = (0..states.len()).collect();
+    // A stable sort keeps the earlier of equally many first.
+    order.sort_by_key(|&k| std::cmp::Reverse(states[k].terms.len()));
+    (order[0].min(order[1]), order[0].max(order[1]))
+}
+
 /// The index of the state dimension `name` among `dimensions` (the last is the action).
 fn state_index(dimensions: &[Dimension], name: &str) -> Result<usize, PlotError> {
     let states = &dimensions[..dimensions.len().saturating_sub(1)];
@@ -43,8 +51,9 @@ fn state_index(dimensions: &[Dimension], name: &str) -> Result<usize, PlotError>
 
 impl Plane {
     /// The plane of the state dimensions named `x` and `y` of a rule base with `dimensions`
-    /// (states, then the action): by default the first two state dimensions (with only `x`
-    /// named, `y` is the first other one). Every other state dimension is fixed at the value
+    /// (states, then the action): by default the two state dimensions with the most terms
+    /// (rule positions), the earlier first on a tie and as x (with only `x` named, `y` is the
+    /// first other one). Every other state dimension is fixed at the value
     /// `at` gives it, or the middle of its range. The grid is 200 × 180 cells (see
     /// [`Plane::with_cells`]).
     ///
@@ -69,7 +78,7 @@ impl Plane {
             (Some(x), Some(y)) => (x, y),
             (Some(x), None) => (x, usize::from(x == 0)),
             (None, Some(y)) => (usize::from(y == 0), y),
-            (None, None) => (0, 1),
+            (None, None) => most_terms(&dimensions[..states]),
         };
         if x == y {
             return Err(PlotError::SameDimension { name: dimensions[x].name.clone() });
@@ -190,6 +199,18 @@ mod tests {
         let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
         let q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
         (q, env.spec().actions.clone())
+    }
+
+    #[test]
+    fn the_default_plane_is_that_of_the_dimensions_with_most_terms() {
+        let env = crate::env::CartPole::new();
+        let params = preset("friq-reference", env.spec()).unwrap();
+        let plane = Plane::new(&params.rules.dimensions, None, None, &[]).unwrap();
+        // cart_velocity has three terms, pole_angle nine, the others two.
+        assert_eq!((plane.x(), plane.y()), (1, 2));
+        let (q, _) = mountain_car();
+        let plane = Plane::new(q.base().dimensions(), None, None, &[]).unwrap();
+        assert_eq!((plane.x(), plane.y()), (0, 1));
     }
 
     #[test]

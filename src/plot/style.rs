@@ -45,8 +45,25 @@ pub(crate) fn action_colours(n: usize) -> Vec<RGBColor> {
         1 => vec![BLUE],
         2 => vec![VERMILION, BLUE],
         3 => vec![VERMILION, GREY, BLUE],
-        _ => [VERMILION, BLUE, GREEN, ORANGE, PURPLE, SKY, YELLOW, GREY].iter().copied().cycle().take(n).collect(),
+        4..=8 => [VERMILION, BLUE, GREEN, ORANGE, PURPLE, SKY, YELLOW, GREY].iter().copied().take(n).collect(),
+        // More actions than distinct hues: they are ordered values (cart-pole's 21 forces), so
+        // a diverging scale from vermilion (the lowest) through light grey to blue.
+        _ => (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                if t < 0.5 { mix(VERMILION, LIGHT, t * 2.0) } else { mix(LIGHT, BLUE, t * 2.0 - 1.0) }
+            })
+            .collect(),
     }
+}
+
+/// The middle of the diverging action scale.
+const LIGHT: RGBColor = RGBColor(225, 225, 225);
+
+/// `a` moved toward `b` by `share`.
+fn mix(a: RGBColor, b: RGBColor, share: f64) -> RGBColor {
+    let one = |x: u8, y: u8| (f64::from(x) + (f64::from(y) - f64::from(x)) * share).round().clamp(0.0, 255.0) as u8;
+    RGBColor(one(a.0, b.0), one(a.1, b.1), one(a.2, b.2))
 }
 
 /// `colour` mixed with white: `share` of the colour.
@@ -92,10 +109,14 @@ pub fn unit_of(env: &str, dimension: &str) -> Option<&'static str> {
         ("mountain-car" | "gym-mountain-car", "position") => Some("m"),
         ("mountain-car" | "gym-mountain-car", "velocity") => Some("m/step"),
         ("mountain-car" | "gym-mountain-car", "force") => Some(NONE),
-        ("gym-cart-pole", "cart_position") => Some("m"),
-        ("gym-cart-pole", "cart_velocity") => Some("m/s"),
-        ("gym-cart-pole", "pole_angle") => Some("rad"),
-        ("gym-cart-pole", "pole_velocity") => Some("rad/s"),
+        ("gym-cart-pole" | "cart-pole", "cart_position") => Some("m"),
+        ("gym-cart-pole" | "cart-pole", "cart_velocity") => Some("m/s"),
+        ("gym-cart-pole" | "cart-pole", "pole_angle") => Some("rad"),
+        ("gym-cart-pole" | "cart-pole", "pole_velocity") => Some("rad/s"),
+        ("cart-pole", "force") => Some("× 10 N"),
+        ("acrobot", "angle_1" | "angle_2") => Some("rad"),
+        ("acrobot", "velocity_1" | "velocity_2") => Some("rad/s"),
+        ("acrobot", "torque") => Some("N·m"),
         ("gym-cart-pole", "push") => Some(NONE),
         ("gym-acrobot", "velocity1" | "velocity2") => Some("rad/s"),
         ("gym-acrobot" | "gym-pendulum", "torque") => Some("N·m"),
@@ -777,6 +798,23 @@ pub(crate) fn heading(canvas: &mut Canvas<'_>, title: &str, lines: &[String]) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn many_actions_get_an_ordered_scale_of_distinct_colours() {
+        let colours = action_colours(21);
+        assert_eq!((colours[0], colours[10], colours[20]), (VERMILION, LIGHT, BLUE));
+        for pair in colours.windows(2) {
+            assert_ne!(pair[0], pair[1]);
+        }
+        // Every channel comes closer to the middle's up to it, and goes away from it after.
+        let away = |c: RGBColor| [c.0.abs_diff(LIGHT.0), c.1.abs_diff(LIGHT.1), c.2.abs_diff(LIGHT.2)];
+        for (i, pair) in colours.windows(2).enumerate() {
+            let (a, b) = (away(pair[0]), away(pair[1]));
+            let closer = (0..3).all(|k| b[k] <= a[k]);
+            let farther = (0..3).all(|k| b[k] >= a[k]);
+            assert!(if i < 10 { closer } else { farther }, "{i}: {a:?} {b:?}");
+        }
+    }
 
     #[test]
     fn ticks_are_round_inside_the_range_and_integers_print_as_integers() {
