@@ -1,7 +1,7 @@
 //! One episode of the protocol of docs/design.md §3.1, written once for learning and for greedy evaluation.
 
 use super::{FriqConfig, LearnError, ObservationGrid, QFunction};
-use crate::env::Environment;
+use crate::env::{Environment, StepOutcome};
 use crate::fri::FriError;
 use serde::Serialize;
 
@@ -69,6 +69,92 @@ pub(crate) trait Agent {
     fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError>;
 }
 
+/// One episode as it unfolds: the state the learner sees, the action chosen for it, and what
+/// the episode has given so far. [`play_episode`] drives it with an [`Environment`]; a loop
+/// outside (a Python agent's `act` and `observe`) drives it with transitions of its own, so
+/// the protocol is written once.
+#[derive(Debug, Clone)]
+pub(crate) struct EpisodeRun {
+    episode: usize,
+    state: Vec<f64>,
+    next: Vec<f64>,
+    action: usize,
+    outcome: EpisodeOutcome,
+}
+
+impl EpisodeRun {
+    /// Start episode `episode` at `observation` (the environment's reset): check, clip and
+    /// perhaps quantise it, and choose the first action.
+    pub(crate) fn start(
+        protocol: &EpisodeProtocol,
+        episode: usize,
+        observation: &[f64],
+        actions: &[f64],
+        terminal: crate::env::Terminal,
+        agent: &mut impl Agent,
+    ) -> Result<Self, LearnError> {
+        check_observation(observation, episode, 0)?;
+        let mut state = observation.to_vec();
+        protocol.clip(&mut state);
+        if protocol.quantise_start {
+            protocol.quantise(&mut state);
+        }
+        let action =
+            agent.act(&state, actions).map_err(|source| LearnError::Interpolation { episode, step: 0, source })?.0;
+        let outcome = EpisodeOutcome { steps: 0, reward: 0.0, terminated: false, succeeded: terminal.succeeded(false) };
+        Ok(Self { episode, next: state.clone(), state, action, outcome })
+    }
+
+    /// The action index to take now.
+    pub(crate) fn action(&self) -> usize {
+        self.action
+    }
+
+    /// What the episode has given so far.
+    pub(crate) fn outcome(&self) -> EpisodeOutcome {
+        self.outcome
+    }
+
+    /// Take the step the action led to: `result` and the new `observation`. The next action
+    /// is chosen, the learner learns from the transition, and the state moves on. Returns
+    /// whether the episode has ended (a terminal state, a truncation, or `max_steps`).
+    pub(crate) fn advance(
+        &mut self,
+        protocol: &EpisodeProtocol,
+        result: StepOutcome,
+        observation: &[f64],
+        actions: &[f64],
+        terminal: crate::env::Terminal,
+        agent: &mut impl Agent,
+    ) -> Result<bool, LearnError> {
+        let (episode, step) = (self.episode, self.outcome.steps + 1);
+        check_observation(observation, episode, step)?;
+        self.next.copy_from_slice(observation);
+        protocol.clip(&mut self.next);
+        protocol.quantise(&mut self.next);
+        let (next_action, mut q_next) =
+            agent.act(&self.next, actions).map_err(|source| LearnError::Interpolation { episode, step, source })?;
+        if result.terminated && protocol.zero_terminal_value {
+            q_next = 0.0;
+        }
+        // The learner names a TD update that is not finite itself.
+        agent.learn(&self.state, actions[self.action], result.reward, q_next).map_err(|e| match e {
+            LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
+            other => other,
+        })?;
+        self.outcome.steps = step;
+        self.outcome.reward += result.reward;
+        std::mem::swap(&mut self.state, &mut self.next);
+        self.action = next_action;
+        if result.terminated || result.truncated {
+            self.outcome.terminated = result.terminated;
+            self.outcome.succeeded = terminal.succeeded(result.terminated);
+            return Ok(true);
+        }
+        Ok(step >= protocol.max_steps)
+    }
+}
+
 /// Play one episode: `a = act(s)`; each step `s' = step(a)`, `a' = act(s')`,
 /// `learn(s, a, r, Q(s', a'))`, `s = s'`, `a = a'`; until a terminal state, a truncation or
 /// `max_steps`.
@@ -80,43 +166,16 @@ pub(crate) fn play_episode(
     agent: &mut impl Agent,
 ) -> Result<EpisodeOutcome, LearnError> {
     let actions = env.spec().actions.clone();
-    let n = env.spec().observation.len();
-    let (mut state, mut next) = (vec![0.0; n], vec![0.0; n]);
-    env.reset(reset_seed, &mut state);
-    check_observation(&state, episode, 0)?;
-    protocol.clip(&mut state);
-    if protocol.quantise_start {
-        protocol.quantise(&mut state);
-    }
-    let interpolation = |step: usize| move |source| LearnError::Interpolation { episode, step, source };
-    let mut action = agent.act(&state, &actions).map_err(interpolation(0))?.0;
     let terminal = env.spec().terminal;
-    let mut outcome = EpisodeOutcome { steps: 0, reward: 0.0, terminated: false, succeeded: terminal.succeeded(false) };
-    for step in 1..=protocol.max_steps {
-        let result = env.step(action, &mut next);
-        check_observation(&next, episode, step)?;
-        protocol.clip(&mut next);
-        protocol.quantise(&mut next);
-        let (next_action, mut q_next) = agent.act(&next, &actions).map_err(interpolation(step))?;
-        if result.terminated && protocol.zero_terminal_value {
-            q_next = 0.0;
-        }
-        // The learner names a TD update that is not finite itself.
-        agent.learn(&state, actions[action], result.reward, q_next).map_err(|e| match e {
-            LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
-            other => other,
-        })?;
-        outcome.steps = step;
-        outcome.reward += result.reward;
-        state.copy_from_slice(&next);
-        action = next_action;
-        if result.terminated || result.truncated {
-            outcome.terminated = result.terminated;
-            outcome.succeeded = terminal.succeeded(result.terminated);
-            break;
+    let mut observation = vec![0.0; env.spec().observation.len()];
+    env.reset(reset_seed, &mut observation);
+    let mut run = EpisodeRun::start(protocol, episode, &observation, &actions, terminal, agent)?;
+    loop {
+        let result = env.step(run.action(), &mut observation);
+        if run.advance(protocol, result, &observation, &actions, terminal, agent)? {
+            return Ok(run.outcome());
         }
     }
-    Ok(outcome)
 }
 
 fn check_observation(obs: &[f64], episode: usize, step: usize) -> Result<(), LearnError> {

@@ -1,6 +1,6 @@
-use super::episode::{Agent, EpisodeProtocol, play_episode};
+use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol, EpisodeRun, play_episode};
 use super::{Convergence, EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
-use crate::env::Environment;
+use crate::env::{EnvSpec, Environment, StepOutcome};
 use crate::fri::FriError;
 use crate::rules::RuleId;
 use rand::RngExt;
@@ -47,6 +47,8 @@ pub struct Trainer {
     recent_rewards: VecDeque<f64>,
     /// Set from outside (a signal handler) to end the run inside an episode.
     interrupt: Option<Arc<AtomicBool>>,
+    /// The episode driven from outside, while one is under way.
+    online: Option<EpisodeRun>,
 }
 
 impl Trainer {
@@ -66,6 +68,7 @@ impl Trainer {
             converged: false,
             recent_rewards: VecDeque::new(),
             interrupt: None,
+            online: None,
         }
     }
 
@@ -113,6 +116,7 @@ impl Trainer {
             converged: state.converged,
             recent_rewards: state.recent_rewards.into(),
             interrupt: None,
+            online: None,
         }
     }
 
@@ -209,13 +213,96 @@ impl Trainer {
     /// # Errors
     /// As [`Trainer::run`].
     pub fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
-        self.episode += 1;
-        let episode = self.episode;
-        let reset_seed = if episode == 1 { Some(self.seed) } else { None };
+        let (episode, reset_seed) = self.begin_episode();
         let protocol = self.protocol.clone();
-        self.learner.begin_episode(episode);
         let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
-        self.learner.end_episode(&env.spec().actions)?;
+        self.finish_episode(outcome, &env.spec().actions)
+    }
+
+    /// Count a new episode and tell the learner; returns its number and the seed of its
+    /// environment reset (the run's seed for the first episode, then none).
+    fn begin_episode(&mut self) -> (usize, Option<u64>) {
+        self.online = None;
+        self.episode += 1;
+        self.learner.begin_episode(self.episode);
+        (self.episode, if self.episode == 1 { Some(self.seed) } else { None })
+    }
+
+    /// Start an episode driven from outside (a loop of the caller's, such as a Python
+    /// agent's) in the environment `spec` describes, at `observation`, the environment's
+    /// reset, as [`Trainer::run_episode`] would;
+    /// returns the action index to take. [`Trainer::online_step`] then takes each step.
+    ///
+    /// # Errors
+    /// As [`Trainer::run_episode`].
+    ///
+    /// # Examples
+    /// ```
+    /// use hfriq::env::{Environment, MountainCar, StepOutcome};
+    /// use hfriq::learn::RunBuilder;
+    /// use hfriq::presets::preset;
+    /// let mut env = MountainCar::new();
+    /// let params = preset("friq-reference", env.spec()).unwrap();
+    /// let (mut driven, mut own) = (RunBuilder::new(params.clone(), env.spec()).build().unwrap(),
+    ///                              RunBuilder::new(params, env.spec()).build().unwrap());
+    /// let mut obs = [0.0; 2];
+    /// env.reset(Some(0), &mut obs);
+    /// let spec = env.spec().clone();
+    /// let mut action = driven.start_online_episode(&spec, &obs).unwrap();
+    /// let record = loop {
+    ///     let result: StepOutcome = env.step(action, &mut obs);
+    ///     match driven.online_step(&spec, result, &obs).unwrap() {
+    ///         Some(record) => break record,
+    ///         None => action = driven.online_action().unwrap(),
+    ///     }
+    /// };
+    /// // The same episode as the trainer's own loop gives.
+    /// assert_eq!(record, own.run_episode(&mut MountainCar::new()).unwrap());
+    /// ```
+    pub fn start_online_episode(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<usize, LearnError> {
+        let (episode, _) = self.begin_episode();
+        let protocol = self.protocol.clone();
+        let run =
+            EpisodeRun::start(&protocol, episode, observation, &spec.actions, spec.terminal, &mut Learning(self))?;
+        let action = run.action();
+        self.online = Some(run);
+        Ok(action)
+    }
+
+    /// The action index of the episode driven from outside, for its current state; `None`
+    /// when no such episode is under way.
+    pub fn online_action(&self) -> Option<usize> {
+        self.online.as_ref().map(EpisodeRun::action)
+    }
+
+    /// One step of the episode driven from outside: the `result` of the action
+    /// [`Trainer::online_action`] gave, and the new `observation`. Returns the episode's
+    /// record once it has ended (the stop test applied), `None` while it goes on.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `online` when no episode is under way; as
+    /// [`Trainer::run_episode`].
+    pub fn online_step(
+        &mut self,
+        spec: &EnvSpec,
+        result: StepOutcome,
+        observation: &[f64],
+    ) -> Result<Option<EpisodeRecord>, LearnError> {
+        let Some(mut run) = self.online.take() else {
+            return Err(LearnError::param("online", "no episode under way: start one first"));
+        };
+        let protocol = self.protocol.clone();
+        if !run.advance(&protocol, result, observation, &spec.actions, spec.terminal, &mut Learning(self))? {
+            self.online = Some(run);
+            return Ok(None);
+        }
+        self.finish_episode(run.outcome(), &spec.actions).map(Some)
+    }
+
+    /// End the learner's episode and apply the stop test to what it gave.
+    fn finish_episode(&mut self, outcome: EpisodeOutcome, actions: &[f64]) -> Result<EpisodeRecord, LearnError> {
+        let episode = self.episode;
+        self.learner.end_episode(actions)?;
         self.total_steps += outcome.steps;
         let now = snapshot(&self.learner);
         let max_q_change = max_change(&self.snapshot, &now);
