@@ -32,6 +32,13 @@ impl EpisodeProtocol {
         }
     }
 
+    /// What the learner sees of an observation in the middle of an episode: clipped into the
+    /// universes and quantised, as the parameters say.
+    pub fn prepare(&self, observation: &mut [f64]) {
+        self.clip(observation);
+        self.quantise(observation);
+    }
+
     fn clip(&self, state: &mut [f64]) {
         if let Some(bounds) = &self.clip {
             for (x, &(lo, hi)) in state.iter_mut().zip(bounds) {

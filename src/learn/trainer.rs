@@ -120,6 +120,38 @@ impl Trainer {
         }
     }
 
+    /// The Q values of every action in `spec`'s environment at `observation`, as the learner
+    /// sees it mid-episode (clipped and quantised as the parameters say).
+    ///
+    /// # Errors
+    /// [`LearnError::Five`] for an observation outside the universes (with clipping off) or
+    /// of the wrong length.
+    pub fn action_values(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<Vec<f64>, LearnError> {
+        let mut point = observation.to_vec();
+        self.protocol.prepare(&mut point);
+        point.push(0.0);
+        let n = point.len();
+        let q = self.learner.q_function_mut();
+        spec.actions
+            .iter()
+            .map(|&a| {
+                point[n - 1] = a;
+                q.value(&point).map_err(LearnError::from)
+            })
+            .collect()
+    }
+
+    /// The greedy action index at `observation`, as the learner sees it mid-episode, and its
+    /// Q value (the first of equal ones).
+    ///
+    /// # Errors
+    /// As [`Trainer::action_values`].
+    pub fn greedy_action(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<(usize, f64), LearnError> {
+        let mut state = observation.to_vec();
+        self.protocol.prepare(&mut state);
+        Ok(self.learner.greedy(&state, &spec.actions)?)
+    }
+
     /// The learner.
     pub fn learner(&self) -> &FriqLearner {
         &self.learner

@@ -13,8 +13,11 @@
 //! On `cart-pole` and `acrobot`, `friq-reference` (and `-plain`) are the framework's runs of
 //! those examples, as its C port gives them.
 
+mod generic;
 mod gym;
 mod reference;
+
+pub use generic::generic;
 
 use crate::env::EnvSpec;
 use crate::knowledge::InjectionParams;

@@ -1,0 +1,329 @@
+"""The agent: hfriq's learner for a Gymnasium environment."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from ._core import AgentCore
+
+#: Gymnasium environments hfriq has bit-exact twins of: an agent for one of them takes the
+#: twin's presets (``friq``), so it learns as ``hfriq train --env <twin>`` does.
+GYMNASIUM_TWINS = {
+    "CartPole-v1": "gym-cart-pole",
+    "MountainCar-v0": "gym-mountain-car",
+    "Acrobot-v1": "gym-acrobot",
+    "Pendulum-v1": "gym-pendulum",
+}
+
+Experts = Union[str, "os.PathLike[str]", None]
+
+
+def _settings(params: Optional[Mapping[str, Any]]) -> "tuple[Optional[str], list[tuple[str, str]]]":
+    """A full parameter set (a mapping with every group, as ``hfriq params`` prints it) or
+    dotted settings such as ``{"update.alpha": 0.2}``."""
+    if not params:
+        return None, []
+    if "episode" in params and "update" in params:
+        return json.dumps(params), []
+    return None, [(key, json.dumps(value)) for key, value in params.items()]
+
+
+def _experts(experts: Experts) -> "tuple[Optional[str], Optional[str]]":
+    """Expert rules as the text of a ``.rules`` file, or a path to one."""
+    if experts is None:
+        return None, None
+    if isinstance(experts, os.PathLike) or (isinstance(experts, str) and "\n" not in experts and experts.endswith(".rules")):
+        return None, os.fspath(experts)
+    return str(experts), None
+
+
+def _env_id(env: Any) -> Optional[str]:
+    spec = getattr(getattr(env, "unwrapped", env), "spec", None) or getattr(env, "spec", None)
+    return getattr(spec, "id", None)
+
+
+class Agent:
+    """hfriq's learner: a fuzzy rule base as Q-function, its parameters and its run.
+
+    Make one with :meth:`for_env` (any Gymnasium environment), :meth:`for_builtin` (one of
+    hfriq's environments) or :meth:`load` (a saved rule base).
+    """
+
+    def __init__(self, core: AgentCore, gym_actions: Sequence[Any]):
+        self._core = core
+        self._gym_actions = list(gym_actions)
+
+    # ----------------------------------------------------------------------------- creation
+    @classmethod
+    def for_env(
+        cls,
+        env: Any,
+        *,
+        preset: Optional[str] = None,
+        params: Optional[Mapping[str, Any]] = None,
+        experts: Experts = None,
+        q_init: Optional[float] = None,
+        seed: int = 0,
+        optimize: bool = False,
+        bounds: Optional[Mapping[Union[int, str], "tuple[float, float]"]] = None,
+        names: Optional[Sequence[str]] = None,
+        action_values: Optional[Sequence[float]] = None,
+        start_from: Union[str, "os.PathLike[str]", None] = None,
+    ) -> "Agent":
+        """An agent for the Gymnasium environment ``env``.
+
+        The universes come from the ``Box`` observation space; ``bounds`` overrides a
+        dimension's ``(lo, hi)`` by index or name, and must where a bound is infinite. The
+        actions come from the ``Discrete`` action space, or are ``action_values`` of a ``Box``
+        one. For Gymnasium's CartPole-v1, MountainCar-v0, Acrobot-v1 and Pendulum-v1 (without
+        ``bounds``), the agent takes the presets of hfriq's bit-exact twin of it.
+
+        ``preset`` names a preset (the environment's default without one), ``params`` is a
+        full parameter set or dotted settings (``{"update.alpha": 0.2}``), ``experts`` the
+        text of a ``.rules`` file or a path to one (HFRIQ), ``optimize`` turns on the
+        knowledge-base optimisation, ``seed`` seeds the first reset and every random stream.
+
+        Raises ``ValueError`` for a space it cannot use (naming the dimension),
+        :class:`ParameterError` for a bad parameter, :class:`ParseError` for bad expert rules.
+        """
+        import gymnasium.spaces as spaces
+
+        twin = GYMNASIUM_TWINS.get(_env_id(env) or "")
+        params_json, settings = _settings(params)
+        text, path = _experts(experts)
+        common = dict(
+            preset=preset,
+            params=params_json,
+            settings=settings,
+            experts=text,
+            experts_path=path,
+            q_init=q_init,
+            seed=seed,
+            optimize=optimize,
+            start_from=None if start_from is None else os.fspath(start_from),
+        )
+        if twin is not None and bounds is None and action_values is None:
+            core = AgentCore.create(builtin=twin, **common)
+            n = len(core.spec()[3])
+            space = env.action_space
+            if isinstance(space, spaces.Discrete):
+                gym_actions = [int(space.start) + i for i in range(n)]
+            else:
+                gym_actions = [np.array([v], dtype=space.dtype) for v in core.spec()[3]]
+            return cls(core, gym_actions)
+        observation_space = env.observation_space
+        if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
+            raise ValueError(f"observation space {observation_space}: hfriq needs a one-dimensional Box")
+        size = observation_space.shape[0]
+        dims = list(names) if names is not None else [f"x{k}" for k in range(size)]
+        if len(dims) != size:
+            raise ValueError(f"names: {len(dims)} names for {size} observation dimensions")
+        overrides = {}
+        for key, value in (bounds or {}).items():
+            k = dims.index(key) if isinstance(key, str) and key in dims else key
+            if not isinstance(k, int) or not 0 <= k < size:
+                raise ValueError(f"bounds: {key!r} is not an observation dimension ({', '.join(dims)})")
+            overrides[k] = (float(value[0]), float(value[1]))
+        observation = []
+        for k in range(size):
+            lo, hi = overrides.get(k, (float(observation_space.low[k]), float(observation_space.high[k])))
+            if not (math.isfinite(lo) and math.isfinite(hi)):
+                raise ValueError(
+                    f"observation dimension {k} ({dims[k]}) has the bound [{lo}, {hi}]: "
+                    f"give finite ones, e.g. bounds={{{k}: (lo, hi)}}"
+                )
+            observation.append((dims[k], lo, hi))
+        space = env.action_space
+        if isinstance(space, spaces.Discrete):
+            values = [float(i) for i in range(int(space.n))]
+            gym_actions = [int(space.start) + i for i in range(int(space.n))]
+            continuous = None
+        elif isinstance(space, spaces.Box) and space.shape in ((1,), ()):
+            if action_values is None:
+                raise ValueError("a Box action space needs action_values, the actions FRIQ chooses among")
+            values = [float(v) for v in action_values]
+            gym_actions = [np.full(space.shape, v, dtype=space.dtype) for v in values]
+            continuous = (float(np.min(space.low)), float(np.max(space.high)))
+        else:
+            raise ValueError(f"action space {space}: hfriq needs Discrete, or a one-value Box with action_values")
+        limit = getattr(getattr(env, "spec", None), "max_episode_steps", None)
+        core = AgentCore.create(
+            name=_env_id(env) or type(getattr(env, "unwrapped", env)).__name__,
+            observation=observation,
+            action_name="action",
+            actions=values,
+            continuous=continuous,
+            time_limit=limit,
+            terminal="goal",
+            **common,
+        )
+        return cls(core, gym_actions)
+
+    @classmethod
+    def for_builtin(
+        cls,
+        name: str,
+        *,
+        preset: Optional[str] = None,
+        params: Optional[Mapping[str, Any]] = None,
+        experts: Experts = None,
+        q_init: Optional[float] = None,
+        seed: int = 0,
+        optimize: bool = False,
+        start_from: Union[str, "os.PathLike[str]", None] = None,
+    ) -> "Agent":
+        """An agent for hfriq's built-in environment ``name`` (see :func:`hfriq.environments`);
+        the arguments as for :meth:`for_env`. Its :meth:`train` runs wholly in Rust."""
+        params_json, settings = _settings(params)
+        text, path = _experts(experts)
+        core = AgentCore.create(
+            builtin=name,
+            preset=preset,
+            params=params_json,
+            settings=settings,
+            experts=text,
+            experts_path=path,
+            q_init=q_init,
+            seed=seed,
+            optimize=optimize,
+            start_from=None if start_from is None else os.fspath(start_from),
+        )
+        return cls(core, list(range(len(core.spec()[3]))))
+
+    @classmethod
+    def load(cls, path: Union[str, "os.PathLike[str]"], env: Any, **kwargs: Any) -> "Agent":
+        """An agent for ``env`` (a Gymnasium environment or a built-in name) that starts from
+        the rule base saved at ``path`` (by :meth:`save` or ``hfriq train --save``)."""
+        if isinstance(env, str):
+            return cls.for_builtin(env, start_from=path, **kwargs)
+        return cls.for_env(env, start_from=path, **kwargs)
+
+    # ----------------------------------------------------------------------------- learning
+    def fit(
+        self,
+        env: Any,
+        max_episodes: Optional[int] = None,
+        callback: Optional[Callable[[dict], Any]] = None,
+        progress: Optional[bool] = None,
+    ) -> "list[dict]":
+        """Learn on the Gymnasium environment ``env`` by the FRIQ protocol (the first reset
+        with the agent's seed; ``terminated`` and ``truncated`` as Gymnasium means them) until
+        the stop test passes, the episode budget is spent, or ``max_episodes`` more have run.
+        Returns a record per episode (``episode``, ``steps``, ``reward``, ``rules``,
+        ``max_q_change``, ``terminated``); ``callback`` gets each as it ends. ``progress``
+        shows a bar on stderr (by default when stderr is a terminal)."""
+        return self._core.fit(env, self._gym_actions, max_episodes, callback, _progress(progress))
+
+    def train(self, max_episodes: Optional[int] = None, progress: Optional[bool] = None) -> "list[dict]":
+        """Learn on the built-in environment the agent was made for (:meth:`for_builtin`),
+        wholly in Rust with the interpreter released; returns the records as :meth:`fit`."""
+        return self._core.train(max_episodes, _progress(progress))
+
+    def act(self, observation: Any) -> int:
+        """The action for ``observation`` in an episode of your own loop: at the episode's
+        reset observation the first action; afterwards the one chosen for the last
+        ``next_observation`` given to :meth:`observe`."""
+        return self._core.act(observation)
+
+    def observe(
+        self,
+        observation: Any,
+        action: int,
+        reward: float,
+        next_observation: Any,
+        terminated: bool,
+        truncated: bool,
+    ) -> Optional[dict]:
+        """Learn from one step of your own loop (``action`` must be the one :meth:`act`
+        gave); returns the episode's record when the episode has ended."""
+        del observation  # the agent holds the state it chose ``action`` in
+        return self._core.observe(int(action), float(reward), next_observation, bool(terminated), bool(truncated))
+
+    def gym_action(self, action: int) -> Any:
+        """The Gymnasium action of hfriq's action index ``action``."""
+        return self._gym_actions[action]
+
+    # ----------------------------------------------------------------------------- queries
+    def predict(self, observation: Any) -> int:
+        """The greedy action index at ``observation`` (learning off)."""
+        return self._core.predict(observation)
+
+    def q_values(self, observation: Any) -> np.ndarray:
+        """The Q value of every action at ``observation``."""
+        return np.asarray(self._core.q_values(observation), dtype=float)
+
+    @property
+    def rules(self) -> "list[dict]":
+        """The rule base as records: ``id``, ``kind`` (corner, learned, expert), ``antecedent``
+        (state then action), ``q``, and ``injected`` for expert rules."""
+        return json.loads(self._core.rules_json())["rules"]
+
+    def rule_arrays(self) -> "dict[str, np.ndarray]":
+        """The rule base as numpy arrays: ``id``, ``kind``, ``antecedent`` (rules × dimensions)
+        and ``q``."""
+        rules = self.rules
+        return {
+            "id": np.array([r["id"] for r in rules], dtype=np.int64),
+            "kind": np.array([r["kind"] for r in rules]),
+            "antecedent": np.array([r["antecedent"] for r in rules], dtype=float),
+            "q": np.array([r["q"] for r in rules], dtype=float),
+        }
+
+    @property
+    def dimensions(self) -> "list[dict]":
+        """The rule base's dimensions: name, range and linguistic terms."""
+        return json.loads(self._core.rules_json())["dimensions"]
+
+    @property
+    def params(self) -> dict:
+        """The parameters, as ``hfriq params`` prints them."""
+        return json.loads(self._core.params_json())
+
+    @property
+    def episodes(self) -> int:
+        """Episodes run so far."""
+        return self._core.episodes()
+
+    @property
+    def converged(self) -> bool:
+        """Whether the stop test has passed."""
+        return self._core.summary()[2]
+
+    def summary(self) -> dict:
+        """The run so far."""
+        episodes, rules, converged, final_steps, final_reward, total_steps = self._core.summary()
+        return dict(
+            episodes=episodes,
+            rules=rules,
+            converged=converged,
+            final_steps=final_steps,
+            final_reward=final_reward,
+            total_steps=total_steps,
+        )
+
+    def save(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Save the rule base in the CLI's JSON format (written atomically)."""
+        self._core.save(os.fspath(path))
+
+    def validation(self) -> "list[dict]":
+        """The validation report of the injected expert rules: per rule its number, id, fate
+        (confirmed, corrected, merged), injected and final antecedent, final q and greedy
+        action."""
+        return json.loads(self._core.validation_json())
+
+    def write_report(self, path: Union[str, "os.PathLike[str]"], title: Optional[str] = None) -> None:
+        """Write the validation report: Markdown at ``path``, CSV and SVG beside it."""
+        self._core.write_report(os.fspath(path), title)
+
+
+def _progress(progress: Optional[bool]) -> bool:
+    if progress is not None:
+        return progress
+    import sys
+
+    return sys.stderr.isatty()

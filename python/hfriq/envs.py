@@ -1,0 +1,65 @@
+"""hfriq's built-in environments as Gymnasium environments."""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from ._core import BuiltinEnv
+from ._core import environments as _environments
+
+
+def environments() -> "dict[str, str]":
+    """The built-in environments: name and a line about each (as ``hfriq env list``)."""
+    return dict(_environments())
+
+
+class HfriqEnv(gymnasium.Env):
+    """One of hfriq's built-in environments (the reference framework's Mountain car,
+    cart-pole and acrobot; Gymnasium-exact classic control) as a ``gymnasium.Env``.
+
+    Observations are float64 arrays; the action space is ``Discrete`` (the index of one of
+    hfriq's action values, ``action_values``) or, for Pendulum, Gymnasium's ``Box``.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, name: str):
+        super().__init__()
+        self._env = BuiltinEnv(name)
+        env_name, observation, action_name, actions, continuous, time_limit, _terminal = self._env.spec()
+        self.name = env_name
+        self.observation_names = [o[0] for o in observation]
+        self.action_name = action_name
+        self.action_values = list(actions)
+        self.time_limit = time_limit
+        self.observation_space = spaces.Box(
+            low=np.array([o[1] for o in observation], dtype=np.float64),
+            high=np.array([o[2] for o in observation], dtype=np.float64),
+            dtype=np.float64,
+        )
+        if continuous is None:
+            self.action_space = spaces.Discrete(len(actions))
+            self._continuous = False
+        else:
+            self.action_space = spaces.Box(low=continuous[0], high=continuous[1], shape=(1,), dtype=np.float32)
+            self._continuous = True
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> "tuple[np.ndarray, dict]":
+        super().reset(seed=seed)
+        return np.asarray(self._env.reset(seed), dtype=np.float64), {}
+
+    def step(self, action: Any) -> "tuple[np.ndarray, float, bool, bool, dict]":
+        if self._continuous:
+            obs, reward, terminated, truncated = self._env.step_continuous(float(np.asarray(action).reshape(-1)[0]))
+        else:
+            obs, reward, terminated, truncated = self._env.step(int(action))
+        return np.asarray(obs, dtype=np.float64), float(reward), terminated, truncated, {}
+
+
+def make(name: str) -> HfriqEnv:
+    """The built-in environment ``name`` as a ``gymnasium.Env``: ``hfriq.make("gym-cart-pole")``."""
+    return HfriqEnv(name)

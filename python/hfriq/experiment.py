@@ -1,0 +1,95 @@
+"""Experiments from Python: Table 1 and sweeps, run on local threads or as Ray tasks.
+
+A plan is a list of run specs (JSON, one per run, each with its own seed); any executor runs
+them and the results are the same: ``executor="local"`` runs them on ``jobs`` threads in Rust,
+``executor="ray"`` as one Ray task per shard (run ``k`` of shard ``i`` is run ``i + k·shards``
+of the plan, as ``hfriq experiment run --shard i/n``). On a Ray cluster, call
+``ray.init(address="auto")`` first (or set ``RAY_ADDRESS``); the same code then spreads the
+shards over the cluster's machines, each of which needs ``hfriq`` installed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Optional, Union
+
+from . import _core
+
+
+@dataclass
+class Results:
+    """What an experiment gave: every run's record (``case``, ``index``, ``seed``,
+    ``episodes``, ``rules``, ``converged``, …, ``steps`` per episode), the table of the cases
+    (Markdown, as ``hfriq experiment table1`` writes it) and its rows."""
+
+    runs: "list[dict]"
+    table: str
+    rows: "list[dict]" = field(default_factory=list)
+
+
+def _run(specs: "list[str]", jobs: int, executor: str, shards: Optional[int]) -> "list[str]":
+    if executor == "local":
+        return _core.run_specs(specs, jobs)
+    if executor != "ray":
+        raise ValueError(f"executor {executor!r}: 'local' or 'ray'")
+    import ray
+
+    if not ray.is_initialized():
+        ray.init()
+    n = shards or max(1, min(len(specs), int(ray.cluster_resources().get("CPU", 1))))
+    task = ray.remote(_run_shard)
+    futures = [task.remote(specs[i::n]) for i in range(n)]
+    results: "list[Optional[str]]" = [None] * len(specs)
+    for i, shard in enumerate(ray.get(futures)):
+        results[i::n] = shard
+    return [r for r in results if r is not None]
+
+
+def _run_shard(specs: "list[str]") -> "list[str]":
+    # One run at a time: Ray gives each task its CPU.
+    from hfriq import _core as core
+
+    return core.run_specs(specs, 1)
+
+
+def _results(specs: "list[str]", results: "list[str]", title: str) -> Results:
+    table, rows = _core.case_table(specs, results, title)
+    return Results(runs=[json.loads(r) for r in results], table=table, rows=json.loads(rows))
+
+
+def table1(
+    seeds: int = 30,
+    *,
+    jobs: int = 0,
+    executor: str = "local",
+    shards: Optional[int] = None,
+    base_seed: int = 0,
+    preset: str = "friq-reference",
+    correct: Union[str, "os.PathLike[str]", None] = None,
+) -> Results:
+    """The nine run cases of the paper's Table 1 on Mountain car, ``seeds`` runs each, as
+    ``hfriq experiment table1 --seeds N`` runs them (the same runs, the same table).
+    ``correct`` is the correct expert base (a path or the text of a ``.rules`` file; the
+    repository's by default)."""
+    text = None
+    if correct is not None:
+        text = open(correct).read() if os.path.exists(os.fspath(correct)) else str(correct)
+    specs = _core.plan_table1(seeds, base_seed, preset, text)
+    title = f"Table 1: {seeds} runs per case (base seed {base_seed})"
+    return _results(specs, _run(specs, jobs, executor, shards), title)
+
+
+def sweep(
+    spec: Union[str, "os.PathLike[str]"],
+    *,
+    jobs: int = 0,
+    executor: str = "local",
+    shards: Optional[int] = None,
+) -> Results:
+    """A sweep from a TOML spec (a path, or its text), as ``hfriq experiment sweep`` runs it."""
+    path = os.fspath(spec)
+    text = open(path).read() if os.path.exists(path) else str(spec)
+    specs = _core.plan_sweep(text)
+    return _results(specs, _run(specs, jobs, executor, shards), "Sweep")

@@ -1,0 +1,431 @@
+//! The agent: hfriq's trainer with its parameters, rule base and episode protocol, driven
+//! from Python by a Gymnasium environment, a built-in one, or the caller's own loop.
+
+use crate::env::{PyEnvironment, SpecTuple, custom_spec, read_observation, spec_tuple};
+use crate::errors::{expert_error, learn_error, parameter_error, parse_error, rule_error};
+use hfriq::env::{self, EnvSpec, StepOutcome};
+use hfriq::experiment::set_parameters;
+use hfriq::knowledge::{report_csv, report_markdown, validation_report};
+use hfriq::learn::{EpisodeRecord, Flow, FriqParams, LearnError, Observer, RunBuilder, RunSummary, Trainer};
+use hfriq::plot::{most_moved_dimensions, validation_svg};
+use hfriq::presets::{generic, preset};
+use hfriq::rules::{
+    ExpertSchema, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+/// An episode record as a Python dict.
+fn record_dict<'py>(py: Python<'py>, r: &EpisodeRecord) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("episode", r.episode)?;
+    d.set_item("steps", r.steps)?;
+    d.set_item("reward", r.reward)?;
+    d.set_item("rules", r.rules)?;
+    d.set_item("max_q_change", r.max_q_change)?;
+    d.set_item("terminated", r.reached_goal)?;
+    Ok(d)
+}
+
+/// Keeps every record, tells a Python callback, and moves a progress bar.
+struct Records {
+    records: Vec<EpisodeRecord>,
+    callback: Option<Py<PyAny>>,
+    bar: Option<indicatif::ProgressBar>,
+    /// The callback's first error; the run stops at it.
+    error: Option<PyErr>,
+    interrupt: Arc<AtomicBool>,
+}
+
+impl Records {
+    fn new(callback: Option<Py<PyAny>>, progress: bool, episodes: u64, interrupt: Arc<AtomicBool>) -> Self {
+        let bar = progress.then(|| {
+            let bar = indicatif::ProgressBar::new(episodes);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} episodes [{elapsed_precise}] {msg}")
+            {
+                bar.set_style(style);
+            }
+            bar
+        });
+        Self { records: Vec::new(), callback, bar, error: None, interrupt }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Observer for Records {
+    fn on_episode(&mut self, record: &EpisodeRecord) {
+        self.records.push(record.clone());
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+            bar.set_message(format!("{} rules, reward {:.1}", record.rules, record.reward));
+        }
+        if let Some(callback) = &self.callback {
+            let result = Python::attach(|py| -> PyResult<()> {
+                callback.bind(py).call1((record_dict(py, record)?,))?;
+                Ok(())
+            });
+            if let Err(e) = result {
+                self.error.get_or_insert(e);
+                self.interrupt.store(true, Ordering::Relaxed);
+            }
+        }
+    }
+    fn on_end(&mut self, _: &RunSummary) {}
+}
+
+/// The parameters of a new agent: a full parameter set (JSON, as `hfriq params` prints it), or
+/// a preset (the environment's default without one), then `optimize`, then dotted settings.
+fn parameters(
+    spec: &EnvSpec,
+    builtin: bool,
+    preset_name: Option<&str>,
+    params_json: Option<&str>,
+    optimize: bool,
+    settings: &[(String, String)],
+) -> PyResult<FriqParams> {
+    let mut params = match (params_json, preset_name) {
+        (Some(text), _) => serde_json::from_str(text).map_err(|e| {
+            parse_error(
+                format!("params:{}:{}: {e}", e.line(), e.column()),
+                "params".into(),
+                Some(e.line()),
+                Some(e.column()),
+            )
+        })?,
+        (None, Some(name)) if !builtin && name == "friq" => generic(spec).map_err(learn_error)?,
+        (None, Some(name)) => preset(name, spec).map_err(learn_error)?,
+        (None, None) if builtin => preset(spec.default_preset, spec).map_err(learn_error)?,
+        (None, None) => generic(spec).map_err(learn_error)?,
+    };
+    if optimize {
+        params.optimize();
+    }
+    for (key, value) in settings {
+        let json: serde_json::Value = serde_json::from_str(value)
+            .map_err(|e| parameter_error(key, format!("{key}: {value} is not a JSON value: {e}")))?;
+        params = set_parameters(&params, &[(key.clone(), json)]).map_err(|e| parameter_error(key, e.to_string()))?;
+    }
+    Ok(params)
+}
+
+/// hfriq's learner for one environment, with the state of its run.
+#[pyclass(module = "hfriq._core")]
+pub struct AgentCore {
+    trainer: Trainer,
+    spec: EnvSpec,
+    /// The built-in environment it was made for, if it was.
+    builtin: Option<String>,
+    interrupt: Arc<AtomicBool>,
+}
+
+#[pymethods]
+impl AgentCore {
+    /// An agent for the built-in environment `builtin`, or for the environment the other
+    /// description fields give (`name`, `observation` as `(name, lo, hi)`, `action_name`,
+    /// `actions`, `continuous` as `(lo, hi)`, `time_limit`, `terminal`).
+    #[staticmethod]
+    #[pyo3(signature = (*, builtin=None, name=None, observation=None, action_name=None, actions=None, continuous=None,
+        time_limit=None, terminal=None, preset=None, params=None, settings=Vec::new(), experts=None,
+        experts_path=None, q_init=None, seed=0, optimize=false, start_from=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn create(
+        builtin: Option<String>,
+        name: Option<String>,
+        observation: Option<Vec<(String, f64, f64)>>,
+        action_name: Option<String>,
+        actions: Option<Vec<f64>>,
+        continuous: Option<(f64, f64)>,
+        time_limit: Option<usize>,
+        terminal: Option<String>,
+        preset: Option<String>,
+        params: Option<String>,
+        settings: Vec<(String, String)>,
+        experts: Option<String>,
+        experts_path: Option<PathBuf>,
+        q_init: Option<f64>,
+        seed: u64,
+        optimize: bool,
+        start_from: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let spec = match &builtin {
+            Some(env_name) => env::by_name(env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone(),
+            None => custom_spec(
+                name.unwrap_or_else(|| "python".into()),
+                observation.unwrap_or_default(),
+                action_name.unwrap_or_else(|| "action".into()),
+                actions.unwrap_or_default(),
+                continuous,
+                time_limit,
+                terminal.as_deref().unwrap_or("goal"),
+                10.0,
+            )?,
+        };
+        let params = parameters(&spec, builtin.is_some(), preset.as_deref(), params.as_deref(), optimize, &settings)?;
+        let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
+        let expert_base = match (&experts, &experts_path) {
+            (Some(text), _) => Some(parse_expert_rules(text, Path::new("<experts>"), schema).map_err(expert_error)?),
+            (None, Some(path)) => Some(load_expert_rules(path, schema).map_err(expert_error)?),
+            (None, None) => None,
+        };
+        let mut run = RunBuilder::new(params.clone(), &spec).seed(seed);
+        if let Some(base) = expert_base {
+            run = run.experts(base, q_init);
+        }
+        if let Some(path) = &start_from {
+            let base = load_rule_base(path).map_err(rule_error)?;
+            let found: Vec<&str> = base.dimensions().iter().map(|d| d.name.as_str()).collect();
+            let expected: Vec<&str> = params.rules.dimensions.iter().map(|d| d.name.as_str()).collect();
+            if found != expected {
+                return Err(parse_error(
+                    format!(
+                        "{}: dimensions: the rule base has ({}), the environment needs ({})",
+                        path.display(),
+                        found.join(", "),
+                        expected.join(", ")
+                    ),
+                    path.display().to_string(),
+                    None,
+                    None,
+                ));
+            }
+            run = run.starting_from(base);
+        }
+        let mut trainer = run.build().map_err(learn_error)?;
+        let interrupt = Arc::new(AtomicBool::new(false));
+        trainer.set_interrupt(interrupt.clone());
+        Ok(Self { trainer, spec, builtin, interrupt })
+    }
+
+    /// The environment's description.
+    fn spec(&self) -> SpecTuple {
+        spec_tuple(&self.spec)
+    }
+
+    /// The parameters, as `hfriq params` prints them.
+    fn params_json(&self) -> PyResult<String> {
+        serde_json::to_string_pretty(self.trainer.learner().config().params())
+            .map_err(|e| crate::errors::RunError::new_err(e.to_string()))
+    }
+
+    /// Episodes run so far.
+    fn episodes(&self) -> usize {
+        self.trainer.episodes()
+    }
+
+    /// Whether the run is over (the stop test passed, or the episode budget is spent).
+    fn is_done(&self) -> bool {
+        self.trainer.is_done()
+    }
+
+    /// The run so far: (episodes, rules, converged, final steps, final reward, total steps).
+    fn summary(&self) -> (usize, usize, bool, usize, f64, usize) {
+        let s = self.trainer.summary();
+        (s.episodes, s.rules, s.converged, s.final_steps, s.final_reward, s.total_steps)
+    }
+
+    /// Learn on the Python environment `env` (Gymnasium's `reset` and `step`), giving it
+    /// `actions[i]` for action `i`, until the stop test passes, the episode budget is spent,
+    /// or `max_episodes` more have run; returns the episodes' records.
+    #[pyo3(signature = (env, actions, max_episodes=None, callback=None, progress=false))]
+    fn fit<'py>(
+        &mut self,
+        py: Python<'py>,
+        env: Py<PyAny>,
+        actions: Vec<Py<PyAny>>,
+        max_episodes: Option<usize>,
+        callback: Option<Py<PyAny>>,
+        progress: bool,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        if actions.len() != self.spec.actions.len() {
+            return Err(parameter_error(
+                "actions",
+                format!("{} Gymnasium actions for {} hfriq actions", actions.len(), self.spec.actions.len()),
+            ));
+        }
+        self.interrupt.store(false, Ordering::Relaxed);
+        let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
+        let budget = self.budget(max_episodes);
+        let mut records = Records::new(callback, progress, budget as u64, self.interrupt.clone());
+        let start = self.trainer.episodes();
+        let outcome = self.trainer.run_until(&mut python_env, &mut [&mut records], |t, _, _| {
+            Ok::<_, LearnError>(if t.episodes() - start >= budget { Flow::Stop } else { Flow::Continue })
+        });
+        records.finish();
+        if let Some(e) = python_env.take_error().or(records.error.take()) {
+            return Err(e);
+        }
+        outcome.map_err(learn_error)?;
+        records.records.iter().map(|r| record_dict(py, r)).collect()
+    }
+
+    /// Learn on the built-in environment the agent was made for, wholly in Rust with the
+    /// interpreter released; Ctrl-C stops it within a tenth of a second.
+    #[pyo3(signature = (max_episodes=None, progress=false))]
+    fn train<'py>(
+        &mut self,
+        py: Python<'py>,
+        max_episodes: Option<usize>,
+        progress: bool,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let Some(name) = self.builtin.clone() else {
+            return Err(parameter_error(
+                "env",
+                "train runs on a built-in environment; use fit for a Python one".into(),
+            ));
+        };
+        let mut environment = env::by_name(&name).map_err(|e| parameter_error("env", e.to_string()))?;
+        self.interrupt.store(false, Ordering::Relaxed);
+        let budget = self.budget(max_episodes);
+        let mut records = Records::new(None, progress, budget as u64, self.interrupt.clone());
+        let start = self.trainer.episodes();
+        let interrupt = self.interrupt.clone();
+        let trainer = &mut self.trainer;
+        let (outcome, signal) = py.detach(|| {
+            std::thread::scope(|scope| {
+                let worker = scope.spawn(|| {
+                    let outcome = trainer.run_until(environment.as_mut(), &mut [&mut records], |t, _, _| {
+                        Ok::<_, LearnError>(if t.episodes() - start >= budget { Flow::Stop } else { Flow::Continue })
+                    });
+                    interrupt.store(true, Ordering::Relaxed);
+                    outcome
+                });
+                // Python's signal handlers run on this thread only when it asks.
+                let mut signal = None;
+                while !worker.is_finished() {
+                    std::thread::sleep(Duration::from_millis(20));
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        signal = Some(e);
+                        interrupt.store(true, Ordering::Relaxed);
+                    }
+                }
+                let outcome = worker.join().unwrap_or(Err(LearnError::Interrupted { episode: 0 }));
+                (outcome, signal)
+            })
+        });
+        records.finish();
+        if let Some(e) = signal {
+            return Err(e);
+        }
+        outcome.map_err(learn_error)?;
+        records.records.iter().map(|r| record_dict(py, r)).collect()
+    }
+
+    /// The action index for `observation` in an episode the caller drives: the first of a
+    /// new episode (its reset observation), or the one chosen at the last `observe`.
+    fn act(&mut self, observation: Bound<'_, PyAny>) -> PyResult<usize> {
+        if let Some(action) = self.trainer.online_action() {
+            return Ok(action);
+        }
+        let obs = self.read(&observation)?;
+        self.trainer.start_online_episode(&self.spec, &obs).map_err(learn_error)
+    }
+
+    /// One step of the caller's episode: `action` (the one `act` gave) led to `reward` and
+    /// `next_observation`. Returns the episode's record when it has ended.
+    fn observe<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: usize,
+        reward: f64,
+        next_observation: Bound<'_, PyAny>,
+        terminated: bool,
+        truncated: bool,
+    ) -> PyResult<Option<Bound<'py, PyDict>>> {
+        match self.trainer.online_action() {
+            None => return Err(crate::errors::value_error("observe: no episode under way; call act first".into())),
+            Some(expected) if expected != action => {
+                return Err(crate::errors::value_error(format!(
+                    "observe: action {action} is not the action act gave ({expected})"
+                )));
+            }
+            Some(_) => {}
+        }
+        let obs = self.read(&next_observation)?;
+        self.interrupt.store(false, Ordering::Relaxed);
+        let result = StepOutcome { reward, terminated, truncated };
+        match self.trainer.online_step(&self.spec, result, &obs).map_err(learn_error)? {
+            Some(record) => Ok(Some(record_dict(py, &record)?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The greedy action index at `observation` (learning off).
+    fn predict(&mut self, observation: Bound<'_, PyAny>) -> PyResult<usize> {
+        let obs = self.read(&observation)?;
+        Ok(self.trainer.greedy_action(&self.spec, &obs).map_err(learn_error)?.0)
+    }
+
+    /// The Q value of every action at `observation`.
+    fn q_values(&mut self, observation: Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+        let obs = self.read(&observation)?;
+        self.trainer.action_values(&self.spec, &obs).map_err(learn_error)
+    }
+
+    /// The rule base as JSON (hfriq's rule-base format).
+    fn rules_json(&self) -> String {
+        rule_base_to_json(self.trainer.learner().rule_base())
+    }
+
+    /// Save the rule base (hfriq's rule-base JSON, written atomically).
+    fn save(&self, path: PathBuf) -> PyResult<()> {
+        save_rule_base(self.trainer.learner().rule_base(), &path).map_err(rule_error)
+    }
+
+    /// The validation report of the injected expert rules, as JSON records.
+    fn validation_json(&self) -> PyResult<String> {
+        let rows = self.validation_rows()?;
+        serde_json::to_string(&rows).map_err(|e| crate::errors::RunError::new_err(e.to_string()))
+    }
+
+    /// Write the validation report: Markdown at `path`, CSV and SVG beside it.
+    #[pyo3(signature = (path, title=None))]
+    fn write_report(&self, path: PathBuf, title: Option<String>) -> PyResult<()> {
+        let rows = self.validation_rows()?;
+        if rows.is_empty() {
+            return Err(crate::errors::value_error("the rule base has no injected expert rules to report on".into()));
+        }
+        let base = self.trainer.learner().rule_base();
+        let title = title.unwrap_or_else(|| format!("Expert validation report ({})", self.spec.name));
+        let names: Vec<String> = base.dimensions().iter().map(|d| d.name.clone()).collect();
+        let axes = most_moved_dimensions(&rows, base.dimensions());
+        let svg = validation_svg(&rows, base, &self.spec.actions, axes, &self.spec.name, &title)
+            .map_err(|e| crate::errors::RunError::new_err(e.to_string()))?;
+        let write = |p: &Path, text: String| {
+            hfriq::write_atomic(p, text.as_bytes())
+                .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", p.display())))
+        };
+        write(&path, report_markdown(&rows, base.dimensions(), &title))?;
+        write(&path.with_extension("csv"), report_csv(&rows, &names))?;
+        write(&path.with_extension("svg"), svg)
+    }
+}
+
+impl AgentCore {
+    /// Episodes a call may run: `max_episodes`, or what the episode budget leaves.
+    fn budget(&self, max_episodes: Option<usize>) -> usize {
+        let limit = self.trainer.learner().config().params().episode.max_episodes;
+        max_episodes.unwrap_or_else(|| limit.saturating_sub(self.trainer.episodes()))
+    }
+
+    fn read(&self, observation: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+        let mut obs = vec![0.0; self.spec.observation.len()];
+        read_observation(observation, &mut obs)?;
+        Ok(obs)
+    }
+
+    fn validation_rows(&self) -> PyResult<Vec<hfriq::knowledge::ExpertFate>> {
+        let learner = self.trainer.learner();
+        validation_report(learner.rule_base(), learner.config().five(), &self.spec.actions)
+            .map_err(|e| crate::errors::RunError::new_err(e.to_string()))
+    }
+}

@@ -1,0 +1,238 @@
+//! Environments across the language boundary: a Python (Gymnasium) environment as an hfriq
+//! [`Environment`], so hfriq's own training loop runs on it; and hfriq's built-in
+//! environments as Python objects, which `hfriq.make` wraps as `gymnasium.Env`s.
+
+use hfriq::env::{self, ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::sync::Arc;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A Python environment with Gymnasium's `reset(seed=...)` and `step(action)`, driven by
+/// hfriq's trainer. Step `i` of hfriq's action set passes `actions[i]` to `step` (the
+/// Gymnasium action: an index, or an array for a `Box` space).
+///
+/// Python errors cannot pass through [`Environment`]'s methods: the first one is kept, the
+/// interrupt flag set (the trainer stops at its next step), and the caller raises it. Ctrl-C
+/// is noticed at every step the same way.
+pub struct PyEnvironment {
+    spec: EnvSpec,
+    env: Py<PyAny>,
+    actions: Vec<Py<PyAny>>,
+    interrupt: Arc<AtomicBool>,
+    error: Mutex<Option<PyErr>>,
+}
+
+impl PyEnvironment {
+    pub fn new(spec: EnvSpec, env: Py<PyAny>, actions: Vec<Py<PyAny>>, interrupt: Arc<AtomicBool>) -> Self {
+        Self { spec, env, actions, interrupt, error: Mutex::new(None) }
+    }
+
+    /// The Python error that stopped the run, if one did.
+    pub fn take_error(&self) -> Option<PyErr> {
+        self.error.lock().ok().and_then(|mut e| e.take())
+    }
+
+    fn fail(&self, e: PyErr) {
+        if let Ok(mut slot) = self.error.lock() {
+            slot.get_or_insert(e);
+        }
+        self.interrupt.store(true, Ordering::Relaxed);
+    }
+
+    fn failed(&self) -> bool {
+        self.error.lock().map_or(true, |e| e.is_some())
+    }
+}
+
+/// An observation (a numpy array or a sequence of numbers) into `out`.
+pub fn read_observation(obs: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<()> {
+    let values: Vec<f64> = match obs.call_method0("tolist") {
+        Ok(list) => list.extract()?,
+        Err(_) => obs.extract()?,
+    };
+    if values.len() != out.len() {
+        return Err(crate::errors::value_error(format!(
+            "an observation of {} values where the environment has {}",
+            values.len(),
+            out.len()
+        )));
+    }
+    out.copy_from_slice(&values);
+    Ok(())
+}
+
+impl Environment for PyEnvironment {
+    fn spec(&self) -> &EnvSpec {
+        &self.spec
+    }
+
+    fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]) {
+        if self.failed() {
+            return;
+        }
+        let result = Python::attach(|py| -> PyResult<()> {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("seed", seed)?;
+            let out = self.env.bind(py).call_method("reset", (), Some(&kwargs))?;
+            let obs = out.cast::<PyTuple>().map_or_else(|_| Ok(out.clone()), |t| t.get_item(0))?;
+            read_observation(&obs, observation)
+        });
+        if let Err(e) = result {
+            self.fail(e);
+        }
+    }
+
+    fn step(&mut self, action: usize, observation: &mut [f64]) -> StepOutcome {
+        let ended = StepOutcome { reward: 0.0, terminated: false, truncated: true };
+        if self.failed() {
+            return ended;
+        }
+        let result = Python::attach(|py| -> PyResult<StepOutcome> {
+            py.check_signals()?;
+            let out = self.env.bind(py).call_method1("step", (self.actions[action].bind(py),))?;
+            let t = out.cast::<PyTuple>()?;
+            read_observation(&t.get_item(0)?, observation)?;
+            Ok(StepOutcome {
+                reward: t.get_item(1)?.extract()?,
+                terminated: t.get_item(2)?.is_truthy()?,
+                truncated: t.get_item(3)?.is_truthy()?,
+            })
+        });
+        result.unwrap_or_else(|e| {
+            self.fail(e);
+            ended
+        })
+    }
+}
+
+/// The description of an environment for Python: name, observation dimensions
+/// (`(name, lo, hi)`), action name, actions, action space (`None` for discrete, `(lo, hi)`
+/// for continuous), time limit, terminal kind.
+pub type SpecTuple = (String, Vec<(String, f64, f64)>, String, Vec<f64>, Option<(f64, f64)>, Option<usize>, String);
+
+pub fn spec_tuple(spec: &EnvSpec) -> SpecTuple {
+    let continuous = match spec.action_space {
+        ActionSpace::Discrete => None,
+        ActionSpace::Continuous { lo, hi } => Some((lo, hi)),
+    };
+    let terminal = match spec.terminal {
+        Terminal::Goal => "goal",
+        Terminal::Failure => "failure",
+        Terminal::Never => "never",
+    };
+    (
+        spec.name.clone(),
+        spec.observation.iter().map(|o| (o.name.clone(), o.lo, o.hi)).collect(),
+        spec.action_name.clone(),
+        spec.actions.clone(),
+        continuous,
+        spec.time_limit,
+        terminal.into(),
+    )
+}
+
+/// An environment Python describes: its name, observation dimensions `(name, lo, hi)`, the
+/// action dimension's name, the action values, whether the space is continuous (`(lo, hi)`),
+/// its time limit, what termination means (`goal`, `failure` or `never`) and the expert q.
+#[allow(clippy::too_many_arguments)]
+pub fn custom_spec(
+    name: String,
+    observation: Vec<(String, f64, f64)>,
+    action_name: String,
+    actions: Vec<f64>,
+    continuous: Option<(f64, f64)>,
+    time_limit: Option<usize>,
+    terminal: &str,
+    expert_q: f64,
+) -> PyResult<EnvSpec> {
+    let terminal = match terminal {
+        "goal" => Terminal::Goal,
+        "failure" => Terminal::Failure,
+        "never" => Terminal::Never,
+        other => {
+            return Err(crate::errors::parameter_error(
+                "terminal",
+                format!("terminal: '{other}' is none of goal, failure, never"),
+            ));
+        }
+    };
+    let reward_scale = time_limit.map_or(1000.0, |t| t as f64);
+    Ok(EnvSpec {
+        name,
+        observation: observation.into_iter().map(|(n, lo, hi)| ObservationDim::new(&n, lo, hi)).collect(),
+        action_name,
+        actions,
+        action_space: continuous.map_or(ActionSpace::Discrete, |(lo, hi)| ActionSpace::Continuous { lo, hi }),
+        expert_q,
+        terminal,
+        time_limit,
+        default_preset: "friq",
+        reward_scale,
+    })
+}
+
+/// One of hfriq's built-in environments, stepped from Python.
+#[pyclass(module = "hfriq._core")]
+pub struct BuiltinEnv {
+    env: Mutex<Box<dyn Environment>>,
+    spec: EnvSpec,
+}
+
+#[pymethods]
+impl BuiltinEnv {
+    #[new]
+    fn new(name: &str) -> PyResult<Self> {
+        let env = env::by_name(name).map_err(|e| crate::errors::parameter_error("env", e.to_string()))?;
+        let spec = env.spec().clone();
+        Ok(Self { env: Mutex::new(env), spec })
+    }
+
+    /// The environment's description (see `SpecTuple`).
+    fn spec(&self) -> SpecTuple {
+        spec_tuple(&self.spec)
+    }
+
+    /// Start an episode; returns the observation.
+    #[pyo3(signature = (seed=None))]
+    fn reset(&self, seed: Option<u64>) -> PyResult<Vec<f64>> {
+        let mut obs = vec![0.0; self.spec.observation.len()];
+        self.lock()?.reset(seed, &mut obs);
+        Ok(obs)
+    }
+
+    /// Apply action number `action`; returns (observation, reward, terminated, truncated).
+    fn step(&self, action: usize) -> PyResult<(Vec<f64>, f64, bool, bool)> {
+        if action >= self.spec.actions.len() {
+            return Err(crate::errors::value_error(format!(
+                "action {action} is not one of the {} actions",
+                self.spec.actions.len()
+            )));
+        }
+        let mut obs = vec![0.0; self.spec.observation.len()];
+        let out = self.lock()?.step(action, &mut obs);
+        Ok((obs, out.reward, out.terminated, out.truncated))
+    }
+
+    /// Apply a value of a continuous action space; returns what `step` returns.
+    fn step_continuous(&self, value: f64) -> PyResult<(Vec<f64>, f64, bool, bool)> {
+        let mut obs = vec![0.0; self.spec.observation.len()];
+        match self.lock()?.step_continuous(value, &mut obs) {
+            Some(out) => Ok((obs, out.reward, out.terminated, out.truncated)),
+            None => Err(crate::errors::value_error(format!("{} has a discrete action space", self.spec.name))),
+        }
+    }
+}
+
+impl BuiltinEnv {
+    fn lock(&self) -> PyResult<std::sync::MutexGuard<'_, Box<dyn Environment>>> {
+        self.env.lock().map_err(|_| crate::errors::value_error("the environment's lock is poisoned".into()))
+    }
+}
+
+/// The names of the built-in environments and a line about each.
+#[pyfunction]
+pub fn environments() -> Vec<(String, String)> {
+    env::ENVIRONMENTS.iter().map(|n| (n.to_string(), env::describe(n).to_string())).collect()
+}

@@ -1,0 +1,114 @@
+//! hfriq's errors as Python exceptions: `ParseError` (a file that does not read, with `file`,
+//! `line` and `column`), `ParameterError` (a `ValueError` naming the dotted `field`),
+//! `RunError` (a run that failed); files that cannot be opened are `OSError`s.
+
+use hfriq::experiment::ExperimentError;
+use hfriq::learn::LearnError;
+use hfriq::rules::{ExpertFileError, RuleError};
+use pyo3::exceptions::{PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    _core,
+    ParseError,
+    PyValueError,
+    "A file that does not read: `file`, `line` and `column` say where (line and column are None for an error about the whole file)."
+);
+pyo3::create_exception!(
+    _core,
+    ParameterError,
+    PyValueError,
+    "A parameter out of range or unknown: `field` is its dotted path, as `hfriq params` prints it."
+);
+pyo3::create_exception!(
+    _core,
+    RunError,
+    PyRuntimeError,
+    "A learning run that failed (a numerical failure, an observation outside the universes)."
+);
+
+/// Register the exception classes in module `m`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ParseError", py.get_type::<ParseError>())?;
+    m.add("ParameterError", py.get_type::<ParameterError>())?;
+    m.add("RunError", py.get_type::<RunError>())?;
+    Ok(())
+}
+
+/// A `ParseError` at `file`, `line`, `column`.
+pub fn parse_error(message: String, file: String, line: Option<usize>, column: Option<usize>) -> PyErr {
+    Python::attach(|py| {
+        let err = ParseError::new_err(message);
+        let value = err.value(py);
+        let set = value.setattr("file", file).and(value.setattr("line", line)).and(value.setattr("column", column));
+        set.map_or_else(|e| e, |()| err)
+    })
+}
+
+/// A `ParameterError` naming `field`.
+pub fn parameter_error(field: &str, message: String) -> PyErr {
+    Python::attach(|py| {
+        let err = ParameterError::new_err(message);
+        match err.value(py).setattr("field", field) {
+            Ok(()) => err,
+            Err(e) => e,
+        }
+    })
+}
+
+/// The Python exception of a rule-layer error.
+pub fn rule_error(e: RuleError) -> PyErr {
+    let message = e.to_string();
+    match e {
+        RuleError::Syntax { path, line, column, .. } => {
+            parse_error(message, path.display().to_string(), Some(line), Some(column))
+        }
+        RuleError::Content { path, .. } => parse_error(message, path.display().to_string(), None, None),
+        RuleError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+            PyFileNotFoundError::new_err(message)
+        }
+        RuleError::Io { .. } => PyOSError::new_err(message),
+        RuleError::Invalid { field, .. } => parameter_error(&field, message),
+    }
+}
+
+/// The Python exception of an expert file that does not read.
+pub fn expert_error(e: ExpertFileError) -> PyErr {
+    let message = e.to_string();
+    if e.line == 0 && e.message.contains("No such file") {
+        return PyFileNotFoundError::new_err(message);
+    }
+    let (line, column) = if e.line == 0 { (None, None) } else { (Some(e.line), Some(e.column)) };
+    parse_error(message, e.path.display().to_string(), line, column)
+}
+
+/// The Python exception of a learning error.
+pub fn learn_error(e: LearnError) -> PyErr {
+    let message = e.to_string();
+    match e {
+        LearnError::InvalidParameter { field, .. } => parameter_error(&field, message),
+        LearnError::UnknownPreset { .. } | LearnError::PresetNotForEnv { .. } => parameter_error("preset", message),
+        LearnError::Rules(r) => rule_error(r),
+        LearnError::Interrupted { .. } => PyKeyboardInterrupt::new_err(message),
+        _ => RunError::new_err(message),
+    }
+}
+
+/// The Python exception of an experiment error.
+pub fn experiment_error(e: ExperimentError) -> PyErr {
+    let message = e.to_string();
+    match e {
+        ExperimentError::Invalid(_) => parameter_error("experiment", message),
+        ExperimentError::Setup { source, .. } => rule_error(source),
+        ExperimentError::Run { source: LearnError::Interrupted { .. }, .. } => PyKeyboardInterrupt::new_err(message),
+        ExperimentError::File { .. } => PyOSError::new_err(message),
+        ExperimentError::Line { path, line, .. } => parse_error(message, path.display().to_string(), Some(line), None),
+        ExperimentError::Run { .. } => RunError::new_err(message),
+    }
+}
+
+/// A ValueError for bad input that is not a parameter (a bad observation).
+pub fn value_error(message: String) -> PyErr {
+    PyValueError::new_err(message)
+}

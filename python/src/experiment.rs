@@ -1,0 +1,103 @@
+//! Experiments from Python: plans as JSON run specs (one per run), so that any executor (the
+//! local thread pool, or Ray tasks over shards) can run them, and the tables of their results.
+
+use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
+use hfriq::env;
+use hfriq::experiment::{
+    self, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, case_order, case_rows, execute, table_markdown,
+};
+use hfriq::presets::preset;
+use hfriq::rules::{ExpertSchema, load_expert_rules, parse_expert_rules};
+use pyo3::prelude::*;
+use std::path::Path;
+use std::sync::mpsc;
+use std::time::Duration;
+
+/// The correct expert base of Table 1 (case II.a), as the repository ships it.
+const CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
+
+fn to_json<T: serde::Serialize>(value: &T) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| crate::errors::RunError::new_err(e.to_string()))
+}
+
+fn from_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> PyResult<T> {
+    serde_json::from_str(text).map_err(|e| parameter_error(what, format!("{what}: {e}")))
+}
+
+/// The runs of Table 1 as JSON run specs: `seeds` runs of each of the nine cases on Mountain
+/// car with `preset`, the correct base from `correct` (the text of a `.rules` file; the
+/// repository's `experts/mountain_car/correct.rules` without one).
+#[pyfunction]
+#[pyo3(signature = (seeds, base_seed=0, preset_name="friq-reference", correct=None))]
+pub fn plan_table1(seeds: usize, base_seed: u64, preset_name: &str, correct: Option<&str>) -> PyResult<Vec<String>> {
+    let environment = env::by_name("mountain-car").map_err(|e| parameter_error("env", e.to_string()))?;
+    let params = preset(preset_name, environment.spec()).map_err(learn_error)?;
+    let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
+    let correct =
+        parse_expert_rules(correct.unwrap_or(CORRECT_RULES), Path::new("<correct>"), schema).map_err(expert_error)?;
+    let specs =
+        experiment::plan_table1("mountain-car", preset_name, &correct, seeds, base_seed).map_err(experiment_error)?;
+    specs.iter().map(to_json).collect()
+}
+
+/// The runs of a sweep (the TOML text of a sweep spec, as `hfriq experiment sweep` reads it,
+/// its expert file a path from the working folder) as JSON run specs.
+#[pyfunction]
+pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
+    let sweep: SweepSpec = toml::from_str(spec).map_err(|e| parameter_error("sweep", format!("sweep spec: {e}")))?;
+    let experts = match &sweep.expert {
+        None => None,
+        Some(path) => {
+            let environment = env::by_name(&sweep.env).map_err(|e| parameter_error("env", e.to_string()))?;
+            let params = preset(sweep.preset_name(environment.spec()), environment.spec()).map_err(learn_error)?;
+            let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
+            Some(load_expert_rules(Path::new(path), schema).map_err(expert_error)?)
+        }
+    };
+    let specs = experiment::plan_sweep(&sweep, experts.as_ref()).map_err(experiment_error)?;
+    specs.iter().map(to_json).collect()
+}
+
+/// Run JSON run specs on `jobs` threads (0: all cores) with the interpreter released; returns
+/// their results as JSON, in the order of the specs, whatever the thread count. Ctrl-C raises
+/// `KeyboardInterrupt` within a tenth of a second (the runs under way finish in the background).
+#[pyfunction]
+#[pyo3(signature = (specs, jobs=0))]
+pub fn run_specs(py: Python<'_>, specs: Vec<String>, jobs: usize) -> PyResult<Vec<String>> {
+    let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
+    let (sender, receiver) = mpsc::channel();
+    std::thread::spawn(move || {
+        // The receiver is gone only when the caller was interrupted.
+        let _ = sender.send(execute(&specs, jobs, &|_| {}));
+    });
+    // A receiver cannot be shared with the detached closure, a lock around it can.
+    let receiver = std::sync::Mutex::new(receiver);
+    let results = loop {
+        let next = py.detach(|| match receiver.lock() {
+            Ok(r) => r.recv_timeout(Duration::from_millis(100)),
+            Err(_) => Err(mpsc::RecvTimeoutError::Disconnected),
+        });
+        match next {
+            Ok(results) => break results.map_err(experiment_error)?,
+            Err(mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(crate::errors::RunError::new_err("the experiment's worker thread failed"));
+            }
+        }
+    };
+    results.iter().map(to_json).collect()
+}
+
+/// The table of results (JSON) of the runs planned as `specs` (JSON): per case in plan order,
+/// runs, runs not converged, episodes, rules and the first stable episode (mean and standard
+/// deviation of the converged runs), and for Table 1 the paper's figures. Returns the Markdown
+/// table and its rows as JSON.
+#[pyfunction]
+#[pyo3(signature = (specs, results, title="Results"))]
+pub fn case_table(specs: Vec<String>, results: Vec<String>, title: &str) -> PyResult<(String, String)> {
+    let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
+    let mut results: Vec<RunResult> = results.iter().map(|s| from_json("run result", s)).collect::<PyResult<_>>()?;
+    results.sort_by(|a, b| (a.case.as_str(), a.index).cmp(&(b.case.as_str(), b.index)));
+    let rows = case_rows(&results, &case_order(&specs), &PAPER_TABLE1);
+    Ok((table_markdown(&rows, title), to_json(&rows)?))
+}
