@@ -311,9 +311,11 @@ class Agent:
         self._core.save(os.fspath(path))
 
     def validation(self) -> "list[dict]":
-        """The validation report of the injected expert rules: per rule its number, id, fate
-        (confirmed, corrected, merged), injected and final antecedent, final q and greedy
-        action."""
+        """The validation report of the injected expert rules: per rule its ``number`` (R#),
+        ``id``, ``original`` and ``tuned`` antecedent, ``moved`` (vague distance), ``final_q``,
+        ``greedy_action`` and ``fate``: ``{"fate": "confirmed"}``, ``{"fate": "corrected",
+        "moved": bool, "prefers": action or None}`` or ``{"fate": "merged", "into": id,
+        "into_number": R#}``."""
         return json.loads(self._core.validation_json())
 
     def write_report(self, path: Union[str, "os.PathLike[str]"], title: Optional[str] = None) -> None:

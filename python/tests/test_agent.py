@@ -1,0 +1,125 @@
+"""The agent on Gymnasium environments: hfriq's twins, one it does not ship, and its own loop."""
+
+import json
+import subprocess
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+import hfriq
+
+
+class Corridor(gymnasium.Env):
+    """A corridor hfriq does not ship: walk from 0 to 1 in steps of ±0.1; reward -1 a step,
+    +10 at the end."""
+
+    def __init__(self):
+        self.observation_space = spaces.Box(low=np.array([0.0]), high=np.array([1.0]), dtype=np.float64)
+        self.action_space = spaces.Discrete(2)
+        self.x = 0.0
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.x = float(self.np_random.uniform(0.0, 0.2))
+        return np.array([self.x]), {}
+
+    def step(self, action):
+        self.x = min(1.0, max(0.0, self.x + (0.1 if action == 1 else -0.1)))
+        done = self.x >= 1.0
+        return np.array([self.x]), (10.0 if done else -1.0), done, False, {}
+
+
+def test_learning_on_gymnasium_cartpole_gives_the_cli_episodes(hfriq_binary):
+    env = gymnasium.make("CartPole-v1")
+    agent = hfriq.Agent.for_env(env, seed=1)
+    records = agent.fit(env)
+    out = subprocess.run(
+        [hfriq_binary, "train", "--env", "gym-cart-pole", "--seed", "1", "-q", "--jsonl", "-"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    cli = [json.loads(line) for line in out.splitlines() if line.startswith('{"episode"')]
+    assert [(r["steps"], r["reward"], r["rules"]) for r in records] == [
+        (r["steps"], r["reward"], r["rules"]) for r in cli
+    ]
+    assert agent.converged and agent.summary()["episodes"] == len(cli)
+
+
+def test_an_environment_hfriq_does_not_ship():
+    env = Corridor()
+    agent = hfriq.Agent.for_env(env, seed=3, params={"episode.max_steps": 100, "convergence.min_reward": 0.0})
+    records = agent.fit(env, max_episodes=60)
+    assert 1 <= len(records) <= 60
+    # It learns to walk right: the last episodes are short.
+    assert records[-1]["steps"] < 20, records[-5:]
+    assert agent.predict(np.array([0.5])) == 1
+    q = agent.q_values(np.array([0.5]))
+    assert q.shape == (2,) and q[1] > q[0]
+
+
+def test_infinite_bounds_need_an_override():
+    env = gymnasium.make("CartPole-v1").unwrapped
+    env.spec = None  # not recognised as the twin: its own spaces
+    with pytest.raises(ValueError, match=r"dimension 1 \(x1\)"):
+        hfriq.Agent.for_env(env)
+    agent = hfriq.Agent.for_env(env, bounds={1: (-3, 3), 3: (-3.5, 3.5)}, params={"episode.max_episodes": 2})
+    assert len(agent.fit(env)) == 2
+
+
+def test_own_loop_with_act_and_observe_gives_the_same_episodes_as_fit():
+    env = gymnasium.make("CartPole-v1")
+    fitted = hfriq.Agent.for_env(env, seed=0)
+    expected = fitted.fit(env, max_episodes=5)
+    agent = hfriq.Agent.for_env(env, seed=0)
+    records = []
+    seed = 0
+    for _ in range(5):
+        obs, _ = env.reset(seed=seed)
+        seed = None
+        while True:
+            action = agent.act(obs)
+            next_obs, reward, terminated, truncated, _ = env.step(agent.gym_action(action))
+            record = agent.observe(obs, action, reward, next_obs, terminated, truncated)
+            obs = next_obs
+            if record is not None:
+                records.append(record)
+                break
+    assert records == expected
+    with pytest.raises(ValueError, match="no episode under way"):
+        agent.observe(obs, 0, 0.0, obs, False, False)
+
+
+def test_rules_save_and_load(tmp_path):
+    agent = hfriq.Agent.for_builtin("mountain-car")
+    agent.train()
+    rules = agent.rules
+    assert len(rules) == 110 and {r["kind"] for r in rules} == {"corner", "learned"}
+    arrays = agent.rule_arrays()
+    assert arrays["antecedent"].shape == (110, 3) and arrays["q"].dtype == float
+    path = tmp_path / "rules.json"
+    agent.save(path)
+    loaded = hfriq.Agent.load(path, "mountain-car")
+    assert loaded.rules == rules
+    state = np.array([-0.5, 0.0])
+    assert loaded.predict(state) == agent.predict(state)
+    np.testing.assert_array_equal(loaded.q_values(state), agent.q_values(state))
+
+
+def test_experts_optimisation_and_the_validation_report(tmp_path, repo):
+    agent = hfriq.Agent.for_builtin(
+        "mountain-car", experts=repo / "experts/mountain_car/random.rules", optimize=True
+    )
+    agent.train()
+    assert agent.summary()["episodes"] == 45 and agent.summary()["rules"] == 94
+    fates = agent.validation()
+    assert len(fates) == 17
+    kinds = [f["fate"]["fate"] for f in fates]
+    assert (kinds.count("confirmed"), kinds.count("corrected"), kinds.count("merged")) == (8, 6, 3)
+    agent.write_report(tmp_path / "r.md")
+    assert "8 of 17 expert rules confirmed, 6 corrected, 3 merged." in (tmp_path / "r.md").read_text()
+    assert (tmp_path / "r.csv").exists() and (tmp_path / "r.svg").read_text().startswith("<svg")
+    text = "if position is -0.5 and velocity is 0.0 then force is 1\n"
+    assert len(hfriq.Agent.for_builtin("mountain-car", experts=text).rules) > 8

@@ -1,0 +1,50 @@
+"""hfriq's environments as Gymnasium environments, and whole runs in Rust."""
+
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import hfriq
+
+
+@pytest.mark.parametrize("name", sorted(hfriq.environments()))
+def test_every_builtin_environment_passes_gymnasiums_checker(name):
+    env = hfriq.make(name)
+    check_env(env, skip_render_check=True)
+    obs, _ = env.reset(seed=1)
+    assert obs in env.observation_space
+
+
+def test_builtin_gym_environments_are_gymnasiums():
+    import gymnasium
+
+    ours, theirs = hfriq.make("gym-cart-pole"), gymnasium.make("CartPole-v1")
+    a, _ = ours.reset(seed=5)
+    b, _ = theirs.reset(seed=5)
+    np.testing.assert_array_equal(a, b)
+    for action in [0, 1, 1, 0, 1]:
+        a, ra, ta, _, _ = ours.step(action)
+        b, rb, tb, _, _ = theirs.step(action)
+        np.testing.assert_array_equal(a, b)
+        assert (ra, ta) == (rb, tb)
+
+
+def test_train_gives_the_reference_run():
+    run = hfriq.train("mountain-car", preset="friq-reference")
+    assert (run["summary"]["episodes"], run["summary"]["rules"]) == (29, 110)
+    assert [r["rules"] for r in run["episodes"][:5]] == [20, 29, 29, 42, 69]
+    cart_pole = hfriq.train("cart-pole")
+    assert (cart_pole["summary"]["episodes"], cart_pole["summary"]["rules"]) == (58, 182)
+
+
+def test_ctrl_c_interrupts_a_long_rust_run_within_a_second():
+    timer = threading.Timer(0.5, lambda: signal.raise_signal(signal.SIGINT))
+    started = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        hfriq.train("gym-acrobot")
+    assert time.monotonic() - started < 1.5

@@ -1,0 +1,47 @@
+"""Experiments from Python, locally and on Ray, against the CLI's."""
+
+import json
+import subprocess
+
+import hfriq
+
+
+def _cli_runs(binary, tmp_path, seeds):
+    out = tmp_path / "cli"
+    subprocess.run(
+        [binary, "experiment", "table1", "--seeds", str(seeds), "--out", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    runs = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    return sorted((r["case"], r["index"], r["seed"], r["episodes"], r["rules"], r["converged"]) for r in runs)
+
+
+def _runs(results):
+    return sorted((r["case"], r["index"], r["seed"], r["episodes"], r["rules"], r["converged"]) for r in results.runs)
+
+
+def test_table1_locally_and_on_ray_gives_the_cli_runs(hfriq_binary, tmp_path, repo, monkeypatch):
+    monkeypatch.chdir(repo)
+    cli = _cli_runs(hfriq_binary, tmp_path, 2)
+    local = hfriq.experiment.table1(seeds=2, jobs=2)
+    assert _runs(local) == cli
+    assert "II.a" in local.table and len(local.rows) == 9
+    import ray
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        on_ray = hfriq.experiment.table1(seeds=2, executor="ray")
+    finally:
+        ray.shutdown()
+    assert _runs(on_ray) == cli
+    assert on_ray.table == local.table
+
+
+def test_a_sweep(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text('name = "alpha"\nenv = "mountain-car"\nseeds = 1\n[grid]\n"update.alpha" = [0.4, 0.5]\n')
+    results = hfriq.experiment.sweep(spec)
+    assert len(results.runs) == 2
+    by_alpha = {r["case"]: (r["episodes"], r["rules"]) for r in results.runs}
+    assert by_alpha["update.alpha=0.5"] == (29, 110)
