@@ -48,3 +48,19 @@ def test_ctrl_c_interrupts_a_long_rust_run_within_a_second():
     with pytest.raises(KeyboardInterrupt):
         hfriq.train("gym-acrobot")
     assert time.monotonic() - started < 1.5
+
+
+def test_ctrl_c_interrupts_fit_on_a_python_environment():
+    import gymnasium
+
+    env = gymnasium.make("CartPole-v1")
+    agent = hfriq.Agent.for_env(env, seed=1, params={"episode.max_episodes": 100000, "convergence.min_reward": 1e9})
+    timer = threading.Timer(0.5, lambda: signal.raise_signal(signal.SIGINT))
+    started = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        agent.fit(env)
+    assert time.monotonic() - started < 1.5
+    # What it learned up to the interrupt is kept, and learning goes on from it.
+    assert agent.episodes > 0
+    assert len(agent.fit(env, max_episodes=2)) == 2
