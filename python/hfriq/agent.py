@@ -42,6 +42,31 @@ def _experts(experts: Experts) -> "tuple[Optional[str], Optional[str]]":
     return str(experts), None
 
 
+def _learner_args(
+    preset: Optional[str],
+    params: Optional[Mapping[str, Any]],
+    experts: Experts,
+    q_init: Optional[float],
+    seed: int,
+    optimize: bool,
+    start_from: Union[str, "os.PathLike[str]", None],
+) -> "dict[str, Any]":
+    """The keyword arguments of ``AgentCore.create`` that say how the agent learns."""
+    params_json, settings = _settings(params)
+    text, path = _experts(experts)
+    return dict(
+        preset=preset,
+        params=params_json,
+        settings=settings,
+        experts=text,
+        experts_path=path,
+        q_init=q_init,
+        seed=seed,
+        optimize=optimize,
+        start_from=None if start_from is None else os.fspath(start_from),
+    )
+
+
 def _env_id(env: Any) -> Optional[str]:
     spec = getattr(getattr(env, "unwrapped", env), "spec", None) or getattr(env, "spec", None)
     return getattr(spec, "id", None)
@@ -94,19 +119,7 @@ class Agent:
         import gymnasium.spaces as spaces
 
         twin = GYMNASIUM_TWINS.get(_env_id(env) or "")
-        params_json, settings = _settings(params)
-        text, path = _experts(experts)
-        common = dict(
-            preset=preset,
-            params=params_json,
-            settings=settings,
-            experts=text,
-            experts_path=path,
-            q_init=q_init,
-            seed=seed,
-            optimize=optimize,
-            start_from=None if start_from is None else os.fspath(start_from),
-        )
+        common = _learner_args(preset, params, experts, q_init, seed, optimize, start_from)
         if twin is not None and bounds is None and action_values is None:
             core = AgentCore.create(builtin=twin, **common)
             n = len(core.spec()[3])
@@ -179,19 +192,8 @@ class Agent:
     ) -> "Agent":
         """An agent for hfriq's built-in environment ``name`` (see :func:`hfriq.environments`);
         the arguments as for :meth:`for_env`. Its :meth:`train` runs wholly in Rust."""
-        params_json, settings = _settings(params)
-        text, path = _experts(experts)
         core = AgentCore.create(
-            builtin=name,
-            preset=preset,
-            params=params_json,
-            settings=settings,
-            experts=text,
-            experts_path=path,
-            q_init=q_init,
-            seed=seed,
-            optimize=optimize,
-            start_from=None if start_from is None else os.fspath(start_from),
+            builtin=name, **_learner_args(preset, params, experts, q_init, seed, optimize, start_from)
         )
         return cls(core, list(range(len(core.spec()[3]))))
 
