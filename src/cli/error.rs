@@ -49,7 +49,7 @@ impl From<RuleError> for CliError {
             RuleError::Io { ref path, ref source }
                 if source.kind() != std::io::ErrorKind::NotFound || path.exists() =>
             {
-                CliError::Input(e.to_string())
+                super::io_error(source, e.to_string())
             }
             RuleError::Io { path, source } => CliError::Input(format!("{}: {source}", path.display())),
             other => CliError::Input(other.to_string()),

@@ -1,5 +1,5 @@
 use super::CliError;
-use super::setup::{Setup, load_experts, load_rule_base_for};
+use super::setup::{Setup, load_experts, load_with_rule_base};
 use clap::Args;
 use hfriq::env::Terminal;
 use hfriq::learn::{RunBuilder, evaluate_greedy};
@@ -26,12 +26,21 @@ pub struct EvaluateArgs {
 /// One greedy episode with learning off; exit 1 when it fails (does not reach the goal, or
 /// ends in a failure state).
 pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
-    let (mut environment, params) = args.setup.load()?;
+    let (mut environment, params, base) = match &args.rules {
+        Some(path) => {
+            let (environment, params, base) = load_with_rule_base(path, &args.setup)?;
+            (environment, params, Some(base))
+        }
+        None => {
+            let (environment, params) = args.setup.load()?;
+            (environment, params, None)
+        }
+    };
     let spec = environment.spec().clone();
     let mut run = RunBuilder::new(params, &spec);
     let config = run.config()?;
-    if let Some(path) = &args.rules {
-        run = run.starting_from(load_rule_base_for(path, config.params())?);
+    if let Some(base) = base {
+        run = run.starting_from(base);
     }
     if let Some(path) = &args.expert {
         run = run.experts(load_experts(path, config.params(), environment.as_ref())?, args.q_init);

@@ -3,11 +3,17 @@ use super::setup::load_experts;
 use clap::{Args, Subcommand};
 use hfriq::env;
 use hfriq::experiment::{
-    CaseRow, ExperimentError, Manifest, RunSpec, Shard, SweepSpec, TABLE1_SEED_DERIVATION, Table1Settings,
-    collect_results, execute, plan_sweep, plan_table1, read_jsonl, read_runs, set_parameters, utc_timestamp,
-    write_outputs,
+    CaseRow, ExperimentError, Manifest, RunResult, RunSpec, RunsAppender, Shard, SweepSpec, TABLE1_SEED_DERIVATION,
+    Table1Settings, collect_results, execute_until, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs,
+    set_parameters, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::presets::preset;
+use hfriq::rules::{ExpertSchema, parse_expert_rules};
+
+/// Table 1's correct expert base, built in so that the command works from any folder.
+const CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
+/// The name it goes by in errors and in the manifest.
+const BUILT_IN_CORRECT: &str = "experts/mountain_car/correct.rules (built in)";
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -76,9 +82,10 @@ struct Table1Plan {
     /// Base seed; each run's seed derives from it, the case and the run's index.
     #[arg(long, default_value_t = 0)]
     base_seed: u64,
-    /// The correct expert base (a); fragment, partial and random bases are drawn per run.
-    #[arg(long, default_value = "experts/mountain_car/correct.rules")]
-    correct: PathBuf,
+    /// The correct expert base (a); fragment, partial and random bases are drawn per run
+    /// (default: experts/mountain_car/correct.rules, built into hfriq).
+    #[arg(long, value_name = "FILE.rules")]
+    correct: Option<PathBuf>,
     /// Parameter preset.
     #[arg(long, default_value = "friq-reference")]
     preset: String,
@@ -113,9 +120,13 @@ struct RunOptions {
     /// Threads (0: all cores). Results do not depend on it.
     #[arg(long, default_value_t = 0)]
     jobs: usize,
-    /// Output folder (default: runs/<name>-<UTC timestamp>).
+    /// Output folder (default: runs/<name>-<UTC timestamp>). The runs that an interrupted
+    /// command finished there are kept, and the same command into it runs only the others.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Replace what --out holds (the results of another experiment, or other files).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
@@ -136,7 +147,13 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             Ok(())
         }
         ExperimentCommand::Run { plan, shard, run } => {
-            let all = read_jsonl(&plan).map_err(experiment_error)?;
+            let all: Vec<RunSpec> = read_jsonl(&plan).map_err(experiment_error)?;
+            // Every run is checked before any starts: a bad value is bad input, named by its line.
+            let lines = std::fs::read_to_string(&plan).unwrap_or_default();
+            let numbered = lines.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()).map(|(i, _)| i + 1);
+            for (spec, line) in all.iter().zip(numbered) {
+                spec.check().map_err(|e| CliError::Input(format!("{}:{line}: {e}", plan.display())))?;
+            }
             let specs = match shard.as_deref() {
                 None => all.clone(),
                 Some(text) => Shard::parse(text).map_err(experiment_error)?.of(&all),
@@ -170,7 +187,7 @@ impl Table1Plan {
     fn settings(&self) -> Table1Settings {
         Table1Settings {
             base_seed: self.base_seed,
-            correct: self.correct.clone(),
+            correct: self.correct.clone().unwrap_or_else(|| PathBuf::from(BUILT_IN_CORRECT)),
             preset: self.preset.clone(),
             seed_derivation: TABLE1_SEED_DERIVATION.into(),
             seeds: self.seeds,
@@ -184,7 +201,14 @@ fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
     }
     let environment = env::by_name("mountain-car")?;
     let params = preset(&plan.preset, environment.spec())?;
-    let correct = load_experts(&plan.correct, &params, environment.as_ref())?;
+    let correct = match &plan.correct {
+        Some(path) => load_experts(path, &params, environment.as_ref())?,
+        None => {
+            let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
+            parse_expert_rules(CORRECT_RULES, Path::new(BUILT_IN_CORRECT), schema)
+                .map_err(|e| CliError::Input(e.to_string()))?
+        }
+    };
     let mut specs = plan_table1("mountain-car", &plan.preset, &correct, plan.seeds, plan.base_seed)
         .map_err(|e| CliError::Input(e.to_string()))?;
     let (all, optimised) = (settings(&plan.set)?, settings(&plan.set_optimised)?);
@@ -204,22 +228,62 @@ fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
                 set_parameters(&spec.params, &changes).map_err(|e| CliError::Input(format!("{}: {e}", spec.case)))?;
         }
     }
+    // Checked before any run: a value out of range is bad input, not a failed run.
+    for case in hfriq::experiment::case_order(&specs) {
+        if let Some(spec) = specs.iter().find(|s| s.case == case) {
+            spec.check().map_err(|e| CliError::Input(format!("case {case}: {e}")))?;
+        }
+    }
     Ok(specs)
 }
 
 fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/{name}-{}", utc_timestamp())));
+    // The folder is checked and its plan written before any run; runs finished there by an
+    // earlier, interrupted command are not run again.
+    let done = prepare_folder(&out, manifest, options.force).map_err(experiment_error)?;
+    let is_done = |s: &RunSpec| done.iter().any(|r| r.case == s.case && r.index == s.index && r.seed == s.seed);
+    let todo: Vec<RunSpec> = specs.iter().filter(|s| !is_done(s)).cloned().collect();
+    if done.len() > specs.len() - todo.len() {
+        return Err(CliError::Input(format!(
+            "{}: holds runs of this plan that are not among this command's runs (another --shard?); pass --force to replace them, or choose another --out",
+            out.display()
+        )));
+    }
+    let interrupted = super::interrupt_flag();
+    let appender = RunsAppender::open(&out).map_err(experiment_error)?;
     let bar = ProgressBar::with_draw_target(Some(specs.len() as u64), ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed_precise}, eta {eta}]")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    bar.set_position(done.len() as u64);
     let started = std::time::Instant::now();
-    let results = execute(specs, options.jobs, &|done| bar.set_position(done as u64)).map_err(experiment_error)?;
+    let execution = execute_until(&todo, options.jobs, &interrupted, &|result, finished| {
+        appender.append(result)?;
+        bar.set_position((done.len() + finished) as u64);
+        Ok(())
+    })
+    .map_err(experiment_error)?;
     bar.finish_and_clear();
+    let ran = execution.results.len();
+    let mut results = done;
+    results.extend(execution.results);
+    let rank = |r: &RunResult| specs.iter().position(|s| s.case == r.case && s.index == r.index);
+    results.sort_by_key(rank);
+    if execution.interrupted {
+        write_finished(&out, &results).map_err(experiment_error)?;
+        return Err(experiment_error(ExperimentError::Interrupted {
+            path: out,
+            finished: results.len(),
+            planned: specs.len(),
+        }));
+    }
     let rows = write_outputs(&out, name, &results, manifest).map_err(experiment_error)?;
     print_rows(&rows)?;
-    outln!("{} runs in {:.1} s; results in {}", results.len(), started.elapsed().as_secs_f64(), out.display());
+    let earlier = results.len() - ran;
+    let kept = if earlier > 0 { format!(" ({earlier} more finished earlier)") } else { String::new() };
+    outln!("{ran} runs in {:.1} s{kept}; results in {}", started.elapsed().as_secs_f64(), out.display());
     Ok(())
 }
 
@@ -255,6 +319,8 @@ fn print_rows(rows: &[CaseRow]) -> Result<(), CliError> {
 fn experiment_error(e: ExperimentError) -> CliError {
     match e {
         ExperimentError::Run { .. } => CliError::Run(e.to_string()),
+        ExperimentError::Interrupted { .. } => CliError::Interrupted(e.to_string()),
+        ExperimentError::Write { ref source, .. } => super::io_error(source, e.to_string()),
         other => CliError::Input(other.to_string()),
     }
 }

@@ -1,4 +1,4 @@
-use super::setup::{Setup, load_experts, load_rule_base_for};
+use super::setup::{Setup, load_experts, load_with_rule_base};
 use super::{CliError, write_file};
 use clap::{Args, Subcommand};
 use hfriq::knowledge::{fragment, partial, random_base};
@@ -44,10 +44,10 @@ impl From<ByArg> for DistillBy {
 }
 
 pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
-    let (environment, params) = args.setup.load()?;
+    super::check_output(&args.out)?;
+    let (environment, params, base) = load_with_rule_base(&args.input, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
-    let base = load_rule_base_for(&args.input, config.params())?;
     let mut q = QFunction::new(base.clone(), config.five().clone())
         .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;
     let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners)

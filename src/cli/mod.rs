@@ -81,11 +81,43 @@ fn stdout_error(e: std::io::Error) -> CliError {
 
 /// Write `bytes` to `path` atomically, an error naming the path.
 fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    hfriq::write_atomic(path, bytes).map_err(|e| {
-        let message = format!("{}: {e}", path.display());
-        // A full disk fails the run; a path that cannot be written is bad input.
-        if e.kind() == std::io::ErrorKind::StorageFull { CliError::Run(message) } else { CliError::Input(message) }
-    })
+    hfriq::write_atomic(path, bytes).map_err(|e| io_error(&e, format!("{}: {e}", path.display())))
+}
+
+/// Check that a file can be written at `path` before the work that makes it: its folder exists
+/// and it is not a folder itself.
+fn check_output(path: &std::path::Path) -> Result<(), CliError> {
+    if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.is_dir()) {
+        return Err(CliError::Input(format!("{}: the folder {} does not exist", path.display(), folder.display())));
+    }
+    if path.is_dir() {
+        return Err(CliError::Input(format!("{}: is a folder, not a file", path.display())));
+    }
+    Ok(())
+}
+
+/// What a failed write means for the command: a path that cannot be written (missing,
+/// forbidden, not a file) is bad input; anything else (a full disk, an I/O error) a failed run.
+fn io_error(e: &std::io::Error, message: String) -> CliError {
+    use std::io::ErrorKind::{
+        AlreadyExists, InvalidFilename, InvalidInput, IsADirectory, NotADirectory, NotFound, PermissionDenied,
+        ReadOnlyFilesystem,
+    };
+    match e.kind() {
+        NotFound | PermissionDenied | NotADirectory | IsADirectory | ReadOnlyFilesystem | InvalidInput
+        | InvalidFilename | AlreadyExists => CliError::Input(message),
+        _ => CliError::Run(message),
+    }
+}
+
+/// Set when SIGINT or SIGTERM arrives (what Ctrl-C and Slurm send); runs poll it at every step.
+fn interrupt_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let flag = std::sync::Arc::new(AtomicBool::new(false));
+    let handler_flag = std::sync::Arc::clone(&flag);
+    // A second handler cannot be installed in one process; then signals keep their default.
+    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::SeqCst));
+    flag
 }
 
 /// Parse the arguments, run the command, and turn the outcome into an exit code:

@@ -1,4 +1,4 @@
-use super::setup::Setup;
+use super::setup::{Setup, load_with_rule_base};
 use super::{CliError, write_file};
 use clap::{Args, Subcommand};
 use hfriq::env::EnvSpec;
@@ -12,7 +12,7 @@ use hfriq::plot::{
     Plane, PlotError, most_moved_dimensions, policy_map_svg, read_run_log, run_curves_svg, validation_svg,
     value_map_svg,
 };
-use hfriq::rules::{RuleBase, load_rule_base};
+use hfriq::rules::RuleBase;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -138,10 +138,9 @@ fn file_name(path: &Path) -> String {
 }
 
 fn draw_validation(args: &ValidationArgs) -> Result<(), CliError> {
-    let (environment, params) = args.setup.load()?;
+    let (environment, params, base) = load_with_rule_base(&args.rules, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
-    let base = load_rule_base(&args.rules)?;
     let rows = validation_report(&base, config.five(), &spec.actions)
         .map_err(|e| CliError::Input(format!("{}: {e}", args.rules.display())))?;
     if rows.is_empty() {
@@ -170,10 +169,9 @@ fn plot_error(context: &Path, e: PlotError) -> CliError {
 }
 
 fn draw_map(args: &MapArgs, policy: bool) -> Result<(), CliError> {
-    let (environment, params) = args.setup.load()?;
+    let (environment, params, base) = load_with_rule_base(&args.rules, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
-    let base = load_rule_base(&args.rules)?;
     let at = args.at.iter().map(|s| Plane::parse_setting(s)).collect::<Result<Vec<_>, _>>();
     let at = at.map_err(|e| CliError::Input(format!("--at {e}")))?;
     let n = usize::from(args.resolution);

@@ -1,5 +1,5 @@
 use super::CliError;
-use super::setup::{Setup, load_rule_base_for};
+use super::setup::{Setup, load_with_rule_base};
 use clap::Args;
 use hfriq::reduce::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, Strategy, reduce};
 use hfriq::rules::save_rule_base;
@@ -56,14 +56,14 @@ pub struct ReduceArgs {
 }
 
 pub fn run(args: ReduceArgs) -> Result<(), CliError> {
-    let (mut environment, params) = args.setup.load()?;
+    super::check_output(&args.out)?;
+    let (mut environment, params, base) = load_with_rule_base(&args.input, &args.setup)?;
     let spec = environment.spec().clone();
     let tolerance = args.tolerance.unwrap_or(DEFAULT_TOLERANCE_SHARE * spec.reward_scale);
     if !(tolerance.is_finite() && tolerance >= 0.0) {
         return Err(CliError::Input(format!("--tolerance {tolerance} must be a non-negative number")));
     }
     let config = params.check_for(&spec)?;
-    let base = load_rule_base_for(&args.input, config.params())?;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{spinner} {pos} evaluations [{elapsed_precise}]")

@@ -1,4 +1,4 @@
-use super::setup::{Setup, load_rule_base_for};
+use super::setup::{Setup, load_with_rule_base};
 use super::{CliError, write_file};
 use clap::Args;
 use hfriq::fri::Five;
@@ -19,10 +19,10 @@ pub struct ReportArgs {
 }
 
 pub fn run(args: ReportArgs) -> Result<(), CliError> {
-    let (environment, params) = args.setup.load()?;
+    super::check_output(&args.out)?;
+    let (environment, params, base) = load_with_rule_base(&args.run, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
-    let base = load_rule_base_for(&args.run, config.params())?;
     let title = format!("Expert validation report for {}", args.run.display());
     write_report(&base, config.five(), &spec.actions, &spec.name, &args.out, &title)
 }

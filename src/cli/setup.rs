@@ -8,12 +8,15 @@ use hfriq::presets::{default_preset, preset};
 use hfriq::rules::{ExpertBase, ExpertSchema, RuleBase, load_expert_rules, load_rule_base};
 use std::path::Path;
 
+/// The environment when neither `--env` nor a rule base names one.
+const DEFAULT_ENV: &str = "mountain-car";
+
 /// `--env` and `--preset`.
 #[derive(Debug, Clone, Args)]
 pub struct Setup {
-    /// Environment.
-    #[arg(long, default_value = "mountain-car")]
-    pub env: String,
+    /// Environment (default: the one a rule base given was made for, else mountain-car).
+    #[arg(long)]
+    pub env: Option<String>,
     /// Parameter preset: friq-reference (Mountain car's default), friq-reference-plain, paper,
     /// paper-normalised; friq for the gym-* environments (their default).
     #[arg(long)]
@@ -26,7 +29,13 @@ pub struct Setup {
 impl Setup {
     /// The environment and the preset's parameters for it.
     pub fn load(&self) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
-        let environment = env::by_name(&self.env)?;
+        self.load_for(None)
+    }
+
+    /// The environment (`--env`, else `made_for`, else Mountain car) and the parameters for
+    /// it; parameters from a file are checked here, so that their errors name it.
+    pub fn load_for(&self, made_for: Option<&str>) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
+        let environment = env::by_name(self.env.as_deref().or(made_for).unwrap_or(DEFAULT_ENV))?;
         let params = match &self.params {
             None => {
                 let name = self.preset.as_deref().unwrap_or_else(|| default_preset(environment.spec()));
@@ -35,11 +44,15 @@ impl Setup {
             Some(path) => {
                 let text =
                     std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-                serde_json::from_str(&text).map_err(|e| {
+                let params: FriqParams = serde_json::from_str(&text).map_err(|e| {
                     let message = e.to_string();
                     let message = message.split(" at line ").next().unwrap_or_default();
                     CliError::Input(format!("{}:{}:{}: {message}", path.display(), e.line().max(1), e.column().max(1)))
-                })?
+                })?;
+                params.clone().check_for(environment.spec()).map_err(|e| {
+                    CliError::Input(format!("{}: {e} (for {})", path.display(), environment.spec().name))
+                })?;
+                params
             }
         };
         Ok((environment, params))
@@ -52,21 +65,27 @@ pub fn load_experts(path: &Path, params: &FriqParams, environment: &dyn Environm
     load_expert_rules(path, schema).map_err(|e| CliError::Input(e.to_string()))
 }
 
-/// Read a rule base and check that it is one for `params`: the same dimensions, by name and
-/// in order (a rule base of another environment may have as many).
-pub fn load_rule_base_for(path: &Path, params: &FriqParams) -> Result<RuleBase, CliError> {
+/// Read the rule base at `path`, then the environment and parameters of `setup` (the
+/// environment the rule base was made for when `--env` is not given), and check that the rule
+/// base is one for them: the same dimensions, ranges and terms.
+pub fn load_with_rule_base(
+    path: &Path,
+    setup: &Setup,
+) -> Result<(Box<dyn Environment>, FriqParams, RuleBase), CliError> {
     let base = load_rule_base(path)?;
-    let (found, expected) = (base.dimensions(), &params.rules.dimensions);
-    let names = |d: &[hfriq::rules::Dimension]| d.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ");
-    if let Some(k) = (0..found.len().max(expected.len()))
-        .find(|&k| found.get(k).map(|d| &d.name) != expected.get(k).map(|d| &d.name))
-    {
-        return Err(CliError::Input(format!(
-            "{}: dimensions[{k}]: the rule base has dimensions ({}), the environment and preset need ({}); it was made for another environment",
-            path.display(),
-            names(found),
-            names(expected)
-        )));
-    }
-    Ok(base)
+    let (environment, params) = setup.load_for(base.env())?;
+    base.check_dimensions(&params.rules.dimensions).map_err(|e| {
+        let name = &environment.spec().name;
+        let hint = match base.env() {
+            Some(made_for) if made_for != name => {
+                format!(
+                    "; the rule base was made for {made_for}, not {name} (leave out --env, or pass --env {made_for})"
+                )
+            }
+            Some(_) => format!("; the rule base was made with other parameters for {name} (pass them with --params)"),
+            None => format!("; the rule base was made for another environment than {name} or with other parameters"),
+        };
+        CliError::Input(format!("{}: {e}{hint}", path.display()))
+    })?;
+    Ok((environment, params, base))
 }

@@ -9,7 +9,7 @@ use hfriq::learn::{
 use hfriq::rules::save_rule_base;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 
 #[derive(Debug, Args)]
 pub struct TrainArgs {
@@ -57,6 +57,10 @@ pub struct TrainArgs {
         conflicts_with_all = ["out", "expert", "optimize", "q_init", "seed", "max_steps", "env", "preset", "params"]
     )]
     resume: Option<PathBuf>,
+    /// Replace the run that --out already holds (without it, a folder with a run in it is
+    /// refused: continue that run with --resume).
+    #[arg(long, requires = "out")]
+    force: bool,
     /// Save the final rule base (JSON, see `hfriq show`).
     #[arg(long, value_name = "PATH")]
     save: Option<PathBuf>,
@@ -70,9 +74,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let outputs =
         [args.save.as_deref(), args.report.as_deref(), args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")];
     for path in outputs.into_iter().flatten() {
-        if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.is_dir()) {
-            return Err(CliError::Input(format!("{}: the folder {} does not exist", path.display(), folder.display())));
-        }
+        super::check_output(path)?;
     }
     let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
@@ -100,6 +102,10 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         }
         None => {
             let (environment, trainer) = fresh(&args)?;
+            // Checked once the flags and inputs are known good, before the run.
+            if let Some(dir) = &args.out {
+                claim_run_folder(dir, args.force)?;
+            }
             (environment, trainer, Vec::new(), args.out.clone(), args.checkpoint_every)
         }
     };
@@ -111,7 +117,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     if let Some(folder) = folder.as_mut() {
         folder.remember(&trainer, environment.as_ref());
     }
-    let interrupted = interrupt_flag();
+    let interrupted = super::interrupt_flag();
     // A signal inside a long episode ends it at the next step.
     trainer.set_interrupt(Arc::clone(&interrupted));
 
@@ -206,6 +212,34 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))
 }
 
+/// The files of a run in its folder.
+const RUN_FILES: [&str; 5] = [CHECKPOINT_FILE, "episodes.jsonl", "rules.json", "curves.svg", "policy.svg"];
+
+/// Check that `dir` holds no run, before this one starts in it; with `force`, remove the
+/// files of the run it holds, so that none of them outlives this run.
+fn claim_run_folder(dir: &std::path::Path, force: bool) -> Result<(), CliError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::Input(format!("--out {}: exists and is not a folder", dir.display())));
+    }
+    let held: Vec<&str> = RUN_FILES.into_iter().filter(|f| dir.join(f).exists()).collect();
+    if held.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        return Err(CliError::Input(format!(
+            "--out {}: holds a run ({}); continue it with --resume {}, pass --force to replace it, or choose another --out",
+            dir.display(),
+            held.join(", "),
+            dir.display()
+        )));
+    }
+    for file in held {
+        let path = dir.join(file);
+        std::fs::remove_file(&path).map_err(|e| super::io_error(&e, format!("{}: {e}", path.display())))?;
+    }
+    Ok(())
+}
+
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.
 fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer), CliError> {
     let (environment, mut params) = args.setup.load()?;
@@ -230,15 +264,6 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer)
         run = run.experts(experts, args.q_init);
     }
     Ok((environment, run.build()?))
-}
-
-/// Set when SIGINT or SIGTERM arrives; the run stops after the current episode.
-fn interrupt_flag() -> Arc<AtomicBool> {
-    let flag = Arc::new(AtomicBool::new(false));
-    let handler_flag = Arc::clone(&flag);
-    // A second handler cannot be installed in one process; then signals keep their default.
-    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::SeqCst));
-    flag
 }
 
 /// Where JSONL goes: straight to stdout, or into a buffer written atomically at the end.

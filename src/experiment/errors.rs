@@ -16,6 +16,15 @@ pub enum ExperimentError {
     /// A file that could not be read or written.
     #[error("{path}: {message}")]
     File { path: PathBuf, message: String },
+    /// A file that could not be written (a full disk, a missing folder, …).
+    #[error("{path}: {source}")]
+    Write { path: PathBuf, source: std::io::Error },
+    /// An output folder that holds something this experiment must not overwrite.
+    #[error("{path}: {message}")]
+    Refused { path: PathBuf, message: String },
+    /// Stopped by an interrupt: the runs that finished are kept in the output folder.
+    #[error("interrupted: {finished} of {planned} runs finished, kept in {}; the same command with --out {} runs the other {}", .path.join("runs.jsonl").display(), .path.display(), planned - finished)]
+    Interrupted { path: PathBuf, finished: usize, planned: usize },
     /// A line of a JSONL file that is not what it should be.
     #[error("{path}:{line}: {message}")]
     Line { path: PathBuf, line: usize, message: String },

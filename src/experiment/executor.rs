@@ -1,6 +1,7 @@
-use super::{ExperimentError, RunResult, RunSpec, run_spec};
+use super::{ExperimentError, RunResult, RunSpec, run_spec_until};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// The most runs one experiment may plan: a plan holds every run's parameters in memory
 /// (about 2 KB a run), so a larger one is refused before it is built.
@@ -25,20 +26,61 @@ pub fn execute(
     jobs: usize,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<RunResult>, ExperimentError> {
+    let never = Arc::new(AtomicBool::new(false));
+    let execution = execute_until(specs, jobs, &never, &|_, done| {
+        progress(done);
+        Ok(())
+    })?;
+    Ok(execution.results)
+}
+
+/// What [`execute_until`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Execution {
+    /// The runs that finished, in the order of the specs.
+    pub results: Vec<RunResult>,
+    /// Whether the interrupt stopped it before every run had finished.
+    pub interrupted: bool,
+}
+
+/// Run `specs` as [`execute`] does until `interrupt` is set: then the runs under way end at
+/// their next step and the others do not start. `finished` hears of each run that finishes,
+/// as it finishes, with the count of runs finished so far (to keep it at once: what it is told
+/// is all an interrupted execution leaves); an error of it stops the execution.
+///
+/// # Errors
+/// The first failed run or failed `finished` (in spec order), or a thread pool that cannot
+/// be built.
+pub fn execute_until(
+    specs: &[RunSpec],
+    jobs: usize,
+    interrupt: &Arc<AtomicBool>,
+    finished: &(dyn Fn(&RunResult, usize) -> Result<(), ExperimentError> + Sync),
+) -> Result<Execution, ExperimentError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(useful_jobs(jobs, specs.len()))
         .build()
         .map_err(|e| ExperimentError::Invalid(format!("thread pool: {e}")))?;
     let done = AtomicUsize::new(0);
-    let results: Vec<Result<RunResult, ExperimentError>> = pool.install(|| {
+    // Set by the interrupt or by a failure of `finished`: the runs not yet started are skipped.
+    let stop = Arc::new(AtomicBool::new(false));
+    let results: Vec<Result<Option<RunResult>, ExperimentError>> = pool.install(|| {
         specs
             .par_iter()
             .map(|spec| {
-                let result = run_spec(spec);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                result
+                if interrupt.load(Ordering::SeqCst) || stop.load(Ordering::SeqCst) {
+                    return Ok(None);
+                }
+                let Some(result) = run_spec_until(spec, Some(interrupt))? else { return Ok(None) };
+                if let Err(e) = finished(&result, done.fetch_add(1, Ordering::SeqCst) + 1) {
+                    stop.store(true, Ordering::SeqCst);
+                    return Err(e);
+                }
+                Ok(Some(result))
             })
             .collect()
     });
-    results.into_iter().collect()
+    let results: Vec<RunResult> = results.into_iter().collect::<Result<Vec<_>, _>>()?.into_iter().flatten().collect();
+    let interrupted = results.len() < specs.len();
+    Ok(Execution { results, interrupted })
 }

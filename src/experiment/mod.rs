@@ -16,15 +16,15 @@ mod sweep;
 mod table1;
 
 pub use errors::ExperimentError;
-pub use executor::{MAX_RUNS, execute, useful_jobs};
+pub use executor::{Execution, MAX_RUNS, execute, execute_until, useful_jobs};
 pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };
 pub use outputs::{
-    CaseRow, case_rows, learning_curves_of, learning_curves_svg, read_jsonl, read_runs, table_csv, table_markdown,
-    write_outputs,
+    CaseRow, RUNS_FILE, RunsAppender, case_rows, learning_curves_of, learning_curves_svg, prepare_folder, read_jsonl,
+    read_runs, table_csv, table_markdown, write_finished, write_outputs,
 };
-pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec};
+pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
 pub use stats::Summary;
 pub use sweep::{SweepSpec, plan_sweep, set_parameters};
 pub use table1::{PAPER_TABLE1, TABLE1_CASES, plan_table1, run_seed};

@@ -3,6 +3,8 @@ use crate::env;
 use crate::learn::{EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
 use crate::rules::{ExpertBase, ExpertRule};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 /// An expert rule as a run spec carries it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,6 +36,24 @@ pub struct RunSpec {
     pub experts: Option<Vec<PlannedExpert>>,
     /// Their initial consequent.
     pub q_init: f64,
+}
+
+impl RunSpec {
+    /// Check the run's environment, parameters and `q_init` before it runs.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Invalid`] naming the field.
+    pub fn check(&self) -> Result<(), ExperimentError> {
+        let environment = env::by_name(&self.env).map_err(|e| ExperimentError::Invalid(format!("env: {e}")))?;
+        self.params
+            .clone()
+            .check_for(environment.spec())
+            .map_err(|e| ExperimentError::Invalid(format!("params.{e}")))?;
+        if !self.q_init.is_finite() {
+            return Err(ExperimentError::Invalid(format!("q_init: {} is not a finite number", self.q_init)));
+        }
+        Ok(())
+    }
 }
 
 /// What one run gave: its summary (flattened: `episodes`, `rules`, `converged`, … at the top
@@ -81,6 +101,18 @@ fn stable_from(episodes: &[(usize, f64)]) -> usize {
 /// [`ExperimentError`] for an unknown environment, invalid parameters or experts, or a run
 /// that fails.
 pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
+    run_spec_until(spec, None)?.ok_or_else(|| ExperimentError::Invalid("a run without an interrupt stopped".into()))
+}
+
+/// Run `spec` as [`run_spec`] does, unless `interrupt` is set first: then the run ends at its
+/// next step, and `None` says it did not finish.
+///
+/// # Errors
+/// As [`run_spec`].
+pub fn run_spec_until(
+    spec: &RunSpec,
+    interrupt: Option<&Arc<AtomicBool>>,
+) -> Result<Option<RunResult>, ExperimentError> {
     let started = std::time::Instant::now();
     let run_error =
         |source| ExperimentError::Run { case: spec.case.clone(), index: spec.index, seed: spec.seed, source };
@@ -98,9 +130,16 @@ pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
         LearnError::Rules(source) => ExperimentError::Setup { case: spec.case.clone(), index: spec.index, source },
         other => run_error(other),
     })?;
+    if let Some(flag) = interrupt {
+        trainer.set_interrupt(Arc::clone(flag));
+    }
     let mut steps = Episodes(Vec::new());
-    let summary = trainer.run(environment.as_mut(), &mut [&mut steps]).map_err(run_error)?;
-    Ok(RunResult {
+    let summary = match trainer.run(environment.as_mut(), &mut [&mut steps]) {
+        Ok(summary) => summary,
+        Err(LearnError::Interrupted { .. }) => return Ok(None),
+        Err(e) => return Err(run_error(e)),
+    };
+    Ok(Some(RunResult {
         case: spec.case.clone(),
         index: spec.index,
         seed: spec.seed,
@@ -108,7 +147,7 @@ pub fn run_spec(spec: &RunSpec) -> Result<RunResult, ExperimentError> {
         wall_ms: started.elapsed().as_secs_f64() * 1000.0,
         stable_from: stable_from(&steps.0),
         steps: steps.0.iter().map(|e| e.0).collect(),
-    })
+    }))
 }
 
 #[cfg(test)]

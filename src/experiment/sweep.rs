@@ -65,6 +65,16 @@ fn default_seeds() -> usize {
     5
 }
 
+/// Whether every number in `value` is finite.
+fn finite(value: &toml::Value) -> bool {
+    match value {
+        toml::Value::Float(x) => x.is_finite(),
+        toml::Value::Array(items) => items.iter().all(finite),
+        toml::Value::Table(table) => table.values().all(finite),
+        _ => true,
+    }
+}
+
 /// The value at the dotted path `key` of parameters as JSON.
 fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Result<&'a mut serde_json::Value, ExperimentError> {
     key.split('.')
@@ -123,6 +133,12 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
             super::MAX_RUNS
         )));
     }
+    // JSON, and so the parameters, have no inf or nan: such a value would turn into null.
+    for (key, values) in &spec.grid {
+        if let Some(v) = values.iter().find(|v| !finite(v)) {
+            return Err(ExperimentError::Invalid(format!("grid.\"{key}\": {v} is not a finite number")));
+        }
+    }
     let keys: Vec<&String> = spec.grid.keys().collect();
     let mut points: Vec<Vec<&toml::Value>> = vec![Vec::new()];
     for key in &keys {
@@ -148,6 +164,14 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
         }
         let params: FriqParams = serde_json::from_value(params)
             .map_err(|e| ExperimentError::Invalid(format!("sweep point {}: {e}", label.join(","))))?;
+        // Every point is checked before any runs, so a value out of range is bad input.
+        params
+            .clone()
+            .check_for(env_spec)
+            .map_err(|e| ExperimentError::Invalid(format!("sweep point {}: {e}", label.join(","))))?;
+        if !q_init.is_finite() {
+            return Err(ExperimentError::Invalid(format!("q_init: {q_init} is not a finite number")));
+        }
         let case = label.join(",");
         for index in 0..spec.seeds {
             specs.push(RunSpec {

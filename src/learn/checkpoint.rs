@@ -182,10 +182,22 @@ impl Checkpoint {
     /// `actions`; `path` names the checkpoint in errors.
     ///
     /// # Errors
-    /// [`LearnError::Rules`] for a rule base that does not load; [`LearnError::InvalidParameter`]
-    /// for parameters that no longer check.
+    /// [`LearnError::Rules`] naming `rule_base` in `path` for a rule base that does not load
+    /// or whose dimensions are not the parameters'; [`LearnError::InvalidParameter`] for
+    /// parameters that no longer check.
     pub fn trainer(&self, path: &Path, state_dims: usize, actions: &[f64]) -> Result<Trainer, LearnError> {
-        let base: RuleBase = parse_rule_base(&self.rule_base, path)?;
+        let content = |field: String, reason: String| RuleError::Content { path: path.into(), field, reason };
+        // The rule base is a JSON text inside the checkpoint: its errors are placed in it.
+        let base: RuleBase = parse_rule_base(&self.rule_base, path).map_err(|e| match e {
+            RuleError::Syntax { line, column, message, .. } => content(
+                "rule_base".into(),
+                format!("line {line}, column {column} of the rule base it holds: {message}"),
+            ),
+            RuleError::Content { field, reason, .. } => content(format!("rule_base: {field}"), reason),
+            other => other,
+        })?;
+        base.check_dimensions(&self.params.rules.dimensions)
+            .map_err(|e| content("rule_base".into(), format!("{e} (params.rules)")))?;
         let config = self.params.clone().check(state_dims, actions)?;
         let learner = FriqLearner::new(config, base)?;
         Ok(Trainer::resume(learner, self.trainer.clone()))

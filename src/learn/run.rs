@@ -20,6 +20,7 @@ use crate::rules::{ExpertBase, RuleBase};
 #[derive(Debug, Clone)]
 pub struct RunBuilder {
     params: FriqParams,
+    env: String,
     state_dims: usize,
     actions: Vec<f64>,
     expert_q: f64,
@@ -33,6 +34,7 @@ impl RunBuilder {
     pub fn new(params: FriqParams, spec: &EnvSpec) -> Self {
         Self {
             params,
+            env: spec.name.clone(),
             state_dims: spec.observation.len(),
             actions: spec.actions.clone(),
             expert_q: spec.expert_q,
@@ -78,11 +80,19 @@ impl RunBuilder {
     /// expert rules.
     ///
     /// # Errors
-    /// A bad parameter; [`LearnError::Rules`] for an expert rule outside the ranges or a
-    /// `q_init` that is not finite.
+    /// A bad parameter; [`LearnError::Rules`] for a starting rule base of other dimensions
+    /// than the parameters', an expert rule outside the ranges or a `q_init` that is not
+    /// finite.
     pub fn learner(&self) -> Result<FriqLearner, LearnError> {
         let config = self.config()?;
-        let mut initial = self.initial.clone().unwrap_or_else(|| config.corner_rule_base());
+        let mut initial = match &self.initial {
+            Some(base) => {
+                base.check_dimensions(&config.params().rules.dimensions)?;
+                base.clone()
+            }
+            None => config.corner_rule_base(),
+        };
+        initial.set_env(Some(self.env.clone()));
         if let Some((experts, q_init)) = &self.experts {
             let q = q_init.unwrap_or(self.expert_q);
             inject_with(&mut initial, experts, q, &config.params().injection, &self.actions)?;

@@ -30,24 +30,63 @@ pub struct RuleBase {
     /// Merges that absorbed a rule other than an expert rule: counted, not kept, so the log
     /// follows the rule count rather than the run's length.
     other_merges: u64,
+    /// The environment the rule base was made for, when known.
+    env: Option<String>,
 }
 
 impl RuleBase {
     /// An empty rule base over `dimensions` (states first, the action last).
     ///
     /// # Errors
-    /// [`RuleError::Invalid`] when there are no dimensions or a range is not finite with
-    /// `lo < hi`.
+    /// [`RuleError::Invalid`] when there are no dimensions, a name is empty or repeated, a
+    /// range is not finite with `lo < hi`, or a term is unnamed, outside the range or out of
+    /// increasing order.
     pub fn new(dimensions: Vec<Dimension>) -> Result<Self, RuleError> {
         if dimensions.is_empty() {
             return Err(RuleError::invalid("dimensions", "a rule base needs at least one dimension"));
         }
         for (k, d) in dimensions.iter().enumerate() {
+            if d.name.trim().is_empty() || d.name.chars().any(|c| c.is_whitespace() || c == '#') {
+                return Err(RuleError::invalid(
+                    format!("dimensions[{k}].name"),
+                    format!(
+                        "'{}' must be a word (no spaces or '#'): expert rules and tables name the dimension by it",
+                        d.name
+                    ),
+                ));
+            }
+            if let Some(j) = dimensions[..k].iter().position(|other| other.name == d.name) {
+                return Err(RuleError::invalid(
+                    format!("dimensions[{k}].name"),
+                    format!("'{}' is also the name of dimensions[{j}]", d.name),
+                ));
+            }
             if !(d.lo.is_finite() && d.hi.is_finite() && d.lo < d.hi) {
                 return Err(RuleError::invalid(
                     format!("dimensions[{k}] ({})", d.name),
                     format!("range [{}, {}] must be finite with lo < hi", d.lo, d.hi),
                 ));
+            }
+            for (t, term) in d.terms.iter().enumerate() {
+                let field = || format!("dimensions[{k}].terms[{t}] ({})", d.name);
+                if term.name.trim().is_empty() || term.name.chars().any(|c| c.is_whitespace() || c == '#') {
+                    return Err(RuleError::invalid(
+                        field(),
+                        format!("'{}' must be a word (no spaces or '#')", term.name),
+                    ));
+                }
+                if !(term.value >= d.lo && term.value <= d.hi) {
+                    return Err(RuleError::invalid(
+                        field(),
+                        format!("{} = {} lies outside [{}, {}]", term.name, term.value, d.lo, d.hi),
+                    ));
+                }
+                if t > 0 && term.value <= d.terms[t - 1].value {
+                    return Err(RuleError::invalid(
+                        field(),
+                        format!("{} = {} is not above the term before it", term.name, term.value),
+                    ));
+                }
             }
         }
         let n = dimensions.len();
@@ -61,6 +100,7 @@ impl RuleBase {
             next_id: 1,
             merges: Vec::new(),
             other_merges: 0,
+            env: None,
         })
     }
 
@@ -211,6 +251,67 @@ impl RuleBase {
     /// The dimensions.
     pub fn dimensions(&self) -> &[Dimension] {
         &self.dimensions
+    }
+
+    /// The environment the rule base was made for, when known (a file says it).
+    pub fn env(&self) -> Option<&str> {
+        self.env.as_deref()
+    }
+
+    /// Say which environment the rule base is made for.
+    pub fn set_env(&mut self, env: Option<String>) {
+        self.env = env;
+    }
+
+    /// Check that the rule base has `expected` dimensions: the same names in the same order,
+    /// the same ranges and the same terms. A rule base made with other parameters (or for
+    /// another environment) fails, so its rules are never read on scales they were not made
+    /// on.
+    ///
+    /// # Errors
+    /// [`RuleError::Invalid`] naming the first field that differs (`dimensions[0].lo`), with
+    /// both values.
+    pub fn check_dimensions(&self, expected: &[Dimension]) -> Result<(), RuleError> {
+        let found = &self.dimensions;
+        let names = |d: &[Dimension]| d.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ");
+        if let Some(k) = (0..found.len().max(expected.len()))
+            .find(|&k| found.get(k).map(|d| &d.name) != expected.get(k).map(|d| &d.name))
+        {
+            return Err(RuleError::invalid(
+                format!("dimensions[{k}]"),
+                format!("the rule base has dimensions ({}), the parameters ({})", names(found), names(expected)),
+            ));
+        }
+        for (k, (f, e)) in found.iter().zip(expected).enumerate() {
+            for (bound, a, b) in [("lo", f.lo, e.lo), ("hi", f.hi, e.hi)] {
+                if a != b {
+                    return Err(RuleError::invalid(
+                        format!("dimensions[{k}].{bound}"),
+                        format!(
+                            "{} ranges over [{}, {}] in the rule base, [{}, {}] in the parameters",
+                            f.name, f.lo, f.hi, e.lo, e.hi
+                        ),
+                    ));
+                }
+            }
+            if f.terms != e.terms {
+                let term =
+                    |t: Option<&super::Term>| t.map_or("none".to_string(), |t| format!("{} = {}", t.name, t.value));
+                let t = (0..f.terms.len().max(e.terms.len())).find(|&t| f.terms.get(t) != e.terms.get(t)).unwrap_or(0);
+                return Err(RuleError::invalid(
+                    format!("dimensions[{k}].terms[{t}]"),
+                    format!(
+                        "{}'s terms differ ({} terms in the rule base, {} in the parameters): {} in the rule base, {} in the parameters",
+                        f.name,
+                        f.terms.len(),
+                        e.terms.len(),
+                        term(f.terms.get(t)),
+                        term(e.terms.get(t))
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The id the next rule will get.

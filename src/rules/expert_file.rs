@@ -150,7 +150,10 @@ pub fn parse_expert_rules(text: &str, path: &Path, schema: ExpertSchema<'_>) -> 
         }
         if words[0].1.eq_ignore_ascii_case("allow") {
             match words.get(1) {
-                Some((_, w)) if w.eq_ignore_ascii_case("conflicts") && words.len() == 2 => {
+                Some((_, w)) if w.eq_ignore_ascii_case("conflicts") => {
+                    if let Some(&(c, extra)) = words.get(2) {
+                        return Err(fail(c, format!("expected end of line after 'allow conflicts', found '{extra}'")));
+                    }
                     base.allow_conflicts = true;
                     continue;
                 }

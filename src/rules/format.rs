@@ -25,6 +25,9 @@ pub const FORMAT_VERSION: u32 = 1;
 struct RuleBaseFile {
     format: String,
     version: u32,
+    /// The environment the rule base was made for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    env: Option<String>,
     dimensions: Vec<Dimension>,
     next_id: u64,
     rules: Vec<Rule>,
@@ -44,6 +47,7 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
     let file = RuleBaseFile {
         format: FORMAT_NAME.into(),
         version: FORMAT_VERSION,
+        env: base.env().map(str::to_string),
         dimensions: base.dimensions().to_vec(),
         next_id: base.next_id(),
         rules: base.rules(),
@@ -151,6 +155,7 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
     }
     base.set_merges(file.merges);
     base.set_other_merges(file.other_merges);
+    base.set_env(file.env);
     Ok(base)
 }
 
