@@ -189,3 +189,24 @@ fn sigint_inside_a_long_episode_ends_it() {
     let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
     assert!(checkpoint.contains("\"trainer\":{\"seed\":0,\"episode\":0,"), "the state before the episode");
 }
+
+/// A temporary checkpoint that a `kill -9` left in the folder is removed when the run resumes.
+#[test]
+fn a_resume_removes_what_a_killed_write_left() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--max-episodes", "2", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    // No process has pid 4194305 (above Linux's largest).
+    let stale = out.join(".checkpoint.json.tmp-4194305");
+    std::fs::write(&stale, b"{\"format\": \"hfriq-checkpoint\"").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--resume", out.to_str().unwrap(), "--max-episodes", "3"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!stale.exists(), "the leftover is gone");
+}
