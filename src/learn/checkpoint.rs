@@ -101,7 +101,15 @@ impl Checkpoint {
     /// checkpoint.
     pub fn read(path: &Path) -> Result<Self, LearnError> {
         let text = std::fs::read_to_string(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
-        let header: serde_json::Value = serde_json::from_str(&text).map_err(|e| RuleError::Syntax {
+        Self::parse(&text, path)
+    }
+
+    /// Parse the text of a checkpoint; `path` names it in errors.
+    ///
+    /// # Errors
+    /// As [`Checkpoint::read`].
+    pub fn parse(text: &str, path: &Path) -> Result<Self, LearnError> {
+        let header: serde_json::Value = serde_json::from_str(text).map_err(|e| RuleError::Syntax {
             path: path.into(),
             line: e.line().max(1),
             column: e.column().max(1),
@@ -120,7 +128,7 @@ impl Checkpoint {
             .into());
         }
         // From the text, not the value: the random stream's 128-bit state does not fit a JSON value.
-        let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| content("(checkpoint)", e.to_string()))?;
+        let checkpoint: Checkpoint = serde_json::from_str(text).map_err(|e| content("(checkpoint)", e.to_string()))?;
         checkpoint.agrees_with_itself().map_err(|(field, reason)| content(field, reason))?;
         Ok(checkpoint)
     }
