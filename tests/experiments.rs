@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::experiment::{RunResult, RunSpec, execute, plan_table1};
+use hfriq::experiment::{RunResult, RunSpec, execute, execute_until, plan_table1};
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules};
 use std::path::Path;
@@ -30,6 +30,28 @@ fn without_time(mut results: Vec<RunResult>) -> Vec<RunResult> {
         r.wall_ms = 0.0;
     }
     results
+}
+
+/// An interrupt stops the execution: what finished is told as it finishes and comes back in
+/// the order of the plan, and the runs after the interrupt do not start.
+#[test]
+fn an_interrupted_execution_returns_what_finished() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let specs = short_plan(3);
+    let interrupt = std::sync::Arc::new(AtomicBool::new(false));
+    let told = AtomicUsize::new(0);
+    let execution = execute_until(&specs, 1, &interrupt, &|_, finished| {
+        told.store(finished, Ordering::SeqCst);
+        if finished == 4 {
+            interrupt.store(true, Ordering::SeqCst);
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert!(execution.interrupted);
+    assert_eq!((execution.results.len(), told.load(Ordering::SeqCst)), (4, 4));
+    let whole = without_time(execute(&specs, 2, &|_| {}).unwrap());
+    assert_eq!(without_time(execution.results), whole[..4].to_vec(), "the first four of the plan, one thread");
 }
 
 #[test]

@@ -241,7 +241,7 @@ fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: 
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/{name}-{}", utc_timestamp())));
     // The folder is checked and its plan written before any run; runs finished there by an
     // earlier, interrupted command are not run again.
-    let done = prepare_folder(&out, manifest, options.force).map_err(experiment_error)?;
+    let done = prepare_folder(&out, name, manifest, options.force).map_err(experiment_error)?;
     let is_done = |s: &RunSpec| done.iter().any(|r| r.case == s.case && r.index == s.index && r.seed == s.seed);
     let todo: Vec<RunSpec> = specs.iter().filter(|s| !is_done(s)).cloned().collect();
     if done.len() > specs.len() - todo.len() {

@@ -189,14 +189,20 @@ pub const RUNS_FILE: &str = "runs.jsonl";
 /// are already done there: an experiment interrupted into `dir` left its finished runs in
 /// `runs.jsonl` (a last line cut short by a kill is dropped), and they are not run again.
 /// A new or empty folder is created; `config.json` is written into it first, so the folder
-/// names its plan from the start. With `force`, whatever `dir` holds is replaced.
+/// names its plan from the start. With `force`, the outputs of whatever experiment `dir`
+/// holds are removed (those [`write_outputs`] writes for `name`), and it starts afresh.
 ///
 /// # Errors
 /// [`ExperimentError::Refused`] for a folder of another experiment (its `config.json` plans
 /// other runs or parameters, or comes from another hfriq version) or a folder of other files;
 /// [`ExperimentError::Line`] for a run of `runs.jsonl` that does not read or is not in the
 /// plan; [`ExperimentError::Write`] when the folder or its files cannot be written.
-pub fn prepare_folder(dir: &Path, config: &Manifest, force: bool) -> Result<Vec<RunResult>, ExperimentError> {
+pub fn prepare_folder(
+    dir: &Path,
+    name: &str,
+    config: &Manifest,
+    force: bool,
+) -> Result<Vec<RunResult>, ExperimentError> {
     let refused = |message: String| ExperimentError::Refused { path: dir.into(), message };
     let write_error = |path: &Path, source| ExperimentError::Write { path: path.into(), source };
     let config_path = dir.join("config.json");
@@ -223,6 +229,13 @@ pub fn prepare_folder(dir: &Path, config: &Manifest, force: bool) -> Result<Vec<
             return Err(refused(
                 "is not empty and holds no experiment (no config.json); pass --force to write into it, or choose another --out".into(),
             ));
+        }
+    }
+    if force && dir.is_dir() {
+        let (table, _, _) = naming(config, name);
+        let files = [format!("{table}.md"), format!("{table}.csv"), "learning_curves.svg".into()];
+        for path in files.iter().map(|f| dir.join(f)).filter(|p| p.is_file()) {
+            std::fs::remove_file(&path).map_err(|e| write_error(&path, e))?;
         }
     }
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
