@@ -441,13 +441,14 @@ impl FriqParams {
     /// also removed at the end of each episode ([`PruningParams`]), since grid neighbours never
     /// come close enough to merge, and the start state is quantised too, so that every
     /// observation is on the grid (the reference uses it as it is, and the distance test would
-    /// put the first rules off the grid).
+    /// put the first rules off the grid). A group that is already on keeps its values.
     pub fn optimize(&mut self) {
         let n = self.rules.dimensions.len();
-        self.tuning = Some(TuningParams::default());
-        self.merging = Some(MergingParams::paper(n));
+        // Groups already on (parameters from a file) keep their values.
+        self.tuning.get_or_insert_with(TuningParams::default);
+        self.merging.get_or_insert_with(|| MergingParams::paper(n));
         if self.episode.observation_grid.is_some() {
-            self.pruning = Some(PruningParams::default());
+            self.pruning.get_or_insert_with(PruningParams::default);
             self.episode.quantise_start = true;
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
@@ -559,5 +560,19 @@ mod tests {
         );
         assert!(error_of(|p| p.rules.corners.pop().map_or((), |_| ())).starts_with("rules.corners: has 2 entries"));
         assert_eq!(error_of(|_| {}), "", "the preset itself checks");
+    }
+
+    #[test]
+    fn optimize_keeps_the_groups_already_on() {
+        let env = MountainCar::new();
+        let mut params = preset("paper-normalised", env.spec()).unwrap_or_else(|_| unreachable!());
+        params.optimize();
+        let mut edited = params.clone();
+        if let Some(t) = edited.tuning.as_mut() {
+            t.max_step = 0.025;
+        }
+        let mut again = edited.clone();
+        again.optimize();
+        assert_eq!(again, edited, "a second optimize changes nothing");
     }
 }
