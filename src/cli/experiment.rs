@@ -3,19 +3,21 @@ use super::setup::load_experts;
 use clap::{Args, Subcommand};
 use hfriq::env;
 use hfriq::experiment::{
-    CaseRow, ExperimentError, Manifest, RunResult, RunSpec, RunsAppender, Shard, SweepSpec, TABLE1_SEED_DERIVATION,
+    CaseRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec, TABLE1_SEED_DERIVATION,
     Table1Settings, collect_results, execute_until, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs,
     set_parameters, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, parse_expert_rules};
 
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
 /// Table 1's correct expert base, built in so that the command works from any folder.
 const CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
 /// The name it goes by in errors and in the manifest.
 const BUILT_IN_CORRECT: &str = "experts/mountain_car/correct.rules (built in)";
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
@@ -242,8 +244,10 @@ fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: 
     // The folder is checked and its plan written before any run; runs finished there by an
     // earlier, interrupted command are not run again.
     let done = prepare_folder(&out, name, manifest, options.force).map_err(experiment_error)?;
-    let is_done = |s: &RunSpec| done.iter().any(|r| r.case == s.case && r.index == s.index && r.seed == s.seed);
-    let todo: Vec<RunSpec> = specs.iter().filter(|s| !is_done(s)).cloned().collect();
+    let finished: HashSet<(&str, usize, u64)> = done.iter().map(|r| (r.case.as_str(), r.index, r.seed)).collect();
+    let todo: Vec<RunSpec> =
+        specs.iter().filter(|s| !finished.contains(&(s.case.as_str(), s.index, s.seed))).cloned().collect();
+    drop(finished);
     if done.len() > specs.len() - todo.len() {
         return Err(CliError::Input(format!(
             "{}: holds runs of this plan that are not among this command's runs (another --shard?); pass --force to replace them, or choose another --out",
@@ -269,8 +273,9 @@ fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: 
     let ran = execution.results.len();
     let mut results = done;
     results.extend(execution.results);
-    let rank = |r: &RunResult| specs.iter().position(|s| s.case == r.case && s.index == r.index);
-    results.sort_by_key(rank);
+    let order: HashMap<(&str, usize), usize> =
+        specs.iter().enumerate().map(|(i, s)| ((s.case.as_str(), s.index), i)).collect();
+    results.sort_by_key(|r| order.get(&(r.case.as_str(), r.index)).copied());
     if execution.interrupted {
         write_finished(&out, &results).map_err(experiment_error)?;
         return Err(experiment_error(ExperimentError::Interrupted {
