@@ -79,6 +79,9 @@ fn a_rule_base_says_its_environment_which_is_taken_when_env_is_not_given() {
         &hfriq(&["evaluate", "--rules", s, "--env", "mountain-car"]),
         &["pendulum.json: dimensions[0]", "made for gym-pendulum, not mountain-car"],
     );
+    let moon = dir.path().join("moon.json");
+    std::fs::write(&moon, std::fs::read_to_string(&saved).unwrap().replace("\"gym-pendulum\"", "\"moon\"")).unwrap();
+    refused(&hfriq(&["evaluate", "--rules", moon.to_str().unwrap()]), &["moon.json: env: ", "moon"]);
 }
 
 #[test]

@@ -73,6 +73,9 @@ pub fn load_with_rule_base(
     setup: &Setup,
 ) -> Result<(Box<dyn Environment>, FriqParams, RuleBase), CliError> {
     let base = load_rule_base(path)?;
+    if let (None, Some(name)) = (&setup.env, base.env()) {
+        env::by_name(name).map_err(|e| CliError::Input(format!("{}: env: {e}", path.display())))?;
+    }
     let (environment, params) = setup.load_for(base.env())?;
     base.check_dimensions(&params.rules.dimensions).map_err(|e| {
         let name = &environment.spec().name;
