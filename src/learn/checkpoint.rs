@@ -101,7 +101,15 @@ impl Checkpoint {
     /// checkpoint.
     pub fn read(path: &Path) -> Result<Self, LearnError> {
         let text = std::fs::read_to_string(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
-        let header: serde_json::Value = serde_json::from_str(&text).map_err(|e| RuleError::Syntax {
+        Self::parse(&text, path)
+    }
+
+    /// Parse the text of a checkpoint; `path` names it in errors.
+    ///
+    /// # Errors
+    /// As [`Checkpoint::read`].
+    pub fn parse(text: &str, path: &Path) -> Result<Self, LearnError> {
+        let header: serde_json::Value = serde_json::from_str(text).map_err(|e| RuleError::Syntax {
             path: path.into(),
             line: e.line().max(1),
             column: e.column().max(1),
@@ -120,7 +128,7 @@ impl Checkpoint {
             .into());
         }
         // From the text, not the value: the random stream's 128-bit state does not fit a JSON value.
-        let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| content("(checkpoint)", e.to_string()))?;
+        let checkpoint: Checkpoint = serde_json::from_str(text).map_err(|e| content("(checkpoint)", e.to_string()))?;
         checkpoint.agrees_with_itself().map_err(|(field, reason)| content(field, reason))?;
         Ok(checkpoint)
     }
@@ -182,10 +190,22 @@ impl Checkpoint {
     /// `actions`; `path` names the checkpoint in errors.
     ///
     /// # Errors
-    /// [`LearnError::Rules`] for a rule base that does not load; [`LearnError::InvalidParameter`]
-    /// for parameters that no longer check.
+    /// [`LearnError::Rules`] naming `rule_base` in `path` for a rule base that does not load
+    /// or whose dimensions are not the parameters'; [`LearnError::InvalidParameter`] for
+    /// parameters that no longer check.
     pub fn trainer(&self, path: &Path, state_dims: usize, actions: &[f64]) -> Result<Trainer, LearnError> {
-        let base: RuleBase = parse_rule_base(&self.rule_base, path)?;
+        let content = |field: String, reason: String| RuleError::Content { path: path.into(), field, reason };
+        // The rule base is a JSON text inside the checkpoint: its errors are placed in it.
+        let base: RuleBase = parse_rule_base(&self.rule_base, path).map_err(|e| match e {
+            RuleError::Syntax { line, column, message, .. } => content(
+                "rule_base".into(),
+                format!("line {line}, column {column} of the rule base it holds: {message}"),
+            ),
+            RuleError::Content { field, reason, .. } => content(format!("rule_base: {field}"), reason),
+            other => other,
+        })?;
+        base.check_dimensions(&self.params.rules.dimensions)
+            .map_err(|e| content("rule_base".into(), format!("{e} (params.rules)")))?;
         let config = self.params.clone().check(state_dims, actions)?;
         let learner = FriqLearner::new(config, base)?;
         Ok(Trainer::resume(learner, self.trainer.clone()))
