@@ -102,7 +102,10 @@ pub fn experiment_error(e: ExperimentError) -> PyErr {
         ExperimentError::Invalid(_) => parameter_error("experiment", message),
         ExperimentError::Setup { source, .. } => rule_error(source),
         ExperimentError::Run { source: LearnError::Interrupted { .. }, .. } => PyKeyboardInterrupt::new_err(message),
-        ExperimentError::File { .. } => PyOSError::new_err(message),
+        ExperimentError::File { .. } | ExperimentError::Write { .. } | ExperimentError::Refused { .. } => {
+            PyOSError::new_err(message)
+        }
+        ExperimentError::Interrupted { .. } => PyKeyboardInterrupt::new_err(message),
         ExperimentError::Line { path, line, .. } => parse_error(message, path.display().to_string(), Some(line), None),
         ExperimentError::Run { .. } => RunError::new_err(message),
     }

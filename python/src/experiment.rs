@@ -4,13 +4,15 @@
 use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
 use hfriq::env;
 use hfriq::experiment::{
-    self, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, case_order, case_rows, execute, table_markdown,
+    self, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, case_order, case_rows, execute_until,
+    table_markdown,
 };
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules, parse_expert_rules};
 use pyo3::prelude::*;
 use std::path::Path;
-use std::sync::mpsc;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// The correct expert base of Table 1 (case II.a), as the repository ships it.
@@ -59,33 +61,34 @@ pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
 }
 
 /// Run JSON run specs on `jobs` threads (0: all cores) with the interpreter released; returns
-/// their results as JSON, in the order of the specs, whatever the thread count. Ctrl-C raises
-/// `KeyboardInterrupt` within a tenth of a second (the runs under way finish in the background).
+/// their results as JSON, in the order of the specs, whatever the thread count. Ctrl-C ends
+/// the runs under way at their next step and raises `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (specs, jobs=0))]
 pub fn run_specs(py: Python<'_>, specs: Vec<String>, jobs: usize) -> PyResult<Vec<String>> {
     let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
-    let (sender, receiver) = mpsc::channel();
-    std::thread::spawn(move || {
-        // The receiver is gone only when the caller was interrupted.
-        let _ = sender.send(execute(&specs, jobs, &|_| {}));
-    });
-    // A receiver cannot be shared with the detached closure, a lock around it can.
-    let receiver = std::sync::Mutex::new(receiver);
-    let results = loop {
-        let next = py.detach(|| match receiver.lock() {
-            Ok(r) => r.recv_timeout(Duration::from_millis(100)),
-            Err(_) => Err(mpsc::RecvTimeoutError::Disconnected),
-        });
-        match next {
-            Ok(results) => break results.map_err(experiment_error)?,
-            Err(mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
-            Err(mpsc::RecvTimeoutError::Disconnected) => {
-                return Err(crate::errors::RunError::new_err("the experiment's worker thread failed"));
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let (execution, signal) = py.detach(|| {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| execute_until(&specs, jobs, &interrupt, &|_, _| Ok(())));
+            // Python's signal handlers run on this thread only when it asks.
+            let mut signal = None;
+            while !worker.is_finished() {
+                std::thread::sleep(Duration::from_millis(20));
+                if let Err(e) = Python::attach(|py| py.check_signals()) {
+                    signal.get_or_insert(e);
+                    interrupt.store(true, Ordering::Relaxed);
+                }
             }
-        }
-    };
-    results.iter().map(to_json).collect()
+            let execution =
+                worker.join().unwrap_or(Err(ExperimentError::Invalid("the experiment's worker thread failed".into())));
+            (execution, signal)
+        })
+    });
+    if let Some(e) = signal {
+        return Err(e);
+    }
+    execution.map_err(experiment_error)?.results.iter().map(to_json).collect()
 }
 
 /// The table of results (JSON) of the runs planned as `specs` (JSON): per case in plan order,

@@ -45,3 +45,18 @@ def test_a_sweep(tmp_path):
     assert len(results.runs) == 2
     by_alpha = {r["case"]: (r["episodes"], r["rules"]) for r in results.runs}
     assert by_alpha["update.alpha=0.5"] == (29, 110)
+
+
+def test_ctrl_c_interrupts_an_experiment_within_a_second():
+    import signal
+    import threading
+    import time
+
+    import pytest
+
+    timer = threading.Timer(0.5, lambda: signal.raise_signal(signal.SIGINT))
+    started = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        hfriq.experiment.table1(seeds=200, jobs=2)
+    assert time.monotonic() - started < 1.5
