@@ -16,7 +16,15 @@ fn base() -> String {
 
 #[test]
 fn a_closed_pipe_ends_a_command_quietly() {
-    for args in [vec!["show", &base()], vec!["params"], vec!["env", "list"], vec!["train", "--max-episodes", "3"]] {
+    let base = base();
+    let cases = [
+        vec!["show", base.as_str()],
+        vec!["params"],
+        vec!["env", "list"],
+        vec!["train", "--max-episodes", "3"],
+        vec!["train", "-q", "--max-episodes", "3", "--jsonl", "-"],
+    ];
+    for args in cases {
         let mut child = hfriq().args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
         drop(child.stdout.take()); // the reader is gone before the first line
         let out = child.wait_with_output().unwrap();
@@ -45,17 +53,20 @@ fn a_fifo_and_a_device_are_written_through_not_replaced() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("episodes");
     assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
-    let reader = {
+    let (sent, received) = std::sync::mpsc::channel();
+    {
         let fifo = fifo.clone();
         std::thread::spawn(move || {
             let mut text = String::new();
             std::fs::File::open(&fifo).unwrap().read_to_string(&mut text).unwrap();
-            text
-        })
-    };
+            let _ = sent.send(text);
+        });
+    }
     let out = hfriq().args(["train", "-q", "--max-episodes", "3", "--jsonl", fifo.to_str().unwrap()]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(reader.join().unwrap().lines().count(), 4, "three episodes and the summary");
+    // A FIFO replaced by a file leaves its reader waiting for ever: that is a failure here.
+    let text = received.recv_timeout(std::time::Duration::from_secs(20)).expect("the FIFO's reader got nothing");
+    assert_eq!(text.lines().count(), 4, "three episodes and the summary");
     assert!(!std::fs::metadata(&fifo).unwrap().is_file(), "the FIFO is still a FIFO");
     let out = hfriq().args(["train", "-q", "--max-episodes", "2", "--save", "/dev/null"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -80,12 +91,19 @@ fn an_output_into_a_missing_folder_fails_before_the_run() {
 }
 
 #[test]
-fn a_byte_order_mark_is_not_part_of_an_expert_file_and_a_missing_file_has_no_line() {
+fn a_byte_order_mark_is_not_part_of_an_expert_or_parameter_file_and_a_missing_file_has_no_line() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("bom.rules");
     std::fs::write(&file, b"\xEF\xBB\xBFif position is -0.475 and velocity is 0.014 then force is 1\n").unwrap();
     let out = hfriq().args(["evaluate", "--expert", file.to_str().unwrap()]).output().unwrap();
     assert!(String::from_utf8_lossy(&out.stdout).contains("greedy episode with 11 rules"), "{out:?}");
+    // The same for a parameter file.
+    let params = hfriq().args(["params"]).output().unwrap().stdout;
+    let file = dir.path().join("bom.json");
+    std::fs::write(&file, [b"\xEF\xBB\xBF".as_slice(), &params].concat()).unwrap();
+    let out =
+        hfriq().args(["train", "-q", "--max-episodes", "1", "--params", file.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let out = hfriq().args(["train", "--expert", "nope.rules"]).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));

@@ -161,7 +161,7 @@ fn work_beyond_what_a_plan_can_hold_is_refused_up_front() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("at most 1000000 runs"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("at most 100000 runs"));
     let dir = tempfile::tempdir().unwrap();
     let spec = dir.path().join("big.toml");
     std::fs::write(&spec, "name = \"big\"\nseeds = 1000000000000\n[grid]\n\"update.alpha\" = [0.5, 0.4]\n").unwrap();

@@ -118,6 +118,7 @@ fn a_checkpoint_that_disagrees_with_itself_is_refused() {
         ),
         (text.replace("\"total_steps\":1200,", "\"total_steps\":1000,"), "trainer.total_steps"),
         (without_random, "env_random"),
+        (without_last_episode(&text), "trainer.episode"),
     ] {
         assert_ne!(tampered, text, "the edit for {field} took");
         std::fs::write(out.join("checkpoint.json"), &tampered).unwrap();
@@ -129,6 +130,43 @@ fn a_checkpoint_that_disagrees_with_itself_is_refused() {
         assert_eq!(o.status.code(), Some(2), "{field}: {stderr}");
         assert!(stderr.contains(field) && stderr.contains("checkpoint.json"), "{field}: {stderr}");
     }
+}
+
+/// The checkpoint's text with its last recorded episode cut off (edited as text: its random
+/// streams' 128-bit numbers do not survive a `serde_json::Value`).
+fn without_last_episode(text: &str) -> String {
+    let list = text.find("\"episodes\":[").unwrap();
+    let last = list + text[list..].rfind(",{\"episode\":").unwrap();
+    let end = last + text[last..].find('}').unwrap() + 1;
+    format!("{}{}", &text[..last], &text[end..])
+}
+
+/// A rule base whose ids are used up cannot grow: the resumed run stops with an error naming
+/// it, and the run's files stay as they were.
+#[test]
+fn exhausted_rule_ids_are_an_error_not_a_wrap() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--env", "gym-pendulum", "--max-episodes", "3", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let path = out.join("checkpoint.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    // The rule base is a string inside the checkpoint, its quotes escaped.
+    let at = text.find("\\\"next_id\\\": ").unwrap() + "\\\"next_id\\\": ".len();
+    let digits = text[at..].find(|c: char| !c.is_ascii_digit()).unwrap();
+    std::fs::write(&path, format!("{}{}{}", &text[..at], u64::MAX, &text[at + digits..])).unwrap();
+    let rules = std::fs::read(out.join("rules.json")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--resume", out.to_str().unwrap(), "--max-episodes", "400"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("rule ids are exhausted"), "{stderr}");
+    assert_eq!(std::fs::read(out.join("rules.json")).unwrap(), rules, "no rule base with repeated ids");
 }
 
 /// Resuming honours what it can and refuses what it cannot: the run's own flags are refused,

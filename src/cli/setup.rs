@@ -44,7 +44,9 @@ impl Setup {
             Some(path) => {
                 let text =
                     std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-                let params: FriqParams = serde_json::from_str(&text).map_err(|e| {
+                // A byte-order mark, as some editors write it, is not part of the text.
+                let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+                let params: FriqParams = serde_json::from_str(text).map_err(|e| {
                     let message = e.to_string();
                     let message = message.split(" at line ").next().unwrap_or_default();
                     CliError::Input(format!("{}:{}:{}: {message}", path.display(), e.line().max(1), e.column().max(1)))

@@ -4,8 +4,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// The most runs one experiment may plan: a plan holds every run's parameters in memory
-/// (about 2 KB a run), so a larger one is refused before it is built.
-pub const MAX_RUNS: usize = 1_000_000;
+/// (about 6 KB a run of Table 1, some 600 MB at the cap), so a larger one is refused before
+/// it is built.
+pub const MAX_RUNS: usize = 100_000;
 
 /// The threads worth starting for `runs` runs when `jobs` are asked for (0: all cores): no
 /// more than the runs, nor than four times the cores (runs are CPU-bound).

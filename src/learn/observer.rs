@@ -78,7 +78,7 @@ impl<W: Write> JsonlObserver<W> {
             return;
         }
         let result = serde_json::to_writer(&mut self.out, value)
-            .map_err(std::io::Error::other)
+            .map_err(std::io::Error::from)
             .and_then(|()| self.out.write_all(b"\n"));
         if let Err(e) = result {
             self.error = Some(e);
