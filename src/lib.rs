@@ -21,6 +21,8 @@
 //!   experiment's learning curves, the validation plot of injected expert rules.
 //! - [`experiment`]: run specs, named seeds, the parallel executor, Table 1, sweeps,
 //!   statistics, tables and learning curves.
+//! - [`baseline`]: tile-coding Sarsa(λ), the learner FRIQ is compared with on the
+//!   Gymnasium tasks, behind the same environments, protocol and stop test.
 //! - [`seeds`]: every random stream derived from a seed and a name.
 //!
 //! Arrows run one way: `experiment` → `presets`, `plot`; `plot` → `learn`, `knowledge`;
@@ -29,6 +31,7 @@
 
 #![warn(missing_docs)]
 
+pub mod baseline;
 pub mod env;
 pub mod experiment;
 pub mod fri;

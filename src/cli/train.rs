@@ -2,6 +2,7 @@ use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
+use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
 use hfriq::env;
 use hfriq::learn::{
     CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RunBuilder, RunFolder, Trainer,
@@ -67,9 +68,26 @@ pub struct TrainArgs {
     /// No per-episode lines (the progress bar and errors still show).
     #[arg(long, short)]
     quiet: bool,
+    /// The learner: FRIQ (with its presets, experts and optimisation), or the tile-coding
+    /// Sarsa(λ) baseline (8 tilings, λ = 0.9) with the budget, γ and stop test of the
+    /// environment's FRIQ preset.
+    #[arg(long, value_enum, default_value_t = Learner::Friq)]
+    learner: Learner,
+}
+
+/// The learners `train` runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Learner {
+    /// FRIQ-learning.
+    Friq,
+    /// Linear Sarsa(λ) over tile coding.
+    TileSarsa,
 }
 
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
+    if args.learner == Learner::TileSarsa {
+        return run_baseline(&args);
+    }
     // An output that cannot be written fails now, not after the run.
     let outputs =
         [args.save.as_deref(), args.report.as_deref(), args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")];
@@ -177,7 +195,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         }
     };
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
-        let out = j.finish().map_err(|e| CliError::Run(format!("{}: {e}", path.display())))?;
+        let out = j.finish().map_err(|e| jsonl_error(path, e))?;
         if let Sink::Buffer(bytes) = out {
             write_file(path, &bytes)?;
         }
@@ -210,6 +228,69 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     }
     // The run's files are written first: what it did is kept whoever stopped reading.
     progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))
+}
+
+/// `train --learner tile-sarsa`: the baseline in the same protocol, with FRIQ's flags that
+/// do not apply to it refused by name.
+fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
+    let friq_only = [
+        ("--expert", args.expert.is_some()),
+        ("--optimize", args.optimize),
+        ("--q-init", args.q_init.is_some()),
+        ("--report", args.report.is_some()),
+        ("--out", args.out.is_some()),
+        ("--resume", args.resume.is_some()),
+        ("--save", args.save.is_some()),
+        ("--preset", args.setup.preset.is_some()),
+        ("--params", args.setup.params.is_some()),
+    ];
+    if let Some((flag, _)) = friq_only.iter().find(|(_, given)| *given) {
+        return Err(CliError::Input(format!(
+            "{flag}: a FRIQ flag; --learner tile-sarsa takes --env, --seed, --max-episodes, --max-steps, --jsonl and -q"
+        )));
+    }
+    if let Some(path) = args.jsonl.as_deref().filter(|p| p.as_os_str() != "-") {
+        super::check_output(path)?;
+    }
+    let mut environment = env::by_name(args.setup.env.as_deref().unwrap_or("mountain-car"))?;
+    let spec = environment.spec().clone();
+    let mut params = TileSarsaParams::for_env(&spec)?;
+    if let Some(n) = args.max_episodes {
+        params.max_episodes = n;
+    }
+    if let Some(n) = args.max_steps {
+        params.max_steps = n;
+    }
+    let mut trainer = TileSarsaTrainer::new(params, &spec, args.seed)?;
+    trainer.set_interrupt(super::interrupt_flag());
+    let max_episodes = trainer.learner().config().params().max_episodes;
+    let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet, spec.terminal);
+    let mut jsonl = args.jsonl.as_ref().map(|_| {
+        JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
+    });
+    let result = {
+        let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
+        if let Some(j) = jsonl.as_mut() {
+            observers.push(j);
+        }
+        trainer.run(environment.as_mut(), &mut observers)
+    };
+    // What the run did is kept on an interrupt too.
+    if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
+        let out = j.finish().map_err(|e| jsonl_error(path, e))?;
+        if let Sink::Buffer(bytes) = out {
+            write_file(path, &bytes)?;
+        }
+    }
+    result?;
+    progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))
+}
+
+/// A failed write of the JSONL log: to stdout as any stdout failure (a closed pipe ends the
+/// command quietly), to a file naming it.
+fn jsonl_error(path: &std::path::Path, e: std::io::Error) -> CliError {
+    if path.as_os_str() == "-" { super::stdout_error(e) } else { CliError::Run(format!("{}: {e}", path.display())) }
 }
 
 /// The files of a run in its folder.

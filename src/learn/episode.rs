@@ -32,6 +32,12 @@ impl EpisodeProtocol {
         }
     }
 
+    /// The protocol of a learner that sees observations as they come (no clipping, no
+    /// grid): `max_steps` per episode, a terminal state worth 0.
+    pub(crate) fn plain(max_steps: usize) -> Self {
+        Self { max_steps, quantise_start: false, grid: None, clip: None, zero_terminal_value: true }
+    }
+
     /// What the learner sees of an observation in the middle of an episode: clipped into the
     /// universes and quantised, as the parameters say.
     pub fn prepare(&self, observation: &mut [f64]) {

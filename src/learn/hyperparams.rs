@@ -209,6 +209,33 @@ impl Convergence {
         }
     }
 
+    /// Whether the test passes after the episode `record`, given the one before it and the
+    /// rewards of the episodes before it (`recent`, oldest first, which this updates: the
+    /// mean-reward test keeps its window there).
+    pub fn passes(
+        &self,
+        previous: Option<&super::EpisodeRecord>,
+        recent: &mut std::collections::VecDeque<f64>,
+        record: &super::EpisodeRecord,
+    ) -> bool {
+        match *self {
+            Convergence::Reference { min_reward, max_q_change } => previous.is_some_and(|prev| {
+                prev.rules == record.rules
+                    && prev.steps == record.steps
+                    && prev.reward == record.reward
+                    && record.reward > min_reward
+                    && record.max_q_change < max_q_change
+            }),
+            Convergence::MeanReward { window, min_reward } => {
+                recent.push_back(record.reward);
+                if recent.len() > window {
+                    recent.pop_front();
+                }
+                recent.len() == window && recent.iter().sum::<f64>() / window as f64 > min_reward
+            }
+        }
+    }
+
     /// Check the ranges.
     ///
     /// # Errors

@@ -22,6 +22,7 @@ mod step;
 mod trainer;
 
 pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, RunState};
+pub(crate) use episode::{Agent, play_episode};
 pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::LearnError;
 pub use grid::{GridQuantiser, ObservationGrid};

@@ -1,5 +1,5 @@
 use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol, EpisodeRun, play_episode};
-use super::{Convergence, EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
+use super::{EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
 use crate::env::{EnvSpec, Environment, StepOutcome};
 use crate::fri::FriError;
 use crate::rules::RuleId;
@@ -348,23 +348,7 @@ impl Trainer {
             reached_goal: outcome.terminated,
         };
         let test = &self.learner.config().params().convergence;
-        self.converged = match *test {
-            Convergence::Reference { min_reward, max_q_change } => self.previous.as_ref().is_some_and(|prev| {
-                prev.rules == record.rules
-                    && prev.steps == record.steps
-                    && prev.reward == record.reward
-                    && record.reward > min_reward
-                    && record.max_q_change < max_q_change
-            }),
-            Convergence::MeanReward { window, min_reward } => {
-                self.recent_rewards.push_back(record.reward);
-                if self.recent_rewards.len() > window {
-                    self.recent_rewards.pop_front();
-                }
-                self.recent_rewards.len() == window
-                    && self.recent_rewards.iter().sum::<f64>() / window as f64 > min_reward
-            }
-        };
+        self.converged = test.passes(self.previous.as_ref(), &mut self.recent_rewards, &record);
         self.previous = Some(record.clone());
         Ok(record)
     }

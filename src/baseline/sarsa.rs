@@ -1,0 +1,216 @@
+use super::{TileCoder, TileSarsaConfig};
+use crate::fri::FriError;
+use crate::learn::Agent;
+use crate::learn::LearnError;
+use rand::RngExt;
+use rand_pcg::Pcg64;
+
+/// Traces below this are dropped: `0.9^n` falls under it after about 90 steps at γλ = 0.9.
+const TRACE_FLOOR: f64 = 1e-4;
+
+/// Linear Sarsa(λ) over binary tile features with replacing traces (Sutton and Barto, 2nd
+/// ed., §12.7): `δ = r + γ Q(s', a') − Q(s, a)`, the traces of the features of `(s, a)` set to
+/// 1, every weight moved by `(alpha / tilings) δ z`, the traces decayed by `γ λ`.
+///
+/// Actions are ε-greedy from the run's `exploration` stream, greedy ties broken at random
+/// from it (all actions tie at Q₀ before learning).
+#[derive(Debug, Clone)]
+pub struct TileSarsa {
+    config: TileSarsaConfig,
+    coder: TileCoder,
+    weights: Vec<f64>,
+    /// Trace of each weight, and the weights whose trace is not zero.
+    traces: Vec<f64>,
+    active: Vec<usize>,
+    exploration: Pcg64,
+    /// Features of one `(s, a)`, and the actions tied for the best (scratch).
+    features: Vec<usize>,
+    ties: Vec<usize>,
+}
+
+impl TileSarsa {
+    /// A learner of `config` whose exploration stream is `exploration`.
+    pub fn new(config: TileSarsaConfig, exploration: Pcg64) -> Self {
+        let p = config.params();
+        let coder = TileCoder::new(p.tilings, p.bounds.clone(), p.tiles.clone(), p.memory);
+        let w0 = p.initial_q / p.tilings as f64;
+        Self {
+            weights: vec![w0; p.memory],
+            traces: vec![0.0; p.memory],
+            active: Vec::new(),
+            coder,
+            config,
+            exploration,
+            features: Vec::new(),
+            ties: Vec::new(),
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &TileSarsaConfig {
+        &self.config
+    }
+
+    /// The weights (one per feature of the table).
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// The features in use: the baseline's counterpart of a rule count.
+    pub fn features_used(&self) -> usize {
+        self.coder.features_used()
+    }
+
+    /// Tiles that share a weight by hash because the table was full.
+    pub fn collisions(&self) -> u64 {
+        self.coder.collisions()
+    }
+
+    /// `Q(state, action)`.
+    pub fn value(&mut self, state: &[f64], action: usize) -> f64 {
+        self.coder.features(state, action, &mut self.features);
+        self.features.iter().map(|&i| self.weights[i]).sum()
+    }
+
+    /// Start an episode: no traces.
+    pub fn begin_episode(&mut self) {
+        for &i in &self.active {
+            self.traces[i] = 0.0;
+        }
+        self.active.clear();
+    }
+
+    /// The greedy action (ties at random) and its value.
+    pub fn greedy(&mut self, state: &[f64], actions: usize) -> (usize, f64) {
+        let mut best = f64::NEG_INFINITY;
+        self.ties.clear();
+        for a in 0..actions {
+            let q = self.value(state, a);
+            if q > best {
+                best = q;
+                self.ties.clear();
+            }
+            if q == best {
+                self.ties.push(a);
+            }
+        }
+        let pick = if self.ties.len() > 1 {
+            self.ties[self.exploration.random_range(0..self.ties.len())]
+        } else {
+            self.ties[0]
+        };
+        (pick, best)
+    }
+
+    /// One Sarsa(λ) update of `(state, action) -> reward` with `q_next = Q(s', a')` (0 at a
+    /// terminal state).
+    ///
+    /// # Errors
+    /// [`LearnError::NotFinite`] when the TD error is not finite.
+    pub fn update(&mut self, state: &[f64], action: usize, reward: f64, q_next: f64) -> Result<f64, LearnError> {
+        let p = self.config.params();
+        let (gamma, decay, step) = (p.gamma, p.gamma * p.lambda, p.alpha / p.tilings as f64);
+        let q = self.value(state, action);
+        let td = reward + gamma * q_next - q;
+        if !td.is_finite() {
+            let what = format!("TD error {td} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q})");
+            return Err(LearnError::NotFinite { episode: 0, step: 0, what });
+        }
+        for &i in &self.features {
+            if self.traces[i] == 0.0 {
+                self.active.push(i);
+            }
+            self.traces[i] = 1.0;
+        }
+        let (weights, traces) = (&mut self.weights, &mut self.traces);
+        self.active.retain(|&i| {
+            weights[i] += step * td * traces[i];
+            traces[i] *= decay;
+            let keep = traces[i] >= TRACE_FLOOR;
+            if !keep {
+                traces[i] = 0.0;
+            }
+            keep
+        });
+        Ok(td)
+    }
+}
+
+/// The baseline as an episode agent, with the episode number for its errors.
+pub(crate) struct Acting<'a> {
+    pub(crate) learner: &'a mut TileSarsa,
+    pub(crate) actions: &'a [f64],
+    pub(crate) episode: usize,
+    pub(crate) step: usize,
+    pub(crate) interrupt: Option<&'a std::sync::atomic::AtomicBool>,
+}
+
+impl Agent for Acting<'_> {
+    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        let learner = &mut *self.learner;
+        let epsilon = learner.config.params().epsilon;
+        if epsilon > 0.0 && learner.exploration.random::<f64>() < epsilon {
+            let a = learner.exploration.random_range(0..actions.len());
+            return Ok((a, learner.value(state, a)));
+        }
+        Ok(learner.greedy(state, actions.len()))
+    }
+
+    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
+        self.step += 1;
+        if self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+            return Err(LearnError::Interrupted { episode: self.episode });
+        }
+        let index = self.actions.iter().position(|&a| a == action).unwrap_or(0);
+        self.learner.update(state, index, reward, q_next).map(|_| ()).map_err(|e| match e {
+            LearnError::NotFinite { what, .. } => {
+                LearnError::NotFinite { episode: self.episode, step: self.step, what }
+            }
+            other => other,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::baseline::TileSarsaParams;
+    use crate::env::Environment;
+    use crate::env::gym::GymMountainCar;
+
+    fn learner() -> TileSarsa {
+        let params = TileSarsaParams::for_env(GymMountainCar::new().spec()).unwrap();
+        TileSarsa::new(params.check(2).unwrap(), crate::seeds::stream(0, "exploration"))
+    }
+
+    #[test]
+    fn one_update_moves_q_by_alpha_times_the_td_error() {
+        let mut l = learner();
+        let s = [-0.5, 0.0];
+        l.update(&s, 1, -1.0, 0.0).unwrap();
+        // alpha 0.5 over 8 tilings, all eight features of (s, 1) traced 1: Q moves by 0.5 δ.
+        assert!((l.value(&s, 1) - -0.5).abs() < 1e-12);
+        assert_eq!(l.value(&s, 0), 0.0);
+    }
+
+    #[test]
+    fn traces_carry_a_later_error_back_to_earlier_states_and_episodes_clear_them() {
+        let mut l = learner();
+        let (s0, s1) = ([-0.5, 0.0], [-0.3, 0.03]);
+        l.update(&s0, 0, 0.0, 0.0).unwrap();
+        l.update(&s1, 0, -1.0, 0.0).unwrap();
+        let carried = l.value(&s0, 0);
+        // s0's features kept trace γλ = 0.9 (γ = 1 on Mountain car).
+        assert!((carried - -0.5 * 0.9).abs() < 1e-12, "{carried}");
+        l.begin_episode();
+        let next = l.value(&s1, 0);
+        l.update(&s1, 0, -1.0, next).unwrap();
+        assert_eq!(l.value(&s0, 0), carried, "a new episode starts without traces");
+    }
+
+    #[test]
+    fn a_non_finite_td_error_is_an_error() {
+        let mut l = learner();
+        assert!(matches!(l.update(&[-0.5, 0.0], 0, f64::NAN, 0.0), Err(LearnError::NotFinite { .. })));
+    }
+}

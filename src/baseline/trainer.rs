@@ -1,0 +1,150 @@
+use super::{TileSarsa, TileSarsaParams, sarsa::Acting};
+use crate::env::{EnvSpec, Environment};
+use crate::learn::{EpisodeProtocol, EpisodeRecord, LearnError, Observer, RunSummary, play_episode};
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// Runs episodes of the [`TileSarsa`] baseline as [`crate::learn::Trainer`] runs FRIQ: the
+/// same episode protocol (bootstrapping at a truncation, 0 at a terminal state), the same
+/// seeding of the environment's first reset, the same stop test and episode records, so that
+/// a comparison differs only in the learner.
+///
+/// # Examples
+/// ```
+/// use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
+/// use hfriq::env::{Environment, gym::GymMountainCar};
+/// let mut env = GymMountainCar::new();
+/// let mut params = TileSarsaParams::for_env(env.spec()).unwrap();
+/// params.max_episodes = 5;
+/// let mut trainer = TileSarsaTrainer::new(params, env.spec(), 0).unwrap();
+/// let summary = trainer.run(&mut env, &mut []).unwrap();
+/// assert_eq!(summary.episodes, 5);
+/// assert!(summary.rules > 0, "features in use");
+/// ```
+#[derive(Debug, Clone)]
+pub struct TileSarsaTrainer {
+    learner: TileSarsa,
+    protocol: EpisodeProtocol,
+    seed: u64,
+    episode: usize,
+    total_steps: usize,
+    previous: Option<EpisodeRecord>,
+    recent_rewards: VecDeque<f64>,
+    converged: bool,
+    /// The weights at the end of the previous episode (for `max_q_change`).
+    snapshot: Vec<f64>,
+    interrupt: Option<Arc<AtomicBool>>,
+}
+
+impl TileSarsaTrainer {
+    /// A trainer of `params` for the environment `spec`; `seed` seeds the environment's
+    /// first reset and the exploration stream.
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming a field out of range or not matching `spec`.
+    pub fn new(params: TileSarsaParams, spec: &EnvSpec, seed: u64) -> Result<Self, LearnError> {
+        let config = params.check(spec.observation.len())?;
+        let protocol = EpisodeProtocol::plain(config.params().max_steps);
+        let learner = TileSarsa::new(config, crate::seeds::stream(seed, "exploration"));
+        Ok(Self {
+            snapshot: learner.weights().to_vec(),
+            learner,
+            protocol,
+            seed,
+            episode: 0,
+            total_steps: 0,
+            previous: None,
+            recent_rewards: VecDeque::new(),
+            converged: false,
+            interrupt: None,
+        })
+    }
+
+    /// Let `flag` interrupt the run inside an episode (the next step returns
+    /// [`LearnError::Interrupted`]).
+    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
+        self.interrupt = Some(flag);
+    }
+
+    /// The learner.
+    pub fn learner(&self) -> &TileSarsa {
+        &self.learner
+    }
+
+    /// Whether the run is over: converged, or the episode budget spent.
+    pub fn is_done(&self) -> bool {
+        self.converged || self.episode >= self.learner.config().params().max_episodes
+    }
+
+    /// Run until the stop test passes or `max_episodes` have run, telling `observers`.
+    ///
+    /// # Errors
+    /// [`LearnError::NotFinite`] naming episode and step; [`LearnError::Interrupted`].
+    pub fn run(
+        &mut self,
+        env: &mut dyn Environment,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<RunSummary, LearnError> {
+        while !self.is_done() {
+            let record = self.run_episode(env)?;
+            for o in observers.iter_mut() {
+                o.on_episode(&record);
+            }
+        }
+        let summary = self.summary();
+        for o in observers.iter_mut() {
+            o.on_end(&summary);
+        }
+        Ok(summary)
+    }
+
+    /// Run one learning episode and apply the stop test to it.
+    ///
+    /// # Errors
+    /// As [`TileSarsaTrainer::run`].
+    pub fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
+        self.episode += 1;
+        let episode = self.episode;
+        let reset_seed = (episode == 1).then_some(self.seed);
+        self.learner.begin_episode();
+        let actions = env.spec().actions.clone();
+        let mut agent = Acting {
+            learner: &mut self.learner,
+            actions: &actions,
+            episode,
+            step: 0,
+            interrupt: self.interrupt.as_deref(),
+        };
+        let outcome = play_episode(env, &self.protocol, reset_seed, episode, &mut agent)?;
+        self.total_steps += outcome.steps;
+        let weights = self.learner.weights();
+        let max_q_change = weights.iter().zip(&self.snapshot).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        self.snapshot.copy_from_slice(weights);
+        let record = EpisodeRecord {
+            episode,
+            steps: outcome.steps,
+            reward: outcome.reward,
+            rules: self.learner.features_used(),
+            max_q_change,
+            reached_goal: outcome.terminated,
+        };
+        let test = &self.learner.config().params().convergence;
+        self.converged = test.passes(self.previous.as_ref(), &mut self.recent_rewards, &record);
+        self.previous = Some(record.clone());
+        Ok(record)
+    }
+
+    /// The summary of the episodes run so far (`rules`: the features in use).
+    pub fn summary(&self) -> RunSummary {
+        let last = self.previous.as_ref();
+        RunSummary {
+            episodes: self.episode,
+            rules: self.learner.features_used(),
+            converged: self.converged,
+            final_steps: last.map_or(0, |r| r.steps),
+            final_reward: last.map_or(0.0, |r| r.reward),
+            total_steps: self.total_steps,
+        }
+    }
+}
