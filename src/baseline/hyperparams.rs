@@ -60,9 +60,9 @@ impl TileSarsaParams {
         }
     }
 
-    /// The baseline of a Gymnasium environment, by name: 8 tiles per dimension (Sutton and
-    /// Barto's Mountain car grid) on Mountain car and Pendulum, 6 on the 4- and 6-dimensional
-    /// tasks, where finer grids leave most tiles unvisited.
+    /// The baseline of an environment: 8 tiles per dimension (Sutton and Barto's Mountain car
+    /// grid) on Mountain car and Pendulum, 6 on the 4- and 6-dimensional tasks, where finer
+    /// grids leave most tiles unvisited.
     ///
     /// # Errors
     /// [`LearnError::InvalidParameter`] for an environment whose default preset cannot be made.
@@ -71,7 +71,13 @@ impl TileSarsaParams {
             .map_err(|e| LearnError::param("baseline", format!("{}: {e}", spec.name)))?;
         let dims = spec.observation.len();
         let tiles = if dims <= 3 { 8 } else { 6 };
-        let memory = if dims <= 2 { 4096 } else { 1 << 16 };
+        // Sutton and Barto's 4096 for Mountain car; room for every tile visited elsewhere
+        // (Acrobot's six dimensions fill 2^16 within its budget).
+        let memory = match dims {
+            0..=2 => 4096,
+            3..=4 => 1 << 16,
+            _ => 1 << 20,
+        };
         Ok(Self::classic(&friq, tiles, memory))
     }
 

@@ -3,9 +3,9 @@ use super::setup::load_experts;
 use clap::{Args, Subcommand};
 use hfriq::env;
 use hfriq::experiment::{
-    CaseRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec, TABLE1_SEED_DERIVATION,
-    Table1Settings, collect_results, execute_until, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs,
-    set_parameters, utc_timestamp, write_finished, write_outputs,
+    COMPARE_ENVS, CaseRow, ComparisonRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
+    TABLE1_SEED_DERIVATION, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare, plan_sweep,
+    plan_table1, prepare_folder, read_jsonl, read_runs, set_parameters, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, parse_expert_rules};
@@ -57,6 +57,22 @@ enum ExperimentCommand {
         /// Where to write the merged results.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// FRIQ, HFRIQ (with the expert rules of experts/gym/, built in) and the tile-coding
+    /// Sarsa(λ) baseline on the Gymnasium tasks, each over the same seeds and stop test:
+    /// comparison.md with converged runs, episodes, environment steps, rules and wall time.
+    Compare {
+        /// Runs per task and learner.
+        #[arg(long, default_value_t = 10)]
+        seeds: usize,
+        /// Base seed; run i of a task has the same seed for every learner.
+        #[arg(long, default_value_t = 0)]
+        base_seed: u64,
+        /// A task (repeatable; default: gym-cart-pole, gym-mountain-car, gym-pendulum, gym-acrobot).
+        #[arg(long = "env", value_name = "ENV")]
+        envs: Vec<String>,
+        #[command(flatten)]
+        run: RunOptions,
     },
     /// A grid of parameter values over seeds, from a TOML spec.
     Sweep {
@@ -164,6 +180,12 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             run_and_write(&specs, &run, "results", &manifest)
         }
         ExperimentCommand::Collect { dirs, out } => collect(&dirs, &out),
+        ExperimentCommand::Compare { seeds, base_seed, envs, run } => {
+            let envs = if envs.is_empty() { COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect() } else { envs };
+            let specs = plan_compare(&envs, seeds, base_seed).map_err(experiment_error)?;
+            let manifest = Manifest::of("compare", &specs, None);
+            run_and_write(&specs, &run, "compare", &manifest)
+        }
         ExperimentCommand::Sweep { spec, run } => {
             let text =
                 std::fs::read_to_string(&spec).map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
@@ -285,7 +307,11 @@ fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: 
         }));
     }
     let rows = write_outputs(&out, name, &results, manifest).map_err(experiment_error)?;
-    print_rows(&rows)?;
+    if manifest.kind == "compare" {
+        print_comparison(&comparison_rows(&results, &manifest.cases))?;
+    } else {
+        print_rows(&rows)?;
+    }
     let earlier = results.len() - ran;
     let kept = if earlier > 0 { format!(" ({earlier} more finished earlier)") } else { String::new() };
     outln!("{ran} runs in {:.1} s{kept}; results in {}", started.elapsed().as_secs_f64(), out.display());
@@ -318,6 +344,35 @@ fn print_rows(rows: &[CaseRow]) -> Result<(), CliError> {
             paper
         );
     }
+    Ok(())
+}
+
+fn print_comparison(rows: &[ComparisonRow]) -> Result<(), CliError> {
+    outln!(
+        "{:<28} {:>9} {:>16} {:>20} {:>16} {:>9}",
+        "task/learner",
+        "converged",
+        "episodes",
+        "environment steps",
+        "rules/features",
+        "wall ms"
+    );
+    for r in rows {
+        outln!(
+            "{:<28} {:>4} of {:<2} {:>7.0} ± {:<6.0} {:>9.0} ± {:<8.0} {:>7.0} ± {:<6.0} {:>9.0}",
+            r.case,
+            r.converged,
+            r.runs,
+            r.episodes.mean,
+            r.episodes.sd,
+            r.steps.mean,
+            r.steps.sd,
+            r.size.mean,
+            r.size.sd,
+            r.wall_ms.mean
+        );
+    }
+    outln!("(mean ± sd; episodes and steps to the stop test over the converged runs)");
     Ok(())
 }
 

@@ -2,6 +2,7 @@
 //! seeds; and what a plan becomes on a cluster: shards and the collection of their results.
 
 use super::{ExperimentError, RunResult, RunSpec, TABLE1_CASES};
+use crate::baseline::TileSarsaParams;
 use crate::learn::FriqParams;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -45,6 +46,9 @@ pub struct Manifest {
     pub kind: String,
     /// The parameters of each case.
     pub params: BTreeMap<String, FriqParams>,
+    /// The baseline's parameters of each case that runs it.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub baselines: BTreeMap<String, TileSarsaParams>,
     /// Every planned run.
     pub runs: Vec<PlannedRun>,
     /// How a Table 1 plan was made, when it is one.
@@ -62,7 +66,12 @@ impl Manifest {
             .iter()
             .filter_map(|c| specs.iter().find(|s| &s.case == c).map(|s| (c.clone(), s.params.clone())))
             .collect();
+        let baselines = cases
+            .iter()
+            .filter_map(|c| specs.iter().find(|s| &s.case == c).and_then(|s| Some((c.clone(), s.baseline.clone()?))))
+            .collect();
         Self {
+            baselines,
             cases,
             hfriq_version: env!("CARGO_PKG_VERSION").into(),
             kind: kind.into(),

@@ -6,6 +6,7 @@
 //! rules drawn for it, its seed), and [`run_spec`] is a pure function of it: the same spec
 //! gives the same [`RunResult`] on any machine, thread count or shard.
 
+mod compare;
 mod errors;
 mod executor;
 mod manifest;
@@ -15,6 +16,9 @@ mod stats;
 mod sweep;
 mod table1;
 
+pub use compare::{
+    COMPARE_ENVS, COMPARE_LEARNERS, ComparisonRow, comparison_csv, comparison_markdown, comparison_rows, plan_compare,
+};
 pub use errors::ExperimentError;
 pub use executor::{Execution, MAX_RUNS, execute, execute_until, useful_jobs};
 pub use manifest::{

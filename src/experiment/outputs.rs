@@ -332,7 +332,8 @@ pub fn write_finished(dir: &Path, results: &[RunResult]) -> Result<(), Experimen
 
 /// Write `runs.jsonl`, `<name>.md`, `<name>.csv`, `learning_curves.svg` and the manifest
 /// `config.json` into `dir` (created if needed), each atomically; the cases in the manifest's
-/// order. A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
+/// order. A comparison or a sweep adds `comparison.md` and `comparison.csv` (environment
+/// steps, rules and wall time per case). A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
 ///
 /// # Errors
 /// [`ExperimentError::File`] when a file cannot be written.
@@ -357,6 +358,17 @@ pub fn write_outputs(
     let curves = learning_curves_svg(results, order, paper, &curves_title(&title))
         .map_err(|e| file_error(dir, e.to_string()))?;
     write("learning_curves.svg", &curves)?;
+    // Learners and parameter points differ in environment steps and time, not only episodes.
+    if config.kind == "compare" || config.kind == "sweep" {
+        let rows = super::comparison_rows(results, order);
+        let title = if config.kind == "compare" {
+            "FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks".to_string()
+        } else {
+            format!("{title}: environment steps and time")
+        };
+        write("comparison.md", &super::comparison_markdown(&rows, &title))?;
+        write("comparison.csv", &super::comparison_csv(&rows))?;
+    }
     let config_text = serde_json::to_string_pretty(config).map_err(|e| file_error(dir, e.to_string()))?;
     write("config.json", &format!("{config_text}\n"))?;
     Ok(rows)

@@ -1,4 +1,5 @@
 use super::ExperimentError;
+use crate::baseline::{TileSarsaParams, TileSarsaTrainer};
 use crate::env;
 use crate::learn::{EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
 use crate::rules::{ExpertBase, ExpertRule};
@@ -36,6 +37,10 @@ pub struct RunSpec {
     pub experts: Option<Vec<PlannedExpert>>,
     /// Their initial consequent.
     pub q_init: f64,
+    /// The tile-coding Sarsa(λ) baseline instead of FRIQ, when set (`params` then only gives
+    /// nothing; the baseline's own parameters carry the budget and stop test).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<TileSarsaParams>,
 }
 
 impl RunSpec {
@@ -51,6 +56,12 @@ impl RunSpec {
             .map_err(|e| ExperimentError::Invalid(format!("params.{e}")))?;
         if !self.q_init.is_finite() {
             return Err(ExperimentError::Invalid(format!("q_init: {} is not a finite number", self.q_init)));
+        }
+        if let Some(baseline) = &self.baseline {
+            baseline
+                .clone()
+                .check(environment.spec().observation.len())
+                .map_err(|e| ExperimentError::Invalid(format!("baseline.{e}")))?;
         }
         Ok(())
     }
@@ -118,6 +129,27 @@ pub fn run_spec_until(
         |source| ExperimentError::Run { case: spec.case.clone(), index: spec.index, seed: spec.seed, source };
     let mut environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let env_spec = environment.spec().clone();
+    let mut steps = Episodes(Vec::new());
+    let finished = |summary: RunSummary, steps: Episodes| RunResult {
+        case: spec.case.clone(),
+        index: spec.index,
+        seed: spec.seed,
+        summary,
+        wall_ms: started.elapsed().as_secs_f64() * 1000.0,
+        stable_from: stable_from(&steps.0),
+        steps: steps.0.iter().map(|e| e.0).collect(),
+    };
+    if let Some(baseline) = &spec.baseline {
+        let mut trainer = TileSarsaTrainer::new(baseline.clone(), &env_spec, spec.seed).map_err(run_error)?;
+        if let Some(flag) = interrupt {
+            trainer.set_interrupt(Arc::clone(flag));
+        }
+        return match trainer.run(environment.as_mut(), &mut [&mut steps]) {
+            Ok(summary) => Ok(Some(finished(summary, steps))),
+            Err(LearnError::Interrupted { .. }) => Ok(None),
+            Err(e) => Err(run_error(e)),
+        };
+    }
     let mut run = RunBuilder::new(spec.params.clone(), &env_spec).seed(spec.seed);
     if let Some(experts) = &spec.experts {
         let base = ExpertBase {
@@ -133,21 +165,12 @@ pub fn run_spec_until(
     if let Some(flag) = interrupt {
         trainer.set_interrupt(Arc::clone(flag));
     }
-    let mut steps = Episodes(Vec::new());
     let summary = match trainer.run(environment.as_mut(), &mut [&mut steps]) {
         Ok(summary) => summary,
         Err(LearnError::Interrupted { .. }) => return Ok(None),
         Err(e) => return Err(run_error(e)),
     };
-    Ok(Some(RunResult {
-        case: spec.case.clone(),
-        index: spec.index,
-        seed: spec.seed,
-        summary,
-        wall_ms: started.elapsed().as_secs_f64() * 1000.0,
-        stable_from: stable_from(&steps.0),
-        steps: steps.0.iter().map(|e| e.0).collect(),
-    }))
+    Ok(Some(finished(summary, steps)))
 }
 
 #[cfg(test)]

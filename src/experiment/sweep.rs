@@ -183,6 +183,7 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
                 params: params.clone(),
                 experts: planned.clone(),
                 q_init,
+                baseline: None,
             });
         }
     }

@@ -79,6 +79,7 @@ pub fn plan_table1(
                 params: if case.starts_with("III") { optimised.clone() } else { params.clone() },
                 experts,
                 q_init: spec.expert_q,
+                baseline: None,
             });
         }
     }

@@ -164,6 +164,11 @@ pub struct UpdateParams {
     /// bootstraps through it with `Q(s', a')`, as the reference does at the goal.
     #[serde(default)]
     pub zero_terminal_value: bool,
+    /// Eligibility traces over the rules (FRIQ(λ)): the decay λ of each rule's trace, which
+    /// is set to the rule's weight at every `(s, a)` it takes part in; each TD update then
+    /// moves every traced rule by `dQ` times its trace. 0: off (the one-step update).
+    #[serde(default)]
+    pub trace_decay: f64,
 }
 
 /// When a TD update is large, and where it then puts a new rule.
@@ -340,7 +345,8 @@ impl UpdateParams {
     pub fn check(&self) -> Result<(), LearnError> {
         in_unit("update.alpha", self.alpha)?;
         in_unit("update.gamma", self.gamma)?;
-        in_unit("update.weight_threshold", self.weight_threshold)
+        in_unit("update.weight_threshold", self.weight_threshold)?;
+        in_unit("update.trace_decay", self.trace_decay)
     }
 }
 
@@ -507,6 +513,18 @@ impl FriqParams {
         let five = self.interpolation.check(dimensions)?;
         self.update.check()?;
         let insertion = self.insertion.check(dimensions, observation_grid.as_ref())?;
+        if self.update.trace_decay > 0.0
+            && (self.tuning.is_some() || self.merging.is_some() || self.pruning.is_some() || self.update.update_limit)
+        {
+            // Traces follow rules by index; tuning, merging and pruning move and remove them.
+            return Err(LearnError::param(
+                "update.trace_decay",
+                "traces need tuning, merging, pruning and the update limit off",
+            ));
+        }
+        if self.update.trace_decay > 0.0 && self.update.rule != ConsequentUpdate::Eq4 {
+            return Err(LearnError::param("update.trace_decay", "traces need the eq4 consequent update"));
+        }
         if let Some(t) = &self.tuning {
             t.check().map_err(in_group("tuning"))?;
         }

@@ -481,6 +481,13 @@ impl Evaluation<'_> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Weights(Vec<f64>);
 
+impl Weights {
+    /// The normalised weight of each rule, by index.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.0
+    }
+}
+
 impl QFunction {
     /// Move the consequents of the rules `i < limit` whose weight in `weights` exceeds
     /// `threshold`, as `shift` says.

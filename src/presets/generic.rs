@@ -103,6 +103,7 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             weight_threshold: 0.05,
             update_limit: false,
             zero_terminal_value: true,
+            trace_decay: 0.0,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

@@ -92,6 +92,7 @@ fn build(shape: Shape) -> FriqParams {
             weight_threshold: 0.05,
             update_limit: false,
             zero_terminal_value: true,
+            trace_decay: 0.0,
         },
         insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion },
         tuning: None,

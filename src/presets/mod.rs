@@ -139,6 +139,7 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             weight_threshold: 0.05,
             update_limit: quirk,
             zero_terminal_value: false,
+            trace_decay: 0.0,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -4.0, test: Insertion::Grid },
         tuning: None,
@@ -178,6 +179,7 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
             weight_threshold: 0.0,
             update_limit: false,
             zero_terminal_value: false,
+            trace_decay: 0.0,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

@@ -58,6 +58,7 @@ fn reference(
             weight_threshold: 0.05,
             update_limit: quirk,
             zero_terminal_value: false,
+            trace_decay: 0.0,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -200.0, test: Insertion::Terms },
         tuning: None,

@@ -1,4 +1,4 @@
-use super::{ConsequentStep, InsertionTest};
+use super::{ConsequentStep, InsertionTest, RuleTraces};
 use crate::fri::FriError;
 use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant};
 use crate::learn::{FriqConfig, LearnError, QFunction, Weights};
@@ -33,6 +33,8 @@ pub struct FriqLearner {
     pruning: Option<(PruningParams, Vec<Vec<f64>>)>,
     /// Which grid states the episode visited (for pruning).
     visited: Vec<bool>,
+    /// Eligibility traces over the rules, when `update.trace_decay` is not 0.
+    traces: Option<RuleTraces>,
     /// (s, a) of the current update (scratch).
     point: Vec<f64>,
     /// Episode and step of the current update, for the merge log.
@@ -58,6 +60,8 @@ impl FriqLearner {
             tuning: config.params.tuning.clone().map(GradientTuning::new),
             merging: config.params.merging.clone().map(DistanceMerging::new),
             visited: vec![false; pruning.as_ref().map_or(0, |(_, states)| states.len())],
+            traces: (config.params.update.trace_decay > 0.0)
+                .then(|| RuleTraces::new(config.params.update.gamma, config.params.update.trace_decay, q.base().len())),
             pruning,
             config,
             q,
@@ -101,6 +105,9 @@ impl FriqLearner {
     pub fn begin_episode(&mut self, episode: usize) {
         self.episode = episode;
         self.step = 0;
+        if let Some(traces) = &mut self.traces {
+            traces.clear();
+        }
     }
 
     /// Before a fresh run (not a resumed one): rules that start out close, such as an expert
@@ -173,6 +180,14 @@ impl FriqLearner {
             self.consequents.limit_mut().on_large_update(at.rules().len());
             if let Some(rule) = self.insertion.propose(&mut at, &self.point, dq)? {
                 let id = self.q.push(RuleKind::Learned, &rule.antecedent, rule.q, None)?;
+                // The new rule holds the update at (s, a); the traced rules of the steps
+                // before get theirs too.
+                if let Some(traces) = &mut self.traces {
+                    let new = self.q.base().len() - 1;
+                    traces.push_rule(1.0);
+                    let result = traces.apply(&mut self.q, dq, Some(new));
+                    result.map_err(|(i, v)| self.overflow(i, v))?;
+                }
                 return Ok(StepReport { dq, inserted: Some(id) });
             }
             if let Some(tuning) = &self.tuning {
@@ -182,6 +197,13 @@ impl FriqLearner {
                 self.tune_and_merge(weights, q_sa, td, dq)?;
                 return Ok(StepReport { dq, inserted: None });
             }
+        }
+        if let Some(traces) = &mut self.traces {
+            let weights = at.into_weights();
+            traces.visit(weights.as_slice(), p.update.weight_threshold);
+            let result = traces.apply(&mut self.q, dq, None);
+            result.map_err(|(index, value)| self.overflow(index, value))?;
+            return Ok(StepReport { dq, inserted: None });
         }
         self.consequents.apply(at, dq).map_err(|(index, value)| self.overflow(index, value))?;
         Ok(StepReport { dq, inserted: None })

@@ -7,7 +7,9 @@
 mod consequents;
 mod insertion;
 mod learner;
+mod traces;
 
 pub use consequents::{ConsequentStep, UpdateLimit};
 pub use insertion::{DistanceInsertion, GridInsertion, InsertionTest, NewRule, TermsInsertion, snap_to_terms};
 pub use learner::{FriqLearner, StepReport};
+pub use traces::RuleTraces;

@@ -1,0 +1,209 @@
+use super::{ExperimentError, PlannedExpert, RunResult, RunSpec, Summary};
+use crate::baseline::TileSarsaParams;
+use crate::env;
+use crate::presets::preset;
+use crate::rules::{ExpertBase, ExpertSchema, parse_expert_rules};
+use crate::seeds::derive_seed;
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::Path;
+
+/// The Gymnasium tasks of the comparison, in its order.
+pub const COMPARE_ENVS: [&str; 4] = ["gym-cart-pole", "gym-mountain-car", "gym-pendulum", "gym-acrobot"];
+
+/// The expert rules of `experts/gym/` for the comparison's HFRIQ runs, built in.
+const GYM_EXPERTS: [(&str, &str); 4] = [
+    ("gym-cart-pole", include_str!("../../experts/gym/cart-pole.rules")),
+    ("gym-mountain-car", include_str!("../../experts/gym/mountain-car.rules")),
+    ("gym-pendulum", include_str!("../../experts/gym/pendulum.rules")),
+    ("gym-acrobot", include_str!("../../experts/gym/acrobot.rules")),
+];
+
+/// The learners of the comparison: FRIQ from the corner rules, HFRIQ from the expert rules
+/// of `experts/gym/`, and the tile-coding Sarsa(λ) baseline.
+pub const COMPARE_LEARNERS: [&str; 3] = ["friq", "hfriq", "tile-sarsa"];
+
+/// Plan the comparison: for each of `envs`, each learner of [`COMPARE_LEARNERS`] × `seeds`
+/// runs, case `<env>/<learner>`. Run `index` of an environment has the seed
+/// `derive_seed(base_seed, "compare/<env>/<index>")` for every learner, so the learners meet
+/// the same start states, paired.
+///
+/// # Errors
+/// [`ExperimentError::Invalid`] for an environment that is not one of [`COMPARE_ENVS`], or a
+/// plan beyond [`super::MAX_RUNS`].
+pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec<RunSpec>, ExperimentError> {
+    if seeds == 0 {
+        return Err(ExperimentError::Invalid("seeds: must be at least 1".into()));
+    }
+    let runs = seeds.saturating_mul(envs.len()).saturating_mul(COMPARE_LEARNERS.len());
+    if runs > super::MAX_RUNS {
+        return Err(ExperimentError::Invalid(format!(
+            "seeds = {seeds}: a plan of {runs} runs; at most {}",
+            super::MAX_RUNS
+        )));
+    }
+    let mut specs = Vec::with_capacity(runs);
+    for name in envs {
+        let Some(&(_, rules)) = GYM_EXPERTS.iter().find(|(e, _)| e == name) else {
+            return Err(ExperimentError::Invalid(format!(
+                "env '{name}': the comparison's tasks are {}",
+                COMPARE_ENVS.join(", ")
+            )));
+        };
+        let environment = env::by_name(name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let spec = environment.spec();
+        let params = preset(spec.default_preset, spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let file = format!("experts/gym/{}.rules (built in)", name.trim_start_matches("gym-"));
+        let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
+        let experts: ExpertBase =
+            parse_expert_rules(rules, Path::new(&file), schema).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let planned: Vec<PlannedExpert> =
+            experts.rules.iter().map(|r| PlannedExpert { state: r.state.clone(), action: r.action }).collect();
+        let baseline = TileSarsaParams::for_env(spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        for learner in COMPARE_LEARNERS {
+            for index in 0..seeds {
+                specs.push(RunSpec {
+                    version: env!("CARGO_PKG_VERSION").into(),
+                    case: format!("{name}/{learner}"),
+                    index,
+                    seed: derive_seed(base_seed, &format!("compare/{name}/{index}")),
+                    env: name.clone(),
+                    params: params.clone(),
+                    experts: (learner == "hfriq").then(|| planned.clone()),
+                    q_init: spec.expert_q,
+                    baseline: (learner == "tile-sarsa").then(|| baseline.clone()),
+                });
+            }
+        }
+    }
+    Ok(specs)
+}
+
+/// One row of the comparison: a task and learner, and what its runs took.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonRow {
+    /// The case, `<env>/<learner>`.
+    pub case: String,
+    /// Runs.
+    pub runs: usize,
+    /// Runs that passed the stop test.
+    pub converged: usize,
+    /// Episodes to the stop test, over the converged runs.
+    pub episodes: Summary,
+    /// Environment steps to the stop test, over the converged runs.
+    pub steps: Summary,
+    /// Environment steps of every run (those that never passed: their whole budget).
+    pub steps_all: Summary,
+    /// Rules (FRIQ) or features in use (the baseline) at the end, over all runs.
+    pub size: Summary,
+    /// Wall time per run in milliseconds, over all runs.
+    pub wall_ms: Summary,
+}
+
+/// The comparison's rows, in `order`.
+pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<ComparisonRow> {
+    order
+        .iter()
+        .filter_map(|case| {
+            let runs: Vec<&RunResult> = results.iter().filter(|r| &r.case == case).collect();
+            if runs.is_empty() {
+                return None;
+            }
+            let of = |pick: &dyn Fn(&RunResult) -> f64, converged_only: bool| {
+                let values: Vec<f64> =
+                    runs.iter().filter(|r| !converged_only || r.summary.converged).map(|r| pick(r)).collect();
+                Summary::of(&values)
+            };
+            Some(ComparisonRow {
+                case: case.clone(),
+                runs: runs.len(),
+                converged: runs.iter().filter(|r| r.summary.converged).count(),
+                episodes: of(&|r| r.summary.episodes as f64, true),
+                steps: of(&|r| r.summary.total_steps as f64, true),
+                steps_all: of(&|r| r.summary.total_steps as f64, false),
+                size: of(&|r| r.summary.rules as f64, false),
+                wall_ms: of(&|r| r.wall_ms, false),
+            })
+        })
+        .collect()
+}
+
+/// The comparison in Markdown.
+pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
+    let mut out = format!("# {title}\n\n");
+    // Cases `<task>/<learner>` (a comparison) get a column each.
+    let split = rows.iter().all(|r| r.case.contains('/'));
+    out.push_str(if split { "| task | learner " } else { "| case " });
+    out.push_str("| converged | episodes | environment steps | steps of all runs | rules / features | wall ms |\n");
+    out.push_str(if split { "|---|---|---|---|---|---|---|---|\n" } else { "|---|---|---|---|---|---|---|\n" });
+    for r in rows {
+        let case = if split { r.case.replacen('/', " | ", 1) } else { r.case.clone() };
+        let ms = |s: &Summary| format!("{:.0} ± {:.0}", s.mean, s.sd);
+        let _ = writeln!(
+            out,
+            "| {case} | {} of {} | {} | {} | {} | {} | {:.0} |",
+            r.converged,
+            r.runs,
+            ms(&r.episodes),
+            ms(&r.steps),
+            ms(&r.steps_all),
+            ms(&r.size),
+            r.wall_ms.mean
+        );
+    }
+    out.push_str(
+        "\nMean ± sample standard deviation. Episodes and environment steps to the stop test over the converged runs; \
+         \"steps of all runs\" counts a run that never passed with its whole budget. Rules for FRIQ and HFRIQ, \
+         tile features in use for the baseline.\n",
+    );
+    out
+}
+
+/// The comparison as CSV (full precision).
+pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
+    let mut out = String::from(
+        "case,runs,converged,episodes_mean,episodes_sd,steps_mean,steps_sd,steps_all_mean,steps_all_sd,size_mean,size_sd,wall_ms_mean\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            r.case,
+            r.runs,
+            r.converged,
+            r.episodes.mean,
+            r.episodes.sd,
+            r.steps.mean,
+            r.steps.sd,
+            r.steps_all.mean,
+            r.steps_all.sd,
+            r.size.mean,
+            r.size.sd,
+            r.wall_ms.mean
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_task_gets_three_learners_paired_by_seed() {
+        let envs: Vec<String> = COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect();
+        let specs = plan_compare(&envs, 2, 0).unwrap();
+        assert_eq!(specs.len(), 4 * 3 * 2);
+        for spec in &specs {
+            spec.check().unwrap();
+            let learner = spec.case.split_once('/').unwrap().1;
+            assert_eq!(spec.experts.is_some(), learner == "hfriq", "{}", spec.case);
+            assert_eq!(spec.baseline.is_some(), learner == "tile-sarsa", "{}", spec.case);
+        }
+        let seeds = |case: &str| specs.iter().filter(|s| s.case == case).map(|s| s.seed).collect::<Vec<_>>();
+        assert_eq!(seeds("gym-acrobot/friq"), seeds("gym-acrobot/tile-sarsa"));
+        assert_ne!(seeds("gym-acrobot/friq"), seeds("gym-pendulum/friq"));
+        assert!(plan_compare(&["mountain-car".into()], 1, 0).is_err());
+        assert!(plan_compare(&envs, 0, 0).is_err());
+    }
+}

@@ -1,0 +1,114 @@
+//! The tile-coding Sarsa(λ) baseline against the classic's figures, the command line of
+//! `train --learner tile-sarsa` and of `experiment compare`, and FRIQ(λ)'s traces.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
+
+use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
+use hfriq::env::{Environment, gym::GymMountainCar};
+use hfriq::learn::{EpisodeRecord, FriqLearner, Observer, RunSummary};
+use hfriq::presets::preset;
+use std::process::Command;
+
+struct Records(Vec<EpisodeRecord>);
+
+impl Observer for Records {
+    fn on_episode(&mut self, record: &EpisodeRecord) {
+        self.0.push(record.clone());
+    }
+    fn on_end(&mut self, _: &RunSummary) {}
+}
+
+fn mountain_car_run(seed: u64) -> (RunSummary, Vec<EpisodeRecord>) {
+    let mut env = GymMountainCar::new();
+    let params = TileSarsaParams::for_env(env.spec()).unwrap();
+    let mut trainer = TileSarsaTrainer::new(params, env.spec(), seed).unwrap();
+    let mut records = Records(Vec::new());
+    let summary = trainer.run(&mut env, &mut [&mut records]).unwrap();
+    (summary, records.0)
+}
+
+/// Sutton and Barto's learner on MountainCar-v0 reaches the goal first in episode 22 (median
+/// of 20 seeds) and ten times in a row by episode 42; ours, over five seeds, alike (measured:
+/// first goal 16–22, ten in a row by 43–50); and seed 0 is pinned.
+#[test]
+fn the_baseline_learns_mountain_car_as_the_classic_does() {
+    let mut firsts = Vec::new();
+    for seed in 0..5 {
+        let (summary, records) = mountain_car_run(seed);
+        assert!(summary.converged && summary.episodes < 100, "seed {seed}: {summary:?}");
+        let first = records.iter().position(|r| r.reached_goal).unwrap() + 1;
+        firsts.push(first);
+        let ten_in_a_row = (10..=records.len()).find(|&k| records[k - 10..k].iter().all(|r| r.reached_goal));
+        assert!(ten_in_a_row.is_some_and(|k| k <= 60), "seed {seed}: ten goals in a row by {ten_in_a_row:?}");
+    }
+    firsts.sort_unstable();
+    assert!((10..=35).contains(&firsts[2]), "median first goal {firsts:?}");
+    let (summary, _) = mountain_car_run(0);
+    assert_eq!((summary.episodes, summary.total_steps, summary.rules), (63, 10923, 1296));
+}
+
+fn hfriq(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hfriq")).args(args).output().unwrap()
+}
+
+#[test]
+fn train_runs_the_baseline_and_refuses_friq_flags_by_name() {
+    let out = hfriq(&["train", "--learner", "tile-sarsa", "--env", "gym-mountain-car", "-q", "--jsonl", "-"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 64, "63 episodes and the summary");
+    assert!(text.lines().last().unwrap().contains("\"converged\":true"));
+    for flag in [&["--optimize"][..], &["--expert", "experts/gym/mountain-car.rules"], &["--preset", "friq"]] {
+        let mut args = vec!["train", "--learner", "tile-sarsa", "--env", "gym-mountain-car"];
+        args.extend_from_slice(flag);
+        let out = hfriq(&args);
+        assert_eq!(out.status.code(), Some(2), "{flag:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(flag[0]), "{flag:?}");
+    }
+}
+
+#[test]
+fn compare_runs_three_learners_per_task_and_tables_their_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("compare");
+    let out =
+        hfriq(&["experiment", "compare", "--seeds", "2", "--env", "gym-pendulum", "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = std::fs::read_to_string(out_dir.join("comparison.md")).unwrap();
+    for learner in ["| gym-pendulum | friq |", "| gym-pendulum | hfriq |", "| gym-pendulum | tile-sarsa |"] {
+        assert!(table.contains(learner), "{learner}: {table}");
+    }
+    let runs = std::fs::read_to_string(out_dir.join("runs.jsonl")).unwrap();
+    assert_eq!(runs.lines().count(), 6);
+    let out = hfriq(&["experiment", "compare", "--env", "mountain-car", "--out", out_dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "only the Gymnasium tasks");
+}
+
+/// With traces, a TD error reaches the rules of the step before; without, it does not.
+#[test]
+fn friq_lambda_carries_a_td_error_back_to_the_rules_of_the_step_before() {
+    let spec = GymMountainCar::new().spec().clone();
+    let learner = |trace_decay: f64| {
+        let mut params = preset("friq", &spec).unwrap();
+        params.update.trace_decay = trace_decay;
+        let config = params.check_for(&spec).unwrap();
+        let base = config.corner_rule_base();
+        FriqLearner::new(config, base).unwrap()
+    };
+    let (s0, s1) = ([-1.2, -0.07], [0.6, 0.07]);
+    let mut values = Vec::new();
+    for trace_decay in [0.0, 0.9] {
+        let mut l = learner(trace_decay);
+        l.begin_episode(1);
+        // dQ = 0.3 · (−0.5) lies inside the insertion thresholds: consequent updates only.
+        l.update(&s0, -1.0, 0.0, 0.0).unwrap();
+        l.update(&s1, -1.0, -0.5, 0.0).unwrap();
+        values.push(l.q_function_mut().value(&[s0[0], s0[1], -1.0]).unwrap());
+    }
+    assert_eq!(values[0], 0.0, "the one-step update leaves s0 alone");
+    assert!(values[1] < -0.1, "the trace of s0's corner rule took the error: {}", values[1]);
+    let mut params = preset("friq", &spec).unwrap();
+    params.update.trace_decay = 0.9;
+    params.optimize();
+    let error = params.check_for(&spec).unwrap_err().to_string();
+    assert!(error.contains("update.trace_decay"), "{error}");
+}
