@@ -4,6 +4,7 @@
 
 use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
 use hfriq::env::{Environment, gym::GymMountainCar};
+use hfriq::experiment::COMPARE_LEARNERS;
 use hfriq::learn::{EpisodeRecord, FriqLearner, Observer, RunSummary};
 use hfriq::presets::preset;
 use std::process::Command;
@@ -67,18 +68,18 @@ fn train_runs_the_baseline_and_refuses_friq_flags_by_name() {
 }
 
 #[test]
-fn compare_runs_three_learners_per_task_and_tables_their_steps() {
+fn compare_runs_every_learner_per_task_and_tables_their_steps() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("compare");
     let out =
         hfriq(&["experiment", "compare", "--seeds", "2", "--env", "gym-pendulum", "--out", out_dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = std::fs::read_to_string(out_dir.join("comparison.md")).unwrap();
-    for learner in ["| gym-pendulum | friq |", "| gym-pendulum | hfriq |", "| gym-pendulum | tile-sarsa |"] {
-        assert!(table.contains(learner), "{learner}: {table}");
+    for learner in COMPARE_LEARNERS.map(|l| format!("| gym-pendulum | {l} |")) {
+        assert!(table.contains(&learner), "{learner}: {table}");
     }
     let runs = std::fs::read_to_string(out_dir.join("runs.jsonl")).unwrap();
-    assert_eq!(runs.lines().count(), 6);
+    assert_eq!(runs.lines().count(), 2 * COMPARE_LEARNERS.len());
     let out = hfriq(&["experiment", "compare", "--env", "mountain-car", "--out", out_dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "only the Gymnasium tasks");
 }
@@ -111,4 +112,35 @@ fn friq_lambda_carries_a_td_error_back_to_the_rules_of_the_step_before() {
     params.optimize();
     let error = params.check_for(&spec).unwrap_err().to_string();
     assert!(error.contains("update.trace_decay"), "{error}");
+}
+
+/// `friq-dense` starts from a rule at every grid point for every action, learns on the
+/// observations as they come, and its runs on Mountain car and Pendulum are pinned (seed 0).
+#[test]
+fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
+    use hfriq::env::gym::GymPendulum;
+    use hfriq::learn::{EpisodeProtocol, RunBuilder};
+    let spec = GymMountainCar::new().spec().clone();
+    let config = preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
+    let base = config.corner_rule_base();
+    assert_eq!(base.len(), 10 * 7 * 3, "a rule at every grid point and action, the corners among them");
+    let mut observation = [-0.5123, 0.00456];
+    EpisodeProtocol::of(&config).prepare(&mut observation);
+    assert_eq!(observation, [-0.5123, 0.00456], "not quantised");
+    let friq = preset("friq", &spec).unwrap().check_for(&spec).unwrap();
+    EpisodeProtocol::of(&friq).prepare(&mut observation);
+    assert_ne!(observation, [-0.5123, 0.00456], "the friq preset quantises");
+    let mut without_grid = preset("friq-dense", &spec).unwrap();
+    without_grid.episode.observation_grid = None;
+    without_grid.insertion.test = hfriq::learn::Insertion::Distance { rates: vec![10.0; 3] };
+    assert!(without_grid.check_for(&spec).unwrap_err().to_string().contains("rules.grid_start"));
+
+    let run = |env: &mut dyn Environment| {
+        let spec = env.spec().clone();
+        let mut trainer = RunBuilder::new(preset("friq-dense", &spec).unwrap(), &spec).build().unwrap();
+        let summary = trainer.run(env, &mut []).unwrap();
+        (summary.converged, summary.episodes, summary.rules)
+    };
+    assert_eq!(run(&mut GymMountainCar::new()), (true, 89, 210));
+    assert_eq!(run(&mut GymPendulum::new()), (true, 68, 675));
 }

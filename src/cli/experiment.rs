@@ -58,8 +58,9 @@ enum ExperimentCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// FRIQ, HFRIQ (with the expert rules of experts/gym/, built in) and the tile-coding
-    /// Sarsa(λ) baseline on the Gymnasium tasks, each over the same seeds and stop test:
+    /// FRIQ (presets friq and friq-dense), HFRIQ (with the expert rules of experts/gym/,
+    /// built in) and the tile-coding Sarsa(λ) baseline on the Gymnasium tasks, each over the
+    /// same seeds and stop test:
     /// comparison.md with converged runs, episodes, environment steps, rules and wall time.
     Compare {
         /// Runs per task and learner.

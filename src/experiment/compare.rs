@@ -19,9 +19,10 @@ const GYM_EXPERTS: [(&str, &str); 4] = [
     ("gym-acrobot", include_str!("../../experts/gym/acrobot.rules")),
 ];
 
-/// The learners of the comparison: FRIQ from the corner rules, HFRIQ from the expert rules
-/// of `experts/gym/`, and the tile-coding Sarsa(λ) baseline.
-pub const COMPARE_LEARNERS: [&str; 3] = ["friq", "hfriq", "tile-sarsa"];
+/// The learners of the comparison: FRIQ with the preset `friq` (from the corner rules) and
+/// `friq-dense` (from a grid of rules, with traces), HFRIQ (`friq` with the expert rules of
+/// `experts/gym/`), and the tile-coding Sarsa(λ) baseline.
+pub const COMPARE_LEARNERS: [&str; 4] = ["friq", "friq-dense", "hfriq", "tile-sarsa"];
 
 /// Plan the comparison: for each of `envs`, each learner of [`COMPARE_LEARNERS`] × `seeds`
 /// runs, case `<env>/<learner>`. Run `index` of an environment has the seed
@@ -60,6 +61,7 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
         let planned: Vec<PlannedExpert> =
             experts.rules.iter().map(|r| PlannedExpert { state: r.state.clone(), action: r.action }).collect();
         let baseline = TileSarsaParams::for_env(spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let dense = preset("friq-dense", spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
         for learner in COMPARE_LEARNERS {
             for index in 0..seeds {
                 specs.push(RunSpec {
@@ -68,7 +70,7 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
                     index,
                     seed: derive_seed(base_seed, &format!("compare/{name}/{index}")),
                     env: name.clone(),
-                    params: params.clone(),
+                    params: if learner == "friq-dense" { dense.clone() } else { params.clone() },
                     experts: (learner == "hfriq").then(|| planned.clone()),
                     q_init: spec.expert_q,
                     baseline: (learner == "tile-sarsa").then(|| baseline.clone()),
@@ -193,7 +195,7 @@ mod tests {
     fn every_task_gets_three_learners_paired_by_seed() {
         let envs: Vec<String> = COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect();
         let specs = plan_compare(&envs, 2, 0).unwrap();
-        assert_eq!(specs.len(), 4 * 3 * 2);
+        assert_eq!(specs.len(), 4 * 4 * 2);
         for spec in &specs {
             spec.check().unwrap();
             let learner = spec.case.split_once('/').unwrap().1;

@@ -22,7 +22,7 @@ impl EpisodeProtocol {
         Self {
             max_steps: config.params.episode.max_steps,
             quantise_start: config.params.episode.quantise_start,
-            grid: config.observation_grid.clone(),
+            grid: config.observation_grid.clone().filter(|_| config.params.episode.quantise_observations),
             clip: config
                 .params
                 .episode

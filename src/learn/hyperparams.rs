@@ -7,7 +7,7 @@
 use super::{InsertionTest, LearnError, ObservationGrid};
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use crate::knowledge::{InjectionParams, MergingParams, ParamError, PruningParams, TuningParams};
-use crate::rules::{Dimension, RuleBase};
+use crate::rules::{Dimension, RuleBase, RuleKind};
 use serde::{Deserialize, Serialize};
 
 /// A grid of points with its step (decimal literals; see [`super::GridQuantiser`]) and the
@@ -120,6 +120,15 @@ pub struct EpisodeParams {
     /// have no bounds, such as cart-pole's velocities); `false`: such an observation is an error.
     #[serde(default)]
     pub clip_observations: bool,
+    /// Whether the learner sees observations quantised by the grid (the reference); `false`:
+    /// as they are, the grid only placing new rules, so that the interpolated Q-function and
+    /// the policy vary within a grid cell.
+    #[serde(default = "yes")]
+    pub quantise_observations: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// FIVE: the Shepard exponent and the universes with their scaling functions.
@@ -143,6 +152,12 @@ pub struct RuleBaseParams {
     /// The consequent of the corner rules (eq. 3 uses 0; an optimistic value explores).
     #[serde(default)]
     pub initial_q: f64,
+    /// Start from a rule at every observation-grid state for every action too (learned
+    /// rules at `initial_q`), not from the corners alone: each grid point then keeps its own
+    /// optimistic value until it is visited, where interpolating from visited neighbours
+    /// would hand it theirs.
+    #[serde(default)]
+    pub grid_start: bool,
 }
 
 /// The TD update and how consequents take it.
@@ -432,6 +447,9 @@ impl InterpolationParams {
     }
 }
 
+/// The most rules [`RuleBaseParams::grid_start`] may start from.
+const MAX_GRID_START_RULES: usize = 100_000;
+
 impl RuleBaseParams {
     /// Check against an environment with `state_dims` states and the discrete `actions`, and
     /// build the corner rule base of eq. 3.
@@ -508,7 +526,33 @@ impl FriqParams {
     /// of range or inconsistent.
     pub fn check(self, state_dims: usize, actions: &[f64]) -> Result<FriqConfig, LearnError> {
         let observation_grid = self.episode.check(state_dims)?;
-        let corner_base = self.rules.check(state_dims, actions)?;
+        let mut corner_base = self.rules.check(state_dims, actions)?;
+        if self.rules.grid_start {
+            let Some(grid) = &observation_grid else {
+                return Err(LearnError::param("rules.grid_start", "needs an episode.observation_grid"));
+            };
+            let states = grid.states();
+            if states.len().saturating_mul(actions.len()) > MAX_GRID_START_RULES {
+                return Err(LearnError::param(
+                    "rules.grid_start",
+                    format!(
+                        "{} grid states × {} actions: at most {MAX_GRID_START_RULES} rules",
+                        states.len(),
+                        actions.len()
+                    ),
+                ));
+            }
+            for state in states {
+                for &a in actions {
+                    let point: Vec<f64> = state.iter().copied().chain([a]).collect();
+                    if corner_base.find_exact(&point).is_none() {
+                        corner_base
+                            .push(RuleKind::Learned, &point, self.rules.initial_q, None)
+                            .map_err(|e| LearnError::param("rules.grid_start", e.to_string()))?;
+                    }
+                }
+            }
+        }
         let dimensions = &self.rules.dimensions;
         let five = self.interpolation.check(dimensions)?;
         self.update.check()?;

@@ -89,12 +89,14 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             observation_grid: None,
             quantise_start: false,
             clip_observations: true,
+            quantise_observations: true,
         },
         interpolation: InterpolationParams { lambda: None, universes },
         rules: RuleBaseParams {
             corners: dimensions.iter().map(|d| (d.lo, d.hi)).collect(),
             dimensions,
             initial_q: 0.0,
+            grid_start: false,
         },
         update: UpdateParams {
             alpha: 0.3,

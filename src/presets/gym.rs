@@ -78,12 +78,14 @@ fn build(shape: Shape) -> FriqParams {
             observation_grid,
             quantise_start: true,
             clip_observations: true,
+            quantise_observations: true,
         },
         interpolation: InterpolationParams { lambda: None, universes },
         rules: RuleBaseParams {
             corners: shape.axes.iter().map(|a| (a.lo, a.hi)).collect(),
             dimensions,
             initial_q: shape.initial_q,
+            grid_start: false,
         },
         update: UpdateParams {
             alpha: shape.alpha,
@@ -206,4 +208,22 @@ pub(super) fn pendulum() -> FriqParams {
         min_reward: -250.0,
         window: 20,
     })
+}
+
+/// `friq-dense`: `base` learning on observations as they are, from a rule at every point of
+/// a grid of `counts` points per state dimension for every action (each keeps its own
+/// optimistic value until visited), with eligibility traces over the rules of decay
+/// `trace_decay` and learning rate `alpha` (eq. 4 moves `Q(s, a)` by `alpha TD Σ w_i²`, below
+/// `alpha TD` when several rules share the weight, so a larger alpha than a table's).
+/// `alpha` and `trace_decay` chosen by `experiments/gym-*-dense.toml`; docs/design.md §13
+/// has the measurements.
+pub(super) fn dense(mut base: FriqParams, counts: &[usize], alpha: f64, trace_decay: f64) -> FriqParams {
+    let grid =
+        base.interpolation.universes[..counts.len()].iter().zip(counts).map(|(u, &n)| evenly(u.lo, u.hi, n)).collect();
+    base.episode.observation_grid = Some(grid);
+    base.episode.quantise_observations = false;
+    base.rules.grid_start = true;
+    base.update.alpha = alpha;
+    base.update.trace_decay = trace_decay;
+    base
 }

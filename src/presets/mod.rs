@@ -27,8 +27,10 @@ use crate::learn::{
 };
 use crate::rules::Dimension;
 
-/// The preset names: Mountain car's four, and `friq` for each Gymnasium environment.
-pub const PRESETS: &[&str] = &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "friq"];
+/// The preset names: Mountain car's four, and `friq` and `friq-dense` for each Gymnasium
+/// environment.
+pub const PRESETS: &[&str] =
+    &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "friq", "friq-dense"];
 
 /// The preset the environment described by `spec` trains with when none is named.
 pub fn default_preset(spec: &EnvSpec) -> &'static str {
@@ -63,11 +65,15 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         ("gym-mountain-car", "friq") => Some(gym::mountain_car()),
         ("gym-acrobot", "friq") => Some(gym::acrobot()),
         ("gym-pendulum", "friq") => Some(gym::pendulum()),
+        ("gym-cart-pole", "friq-dense") => Some(gym::dense(gym::cart_pole(), &[3, 3, 5, 5], 0.3, 0.5)),
+        ("gym-mountain-car", "friq-dense") => Some(gym::dense(gym::mountain_car(), &[10, 7], 0.8, 0.9)),
+        ("gym-acrobot", "friq-dense") => Some(gym::dense(gym::acrobot(), &[3, 3, 3, 3, 5, 5], 0.8, 0.9)),
+        ("gym-pendulum", "friq-dense") => Some(gym::dense(gym::pendulum(), &[5, 5, 9], 0.8, 0.9)),
         ("cart-pole", "friq-reference") => Some(reference::cart_pole(true)),
         ("cart-pole", "friq-reference-plain") => Some(reference::cart_pole(false)),
         ("acrobot", "friq-reference") => Some(reference::acrobot(true)),
         ("acrobot", "friq-reference-plain") => Some(reference::acrobot(false)),
-        ("mountain-car", n) if n != "friq" => None,
+        ("mountain-car", n) if !n.starts_with("friq-") || n.starts_with("friq-reference") => None,
         _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
     };
     if let Some(params) = for_env {
@@ -125,12 +131,14 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             ]),
             quantise_start: false,
             clip_observations: false,
+            quantise_observations: true,
         },
         interpolation: InterpolationParams { lambda: None, universes: reference_universes(true, [1.0; 3]) },
         rules: RuleBaseParams {
             dimensions: mountain_car_dimensions(),
             corners: vec![(-1.5, 0.345), (-0.07, 0.07), (-1.0, 1.0)],
             initial_q: 0.0,
+            grid_start: false,
         },
         update: UpdateParams {
             alpha: 0.5,
@@ -165,12 +173,14 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
             observation_grid: None,
             quantise_start: false,
             clip_observations: false,
+            quantise_observations: true,
         },
         interpolation: InterpolationParams { lambda: None, universes: reference_universes(false, scaling) },
         rules: RuleBaseParams {
             corners: dimensions.iter().map(|d| (d.lo, d.hi)).collect(),
             dimensions,
             initial_q: 0.0,
+            grid_start: false,
         },
         update: UpdateParams {
             alpha: 0.5,

@@ -48,9 +48,10 @@ fn reference(
             observation_grid: Some(observation_grid),
             quantise_start: false,
             clip_observations: false,
+            quantise_observations: true,
         },
         interpolation: InterpolationParams { lambda: None, universes },
-        rules: RuleBaseParams { corners: corners(&dimensions), dimensions, initial_q: 0.0 },
+        rules: RuleBaseParams { corners: corners(&dimensions), dimensions, initial_q: 0.0, grid_start: false },
         update: UpdateParams {
             alpha,
             gamma: 1.0,

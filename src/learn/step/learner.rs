@@ -50,7 +50,8 @@ impl FriqLearner {
     pub fn new(config: FriqConfig, initial: RuleBase) -> Result<Self, LearnError> {
         let consequents = ConsequentStep::of(&config, initial.len());
         let mut q = QFunction::new(initial, config.five().clone())?;
-        q.cache_every_state(config.observation_grid().is_some());
+        // Quantised states repeat, so their weights are worth keeping.
+        q.cache_every_state(config.observation_grid().is_some() && config.params.episode.quantise_observations);
         let n = config.five().dims().len();
         let pruning: Option<(PruningParams, Vec<Vec<f64>>)> =
             config.params.pruning.clone().and_then(|p| config.observation_grid().map(|grid| (p, grid.states())));
