@@ -11,7 +11,8 @@
 //!   alike in the rule distance.
 //!
 //! On `cart-pole` and `acrobot`, `friq-reference` (and `-plain`) are the framework's runs of
-//! those examples, as its C port gives them.
+//! those examples, as its C port gives them. Each `gym-*` environment has `friq` and
+//! `friq-dense` (docs/design.md §10, §13).
 
 mod generic;
 mod gym;
