@@ -179,9 +179,16 @@ fn resume_refuses_what_it_cannot_honour() {
         |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_hfriq")).args(["train", "-q"]).args(args).output().unwrap();
     let o = train(&["--max-episodes", "3", "--checkpoint-every", "1", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for flag in
-        [&["--seed", "3"][..], &["--optimize"], &["--env", "gym-pendulum"], &["--max-steps", "10"], &["--q-init", "5"]]
-    {
+    let refused = [
+        &["--seed", "3"][..],
+        &["--optimize"],
+        &["--env", "gym-pendulum"],
+        &["--max-steps", "10"],
+        &["--q-init", "5"],
+        &["--preset", "paper"],
+        &["--params", "params.json"],
+    ];
+    for flag in refused {
         let o = train(&[&["--resume", out.to_str().unwrap()][..], flag].concat());
         assert_eq!(o.status.code(), Some(2), "{flag:?}");
         assert!(
@@ -239,12 +246,19 @@ fn a_resume_removes_what_a_killed_write_left() {
         .unwrap();
     assert!(o.status.success());
     // No process has pid 4194305 (above Linux's largest).
-    let stale = out.join(".checkpoint.json.tmp-4194305");
-    std::fs::write(&stale, b"{\"format\": \"hfriq-checkpoint\"").unwrap();
+    let stale: Vec<_> = ["checkpoint.json", "rules.json", "episodes.jsonl"]
+        .iter()
+        .map(|f| out.join(format!(".{f}.tmp-4194305")))
+        .collect();
+    for file in &stale {
+        std::fs::write(file, b"{\"format\": \"hfriq-checkpoint\"").unwrap();
+    }
     let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
         .args(["train", "-q", "--resume", out.to_str().unwrap(), "--max-episodes", "3"])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(!stale.exists(), "the leftover is gone");
+    for file in &stale {
+        assert!(!file.exists(), "{} is gone", file.display());
+    }
 }

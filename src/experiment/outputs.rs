@@ -233,12 +233,25 @@ pub fn prepare_folder(
     }
     if force && dir.is_dir() {
         let (table, _, _) = naming(config, name);
-        let files = [format!("{table}.md"), format!("{table}.csv"), "learning_curves.svg".into()];
+        let files = [
+            format!("{table}.md"),
+            format!("{table}.csv"),
+            "learning_curves.svg".into(),
+            "comparison.md".into(),
+            "comparison.csv".into(),
+        ];
         for path in files.iter().map(|f| dir.join(f)).filter(|p| p.is_file()) {
             std::fs::remove_file(&path).map_err(|e| write_error(&path, e))?;
         }
     }
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
+    // What the atomic writes of a killed command left.
+    let (table, _, _) = naming(config, name);
+    for file in ["config.json", RUNS_FILE, "learning_curves.svg", "comparison.md", "comparison.csv"] {
+        crate::remove_stale_temporaries(dir, file);
+    }
+    crate::remove_stale_temporaries(dir, &format!("{table}.md"));
+    crate::remove_stale_temporaries(dir, &format!("{table}.csv"));
     let config_text = serde_json::to_string_pretty(config).map_err(|e| refused(e.to_string()))?;
     crate::write_atomic(&config_path, format!("{config_text}\n").as_bytes())
         .map_err(|e| write_error(&config_path, e))?;

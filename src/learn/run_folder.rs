@@ -21,13 +21,16 @@ pub struct RunFolder {
 impl RunFolder {
     /// The folder `dir` (created if needed) of a run whose `episodes` have already run (none
     /// for a new run; a checkpoint's for a resumed one), checkpointing every `every` episodes.
-    /// Temporary checkpoint files that a killed run left there are removed.
+    /// Temporary files that a killed run left there (of its checkpoint, log, rule base and
+    /// figures) are removed.
     ///
     /// # Errors
     /// [`LearnError::Rules`] with [`RuleError::Io`] when the folder cannot be made.
     pub fn create(dir: &Path, every: Option<u64>, episodes: Vec<EpisodeRecord>) -> Result<Self, LearnError> {
         std::fs::create_dir_all(dir).map_err(|source| RuleError::Io { path: dir.into(), source })?;
-        crate::remove_stale_temporaries(dir, CHECKPOINT_FILE);
+        for name in [CHECKPOINT_FILE, "episodes.jsonl", "rules.json", "curves.svg", "policy.svg"] {
+            crate::remove_stale_temporaries(dir, name);
+        }
         Ok(Self { dir: dir.into(), every, episodes, last: None })
     }
 
