@@ -214,9 +214,14 @@ fn resume_refuses_what_it_cannot_honour() {
 fn sigint_inside_a_long_episode_ends_it() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("long");
+    let report = dir.path().join("report.md");
+    // One expert rule that does not solve the task: the episode goes on.
+    let expert = dir.path().join("one.rules");
+    std::fs::write(&expert, "if position is -0.5 and velocity is 0.0 then force is 0\n").unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_hfriq"))
         .args(["train", "-q", "--preset", "paper", "--max-steps", "1000000000", "--max-episodes", "2"])
-        .args(["--out", out.to_str().unwrap()])
+        .args(["--out", out.to_str().unwrap(), "--report", report.to_str().unwrap()])
+        .args(["--expert", expert.to_str().unwrap()])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -233,6 +238,8 @@ fn sigint_inside_a_long_episode_ends_it() {
     assert_eq!(out_put.status.code(), Some(130), "{}", String::from_utf8_lossy(&out_put.stderr));
     let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
     assert!(checkpoint.contains("\"trainer\":{\"seed\":0,\"episode\":0,"), "the state before the episode");
+    let report = std::fs::read_to_string(&report).unwrap();
+    assert!(report.contains("Expert validation report"), "what was asked for is written on an interrupt too");
 }
 
 /// A temporary checkpoint that a `kill -9` left in the folder is removed when the run resumes.

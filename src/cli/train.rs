@@ -190,6 +190,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             if let Some(path) = &args.save {
                 save_rule_base(trainer.learner().rule_base(), path)?;
             }
+            write_report(&args, &trainer, &spec, trainer.summary().episodes, trainer.learner().rule_base().len())?;
             let resume = out.as_ref().map_or(String::new(), |d| format!("; resume with --resume {}", d.display()));
             return Err(CliError::Interrupted(format!("{message}{resume}")));
         }
@@ -209,25 +210,23 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;
     }
-    if let (Some(path), Some(expert)) = (&args.report, &args.expert) {
-        let title = format!(
-            "Expert validation report: {} ({} episodes, {} rules)",
-            expert.display(),
-            summary.episodes,
-            summary.rules
-        );
-        let learner = trainer.learner();
-        super::report::write_report(
-            learner.rule_base(),
-            learner.config().five(),
-            &spec.actions,
-            &spec.name,
-            path,
-            &title,
-        )?;
-    }
+    write_report(&args, &trainer, &spec, summary.episodes, summary.rules)?;
     // The run's files are written first: what it did is kept whoever stopped reading.
     progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))
+}
+
+/// The expert validation report of `--report`, if asked for, of the rule base as it stands.
+fn write_report(
+    args: &TrainArgs,
+    trainer: &Trainer,
+    spec: &hfriq::env::EnvSpec,
+    episodes: usize,
+    rules: usize,
+) -> Result<(), CliError> {
+    let (Some(path), Some(expert)) = (&args.report, &args.expert) else { return Ok(()) };
+    let title = format!("Expert validation report: {} ({episodes} episodes, {rules} rules)", expert.display());
+    let learner = trainer.learner();
+    super::report::write_report(learner.rule_base(), learner.config().five(), &spec.actions, &spec.name, path, &title)
 }
 
 /// `train --learner tile-sarsa`: the baseline in the same protocol, with FRIQ's flags that
