@@ -141,6 +141,6 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
         let summary = trainer.run(env, &mut []).unwrap();
         (summary.converged, summary.episodes, summary.rules)
     };
-    assert_eq!(run(&mut GymMountainCar::new()), (true, 89, 210));
+    assert_eq!(run(&mut GymMountainCar::new()), (true, 58, 210));
     assert_eq!(run(&mut GymPendulum::new()), (true, 68, 675));
 }

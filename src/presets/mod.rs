@@ -67,7 +67,7 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         ("gym-acrobot", "friq") => Some(gym::acrobot()),
         ("gym-pendulum", "friq") => Some(gym::pendulum()),
         ("gym-cart-pole", "friq-dense") => Some(gym::dense(gym::cart_pole(), &[3, 3, 5, 5], 0.3, 0.5)),
-        ("gym-mountain-car", "friq-dense") => Some(gym::dense(gym::mountain_car(), &[10, 7], 0.8, 0.9)),
+        ("gym-mountain-car", "friq-dense") => Some(gym::dense(gym::mountain_car(), &[10, 7], 1.0, 0.95)),
         ("gym-acrobot", "friq-dense") => Some(gym::dense(gym::acrobot(), &[3, 3, 3, 3, 5, 5], 0.8, 0.9)),
         ("gym-pendulum", "friq-dense") => Some(gym::dense(gym::pendulum(), &[5, 5, 9], 0.8, 0.9)),
         ("cart-pole", "friq-reference") => Some(reference::cart_pole(true)),
