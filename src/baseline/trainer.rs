@@ -121,17 +121,11 @@ impl TileSarsaTrainer {
         let weights = self.learner.weights();
         let max_q_change = weights.iter().zip(&self.snapshot).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         self.snapshot.copy_from_slice(weights);
-        let record = EpisodeRecord {
-            episode,
-            steps: outcome.steps,
-            reward: outcome.reward,
-            rules: self.learner.features_used(),
-            max_q_change,
-            reached_goal: outcome.terminated,
-        };
         let test = &self.learner.config().params().convergence;
-        self.converged = test.passes(self.previous.as_ref(), &mut self.recent_rewards, &record);
-        self.previous = Some(record.clone());
+        let features = self.learner.features_used();
+        let (record, converged) =
+            outcome.judge(episode, features, max_q_change, test, &mut self.previous, &mut self.recent_rewards);
+        self.converged = converged;
         Ok(record)
     }
 

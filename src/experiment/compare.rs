@@ -104,19 +104,14 @@ pub struct ComparisonRow {
 
 /// The comparison's rows, in `order`.
 pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<ComparisonRow> {
-    order
-        .iter()
-        .filter_map(|case| {
-            let runs: Vec<&RunResult> = results.iter().filter(|r| &r.case == case).collect();
-            if runs.is_empty() {
-                return None;
-            }
+    super::outputs::runs_by_case(results, order)
+        .map(|(case, runs)| {
             let of = |pick: &dyn Fn(&RunResult) -> f64, converged_only: bool| {
                 let values: Vec<f64> =
                     runs.iter().filter(|r| !converged_only || r.summary.converged).map(|r| pick(r)).collect();
                 Summary::of(&values)
             };
-            Some(ComparisonRow {
+            ComparisonRow {
                 case: case.clone(),
                 runs: runs.len(),
                 converged: runs.iter().filter(|r| r.summary.converged).count(),
@@ -125,7 +120,7 @@ pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<Compariso
                 steps_all: of(&|r| r.summary.total_steps as f64, false),
                 size: of(&|r| r.summary.rules as f64, false),
                 wall_ms: of(&|r| r.wall_ms, false),
-            })
+            }
         })
         .collect()
 }

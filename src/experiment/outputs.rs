@@ -24,20 +24,26 @@ pub struct CaseRow {
     pub paper: Option<(f64, f64)>,
 }
 
+/// The runs of each case of `order` that has any, in that order.
+pub(crate) fn runs_by_case<'a>(
+    results: &'a [RunResult],
+    order: &'a [String],
+) -> impl Iterator<Item = (&'a String, Vec<&'a RunResult>)> {
+    order.iter().filter_map(|case| {
+        let runs: Vec<&RunResult> = results.iter().filter(|r| &r.case == case).collect();
+        (!runs.is_empty()).then_some((case, runs))
+    })
+}
+
 /// Statistics per case, in `order` (cases with no runs are left out).
 pub fn case_rows(results: &[RunResult], order: &[String], paper: &[(&str, f64, f64)]) -> Vec<CaseRow> {
-    order
-        .iter()
-        .filter_map(|case| {
-            let runs: Vec<&RunResult> = results.iter().filter(|r| &r.case == case).collect();
-            if runs.is_empty() {
-                return None;
-            }
+    runs_by_case(results, order)
+        .map(|(case, runs)| {
             let converged: Vec<&&RunResult> = runs.iter().filter(|r| r.summary.converged).collect();
             let episodes: Vec<f64> = converged.iter().map(|r| r.summary.episodes as f64).collect();
             let rules: Vec<f64> = converged.iter().map(|r| r.summary.rules as f64).collect();
             let stable: Vec<f64> = converged.iter().map(|r| r.stable_from as f64).collect();
-            Some(CaseRow {
+            CaseRow {
                 case: case.clone(),
                 runs: runs.len(),
                 not_converged: runs.len() - converged.len(),
@@ -45,7 +51,7 @@ pub fn case_rows(results: &[RunResult], order: &[String], paper: &[(&str, f64, f
                 rules: Summary::of(&rules),
                 stable_from: Summary::of(&stable),
                 paper: paper.iter().find(|p| p.0 == case).map(|p| (p.1, p.2)),
-            })
+            }
         })
         .collect()
 }

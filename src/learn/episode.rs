@@ -74,6 +74,34 @@ pub struct EpisodeOutcome {
     pub succeeded: bool,
 }
 
+impl EpisodeOutcome {
+    /// The record of episode `episode` that ended so, with `rules` (or features) at its end
+    /// and its largest consequent change, after the stop test `test` has judged it against
+    /// the `previous` record and the rewards of the `recent` episodes (both updated); returns
+    /// the record and whether the test passed.
+    pub(crate) fn judge(
+        &self,
+        episode: usize,
+        rules: usize,
+        max_q_change: f64,
+        test: &super::Convergence,
+        previous: &mut Option<super::EpisodeRecord>,
+        recent: &mut std::collections::VecDeque<f64>,
+    ) -> (super::EpisodeRecord, bool) {
+        let record = super::EpisodeRecord {
+            episode,
+            steps: self.steps,
+            reward: self.reward,
+            rules,
+            max_q_change,
+            reached_goal: self.terminated,
+        };
+        let passed = test.passes(previous.as_ref(), recent, &record);
+        *previous = Some(record.clone());
+        (record, passed)
+    }
+}
+
 /// Something that acts, and perhaps learns, in an episode.
 pub(crate) trait Agent {
     /// The action index to take in `state` and its Q value.

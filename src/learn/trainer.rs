@@ -339,17 +339,11 @@ impl Trainer {
         let now = snapshot(&self.learner);
         let max_q_change = max_change(&self.snapshot, &now);
         self.snapshot = now;
-        let record = EpisodeRecord {
-            episode,
-            steps: outcome.steps,
-            reward: outcome.reward,
-            rules: self.learner.rule_base().len(),
-            max_q_change,
-            reached_goal: outcome.terminated,
-        };
         let test = &self.learner.config().params().convergence;
-        self.converged = test.passes(self.previous.as_ref(), &mut self.recent_rewards, &record);
-        self.previous = Some(record.clone());
+        let rules = self.learner.rule_base().len();
+        let (record, converged) =
+            outcome.judge(episode, rules, max_q_change, test, &mut self.previous, &mut self.recent_rewards);
+        self.converged = converged;
         Ok(record)
     }
 }
