@@ -74,7 +74,7 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         ("cart-pole", "friq-reference-plain") => Some(reference::cart_pole(false)),
         ("acrobot", "friq-reference") => Some(reference::acrobot(true)),
         ("acrobot", "friq-reference-plain") => Some(reference::acrobot(false)),
-        ("mountain-car", n) if !n.starts_with("friq-") || n.starts_with("friq-reference") => None,
+        ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised") => None,
         _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
     };
     if let Some(params) = for_env {
@@ -202,5 +202,32 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
         pruning: None,
         injection: mountain_car_injection(),
         convergence: convergence(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::{ENVIRONMENTS, by_name};
+
+    #[test]
+    fn each_preset_is_for_its_environments_only() {
+        for &env in ENVIRONMENTS {
+            let environment = by_name(env).unwrap();
+            let spec = environment.spec();
+            for &name in PRESETS {
+                let expected = match (env, name) {
+                    ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised") => true,
+                    ("cart-pole" | "acrobot", "friq-reference" | "friq-reference-plain") => true,
+                    (e, "friq" | "friq-dense") => e.starts_with("gym-"),
+                    _ => false,
+                };
+                let made = preset(name, spec);
+                assert_eq!(made.is_ok(), expected, "{name} on {env}: {made:?}");
+                if let Ok(params) = made {
+                    params.check_for(spec).unwrap();
+                }
+            }
+        }
     }
 }
