@@ -144,3 +144,21 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
     assert_eq!(run(&mut GymMountainCar::new()), (true, 58, 210));
     assert_eq!(run(&mut GymPendulum::new()), (true, 68, 675));
 }
+
+/// `insertion.max_rules` bounds the rule base: large updates past it move consequents.
+#[test]
+fn a_rule_bound_stops_the_base_growing() {
+    use hfriq::learn::RunBuilder;
+    let mut env = GymMountainCar::new();
+    let spec = env.spec().clone();
+    let mut params = preset("friq", &spec).unwrap();
+    params.episode.max_episodes = 40;
+    let unbounded = RunBuilder::new(params.clone(), &spec).build().unwrap().run(&mut env, &mut []).unwrap();
+    assert!(unbounded.rules > 30, "{unbounded:?}");
+    params.insertion.max_rules = Some(30);
+    let bounded =
+        RunBuilder::new(params.clone(), &spec).build().unwrap().run(&mut GymMountainCar::new(), &mut []).unwrap();
+    assert_eq!(bounded.rules, 30);
+    params.insertion.max_rules = Some(0);
+    assert!(params.check_for(&spec).unwrap_err().to_string().contains("insertion.max_rules"));
+}

@@ -196,6 +196,10 @@ pub struct InsertionParams {
     pub dq_lower: f64,
     /// Where a new rule goes.
     pub test: Insertion,
+    /// The most rules the base may hold: at this size a large update moves consequents
+    /// instead of adding a rule, so the base cannot grow without end. `None`: no bound.
+    #[serde(default)]
+    pub max_rules: Option<usize>,
 }
 
 /// The stop test, run after each episode `k >= 2`.
@@ -377,6 +381,9 @@ impl InsertionParams {
                 "insertion.dq_lower",
                 format!("{} must be finite and below dq_upper {}", self.dq_lower, self.dq_upper),
             ));
+        }
+        if self.max_rules == Some(0) {
+            return Err(LearnError::param("insertion.max_rules", "must be at least 1"));
         }
         let n = dimensions.len();
         match &self.test {

@@ -111,6 +111,7 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             dq_upper: 1.0,
             dq_lower: -1.0,
             test: Insertion::Distance { rates: vec![20.0; n] },
+            max_rules: None,
         },
         tuning: None,
         merging: None,

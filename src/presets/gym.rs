@@ -96,7 +96,7 @@ fn build(shape: Shape) -> FriqParams {
             zero_terminal_value: true,
             trace_decay: 0.0,
         },
-        insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion },
+        insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion, max_rules: None },
         tuning: None,
         merging: None,
         pruning: None,

@@ -61,7 +61,7 @@ fn reference(
             zero_terminal_value: false,
             trace_decay: 0.0,
         },
-        insertion: InsertionParams { dq_upper: 1.0, dq_lower: -200.0, test: Insertion::Terms },
+        insertion: InsertionParams { dq_upper: 1.0, dq_lower: -200.0, test: Insertion::Terms, max_rules: None },
         tuning: None,
         merging: None,
         pruning: None,

@@ -179,7 +179,8 @@ impl FriqLearner {
         }
         if dq > p.insertion.dq_upper || dq < p.insertion.dq_lower {
             self.consequents.limit_mut().on_large_update(at.rules().len());
-            if let Some(rule) = self.insertion.propose(&mut at, &self.point, dq)? {
+            let room = p.insertion.max_rules.is_none_or(|max| at.rules().len() < max);
+            if room && let Some(rule) = self.insertion.propose(&mut at, &self.point, dq)? {
                 let id = self.q.push(RuleKind::Learned, &rule.antecedent, rule.q, None)?;
                 // The new rule holds the update at (s, a); the traced rules of the steps
                 // before get theirs too.
