@@ -1,12 +1,8 @@
 use super::{TileCoder, TileSarsaConfig};
 use crate::fri::FriError;
-use crate::learn::Agent;
-use crate::learn::LearnError;
+use crate::learn::{Agent, EligibilityTraces, LearnError};
 use rand::RngExt;
 use rand_pcg::Pcg64;
-
-/// Traces below this are dropped: `0.9^n` falls under it after about 90 steps at γλ = 0.9.
-const TRACE_FLOOR: f64 = 1e-4;
 
 /// Linear Sarsa(λ) over binary tile features with replacing traces (Sutton and Barto, 2nd
 /// ed., §12.7): `δ = r + γ Q(s', a') − Q(s, a)`, the traces of the features of `(s, a)` set to
@@ -19,9 +15,7 @@ pub struct TileSarsa {
     config: TileSarsaConfig,
     coder: TileCoder,
     weights: Vec<f64>,
-    /// Trace of each weight, and the weights whose trace is not zero.
-    traces: Vec<f64>,
-    active: Vec<usize>,
+    traces: EligibilityTraces,
     exploration: Pcg64,
     /// Features of one `(s, a)`, and the actions tied for the best (scratch).
     features: Vec<usize>,
@@ -36,8 +30,7 @@ impl TileSarsa {
         let w0 = p.initial_q / p.tilings as f64;
         Self {
             weights: vec![w0; p.memory],
-            traces: vec![0.0; p.memory],
-            active: Vec::new(),
+            traces: EligibilityTraces::new(p.gamma, p.lambda, p.memory),
             coder,
             config,
             exploration,
@@ -74,10 +67,7 @@ impl TileSarsa {
 
     /// Start an episode: no traces.
     pub fn begin_episode(&mut self) {
-        for &i in &self.active {
-            self.traces[i] = 0.0;
-        }
-        self.active.clear();
+        self.traces.clear();
     }
 
     /// The greedy action (ties at random) and its value.
@@ -109,29 +99,17 @@ impl TileSarsa {
     /// [`LearnError::NotFinite`] when the TD error is not finite.
     pub fn update(&mut self, state: &[f64], action: usize, reward: f64, q_next: f64) -> Result<f64, LearnError> {
         let p = self.config.params();
-        let (gamma, decay, step) = (p.gamma, p.gamma * p.lambda, p.alpha / p.tilings as f64);
+        let (gamma, step) = (p.gamma, p.alpha / p.tilings as f64);
         let q = self.value(state, action);
         let td = reward + gamma * q_next - q;
         if !td.is_finite() {
             let what = format!("TD error {td} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q})");
             return Err(LearnError::NotFinite { episode: 0, step: 0, what });
         }
-        for &i in &self.features {
-            if self.traces[i] == 0.0 {
-                self.active.push(i);
-            }
-            self.traces[i] = 1.0;
+        self.traces.visit_features(&self.features);
+        for (i, trace) in self.traces.active() {
+            self.weights[i] += step * td * trace;
         }
-        let (weights, traces) = (&mut self.weights, &mut self.traces);
-        self.active.retain(|&i| {
-            weights[i] += step * td * traces[i];
-            traces[i] *= decay;
-            let keep = traces[i] >= TRACE_FLOOR;
-            if !keep {
-                traces[i] = 0.0;
-            }
-            keep
-        });
         Ok(td)
     }
 }

@@ -35,7 +35,7 @@ pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run::RunBuilder;
 pub use run_folder::{CHECKPOINT_FILE, RunFolder};
 pub use step::{
-    ConsequentStep, DistanceInsertion, FriqLearner, GridInsertion, InsertionTest, NewRule, RuleTraces, StepReport,
-    TermsInsertion, UpdateLimit, snap_to_terms,
+    ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,
+    StepReport, TermsInsertion, UpdateLimit, snap_to_terms,
 };
 pub use trainer::{EndReason, Flow, RunOutcome, Trainer, TrainerState};

@@ -1,4 +1,4 @@
-use super::{ConsequentStep, InsertionTest, RuleTraces};
+use super::{ConsequentStep, EligibilityTraces, InsertionTest};
 use crate::fri::FriError;
 use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant};
 use crate::learn::{FriqConfig, LearnError, QFunction, Weights};
@@ -34,7 +34,7 @@ pub struct FriqLearner {
     /// Which grid states the episode visited (for pruning).
     visited: Vec<bool>,
     /// Eligibility traces over the rules, when `update.trace_decay` is not 0.
-    traces: Option<RuleTraces>,
+    traces: Option<EligibilityTraces>,
     /// (s, a) of the current update (scratch).
     point: Vec<f64>,
     /// Episode and step of the current update, for the merge log.
@@ -61,8 +61,9 @@ impl FriqLearner {
             tuning: config.params.tuning.clone().map(GradientTuning::new),
             merging: config.params.merging.clone().map(DistanceMerging::new),
             visited: vec![false; pruning.as_ref().map_or(0, |(_, states)| states.len())],
-            traces: (config.params.update.trace_decay > 0.0)
-                .then(|| RuleTraces::new(config.params.update.gamma, config.params.update.trace_decay, q.base().len())),
+            traces: (config.params.update.trace_decay > 0.0).then(|| {
+                EligibilityTraces::new(config.params.update.gamma, config.params.update.trace_decay, q.base().len())
+            }),
             pruning,
             config,
             q,
@@ -186,7 +187,7 @@ impl FriqLearner {
                 // before get theirs too.
                 if let Some(traces) = &mut self.traces {
                     let new = self.q.base().len() - 1;
-                    traces.push_rule(1.0);
+                    traces.push(1.0);
                     let result = traces.apply(&mut self.q, dq, Some(new));
                     result.map_err(|(i, v)| self.overflow(i, v))?;
                 }

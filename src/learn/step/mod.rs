@@ -12,4 +12,4 @@ mod traces;
 pub use consequents::{ConsequentStep, UpdateLimit};
 pub use insertion::{DistanceInsertion, GridInsertion, InsertionTest, NewRule, TermsInsertion, snap_to_terms};
 pub use learner::{FriqLearner, StepReport};
-pub use traces::RuleTraces;
+pub use traces::EligibilityTraces;
