@@ -5,7 +5,7 @@ use clap::Args;
 use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
 use hfriq::env;
 use hfriq::learn::{
-    CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RunBuilder, RunFolder, Trainer,
+    CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RUN_FILES, RunBuilder, RunFolder, Trainer,
 };
 use hfriq::rules::save_rule_base;
 use std::path::PathBuf;
@@ -139,13 +139,9 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     // A signal inside a long episode ends it at the next step.
     trainer.set_interrupt(Arc::clone(&interrupted));
 
-    let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
-    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet, environment.spec().terminal);
-    // To stdout the lines stream as they come; to a file they are written whole at the end,
-    // atomically, so a reader never sees a torn log.
-    let mut jsonl = args.jsonl.as_ref().map(|_| {
-        JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
-    });
+    let mut progress =
+        ProgressObserver::new(max_episodes, jsonl_to_stdout(&args), args.quiet, environment.spec().terminal);
+    let mut jsonl = open_jsonl(&args);
     if let Some(j) = jsonl.as_mut() {
         for record in &earlier {
             j.on_episode(record);
@@ -196,10 +192,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         }
     };
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
-        let out = j.finish().map_err(|e| jsonl_error(path, e))?;
-        if let Sink::Buffer(bytes) = out {
-            write_file(path, &bytes)?;
-        }
+        finish_jsonl(path, j)?;
     }
     if let (Some(folder), Some(dir)) = (folder.as_mut(), out.as_deref()) {
         folder.finish(&trainer, environment.as_ref(), &summary)?;
@@ -263,11 +256,8 @@ fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
     let mut trainer = TileSarsaTrainer::new(params, &spec, args.seed)?;
     trainer.set_interrupt(super::interrupt_flag());
     let max_episodes = trainer.learner().config().params().max_episodes;
-    let jsonl_to_stdout = args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-");
-    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout, args.quiet, spec.terminal);
-    let mut jsonl = args.jsonl.as_ref().map(|_| {
-        JsonlObserver::new(if jsonl_to_stdout { Sink::Stdout(std::io::stdout()) } else { Sink::Buffer(Vec::new()) })
-    });
+    let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout(args), args.quiet, spec.terminal);
+    let mut jsonl = open_jsonl(args);
     let result = {
         let mut observers: Vec<&mut dyn Observer> = vec![&mut progress];
         if let Some(j) = jsonl.as_mut() {
@@ -277,13 +267,36 @@ fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
     };
     // What the run did is kept on an interrupt too.
     if let (Some(path), Some(j)) = (&args.jsonl, jsonl) {
-        let out = j.finish().map_err(|e| jsonl_error(path, e))?;
-        if let Sink::Buffer(bytes) = out {
-            write_file(path, &bytes)?;
-        }
+        finish_jsonl(path, j)?;
     }
     result?;
     progress.take_failure().map_or(Ok(()), |e| Err(super::stdout_error(e)))
+}
+
+/// Whether `--jsonl -` sends the log to stdout.
+fn jsonl_to_stdout(args: &TrainArgs) -> bool {
+    args.jsonl.as_deref().is_some_and(|p| p.as_os_str() == "-")
+}
+
+/// The `--jsonl` log, if asked for. To stdout the lines stream as they come; to a file they
+/// are written whole at the end ([`finish_jsonl`]), atomically, so a reader never sees a torn log.
+fn open_jsonl(args: &TrainArgs) -> Option<JsonlObserver<Sink>> {
+    args.jsonl.as_ref().map(|_| {
+        JsonlObserver::new(if jsonl_to_stdout(args) {
+            Sink::Stdout(std::io::stdout())
+        } else {
+            Sink::Buffer(Vec::new())
+        })
+    })
+}
+
+/// End the `--jsonl` log at `path`: a file's lines written atomically, the first write
+/// error reported.
+fn finish_jsonl(path: &std::path::Path, jsonl: JsonlObserver<Sink>) -> Result<(), CliError> {
+    if let Sink::Buffer(bytes) = jsonl.finish().map_err(|e| jsonl_error(path, e))? {
+        write_file(path, &bytes)?;
+    }
+    Ok(())
 }
 
 /// A failed write of the JSONL log: to stdout as any stdout failure (a closed pipe ends the
@@ -291,9 +304,6 @@ fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
 fn jsonl_error(path: &std::path::Path, e: std::io::Error) -> CliError {
     if path.as_os_str() == "-" { super::stdout_error(e) } else { CliError::Run(format!("{}: {e}", path.display())) }
 }
-
-/// The files of a run in its folder.
-const RUN_FILES: [&str; 5] = [CHECKPOINT_FILE, "episodes.jsonl", "rules.json", "curves.svg", "policy.svg"];
 
 /// Check that `dir` holds no run, before this one starts in it; with `force`, remove the
 /// files of the run it holds, so that none of them outlives this run.

@@ -237,27 +237,26 @@ pub fn prepare_folder(
             ));
         }
     }
+    // The files that write_outputs writes from the results (config.json and runs.jsonl are
+    // written here).
+    let (table, _, _) = naming(config, name);
+    let outputs = [
+        format!("{table}.md"),
+        format!("{table}.csv"),
+        "learning_curves.svg".into(),
+        "comparison.md".into(),
+        "comparison.csv".into(),
+    ];
     if force && dir.is_dir() {
-        let (table, _, _) = naming(config, name);
-        let files = [
-            format!("{table}.md"),
-            format!("{table}.csv"),
-            "learning_curves.svg".into(),
-            "comparison.md".into(),
-            "comparison.csv".into(),
-        ];
-        for path in files.iter().map(|f| dir.join(f)).filter(|p| p.is_file()) {
+        for path in outputs.iter().map(|f| dir.join(f)).filter(|p| p.is_file()) {
             std::fs::remove_file(&path).map_err(|e| write_error(&path, e))?;
         }
     }
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
     // What the atomic writes of a killed command left.
-    let (table, _, _) = naming(config, name);
-    for file in ["config.json", RUNS_FILE, "learning_curves.svg", "comparison.md", "comparison.csv"] {
+    for file in outputs.iter().map(String::as_str).chain(["config.json", RUNS_FILE]) {
         crate::remove_stale_temporaries(dir, file);
     }
-    crate::remove_stale_temporaries(dir, &format!("{table}.md"));
-    crate::remove_stale_temporaries(dir, &format!("{table}.csv"));
     let config_text = serde_json::to_string_pretty(config).map_err(|e| refused(e.to_string()))?;
     crate::write_atomic(&config_path, format!("{config_text}\n").as_bytes())
         .map_err(|e| write_error(&config_path, e))?;

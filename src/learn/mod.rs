@@ -33,7 +33,7 @@ pub use hyperparams::{
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run::RunBuilder;
-pub use run_folder::{CHECKPOINT_FILE, RunFolder};
+pub use run_folder::{CHECKPOINT_FILE, RUN_FILES, RunFolder};
 pub use step::{
     ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,
     StepReport, TermsInsertion, UpdateLimit, snap_to_terms,

@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 /// The checkpoint file in a run's folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
 
+/// The files of a run in its folder: its checkpoint, log, rule base and figures.
+pub const RUN_FILES: [&str; 5] = [CHECKPOINT_FILE, "episodes.jsonl", "rules.json", "curves.svg", "policy.svg"];
+
 /// A run's folder: `checkpoint.json` every `every` episodes and whenever the run is stopped,
 /// and at its end `episodes.jsonl`, `rules.json` and the last checkpoint, each written
 /// atomically. A run resumed from the folder ends in the same files as one never stopped.
@@ -28,7 +31,7 @@ impl RunFolder {
     /// [`LearnError::Rules`] with [`RuleError::Io`] when the folder cannot be made.
     pub fn create(dir: &Path, every: Option<u64>, episodes: Vec<EpisodeRecord>) -> Result<Self, LearnError> {
         std::fs::create_dir_all(dir).map_err(|source| RuleError::Io { path: dir.into(), source })?;
-        for name in [CHECKPOINT_FILE, "episodes.jsonl", "rules.json", "curves.svg", "policy.svg"] {
+        for name in RUN_FILES {
             crate::remove_stale_temporaries(dir, name);
         }
         Ok(Self { dir: dir.into(), every, episodes, last: None })
