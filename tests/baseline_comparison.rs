@@ -3,7 +3,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
-use hfriq::env::{Environment, gym::GymMountainCar};
+use hfriq::env::{
+    Environment,
+    gym::{GymAcrobot, GymMountainCar},
+};
 use hfriq::experiment::COMPARE_LEARNERS;
 use hfriq::learn::{EpisodeRecord, FriqLearner, Observer, RunSummary};
 use hfriq::presets::preset;
@@ -141,8 +144,26 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
         let summary = trainer.run(env, &mut []).unwrap();
         (summary.converged, summary.episodes, summary.rules)
     };
-    assert_eq!(run(&mut GymMountainCar::new()), (true, 58, 210));
-    assert_eq!(run(&mut GymPendulum::new()), (true, 68, 675));
+    assert_eq!(run(&mut GymMountainCar::new()), (true, 36, 210));
+    assert_eq!(run(&mut GymPendulum::new()), (true, 85, 675));
+    assert_eq!(run(&mut GymAcrobot::new()), (true, 66, 384));
+}
+
+/// Acrobot's `friq-dense` lets every rule take its share of an update: its 384 rules lie so
+/// far apart that a state's normalised weights are spread over many of them, and with the
+/// `friq` threshold of 0.05 none learns, so no episode reaches the goal.
+#[test]
+fn acrobot_dense_learns_only_when_every_rule_takes_its_share() {
+    use hfriq::learn::RunBuilder;
+    let spec = GymAcrobot::new().spec().clone();
+    let params = preset("friq-dense", &spec).unwrap();
+    assert_eq!(params.interpolation.universes[6].scaling, vec![(-1.0, 5.0)], "torques 5 apart");
+    assert_eq!(params.clone().check_for(&spec).unwrap().corner_rule_base().len(), 2 * 2 * 2 * 2 * 2 * 4 * 3);
+    let mut thresholded = params;
+    thresholded.update.weight_threshold = 0.05;
+    thresholded.episode.max_episodes = 30;
+    let summary = RunBuilder::new(thresholded, &spec).build().unwrap().run(&mut GymAcrobot::new(), &mut []).unwrap();
+    assert_eq!(summary.total_steps, 30 * 500, "{summary:?}");
 }
 
 /// `insertion.max_rules` bounds the rule base: large updates past it move consequents.

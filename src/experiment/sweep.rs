@@ -75,10 +75,14 @@ fn finite(value: &toml::Value) -> bool {
     }
 }
 
-/// The value at the dotted path `key` of parameters as JSON.
+/// The value at the dotted path `key` of parameters as JSON; a number in the path indexes a
+/// list (`interpolation.universes.2.scaling`).
 fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Result<&'a mut serde_json::Value, ExperimentError> {
     key.split('.')
-        .try_fold(params, |v, part| v.get_mut(part))
+        .try_fold(params, |v, part| match (v, part.parse::<usize>()) {
+            (serde_json::Value::Array(items), Ok(i)) => items.get_mut(i),
+            (v, _) => v.get_mut(part),
+        })
         .ok_or_else(|| ExperimentError::Invalid(format!("'{key}' is not a parameter here (see `hfriq params`)")))
 }
 
@@ -188,4 +192,24 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
         }
     }
     Ok(specs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::{Environment, gym::GymAcrobot};
+
+    #[test]
+    fn a_number_in_a_path_indexes_a_list() {
+        let spec = GymAcrobot::new().spec().clone();
+        let params = crate::presets::preset("friq-dense", &spec).unwrap();
+        let settings = [("interpolation.universes.6.scaling".to_string(), serde_json::json!([[-1.0, 0.5]]))];
+        let changed = set_parameters(&params, &settings).unwrap();
+        assert_eq!(changed.interpolation.universes[6].scaling, vec![(-1.0, 0.5)]);
+        assert_eq!(changed.interpolation.universes[5], params.interpolation.universes[5]);
+        for key in ["interpolation.universes.7.scaling", "interpolation.universes.x.scaling", "update.0"] {
+            let error = set_parameters(&params, &[(key.to_string(), serde_json::json!(1.0))]).unwrap_err();
+            assert!(error.to_string().contains(key), "{error}");
+        }
+    }
 }

@@ -163,14 +163,20 @@ pub(super) fn mountain_car() -> FriqParams {
 
 /// `gym-acrobot`: the six observations of Acrobot-v1 with its velocity bounds.
 pub(super) fn acrobot() -> FriqParams {
+    acrobot_within(6.0, 12.0)
+}
+
+/// `gym-acrobot` with the universes of the joint velocities at `±velocity1` and
+/// `±velocity2` (rad/s); observations beyond them count as at the bound.
+fn acrobot_within(velocity1: f64, velocity2: f64) -> FriqParams {
     build(Shape {
         axes: vec![
             axis("cos_theta1", -1.0, 1.0, SIGNED),
             axis("sin_theta1", -1.0, 1.0, SIGNED),
             axis("cos_theta2", -1.0, 1.0, SIGNED),
             axis("sin_theta2", -1.0, 1.0, SIGNED),
-            axis("velocity1", -6.0, 6.0, SIGNED),
-            axis("velocity2", -12.0, 12.0, SIGNED),
+            axis("velocity1", -velocity1, velocity1, SIGNED),
+            axis("velocity2", -velocity2, velocity2, SIGNED),
             axis("torque", -1.0, 1.0, SIDES),
         ],
         grid: Some(vec![3, 3, 3, 3, 9, 9]),
@@ -210,20 +216,120 @@ pub(super) fn pendulum() -> FriqParams {
     })
 }
 
+/// What `friq-dense` changes in an environment's `friq` preset.
+pub(super) struct Dense {
+    /// Grid points per state dimension, evenly spaced over the universe.
+    pub counts: &'static [usize],
+    pub alpha: f64,
+    pub trace_decay: f64,
+    /// The normalised weight a rule needs to take an update (0: every rule takes its share).
+    pub weight_threshold: f64,
+    /// The consequent of every rule before it learns.
+    pub initial_q: f64,
+    /// The action dimension's scaling factor, or the unit scaling of `friq` (`1 / length`).
+    /// Torques −1, 0 and 1 at factor 5 lie 5 apart: the rules of other actions then take
+    /// almost no weight in `Q(s, a)`, which keeps the gap between the actions' values sharp
+    /// where the state lies far from every rule.
+    pub action_scaling: Option<f64>,
+    /// The Shepard exponent, or the number of dimensions.
+    pub lambda: Option<f64>,
+}
+
 /// `friq-dense`: `base` learning on observations as they are, from a rule at every point of
 /// a grid of `counts` points per state dimension for every action (each keeps its own
 /// optimistic value until visited), with eligibility traces over the rules of decay
 /// `trace_decay` and learning rate `alpha` (eq. 4 moves `Q(s, a)` by `alpha TD Σ w_i²`, below
 /// `alpha TD` when several rules share the weight, so a larger alpha than a table's).
-/// `alpha` and `trace_decay` chosen by `experiments/gym-*-dense.toml`; docs/design.md §13
-/// has the measurements.
-pub(super) fn dense(mut base: FriqParams, counts: &[usize], alpha: f64, trace_decay: f64) -> FriqParams {
-    let grid =
-        base.interpolation.universes[..counts.len()].iter().zip(counts).map(|(u, &n)| evenly(u.lo, u.hi, n)).collect();
+/// The values are chosen by `experiments/gym-*-dense.toml`; docs/design.md §13 has the
+/// measurements.
+fn dense(mut base: FriqParams, dense: Dense) -> FriqParams {
+    let grid = base.interpolation.universes[..dense.counts.len()]
+        .iter()
+        .zip(dense.counts)
+        .map(|(u, &n)| evenly(u.lo, u.hi, n))
+        .collect();
     base.episode.observation_grid = Some(grid);
     base.episode.quantise_observations = false;
     base.rules.grid_start = true;
-    base.update.alpha = alpha;
-    base.update.trace_decay = trace_decay;
+    base.rules.initial_q = dense.initial_q;
+    base.update.alpha = dense.alpha;
+    base.update.trace_decay = dense.trace_decay;
+    base.update.weight_threshold = dense.weight_threshold;
+    base.interpolation.lambda = dense.lambda;
+    if let (Some(factor), Some(action)) = (dense.action_scaling, base.interpolation.universes.last_mut()) {
+        action.scaling = vec![(action.lo, factor)];
+    }
     base
+}
+
+/// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 100.
+pub(super) fn cart_pole_dense() -> FriqParams {
+    let base = cart_pole();
+    let initial_q = base.rules.initial_q;
+    dense(
+        base,
+        Dense {
+            counts: &[3, 3, 5, 5],
+            alpha: 0.3,
+            trace_decay: 0.5,
+            weight_threshold: 0.05,
+            initial_q,
+            action_scaling: None,
+            lambda: None,
+        },
+    )
+}
+
+/// `gym-mountain-car`'s `friq-dense`: the `friq` 10 × 7 grid, rules from q = −40 (the
+/// value of a state some 40 steps from the goal), torques 5 apart.
+pub(super) fn mountain_car_dense() -> FriqParams {
+    dense(
+        mountain_car(),
+        Dense {
+            counts: &[10, 7],
+            alpha: 0.8,
+            trace_decay: 0.95,
+            weight_threshold: 0.0,
+            initial_q: -40.0,
+            action_scaling: Some(5.0),
+            lambda: None,
+        },
+    )
+}
+
+/// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque.
+pub(super) fn pendulum_dense() -> FriqParams {
+    dense(
+        pendulum(),
+        Dense {
+            counts: &[5, 5, 9],
+            alpha: 0.8,
+            trace_decay: 0.9,
+            weight_threshold: 0.0,
+            initial_q: 0.0,
+            action_scaling: None,
+            lambda: None,
+        },
+    )
+}
+
+/// `gym-acrobot`'s `friq-dense`: 384 rules, the four corners of each angle's (cos, sin)
+/// square, joint velocities at ±3 rad/s (`velocity1`) and ±2 and ±6 (`velocity2`; the
+/// even count puts no rule at rest, so the sign of the velocity, which a good policy follows,
+/// has rules of its own), Shepard exponent 2 (smooth between rules this far apart), torques 5
+/// apart and every rule at q = 100, optimism that keeps the greedy learner trying until the
+/// values are learned.
+pub(super) fn acrobot_dense() -> FriqParams {
+    dense(
+        acrobot_within(3.0, 6.0),
+        Dense {
+            counts: &[2, 2, 2, 2, 2, 4],
+            alpha: 0.8,
+            trace_decay: 0.9,
+            weight_threshold: 0.0,
+            initial_q: 100.0,
+            action_scaling: Some(5.0),
+            lambda: Some(2.0),
+        },
+    )
 }
