@@ -350,17 +350,18 @@ fn print_rows(rows: &[CaseRow]) -> Result<(), CliError> {
 
 fn print_comparison(rows: &[ComparisonRow]) -> Result<(), CliError> {
     outln!(
-        "{:<28} {:>9} {:>16} {:>20} {:>16} {:>9}",
+        "{:<28} {:>9} {:>16} {:>20} {:>8} {:>16} {:>9}",
         "task/learner",
         "converged",
         "episodes",
         "environment steps",
+        "median",
         "rules/features",
         "wall ms"
     );
     for r in rows {
         outln!(
-            "{:<28} {:>4} of {:<2} {:>7.0} ± {:<6.0} {:>9.0} ± {:<8.0} {:>7.0} ± {:<6.0} {:>9.0}",
+            "{:<28} {:>4} of {:<2} {:>7.0} ± {:<6.0} {:>9.0} ± {:<8.0} {:>8.0} {:>7.0} ± {:<6.0} {:>9.0}",
             r.case,
             r.converged,
             r.runs,
@@ -368,12 +369,13 @@ fn print_comparison(rows: &[ComparisonRow]) -> Result<(), CliError> {
             r.episodes.sd,
             r.steps.mean,
             r.steps.sd,
+            r.steps_median,
             r.size.mean,
             r.size.sd,
             r.wall_ms.mean
         );
     }
-    outln!("(mean ± sd; episodes and steps to the stop test over the converged runs)");
+    outln!("(mean ± sd and median; episodes and steps to the stop test over the converged runs)");
     Ok(())
 }
 

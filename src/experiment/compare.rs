@@ -94,6 +94,8 @@ pub struct ComparisonRow {
     pub episodes: Summary,
     /// Environment steps to the stop test, over the converged runs.
     pub steps: Summary,
+    /// Their median (0 for none): runs of one task can vary widely, a few far from the rest.
+    pub steps_median: f64,
     /// Environment steps of every run (those that never passed: their whole budget).
     pub steps_all: Summary,
     /// Rules (FRIQ) or features in use (the baseline) at the end, over all runs.
@@ -117,6 +119,7 @@ pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<Compariso
                 converged: runs.iter().filter(|r| r.summary.converged).count(),
                 episodes: of(&|r| r.summary.episodes as f64, true),
                 steps: of(&|r| r.summary.total_steps as f64, true),
+                steps_median: median(runs.iter().filter(|r| r.summary.converged).map(|r| r.summary.total_steps)),
                 steps_all: of(&|r| r.summary.total_steps as f64, false),
                 size: of(&|r| r.summary.rules as f64, false),
                 wall_ms: of(&|r| r.wall_ms, false),
@@ -125,31 +128,48 @@ pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<Compariso
         .collect()
 }
 
-/// The comparison in Markdown.
+/// The middle value of `values` (the mean of the two middle ones for an even count), 0 for
+/// none.
+fn median(values: impl Iterator<Item = usize>) -> f64 {
+    let mut sorted: Vec<usize> = values.collect();
+    sorted.sort_unstable();
+    match sorted.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => sorted[n / 2] as f64,
+        n => (sorted[n / 2 - 1] + sorted[n / 2]) as f64 / 2.0,
+    }
+}
+
+/// The comparison in Markdown; "—" where no run passed the stop test.
 pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
     let mut out = format!("# {title}\n\n");
     // Cases `<task>/<learner>` (a comparison) get a column each.
     let split = rows.iter().all(|r| r.case.contains('/'));
     out.push_str(if split { "| task | learner " } else { "| case " });
-    out.push_str("| converged | episodes | environment steps | steps of all runs | rules / features | wall ms |\n");
-    out.push_str(if split { "|---|---|---|---|---|---|---|---|\n" } else { "|---|---|---|---|---|---|---|\n" });
+    out.push_str(
+        "| converged | episodes | environment steps | median steps | steps of all runs | rules / features | wall ms |\n",
+    );
+    out.push_str(if split { "|---|---|---|---|---|---|---|---|---|\n" } else { "|---|---|---|---|---|---|---|---|\n" });
     for r in rows {
         let case = if split { r.case.replacen('/', " | ", 1) } else { r.case.clone() };
         let ms = |s: &Summary| format!("{:.0} ± {:.0}", s.mean, s.sd);
+        let passed = |text: String| if r.converged == 0 { "—".to_string() } else { text };
         let _ = writeln!(
             out,
-            "| {case} | {} of {} | {} | {} | {} | {} | {:.0} |",
+            "| {case} | {} of {} | {} | {} | {} | {} | {} | {:.0} |",
             r.converged,
             r.runs,
-            ms(&r.episodes),
-            ms(&r.steps),
+            passed(ms(&r.episodes)),
+            passed(ms(&r.steps)),
+            passed(format!("{:.0}", r.steps_median)),
             ms(&r.steps_all),
             ms(&r.size),
             r.wall_ms.mean
         );
     }
     out.push_str(
-        "\nMean ± sample standard deviation. Episodes and environment steps to the stop test over the converged runs; \
+        "\nMean ± sample standard deviation. Episodes, environment steps and their median to the stop test over the \
+         converged runs; \
          \"steps of all runs\" counts a run that never passed with its whole budget. Rules for FRIQ and HFRIQ, \
          tile features in use for the baseline.\n",
     );
@@ -159,12 +179,13 @@ pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
 /// The comparison as CSV (full precision).
 pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
     let mut out = String::from(
-        "case,runs,converged,episodes_mean,episodes_sd,steps_mean,steps_sd,steps_all_mean,steps_all_sd,size_mean,size_sd,wall_ms_mean\n",
+        "case,runs,converged,episodes_mean,episodes_sd,steps_mean,steps_sd,steps_median,steps_all_mean,steps_all_sd,size_mean,\
+         size_sd,wall_ms_mean\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
             r.case,
             r.runs,
             r.converged,
@@ -172,6 +193,7 @@ pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
             r.episodes.sd,
             r.steps.mean,
             r.steps.sd,
+            r.steps_median,
             r.steps_all.mean,
             r.steps_all.sd,
             r.size.mean,
@@ -185,6 +207,29 @@ pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_table_gives_the_median_and_a_dash_where_no_run_passed() {
+        assert_eq!(median([9, 1, 5].into_iter()), 5.0);
+        assert_eq!(median([4, 1, 2, 10].into_iter()), 3.0);
+        assert_eq!(median(std::iter::empty()), 0.0);
+        let row = |case: &str, converged: usize, steps: &[f64]| ComparisonRow {
+            case: case.into(),
+            runs: 3,
+            converged,
+            episodes: Summary::of(&steps.iter().map(|s| s / 100.0).collect::<Vec<_>>()),
+            steps: Summary::of(steps),
+            steps_median: median(steps.iter().map(|&s| s as usize)),
+            steps_all: Summary::of(&[500.0; 3]),
+            size: Summary::of(&[10.0; 3]),
+            wall_ms: Summary::of(&[1.0; 3]),
+        };
+        let table = comparison_markdown(&[row("t/a", 3, &[100.0, 200.0, 900.0]), row("t/b", 0, &[])], "T");
+        assert!(table.contains("| t | a | 3 of 3 | 4 ± 4 | 400 ± 436 | 200 | 500 ± 0 | 10 ± 0 | 1 |"), "{table}");
+        assert!(table.contains("| t | b | 0 of 3 | — | — | — | 500 ± 0 | 10 ± 0 | 1 |"), "{table}");
+        let csv = comparison_csv(&[row("t/a", 3, &[100.0, 200.0, 900.0])]);
+        assert!(csv.lines().nth(1).unwrap().contains(",400.0,435.88989435406734,200.0,500.0,"), "{csv}");
+    }
 
     #[test]
     fn every_task_gets_three_learners_paired_by_seed() {
