@@ -314,9 +314,8 @@ pub(super) fn pendulum_dense() -> FriqParams {
 }
 
 /// `gym-acrobot`'s `friq-dense`: 384 rules, the four corners of each angle's (cos, sin)
-/// square, joint velocities at ±3 rad/s (`velocity1`) and ±2 and ±6 (`velocity2`; the
-/// even count puts no rule at rest, so the sign of the velocity, which a good policy follows,
-/// has rules of its own), Shepard exponent 2 (smooth between rules this far apart), torques 5
+/// square, joint velocities at ±3 rad/s (`velocity1`) and ±2 and ±6 (`velocity2`, whose sign
+/// a good policy follows), Shepard exponent 2 (smooth between rules this far apart), torques 5
 /// apart and every rule at q = 100, optimism that keeps the greedy learner trying until the
 /// values are learned.
 pub(super) fn acrobot_dense() -> FriqParams {
