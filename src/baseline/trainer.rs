@@ -1,6 +1,8 @@
 use super::{TileSarsa, TileSarsaParams, sarsa::Acting};
 use crate::env::{EnvSpec, Environment};
-use crate::learn::{EpisodeProtocol, EpisodeRecord, LearnError, Observer, RunSummary, play_episode};
+use crate::learn::{
+    EpisodeProtocol, EpisodeRecord, EpisodeRunner, Flow, LearnError, Observer, RunSummary, play_episode, run_episodes,
+};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -86,17 +88,7 @@ impl TileSarsaTrainer {
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
     ) -> Result<RunSummary, LearnError> {
-        while !self.is_done() {
-            let record = self.run_episode(env)?;
-            for o in observers.iter_mut() {
-                o.on_episode(&record);
-            }
-        }
-        let summary = self.summary();
-        for o in observers.iter_mut() {
-            o.on_end(&summary);
-        }
-        Ok(summary)
+        Ok(run_episodes(self, env, observers, |_, _, _| Ok::<_, LearnError>(Flow::Continue))?.summary)
     }
 
     /// Run one learning episode and apply the stop test to it.
@@ -140,5 +132,23 @@ impl TileSarsaTrainer {
             final_reward: last.map_or(0.0, |r| r.reward),
             total_steps: self.total_steps,
         }
+    }
+}
+
+impl EpisodeRunner for TileSarsaTrainer {
+    fn is_done(&self) -> bool {
+        TileSarsaTrainer::is_done(self)
+    }
+
+    fn converged(&self) -> bool {
+        self.converged
+    }
+
+    fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
+        TileSarsaTrainer::run_episode(self, env)
+    }
+
+    fn summary(&self) -> RunSummary {
+        TileSarsaTrainer::summary(self)
     }
 }

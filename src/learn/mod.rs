@@ -6,8 +6,10 @@
 //! - [`FriqLearner`] is one learner step (`step/`): the TD error handed to its parts, an
 //!   [`InsertionTest`], a [`ConsequentStep`] and the optional tuning and merging.
 //! - [`Trainer`] runs episodes with any [`crate::env::Environment`], asks the convergence
-//!   test after each, and tells [`Observer`]s what happened. It is written once: FRIQ, HFRIQ
-//!   and the optimised HFRIQ differ only in configuration and initial rule base.
+//!   test after each, and tells [`Observer`]s what happened: FRIQ, HFRIQ and the optimised
+//!   HFRIQ differ only in configuration and initial rule base. The loop over episodes,
+//!   [`run_episodes`], is written once for every [`EpisodeRunner`], the tile-coding
+//!   baseline's among them.
 
 mod checkpoint;
 mod episode;
@@ -20,6 +22,7 @@ mod run;
 mod run_folder;
 mod step;
 mod trainer;
+mod training_loop;
 
 pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, RunState};
 pub(crate) use episode::{Agent, play_episode};
@@ -38,4 +41,5 @@ pub use step::{
     ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,
     StepReport, TermsInsertion, UpdateLimit, snap_to_terms,
 };
-pub use trainer::{EndReason, Flow, RunOutcome, Trainer, TrainerState};
+pub use trainer::{Trainer, TrainerState};
+pub use training_loop::{EndReason, EpisodeRunner, Flow, RunOutcome, run_episodes};

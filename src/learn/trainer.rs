@@ -1,4 +1,5 @@
 use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol, EpisodeRun, play_episode};
+use super::training_loop::{EpisodeRunner, Flow, RunOutcome, run_episodes};
 use super::{EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
 use crate::env::{EnvSpec, Environment, StepOutcome};
 use crate::fri::FriError;
@@ -179,10 +180,10 @@ impl Trainer {
         Ok(self.run_until(env, observers, |_, _, _| Ok::<_, LearnError>(Flow::Continue))?.summary)
     }
 
-    /// The training loop, written once: run episodes until the stop test passes or
-    /// `max_episodes` have run, telling `observers` of each, and after each call
-    /// `after_episode` with the trainer and the environment as they stand (to checkpoint them,
-    /// or to stop early).
+    /// The training loop ([`run_episodes`]) over this trainer: run episodes until the stop
+    /// test passes or `max_episodes` have run, telling `observers` of each, and after each
+    /// call `after_episode` with the trainer and the environment as they stand (to checkpoint
+    /// them, or to stop early).
     /// Returns why the run ended, with its summary; when `after_episode` stopped it, the
     /// observers hear no end.
     ///
@@ -208,23 +209,9 @@ impl Trainer {
         &mut self,
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
-        mut after_episode: impl FnMut(&Trainer, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
+        after_episode: impl FnMut(&Trainer, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
     ) -> Result<RunOutcome, E> {
-        while !self.is_done() {
-            let record = self.run_episode(env)?;
-            for o in observers.iter_mut() {
-                o.on_episode(&record);
-            }
-            if after_episode(self, env, &record)? == Flow::Stop {
-                return Ok(RunOutcome { reason: EndReason::Stopped, summary: self.summary() });
-            }
-        }
-        let summary = self.summary();
-        for o in observers.iter_mut() {
-            o.on_end(&summary);
-        }
-        let reason = if self.converged { EndReason::Converged } else { EndReason::EpisodeLimit };
-        Ok(RunOutcome { reason, summary })
+        run_episodes(self, env, observers, after_episode)
     }
 
     /// The summary of the episodes run so far.
@@ -348,36 +335,6 @@ impl Trainer {
     }
 }
 
-/// Why a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EndReason {
-    /// The stop test passed.
-    Converged,
-    /// `max_episodes` ran without the stop test passing.
-    EpisodeLimit,
-    /// The caller stopped it between two episodes (an interrupt); it can be resumed.
-    Stopped,
-}
-
-/// How a run ended: why, and its summary.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunOutcome {
-    /// Why it ended.
-    pub reason: EndReason,
-    /// Its episodes and rules so far.
-    pub summary: RunSummary,
-}
-
-/// What the hook of [`Trainer::run_until`] tells the loop after an episode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Flow {
-    /// Go on.
-    Continue,
-    /// Stop here, before the next episode.
-    Stop,
-}
-
 /// A trainer's state between episodes, as a checkpoint stores it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -450,4 +407,22 @@ fn max_change(before: &[(RuleId, f64)], after: &[(RuleId, f64)]) -> f64 {
         }
     }
     max
+}
+
+impl EpisodeRunner for Trainer {
+    fn is_done(&self) -> bool {
+        Trainer::is_done(self)
+    }
+
+    fn converged(&self) -> bool {
+        self.converged
+    }
+
+    fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
+        Trainer::run_episode(self, env)
+    }
+
+    fn summary(&self) -> RunSummary {
+        Trainer::summary(self)
+    }
 }
