@@ -136,9 +136,7 @@ impl Agent for Acting<'_> {
 
     fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
         self.step += 1;
-        if self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
-            return Err(LearnError::Interrupted { episode: self.episode });
-        }
+        crate::learn::check_interrupt(self.interrupt, self.episode)?;
         let index = self.actions.iter().position(|&a| a == action).unwrap_or(0);
         self.learner.update(state, index, reward, q_next).map(|_| ()).map_err(|e| match e {
             LearnError::NotFinite { what, .. } => {

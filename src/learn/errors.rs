@@ -1,5 +1,6 @@
 use crate::fri::FriError;
 use crate::rules::RuleError;
+use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
 /// Errors of configuring and running a learner.
@@ -36,4 +37,13 @@ impl LearnError {
     pub(crate) fn param(field: impl Into<String>, reason: impl Into<String>) -> Self {
         Self::InvalidParameter { field: field.into(), reason: reason.into() }
     }
+}
+
+/// [`LearnError::Interrupted`] in `episode` when `flag` is set: the check every learning step
+/// makes, so that an interrupt stops a run inside an episode.
+///
+/// # Errors
+/// [`LearnError::Interrupted`] when the flag is set.
+pub fn check_interrupt(flag: Option<&AtomicBool>, episode: usize) -> Result<(), LearnError> {
+    if flag.is_some_and(|f| f.load(Ordering::Relaxed)) { Err(LearnError::Interrupted { episode }) } else { Ok(()) }
 }

@@ -27,7 +27,7 @@ mod training_loop;
 pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, RunState};
 pub(crate) use episode::{Agent, play_episode};
 pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
-pub use errors::LearnError;
+pub use errors::{LearnError, check_interrupt};
 pub use grid::{GridQuantiser, ObservationGrid};
 pub use hyperparams::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqConfig, FriqParams, GridParams, Insertion, InsertionParams,

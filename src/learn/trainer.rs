@@ -9,7 +9,7 @@ use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 /// Runs episodes of a [`FriqLearner`] in an [`Environment`] until the stop test passes or the
 /// episode budget is spent (docs/design.md §3).
@@ -378,9 +378,7 @@ impl Agent for Learning<'_> {
     }
 
     fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
-        if self.0.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
-            return Err(LearnError::Interrupted { episode: self.0.episode });
-        }
+        super::check_interrupt(self.0.interrupt.as_deref(), self.0.episode)?;
         self.0.learner.update(state, action, reward, q_next).map(|_| ())
     }
 }
