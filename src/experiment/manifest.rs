@@ -62,14 +62,10 @@ impl Manifest {
     /// The manifest of the plan `specs`.
     pub fn of(kind: &str, specs: &[RunSpec], table1: Option<Table1Settings>) -> Self {
         let cases = case_order(specs);
-        let params = cases
-            .iter()
-            .filter_map(|c| specs.iter().find(|s| &s.case == c).map(|s| (c.clone(), s.params.clone())))
-            .collect();
-        let baselines = cases
-            .iter()
-            .filter_map(|c| specs.iter().find(|s| &s.case == c).and_then(|s| Some((c.clone(), s.baseline.clone()?))))
-            .collect();
+        // Each case's first run speaks for the case.
+        let firsts: Vec<&RunSpec> = cases.iter().filter_map(|c| specs.iter().find(|s| &s.case == c)).collect();
+        let params = firsts.iter().map(|s| (s.case.clone(), s.params.clone())).collect();
+        let baselines = firsts.iter().filter_map(|s| Some((s.case.clone(), s.baseline.clone()?))).collect();
         Self {
             baselines,
             cases,
