@@ -126,7 +126,7 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
     let spec = GymMountainCar::new().spec().clone();
     let config = preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
     let base = config.corner_rule_base();
-    assert_eq!(base.len(), 10 * 7 * 3, "a rule at every grid point and action, the corners among them");
+    assert_eq!(base.len(), 10 * 9 * 3, "a rule at every grid point and action, the corners among them");
     let mut observation = [-0.5123, 0.00456];
     EpisodeProtocol::of(&config).prepare(&mut observation);
     assert_eq!(observation, [-0.5123, 0.00456], "not quantised");
@@ -144,7 +144,7 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
         let summary = trainer.run(env, &mut []).unwrap();
         (summary.converged, summary.episodes, summary.rules)
     };
-    assert_eq!(run(&mut GymMountainCar::new()), (true, 36, 210));
+    assert_eq!(run(&mut GymMountainCar::new()), (true, 33, 270));
     assert_eq!(run(&mut GymPendulum::new()), (true, 85, 675));
     assert_eq!(run(&mut GymAcrobot::new()), (true, 66, 384));
 }

@@ -280,13 +280,14 @@ pub(super) fn cart_pole_dense() -> FriqParams {
     )
 }
 
-/// `gym-mountain-car`'s `friq-dense`: the `friq` 10 × 7 grid, rules from q = −40 (the
-/// value of a state some 40 steps from the goal), torques 5 apart.
+/// `gym-mountain-car`'s `friq-dense`: a 10 × 9 grid (the `friq` positions, velocities
+/// 0.0175 apart), rules from q = −40 (the value of a state some 40 steps from the goal),
+/// forces 5 apart.
 pub(super) fn mountain_car_dense() -> FriqParams {
     dense(
         mountain_car(),
         Dense {
-            counts: &[10, 7],
+            counts: &[10, 9],
             alpha: 0.8,
             trace_decay: 0.95,
             weight_threshold: 0.0,
