@@ -262,18 +262,17 @@ fn dense(mut base: FriqParams, dense: Dense) -> FriqParams {
     base
 }
 
-/// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 100.
+/// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 150 (above the
+/// `friq` corners' 100), trace decay 0.7.
 pub(super) fn cart_pole_dense() -> FriqParams {
-    let base = cart_pole();
-    let initial_q = base.rules.initial_q;
     dense(
-        base,
+        cart_pole(),
         Dense {
             counts: &[3, 3, 5, 5],
             alpha: 0.3,
-            trace_decay: 0.5,
+            trace_decay: 0.7,
             weight_threshold: 0.05,
-            initial_q,
+            initial_q: 150.0,
             action_scaling: None,
             lambda: None,
         },
