@@ -183,3 +183,33 @@ fn a_rule_bound_stops_the_base_growing() {
     params.insertion.max_rules = Some(0);
     assert!(params.check_for(&spec).unwrap_err().to_string().contains("insertion.max_rules"));
 }
+
+/// A saved rule base names the preset it was learned with, and `evaluate` reads it with
+/// that preset's interpolation unless told otherwise: Mountain car's `friq-dense` base
+/// reaches the goal read as it was learned, and not read with `friq`'s unit-scaled forces.
+#[test]
+fn a_rule_base_is_read_with_the_preset_it_was_learned_with() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mc.json");
+    let path = path.to_str().unwrap();
+    let out = hfriq(&["train", "--env", "gym-mountain-car", "--preset", "friq-dense", "-q", "--save", path]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::read_to_string(path).unwrap().contains("\"preset\": \"friq-dense\""));
+    let evaluate = |extra: &[&str]| {
+        let mut args = vec!["evaluate", "--rules", path];
+        args.extend_from_slice(extra);
+        let out = hfriq(&args);
+        (out.status.code(), String::from_utf8_lossy(&out.stdout).to_string())
+    };
+    let (code, text) = evaluate(&[]);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("reached the goal"), "{text}");
+    let (code, text) = evaluate(&["--preset", "friq"]);
+    assert_eq!(code, Some(1), "{text}");
+    assert!(text.contains("did not reach the goal"), "{text}");
+    // Read on another environment, a base is not read with its preset (and fails on its
+    // dimensions, by name).
+    let out = hfriq(&["evaluate", "--rules", path, "--env", "mountain-car"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("gym-mountain-car"));
+}

@@ -170,6 +170,9 @@ impl AgentCore {
                 10.0,
             )?,
         };
+        // A built-in environment's preset as it is: the saved rule base names it, so that
+        // `hfriq evaluate` and `distill` read it with the same interpolation.
+        let preset_as_is = builtin.is_some() && params.is_none() && settings.is_empty();
         let params = parameters(&spec, builtin.is_some(), preset.as_deref(), params.as_deref(), optimize, &settings)?;
         let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
         let expert_base = match (&experts, &experts_path) {
@@ -178,6 +181,9 @@ impl AgentCore {
             (None, None) => None,
         };
         let mut run = RunBuilder::new(params.clone(), &spec).seed(seed);
+        if preset_as_is {
+            run = run.preset(preset.as_deref().unwrap_or(spec.default_preset));
+        }
         if let Some(base) = expert_base {
             run = run.experts(base, q_init);
         }

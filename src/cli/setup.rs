@@ -29,16 +29,30 @@ pub struct Setup {
 impl Setup {
     /// The environment and the preset's parameters for it.
     pub fn load(&self) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
-        self.load_for(None)
+        self.load_for(None, None)
+    }
+
+    /// The name of the preset the parameters come from (none for `--params`): `--preset`,
+    /// else `learned_with` (the preset a rule base records), else the environment's default.
+    pub fn preset_name<'a>(&'a self, environment: &dyn Environment, learned_with: Option<&'a str>) -> Option<&'a str> {
+        if self.params.is_some() {
+            return None;
+        }
+        Some(self.preset.as_deref().or(learned_with).unwrap_or_else(|| default_preset(environment.spec())))
     }
 
     /// The environment (`--env`, else `made_for`, else Mountain car) and the parameters for
-    /// it; parameters from a file are checked here, so that their errors name it.
-    pub fn load_for(&self, made_for: Option<&str>) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
+    /// it (`--params`, `--preset`, else the preset `learned_with`, else the environment's
+    /// default); parameters from a file are checked here, so that their errors name it.
+    pub fn load_for(
+        &self,
+        made_for: Option<&str>,
+        learned_with: Option<&str>,
+    ) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
         let environment = env::by_name(self.env.as_deref().or(made_for).unwrap_or(DEFAULT_ENV))?;
         let params = match &self.params {
             None => {
-                let name = self.preset.as_deref().unwrap_or_else(|| default_preset(environment.spec()));
+                let name = self.preset_name(environment.as_ref(), learned_with).unwrap_or_default();
                 preset(name, environment.spec())?
             }
             Some(path) => {
@@ -68,8 +82,9 @@ pub fn load_experts(path: &Path, params: &FriqParams, environment: &dyn Environm
 }
 
 /// Read the rule base at `path`, then the environment and parameters of `setup` (the
-/// environment the rule base was made for when `--env` is not given), and check that the rule
-/// base is one for them: the same dimensions, ranges and terms.
+/// environment the rule base was made for when `--env` is not given, and the preset it was
+/// learned with when neither `--preset` nor `--params` is), and check that the rule base is
+/// one for them: the same dimensions, ranges and terms.
 pub fn load_with_rule_base(
     path: &Path,
     setup: &Setup,
@@ -78,7 +93,13 @@ pub fn load_with_rule_base(
     if let (None, Some(name)) = (&setup.env, base.env()) {
         env::by_name(name).map_err(|e| CliError::Input(format!("{}: env: {e}", path.display())))?;
     }
-    let (environment, params) = setup.load_for(base.env())?;
+    // Read on another environment, a rule base takes that environment's default preset.
+    let learned_with = if setup.env.is_none() || setup.env.as_deref() == base.env() { base.preset() } else { None };
+    let from_file = learned_with.is_some() && setup.preset.is_none() && setup.params.is_none();
+    let (environment, params) = setup.load_for(base.env(), learned_with).map_err(|e| match e {
+        CliError::Input(e) if from_file => CliError::Input(format!("{}: preset: {e}", path.display())),
+        e => e,
+    })?;
     base.check_dimensions(&params.rules.dimensions).map_err(|e| {
         let name = &environment.spec().name;
         let hint = match base.env() {

@@ -344,6 +344,9 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer)
         params.optimize();
     }
     let mut run = RunBuilder::new(params, &spec).seed(args.seed);
+    if let Some(name) = args.setup.preset_name(environment.as_ref(), None) {
+        run = run.preset(name);
+    }
     // Checked first, so that a bad parameter is named before the expert file is read.
     let config = run.config()?;
     if let Some(path) = &args.expert {

@@ -27,6 +27,7 @@ pub struct RunBuilder {
     experts: Option<(ExpertBase, Option<f64>)>,
     initial: Option<RuleBase>,
     seed: u64,
+    preset: Option<String>,
 }
 
 impl RunBuilder {
@@ -41,7 +42,15 @@ impl RunBuilder {
             experts: None,
             initial: None,
             seed: 0,
+            preset: None,
         }
+    }
+
+    /// Name the preset `params` are (the rule base records it, so that commands reading it
+    /// later interpolate it as it was learned).
+    pub fn preset(mut self, name: &str) -> Self {
+        self.preset = Some(name.to_string());
+        self
     }
 
     /// Inject `experts` before learning, with consequent `q_init` (`None`: the environment's
@@ -93,6 +102,9 @@ impl RunBuilder {
             None => config.corner_rule_base(),
         };
         initial.set_env(Some(self.env.clone()));
+        if self.preset.is_some() {
+            initial.set_preset(self.preset.clone());
+        }
         if let Some((experts, q_init)) = &self.experts {
             let q = q_init.unwrap_or(self.expert_q);
             inject_with(&mut initial, experts, q, &config.params().injection, &self.actions)?;

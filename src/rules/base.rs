@@ -32,6 +32,8 @@ pub struct RuleBase {
     other_merges: u64,
     /// The environment the rule base was made for, when known.
     env: Option<String>,
+    /// The named parameter preset it was learned with, when known.
+    preset: Option<String>,
 }
 
 impl RuleBase {
@@ -101,6 +103,7 @@ impl RuleBase {
             merges: Vec::new(),
             other_merges: 0,
             env: None,
+            preset: None,
         })
     }
 
@@ -261,6 +264,17 @@ impl RuleBase {
     /// Say which environment the rule base is made for.
     pub fn set_env(&mut self, env: Option<String>) {
         self.env = env;
+    }
+
+    /// The named parameter preset the rule base was learned with, when known (a file says it):
+    /// the interpolation its values are meant to be read with.
+    pub fn preset(&self) -> Option<&str> {
+        self.preset.as_deref()
+    }
+
+    /// Say which preset the rule base is learned with.
+    pub fn set_preset(&mut self, preset: Option<String>) {
+        self.preset = preset;
     }
 
     /// Check that the rule base has `expected` dimensions: the same names in the same order,

@@ -28,6 +28,9 @@ struct RuleBaseFile {
     /// The environment the rule base was made for.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     env: Option<String>,
+    /// The named parameter preset it was learned with.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    preset: Option<String>,
     dimensions: Vec<Dimension>,
     next_id: u64,
     rules: Vec<Rule>,
@@ -48,6 +51,7 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
         format: FORMAT_NAME.into(),
         version: FORMAT_VERSION,
         env: base.env().map(str::to_string),
+        preset: base.preset().map(str::to_string),
         dimensions: base.dimensions().to_vec(),
         next_id: base.next_id(),
         rules: base.rules(),
@@ -156,6 +160,7 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
     base.set_merges(file.merges);
     base.set_other_merges(file.other_merges);
     base.set_env(file.env);
+    base.set_preset(file.preset);
     Ok(base)
 }
 
@@ -174,11 +179,16 @@ mod tests {
 
     #[test]
     fn round_trip_is_identical() {
-        let b = base();
-        let text = rule_base_to_json(&b);
-        let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
-        assert_eq!(back, b);
-        assert_eq!(rule_base_to_json(&back), text);
+        let mut b = base();
+        for preset in [None, Some("friq-dense".to_string())] {
+            b.set_preset(preset.clone());
+            let text = rule_base_to_json(&b);
+            assert_eq!(text.contains("\"preset\""), preset.is_some());
+            let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
+            assert_eq!(back, b);
+            assert_eq!(back.preset(), preset.as_deref());
+            assert_eq!(rule_base_to_json(&back), text);
+        }
     }
 
     #[test]
