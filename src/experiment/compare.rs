@@ -131,13 +131,9 @@ pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<Compariso
 /// The middle value of `values` (the mean of the two middle ones for an even count), 0 for
 /// none.
 fn median(values: impl Iterator<Item = usize>) -> f64 {
-    let mut sorted: Vec<usize> = values.collect();
-    sorted.sort_unstable();
-    match sorted.len() {
-        0 => 0.0,
-        n if n % 2 == 1 => sorted[n / 2] as f64,
-        n => (sorted[n / 2 - 1] + sorted[n / 2]) as f64 / 2.0,
-    }
+    let mut sorted: Vec<f64> = values.map(|v| v as f64).collect();
+    sorted.sort_by(f64::total_cmp);
+    super::quantile(&sorted, 0.5)
 }
 
 /// The comparison in Markdown; "—" where no run passed the stop test.

@@ -29,6 +29,6 @@ pub use outputs::{
     read_runs, table_csv, table_markdown, write_finished, write_outputs,
 };
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
-pub use stats::Summary;
+pub use stats::{Summary, quantile};
 pub use sweep::{SweepSpec, plan_sweep, set_parameters};
 pub use table1::{PAPER_TABLE1, TABLE1_CASES, plan_table1, run_seed};

@@ -39,3 +39,30 @@ impl Summary {
         Self { n, mean, sd, ci95: t * sd / (n as f64).sqrt() }
     }
 }
+
+/// The `p`-quantile of sorted `values` (linear between the order statistics), 0 for none.
+///
+/// # Examples
+/// ```
+/// use hfriq::experiment::quantile;
+/// assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0], 0.5), 2.5);
+/// assert_eq!(quantile(&[], 0.5), 0.0);
+/// ```
+pub fn quantile(sorted: &[f64], p: f64) -> f64 {
+    let Some(last) = sorted.len().checked_sub(1) else { return 0.0 };
+    let at = last as f64 * p;
+    let (i, f) = (at.floor() as usize, at.fract());
+    if i < last { sorted[i] + (sorted[i + 1] - sorted[i]) * f } else { sorted[i] }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quartiles_interpolate_between_runs() {
+        assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0, 5.0], 0.5), 3.0);
+        assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0], 0.25), 1.75);
+        assert_eq!(quantile(&[7.0], 0.75), 7.0);
+    }
+}

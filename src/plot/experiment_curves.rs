@@ -6,6 +6,7 @@ use super::style::{
     Axis, BLUE, BOLD, Canvas, Entry, Frame, INK, LABEL, MUTED, SMALL, Show, Swatch, VERMILION, fit, heading, render,
     text_height, text_width,
 };
+use crate::experiment::quantile;
 use plotters::style::Color;
 use plotters::style::text_anchor::HPos;
 
@@ -94,13 +95,6 @@ fn settings(label: &str) -> Vec<&str> {
     }
     parts.push(&label[start..]);
     parts
-}
-
-/// The `p`-quantile of sorted `values` (linear between the order statistics).
-fn quantile(sorted: &[f64], p: f64) -> f64 {
-    let at = (sorted.len() - 1) as f64 * p;
-    let (i, f) = (at.floor() as usize, at.fract());
-    if i + 1 < sorted.len() { sorted[i] + (sorted[i + 1] - sorted[i]) * f } else { sorted[i] }
 }
 
 /// Steps per episode of each case's runs: the median and the inter-quartile band, a panel per
@@ -286,13 +280,6 @@ mod tests {
         assert_eq!(shared, ["episode.max_episodes=60"]);
         let label = "merging.rates=[10.0,10.0,10.0],q_init=0.0,tuning.rule=\"a,b\"";
         assert_eq!(settings(label), ["merging.rates=[10.0,10.0,10.0]", "q_init=0.0", "tuning.rule=\"a,b\""]);
-    }
-
-    #[test]
-    fn quartiles_interpolate_between_runs() {
-        assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0, 5.0], 0.5), 3.0);
-        assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0], 0.25), 1.75);
-        assert_eq!(quantile(&[7.0], 0.75), 7.0);
     }
 
     #[test]
