@@ -140,10 +140,6 @@ impl EpisodeRunner for TileSarsaTrainer {
         TileSarsaTrainer::is_done(self)
     }
 
-    fn converged(&self) -> bool {
-        self.converged
-    }
-
     fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
         TileSarsaTrainer::run_episode(self, env)
     }

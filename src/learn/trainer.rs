@@ -412,10 +412,6 @@ impl EpisodeRunner for Trainer {
         Trainer::is_done(self)
     }
 
-    fn converged(&self) -> bool {
-        self.converged
-    }
-
     fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
         Trainer::run_episode(self, env)
     }

@@ -11,8 +11,6 @@ use serde::Serialize;
 pub trait EpisodeRunner {
     /// Whether the run is over: converged, or the episode budget spent.
     fn is_done(&self) -> bool;
-    /// Whether the stop test has passed.
-    fn converged(&self) -> bool;
     /// Run one learning episode and apply the stop test to it.
     ///
     /// # Errors
@@ -78,7 +76,7 @@ pub fn run_episodes<R: EpisodeRunner, E: From<LearnError>>(
     for o in observers.iter_mut() {
         o.on_end(&summary);
     }
-    let reason = if runner.converged() { EndReason::Converged } else { EndReason::EpisodeLimit };
+    let reason = if summary.converged { EndReason::Converged } else { EndReason::EpisodeLimit };
     Ok(RunOutcome { reason, summary })
 }
 
@@ -96,10 +94,7 @@ mod tests {
 
     impl EpisodeRunner for Counting {
         fn is_done(&self) -> bool {
-            self.converged() || self.episodes >= self.budget
-        }
-        fn converged(&self) -> bool {
-            self.episodes >= self.converge_at
+            self.episodes >= self.converge_at || self.episodes >= self.budget
         }
         fn run_episode(&mut self, _: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
             self.episodes += 1;
@@ -116,7 +111,7 @@ mod tests {
             RunSummary {
                 episodes: self.episodes,
                 rules: 0,
-                converged: self.converged(),
+                converged: self.episodes >= self.converge_at,
                 final_steps: 1,
                 final_reward: -1.0,
                 total_steps: self.episodes,
