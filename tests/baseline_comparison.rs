@@ -213,3 +213,18 @@ fn a_rule_base_is_read_with_the_preset_it_was_learned_with() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("gym-mountain-car"));
 }
+
+/// A run names its own preset in its rule base, also when it starts from a base that names
+/// another: the values are learned with the run's parameters from there on.
+#[test]
+fn a_run_names_its_own_preset_in_the_rule_base() {
+    use hfriq::learn::RunBuilder;
+    let spec = GymMountainCar::new().spec().clone();
+    let params = preset("friq-dense", &spec).unwrap();
+    let mut start = params.clone().check_for(&spec).unwrap().corner_rule_base();
+    start.set_preset(Some("friq-dense".into()));
+    let preset_of = |run: RunBuilder| run.build().unwrap().learner().rule_base().preset().map(str::to_string);
+    let run = || RunBuilder::new(params.clone(), &spec).starting_from(start.clone());
+    assert_eq!(preset_of(run()), None, "continued with parameters of no name");
+    assert_eq!(preset_of(run().preset("friq-dense")).as_deref(), Some("friq-dense"));
+}

@@ -102,9 +102,9 @@ impl RunBuilder {
             None => config.corner_rule_base(),
         };
         initial.set_env(Some(self.env.clone()));
-        if self.preset.is_some() {
-            initial.set_preset(self.preset.clone());
-        }
+        // The run's parameters are what the base learns with from here on, so a starting base
+        // learned with a preset but continued with other parameters names none.
+        initial.set_preset(self.preset.clone());
         if let Some((experts, q_init)) = &self.experts {
             let q = q_init.unwrap_or(self.expert_q);
             inject_with(&mut initial, experts, q, &config.params().injection, &self.actions)?;
