@@ -35,10 +35,12 @@ impl Setup {
     /// The name of the preset the parameters come from (none for `--params`): `--preset`,
     /// else `learned_with` (the preset a rule base records), else the environment's default.
     pub fn preset_name<'a>(&'a self, environment: &dyn Environment, learned_with: Option<&'a str>) -> Option<&'a str> {
-        if self.params.is_some() {
-            return None;
-        }
-        Some(self.preset.as_deref().or(learned_with).unwrap_or_else(|| default_preset(environment.spec())))
+        self.params.is_none().then(|| self.named_preset(environment, learned_with))
+    }
+
+    /// `--preset`, else `learned_with`, else the environment's default.
+    fn named_preset<'a>(&'a self, environment: &dyn Environment, learned_with: Option<&'a str>) -> &'a str {
+        self.preset.as_deref().or(learned_with).unwrap_or_else(|| default_preset(environment.spec()))
     }
 
     /// The environment (`--env`, else `made_for`, else Mountain car) and the parameters for
@@ -51,10 +53,7 @@ impl Setup {
     ) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
         let environment = env::by_name(self.env.as_deref().or(made_for).unwrap_or(DEFAULT_ENV))?;
         let params = match &self.params {
-            None => {
-                let name = self.preset_name(environment.as_ref(), learned_with).unwrap_or_default();
-                preset(name, environment.spec())?
-            }
+            None => preset(self.named_preset(environment.as_ref(), learned_with), environment.spec())?,
             Some(path) => {
                 let text =
                     std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
