@@ -98,11 +98,7 @@ fn sigint_writes_a_checkpoint_and_exits_130() {
 fn a_checkpoint_that_disagrees_with_itself_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
-        .args(["train", "-q", "--env", "gym-pendulum", "--max-episodes", "6", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    pendulum_run(&out, 6);
     let text = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
     let random_start = text.find("\"env_random\":{").unwrap();
     let random_end = random_start + text[random_start..].find('}').unwrap() + 1;
@@ -132,6 +128,16 @@ fn a_checkpoint_that_disagrees_with_itself_is_refused() {
     }
 }
 
+/// A short Pendulum run into the run folder `out`, which it must finish.
+fn pendulum_run(out: &Path, episodes: usize) {
+    let episodes = episodes.to_string();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["train", "-q", "--env", "gym-pendulum", "--max-episodes", &episodes, "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 /// The checkpoint's text with its last recorded episode cut off (edited as text: its random
 /// streams' 128-bit numbers do not survive a `serde_json::Value`).
 fn without_last_episode(text: &str) -> String {
@@ -147,11 +153,7 @@ fn without_last_episode(text: &str) -> String {
 fn exhausted_rule_ids_are_an_error_not_a_wrap() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
-        .args(["train", "-q", "--env", "gym-pendulum", "--max-episodes", "3", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    pendulum_run(&out, 3);
     let path = out.join("checkpoint.json");
     let text = std::fs::read_to_string(&path).unwrap();
     // The rule base is a string inside the checkpoint, its quotes escaped.
