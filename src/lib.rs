@@ -44,4 +44,5 @@ pub mod rules;
 pub mod seeds;
 
 mod atomic;
+mod csv_table;
 pub use atomic::{remove_stale_temporaries, write_atomic};

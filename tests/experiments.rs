@@ -143,7 +143,16 @@ fn a_sweep_runs_every_grid_point() {
     hfriq(&["experiment", "sweep", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let csv = std::fs::read_to_string(out.join("eta.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
-    assert!(csv.contains("max_episodes=3,tuning.eta=0.001"), "{csv}");
+    // A point's label holds commas: quoted, so that every row keeps the header's columns.
+    for file in ["eta.csv", "comparison.csv"] {
+        let text = std::fs::read_to_string(out.join(file)).unwrap();
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let columns = reader.headers().unwrap().len();
+        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        assert_eq!(rows.len(), 2, "{file}: {text}");
+        assert!(rows.iter().all(|r| r.len() == columns), "{file}: {text}");
+        assert!(rows.iter().any(|r| &r[0] == "episode.max_episodes=3,tuning.eta=0.001"), "{file}: {text}");
+    }
     std::fs::write(&spec, "name = \"bad\"\n[grid]\n\"no.such.key\" = [1]\n").unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
         .args(["experiment", "sweep", spec.to_str().unwrap()])

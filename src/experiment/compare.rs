@@ -1,5 +1,6 @@
 use super::{ExperimentError, PlannedExpert, RunResult, RunSpec, Summary};
 use crate::baseline::TileSarsaParams;
+use crate::csv_table::CsvTable;
 use crate::env;
 use crate::presets::preset;
 use crate::rules::{ExpertBase, ExpertSchema, parse_expert_rules};
@@ -174,30 +175,42 @@ pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
 
 /// The comparison as CSV (full precision).
 pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
-    let mut out = String::from(
-        "case,runs,converged,episodes_mean,episodes_sd,steps_mean,steps_sd,steps_median,steps_all_mean,steps_all_sd,size_mean,\
-         size_sd,wall_ms_mean\n",
-    );
+    let mut table = CsvTable::new([
+        "case",
+        "runs",
+        "converged",
+        "episodes_mean",
+        "episodes_sd",
+        "steps_mean",
+        "steps_sd",
+        "steps_median",
+        "steps_all_mean",
+        "steps_all_sd",
+        "size_mean",
+        "size_sd",
+        "wall_ms_mean",
+    ]);
     for r in rows {
-        let _ = writeln!(
-            out,
-            "{},{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            r.case,
-            r.runs,
-            r.converged,
-            r.episodes.mean,
-            r.episodes.sd,
-            r.steps.mean,
-            r.steps.sd,
-            r.steps_median,
-            r.steps_all.mean,
-            r.steps_all.sd,
-            r.size.mean,
-            r.size.sd,
-            r.wall_ms.mean
+        let mut fields = vec![r.case.clone(), r.runs.to_string(), r.converged.to_string()];
+        fields.extend(
+            [
+                r.episodes.mean,
+                r.episodes.sd,
+                r.steps.mean,
+                r.steps.sd,
+                r.steps_median,
+                r.steps_all.mean,
+                r.steps_all.sd,
+                r.size.mean,
+                r.size.sd,
+                r.wall_ms.mean,
+            ]
+            .iter()
+            .map(|x| format!("{x:?}")),
         );
+        table.row(fields);
     }
-    out
+    table.finish()
 }
 
 #[cfg(test)]

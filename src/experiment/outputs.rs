@@ -1,4 +1,5 @@
 use super::{ExperimentError, Manifest, PAPER_TABLE1, RunResult, Summary};
+use crate::csv_table::CsvTable;
 use crate::plot::{CaseCurves, PlotError, RunCurve, experiment_curves_svg};
 use serde::Serialize;
 use std::fmt::Write;
@@ -86,18 +87,28 @@ pub fn table_markdown(rows: &[CaseRow], title: &str) -> String {
 
 /// The table as CSV (full precision).
 pub fn table_csv(rows: &[CaseRow]) -> String {
-    let mut out = String::from(
-        "case,runs,not_converged,episodes_mean,episodes_sd,episodes_ci95,rules_mean,rules_sd,rules_ci95,stable_from_mean,paper_episodes,paper_rules\n",
-    );
+    let mut table = CsvTable::new([
+        "case",
+        "runs",
+        "not_converged",
+        "episodes_mean",
+        "episodes_sd",
+        "episodes_ci95",
+        "rules_mean",
+        "rules_sd",
+        "rules_ci95",
+        "stable_from_mean",
+        "paper_episodes",
+        "paper_rules",
+    ]);
     for r in rows {
         let (pe, pr) = r.paper.map_or((String::new(), String::new()), |(e, q)| (format!("{e:?}"), format!("{q:?}")));
-        let _ = write!(out, "{},{},{}", r.case, r.runs, r.not_converged);
-        for x in r.numbers() {
-            let _ = write!(out, ",{x:?}");
-        }
-        let _ = writeln!(out, ",{pe},{pr}");
+        let mut fields = vec![r.case.clone(), r.runs.to_string(), r.not_converged.to_string()];
+        fields.extend(r.numbers().iter().map(|x| format!("{x:?}")));
+        fields.extend([pe, pr]);
+        table.row(fields);
     }
-    out
+    table.finish()
 }
 
 /// The learning curves of `results` (steps per episode), a panel per case in `order`, with

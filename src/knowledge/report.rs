@@ -1,6 +1,7 @@
 //! The expert validation report (paper Tables 2 and 3): what became of each injected rule.
 
 use super::pruning::argmax;
+use crate::csv_table::CsvTable;
 use crate::fri::{Five, FriError};
 use crate::rules::{Dimension, RuleBase, RuleId};
 use serde::Serialize;
@@ -292,19 +293,16 @@ pub fn report_markdown(rows: &[ExpertFate], dimensions: &[Dimension], title: &st
 
 /// The report as CSV with full precision.
 pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
-    let mut out = String::from("number,id");
-    for name in names {
-        let _ = write!(out, ",{name}");
-    }
-    for name in names {
-        let _ = write!(out, ",tuned_{name}");
-    }
-    out.push_str(",tuned_action,moved,final_q,greedy_action,fate,moved_away,prefers,into\n");
+    let header = ["number".to_string(), "id".to_string()]
+        .into_iter()
+        .chain(names.iter().cloned())
+        .chain(names.iter().map(|name| format!("tuned_{name}")))
+        .chain(
+            ["tuned_action", "moved", "final_q", "greedy_action", "fate", "moved_away", "prefers", "into"]
+                .map(String::from),
+        );
+    let mut table = CsvTable::new(header);
     for r in rows {
-        let _ = write!(out, "{},{}", r.number, r.id.0);
-        for x in r.original.iter().chain(&r.tuned) {
-            let _ = write!(out, ",{x:?}");
-        }
         let (moved_away, prefers, into) = match &r.fate {
             Fate::Confirmed => (String::new(), String::new(), String::new()),
             Fate::Corrected { moved, prefers } => {
@@ -312,15 +310,11 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
             }
             Fate::Merged { into, .. } => (String::new(), String::new(), into.0.to_string()),
         };
-        let _ = writeln!(
-            out,
-            ",{:?},{:?},{:?},{:?},{},{moved_away},{prefers},{into}",
-            r.tuned_action,
-            r.moved,
-            r.final_q,
-            r.greedy_action,
-            r.fate.word()
-        );
+        let mut fields = vec![r.number.to_string(), r.id.0.to_string()];
+        fields.extend(r.original.iter().chain(&r.tuned).map(|x| format!("{x:?}")));
+        fields.extend([r.tuned_action, r.moved, r.final_q, r.greedy_action].iter().map(|x| format!("{x:?}")));
+        fields.extend([r.fate.word().to_string(), moved_away, prefers, into]);
+        table.row(fields);
     }
-    out
+    table.finish()
 }

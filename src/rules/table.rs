@@ -1,6 +1,7 @@
 //! Humanised display of a rule base: numbers beside linguistic terms, and full-precision CSV.
 
 use super::RuleBase;
+use crate::csv_table::CsvTable;
 use std::fmt::Write;
 
 /// A readable table: one line per rule, each antecedent shown as its value and its term
@@ -38,20 +39,16 @@ pub fn render_table(base: &RuleBase) -> String {
 
 /// `id,kind,<dimension names>,q` with every number at round-trip precision.
 pub fn render_csv(base: &RuleBase) -> String {
-    let mut out = String::from("id,kind");
-    for d in base.dimensions() {
-        out.push(',');
-        out.push_str(&d.name);
-    }
-    out.push_str(",q\n");
+    let names = base.dimensions().iter().map(|d| d.name.clone());
+    let mut table =
+        CsvTable::new(["id".to_string(), "kind".to_string()].into_iter().chain(names).chain(["q".to_string()]));
     for i in 0..base.len() {
-        let _ = write!(out, "{},{}", base.id(i).0, base.kind(i));
-        for k in 0..base.dimensions().len() {
-            let _ = write!(out, ",{:?}", base.coordinate(i, k));
-        }
-        let _ = writeln!(out, ",{:?}", base.q(i));
+        let mut fields = vec![base.id(i).0.to_string(), base.kind(i).to_string()];
+        fields.extend((0..base.dimensions().len()).map(|k| format!("{:?}", base.coordinate(i, k))));
+        fields.push(format!("{:?}", base.q(i)));
+        table.row(fields);
     }
-    out
+    table.finish()
 }
 
 /// A short decimal form of `x` (up to 6 decimals, trailing zeros dropped).

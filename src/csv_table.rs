@@ -1,0 +1,58 @@
+//! CSV output. Every table the crate writes as CSV goes through [`CsvTable`], so that a field
+//! holding a comma, a quote or a line break (a sweep point's label such as
+//! `alpha=0.5,trace_decay=0.9`, a dimension's name) is quoted as RFC 4180 says and the
+//! table keeps its columns.
+
+/// A CSV table built in memory.
+pub(crate) struct CsvTable {
+    writer: csv::Writer<Vec<u8>>,
+}
+
+impl CsvTable {
+    /// A table with the header row `header`.
+    pub(crate) fn new<I, F>(header: I) -> Self
+    where
+        I: IntoIterator<Item = F>,
+        F: AsRef<[u8]>,
+    {
+        let mut table = Self { writer: csv::WriterBuilder::new().flexible(true).from_writer(Vec::new()) };
+        table.row(header);
+        table
+    }
+
+    /// Append one row.
+    pub(crate) fn row<I, F>(&mut self, fields: I)
+    where
+        I: IntoIterator<Item = F>,
+        F: AsRef<[u8]>,
+    {
+        // Writing to memory cannot fail, and a flexible writer takes rows of any length.
+        let _ = self.writer.write_record(fields);
+    }
+
+    /// The table's text.
+    pub(crate) fn finish(self) -> String {
+        let bytes = self.writer.into_inner().unwrap_or_else(|e| e.into_inner().get_ref().clone());
+        String::from_utf8_lossy(&bytes).into_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CsvTable;
+
+    #[test]
+    fn fields_with_commas_quotes_and_line_breaks_are_quoted() {
+        let mut table = CsvTable::new(["case", "runs"]);
+        table.row([r#"alpha=0.5,grid=[{"points":[1,2]}]"#, "10"]);
+        table.row(["plain", "3"]);
+        table.row(["two\nlines", "4"]);
+        let text = table.finish();
+        assert_eq!(text, "case,runs\n\"alpha=0.5,grid=[{\"\"points\"\":[1,2]}]\",10\nplain,3\n\"two\nlines\",4\n");
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let rows: Vec<csv::StringRecord> = reader.records().collect::<Result<_, _>>().unwrap();
+        assert_eq!(rows.len(), 3);
+        assert!(rows.iter().all(|r| r.len() == 2));
+        assert_eq!(&rows[0][0], r#"alpha=0.5,grid=[{"points":[1,2]}]"#);
+    }
+}
