@@ -83,6 +83,16 @@ fn compare_runs_every_learner_per_task_and_tables_their_steps() {
     }
     let runs = std::fs::read_to_string(out_dir.join("runs.jsonl")).unwrap();
     assert_eq!(runs.lines().count(), 2 * COMPARE_LEARNERS.len());
+    // Each run keeps its episodes' rewards beside their steps, for the curves.
+    for line in runs.lines() {
+        let run: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(run["rewards"].as_array().unwrap().len(), run["steps"].as_array().unwrap().len());
+    }
+    let curves = std::fs::read_to_string(out_dir.join("comparison_curves.svg")).unwrap();
+    for text in COMPARE_LEARNERS.map(|l| format!(">\n{l}\n<")).iter().chain(&[">\ngym-pendulum\n<".to_string()]) {
+        assert_eq!(curves.matches(text.as_str()).count(), 1, "{text}");
+    }
+    assert!(curves.contains("stop test: mean of 20 episodes above -250"));
     let out = hfriq(&["experiment", "compare", "--env", "mountain-car", "--out", out_dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "only the Gymnasium tasks");
 }

@@ -437,3 +437,25 @@ fn bad_plot_input_is_a_located_error() {
     bad_input(&["plot", "policy", not_json.to_str().unwrap(), "--out", out], &["bad.json"]);
     assert!(!Path::new(out).exists(), "nothing is written for bad input");
 }
+
+#[test]
+fn a_comparisons_curves_draw_its_learners_over_one_another_per_task() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("compare");
+    ok(&["experiment", "compare", "--seeds", "2", "--env", "gym-pendulum", "--out", out.to_str().unwrap()]);
+    let f = read(&out.join("comparison_curves.svg"));
+    f.assert_title("Learning curves: FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks");
+    f.assert_has(&["friq", "friq-dense", "hfriq", "tile-sarsa", "gym-pendulum", "environment steps"]);
+    f.assert_has(&["inter-quartile range (25–75 %)", "the stop test's minimum", "where a converged run stopped"]);
+    f.assert_has(&["stop test: mean of 20 episodes above -250", "mean reward of the last 20 episodes"]);
+    f.starting("Each learner's median over its runs of the stop test's mean reward");
+    f.assert_integer_ticks();
+    f.assert_no_overprint();
+    // `hfriq plot comparison` draws the same figure from the folder, and only from a comparison.
+    let again = dir.path().join("again.svg");
+    ok(&["plot", "comparison", out.to_str().unwrap(), "--out", again.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&again).unwrap(), std::fs::read(out.join("comparison_curves.svg")).unwrap());
+    let t1 = dir.path().join("t1");
+    ok(&["experiment", "table1", "--seeds", "1", "--jobs", "1", "--out", t1.to_str().unwrap()]);
+    bad_input(&["plot", "comparison", t1.to_str().unwrap(), "--out", again.to_str().unwrap()], &["not a comparison"]);
+}

@@ -2,7 +2,7 @@ use super::setup::{Setup, load_with_rule_base};
 use super::{CliError, write_file};
 use clap::{Args, Subcommand};
 use hfriq::env::EnvSpec;
-use hfriq::experiment::learning_curves_of;
+use hfriq::experiment::{comparison_curves_of, learning_curves_of};
 use hfriq::fri::Five;
 use hfriq::knowledge::validation_report;
 use hfriq::learn::QFunction;
@@ -40,6 +40,15 @@ enum Figure {
     /// case, median and inter-quartile band.
     Experiment {
         /// A folder written by `hfriq experiment table1`, `run`, `collect` or `sweep`.
+        dir: PathBuf,
+        /// The SVG file to write.
+        #[arg(long, value_name = "FILE.svg")]
+        out: PathBuf,
+    },
+    /// A comparison folder's learners' curves (`hfriq experiment compare`): a panel per task,
+    /// the learners' medians of the stop test's mean reward against environment steps.
+    Comparison {
+        /// A folder written by `hfriq experiment compare`.
         dir: PathBuf,
         /// The SVG file to write.
         #[arg(long, value_name = "FILE.svg")]
@@ -102,6 +111,10 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         }
         Figure::Experiment { dir, out } => {
             let svg = learning_curves_of(&dir).map_err(|e| CliError::Input(e.to_string()))?;
+            write_file(&out, svg.as_bytes())
+        }
+        Figure::Comparison { dir, out } => {
+            let svg = comparison_curves_of(&dir).map_err(|e| CliError::Input(e.to_string()))?;
             write_file(&out, svg.as_bytes())
         }
         Figure::Validation(args) => draw_validation(&args),

@@ -1,6 +1,9 @@
 use super::{ExperimentError, Manifest, PAPER_TABLE1, RunResult, Summary};
 use crate::csv_table::CsvTable;
-use crate::plot::{CaseCurves, PlotError, RunCurve, experiment_curves_svg};
+use crate::plot::{
+    CaseCurves, LearnerCurves, PlotError, ReturnCurve, RunCurve, TaskCurves, comparison_curves_svg,
+    experiment_curves_svg,
+};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -137,6 +140,58 @@ pub fn learning_curves_svg(
     experiment_curves_svg(&cases, title)
 }
 
+/// The learning curves of a comparison (cases named `task/learner`): a panel per task in the
+/// manifest's order, its learners over one another, the stop test's mean reward of
+/// `manifest`'s parameters against environment steps (see [`comparison_curves_svg`]).
+fn comparison_curves(results: &[RunResult], manifest: &Manifest, title: &str) -> Result<String, PlotError> {
+    let mut tasks: Vec<TaskCurves> = Vec::new();
+    for case in &manifest.cases {
+        let (task, learner) = case.split_once('/').unwrap_or((case.as_str(), case.as_str()));
+        let runs = results
+            .iter()
+            .filter(|r| &r.case == case)
+            .map(|r| ReturnCurve { steps: &r.steps, rewards: &r.rewards, converged: r.summary.converged })
+            .collect();
+        let learner = LearnerCurves { learner, runs };
+        match tasks.iter_mut().find(|t| t.task == task) {
+            Some(t) => t.learners.push(learner),
+            None => {
+                let stop = manifest.params.get(case).map(|p| &p.convergence);
+                tasks.push(TaskCurves {
+                    task,
+                    learners: vec![learner],
+                    window: stop.map_or(1, |c| c.window()),
+                    min_reward: stop.map_or(0.0, |c| c.min_reward()),
+                });
+            }
+        }
+    }
+    comparison_curves_svg(&tasks, title)
+}
+
+/// The learners' curves of the comparison folder `dir` (its `runs.jsonl` and `config.json`),
+/// as [`write_outputs`] writes them into `comparison_curves.svg`.
+///
+/// # Errors
+/// [`ExperimentError::File`] or [`ExperimentError::Line`] for a file that cannot be read;
+/// [`ExperimentError::Invalid`] for a folder that holds no comparison, or whose runs have no
+/// episode rewards.
+pub fn comparison_curves_of(dir: &Path) -> Result<String, ExperimentError> {
+    let results = read_runs(&dir.join("runs.jsonl"))?;
+    let config = Manifest::read(&dir.join("config.json"))?;
+    let invalid = |e: String| ExperimentError::Invalid(format!("{}: {e}", dir.display()));
+    if config.kind != "compare" {
+        return Err(invalid(format!(
+            "holds a {} experiment, not a comparison (hfriq experiment compare)",
+            config.kind
+        )));
+    }
+    if results.iter().any(|r| r.rewards.len() != r.steps.len()) {
+        return Err(invalid("runs.jsonl: runs without the rewards of their episodes; run the comparison again".into()));
+    }
+    comparison_curves(&results, &config, &comparison_curves_title(COMPARISON_TITLE)).map_err(|e| invalid(e.to_string()))
+}
+
 /// The learning curves of the experiment folder `dir` (its `runs.jsonl` and `config.json`),
 /// as [`write_outputs`] writes them into `learning_curves.svg`.
 ///
@@ -150,6 +205,17 @@ pub fn learning_curves_of(dir: &Path) -> Result<String, ExperimentError> {
     let (_, title, paper) = naming(&config, &folder);
     learning_curves_svg(&results, &config.cases, paper, &curves_title(&title))
         .map_err(|e| ExperimentError::Invalid(format!("{}: {e}", dir.display())))
+}
+
+/// The comparison's figure of its learners' curves, a panel per task.
+pub const COMPARISON_CURVES: &str = "comparison_curves.svg";
+
+/// The title of a comparison's table.
+const COMPARISON_TITLE: &str = "FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks";
+
+/// The title of a comparison's curves.
+fn comparison_curves_title(title: &str) -> String {
+    format!("Learning curves: {title}")
 }
 
 /// The title of an experiment's learning curves.
@@ -257,6 +323,7 @@ pub fn prepare_folder(
         "learning_curves.svg".into(),
         "comparison.md".into(),
         "comparison.csv".into(),
+        COMPARISON_CURVES.into(),
     ];
     if force && dir.is_dir() {
         for path in outputs.iter().map(|f| dir.join(f)).filter(|p| p.is_file()) {
@@ -362,7 +429,8 @@ pub fn write_finished(dir: &Path, results: &[RunResult]) -> Result<(), Experimen
 /// Write `runs.jsonl`, `<name>.md`, `<name>.csv`, `learning_curves.svg` and the manifest
 /// `config.json` into `dir` (created if needed), each atomically; the cases in the manifest's
 /// order. A comparison or a sweep adds `comparison.md` and `comparison.csv` (environment
-/// steps, rules and wall time per case). A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
+/// steps, rules and wall time per case), a comparison also its learners' curves,
+/// `comparison_curves.svg`. A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
 ///
 /// # Errors
 /// [`ExperimentError::File`] when a file cannot be written.
@@ -391,12 +459,17 @@ pub fn write_outputs(
     if config.kind == "compare" || config.kind == "sweep" {
         let rows = super::comparison_rows(results, order);
         let title = if config.kind == "compare" {
-            "FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks".to_string()
+            COMPARISON_TITLE.to_string()
         } else {
             format!("{title}: environment steps and time")
         };
         write("comparison.md", &super::comparison_markdown(&rows, &title))?;
         write("comparison.csv", &super::comparison_csv(&rows))?;
+        if config.kind == "compare" {
+            let curves = comparison_curves(results, config, &comparison_curves_title(&title))
+                .map_err(|e| file_error(dir, e.to_string()))?;
+            write(COMPARISON_CURVES, &curves)?;
+        }
     }
     let config_text = serde_json::to_string_pretty(config).map_err(|e| file_error(dir, e.to_string()))?;
     write("config.json", &format!("{config_text}\n"))?;

@@ -86,6 +86,10 @@ pub struct RunResult {
     pub stable_from: usize,
     /// Steps of every episode, for learning curves.
     pub steps: Vec<usize>,
+    /// Reward of every episode, for the comparison's curves (empty when read from a
+    /// `runs.jsonl` without the field).
+    #[serde(default)]
+    pub rewards: Vec<f64>,
 }
 
 /// Steps and rewards of every episode.
@@ -138,6 +142,7 @@ pub fn run_spec_until(
         wall_ms: started.elapsed().as_secs_f64() * 1000.0,
         stable_from: stable_from(&steps.0),
         steps: steps.0.iter().map(|e| e.0).collect(),
+        rewards: steps.0.iter().map(|e| e.1).collect(),
     };
     if let Some(baseline) = &spec.baseline {
         let mut trainer = TileSarsaTrainer::new(baseline.clone(), &env_spec, spec.seed).map_err(run_error)?;

@@ -233,6 +233,15 @@ impl Convergence {
         }
     }
 
+    /// The episodes whose mean reward the test takes (the reference's test: each episode's
+    /// own).
+    pub fn window(&self) -> usize {
+        match self {
+            Convergence::Reference { .. } => 1,
+            Convergence::MeanReward { window, .. } => *window,
+        }
+    }
+
     /// Whether the test passes after the episode `record`, given the one before it and the
     /// rewards of the episodes before it (`recent`, oldest first, which this updates: the
     /// mean-reward test keeps its window there).

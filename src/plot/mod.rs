@@ -15,10 +15,13 @@
 //!   log) as small multiples.
 //! - [`CaseCurves`], [`experiment_curves_svg`]: an experiment's learning curves, a panel per
 //!   case (median and inter-quartile band).
+//! - [`TaskCurves`], [`comparison_curves_svg`]: a comparison of learners, a panel per task
+//!   (their medians over one another, against environment steps).
 //! - [`validation_svg`], [`most_moved_dimensions`]: the validation report's plot.
 //!
 //! Arrows: `experiment` → `plot` → `learn`, `knowledge`, `rules`.
 
+mod comparison_curves;
 mod errors;
 mod experiment_curves;
 mod plane;
@@ -28,6 +31,7 @@ mod style;
 mod validation;
 mod value;
 
+pub use comparison_curves::{LearnerCurves, ReturnCurve, TaskCurves, comparison_curves_svg};
 pub use errors::PlotError;
 pub use experiment_curves::{CaseCurves, RunCurve, experiment_curves_svg};
 pub use plane::{GreedyGrid, Plane, greedy_grid};

@@ -221,6 +221,8 @@ pub(crate) struct Axis {
     pub ticks: Vec<f64>,
     decimals: usize,
     pub label: String,
+    /// Whether values map by their logarithm (ticks at 1, 2 and 5 times powers of ten).
+    log: bool,
 }
 
 impl Axis {
@@ -228,7 +230,28 @@ impl Axis {
     pub fn continuous(lo: f64, hi: f64, label: impl Into<String>, max_ticks: usize) -> Self {
         let (lo, hi) = if hi > lo { (lo, hi) } else { padded(lo, hi, 0.0) };
         let (ticks, decimals) = nice_ticks(lo, hi, max_ticks);
-        Self { lo, hi, ticks, decimals, label: label.into() }
+        Self { lo, hi, ticks, decimals, label: label.into(), log: false }
+    }
+
+    /// A logarithmic axis over `[lo, hi]` (both above 0) of counts: ticks at 1, 2 and 5 times
+    /// the powers of ten inside it (only the powers where that would give more than ten), with
+    /// labels such as `500`, `20k`, `1M`.
+    pub fn log10(lo: f64, hi: f64, label: impl Into<String>) -> Self {
+        let lo = if lo > 0.0 { lo } else { 1.0 };
+        let hi = if hi > lo { hi } else { lo * 10.0 };
+        let decades = (lo.log10().floor() as i32)..=(hi.log10().ceil() as i32);
+        let within = |multiples: &[f64]| -> Vec<f64> {
+            decades
+                .clone()
+                .flat_map(|k| multiples.iter().map(move |m| m * 10f64.powi(k)))
+                .filter(|t| *t >= lo * (1.0 - 1e-9) && *t <= hi * (1.0 + 1e-9))
+                .collect()
+        };
+        let mut ticks = within(&[1.0, 2.0, 5.0]);
+        if ticks.len() > 10 {
+            ticks = within(&[1.0]);
+        }
+        Self { lo, hi, ticks, decimals: 0, label: label.into(), log: true }
     }
 
     /// An axis of counts: ticks at integers only.
@@ -243,12 +266,21 @@ impl Axis {
 
     /// A tick's label.
     pub fn format(&self, x: f64) -> String {
-        format_number(x, self.decimals)
+        match x.abs() {
+            m if self.log && m >= 1e6 => format!("{}M", format_number(x / 1e6, 0)),
+            m if self.log && m >= 1e3 => format!("{}k", format_number(x / 1e3, 0)),
+            _ => format_number(x, self.decimals),
+        }
     }
 
     /// Where `x` falls between `from` and `to` (pixels).
     fn map(&self, x: f64, from: f64, to: f64) -> f64 {
-        from + (x - self.lo) / (self.hi - self.lo) * (to - from)
+        let share = if self.log {
+            (x.max(f64::MIN_POSITIVE).log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10())
+        } else {
+            (x - self.lo) / (self.hi - self.lo)
+        };
+        from + share * (to - from)
     }
 }
 
@@ -836,6 +868,21 @@ mod tests {
         let axis = Axis::integer(1.0, 3.0, "episode", 8);
         assert_eq!(axis.ticks, [1.0, 2.0, 3.0]);
         assert_eq!(axis.format(2.0), "2");
+    }
+
+    #[test]
+    fn a_log_axis_ticks_at_one_two_and_five_and_maps_decades_evenly() {
+        let axis = Axis::log10(300.0, 30_000.0, "environment steps");
+        assert_eq!(axis.ticks, [500.0, 1000.0, 2000.0, 5000.0, 10_000.0, 20_000.0]);
+        assert_eq!(
+            axis.ticks.iter().map(|&t| axis.format(t)).collect::<Vec<_>>(),
+            ["500", "1k", "2k", "5k", "10k", "20k"]
+        );
+        let (a, b, c) = (axis.map(300.0, 0.0, 100.0), axis.map(3000.0, 0.0, 100.0), axis.map(30_000.0, 0.0, 100.0));
+        assert!((a - 0.0).abs() < 1e-9 && (b - 50.0).abs() < 1e-9 && (c - 100.0).abs() < 1e-9, "{a} {b} {c}");
+        let wide = Axis::log10(10.0, 2e6, "environment steps");
+        assert_eq!(wide.ticks, [10.0, 100.0, 1000.0, 10_000.0, 100_000.0, 1e6]);
+        assert_eq!(wide.format(1e6), "1M");
     }
 
     #[test]
