@@ -247,11 +247,14 @@ impl Axis {
                 .filter(|t| *t >= lo * (1.0 - 1e-9) && *t <= hi * (1.0 + 1e-9))
                 .collect()
         };
-        let mut ticks = within(&[1.0, 2.0, 5.0]);
+        let (mut ticks, mut decimals) = (within(&[1.0, 2.0, 5.0]), 0);
         if ticks.len() > 10 {
             ticks = within(&[1.0]);
+        } else if ticks.len() < 2 {
+            // Less than a step of 1, 2, 5 wide: round ticks as a linear axis has them.
+            (ticks, decimals) = nice_ticks(lo, hi, 4);
         }
-        Self { lo, hi, ticks, decimals: 0, label: label.into(), log: true }
+        Self { lo, hi, ticks, decimals, label: label.into(), log: true }
     }
 
     /// An axis of counts: ticks at integers only.
@@ -266,9 +269,12 @@ impl Axis {
 
     /// A tick's label.
     pub fn format(&self, x: f64) -> String {
+        // Whole thousands and millions of a logarithmic axis as `20k`, `1M`; other values
+        // in full.
+        let whole = |unit: f64| (x / unit).fract() == 0.0;
         match x.abs() {
-            m if self.log && m >= 1e6 => format!("{}M", format_number(x / 1e6, 0)),
-            m if self.log && m >= 1e3 => format!("{}k", format_number(x / 1e3, 0)),
+            m if self.log && m >= 1e6 && whole(1e6) => format!("{}M", format_number(x / 1e6, 0)),
+            m if self.log && m >= 1e3 && whole(1e3) => format!("{}k", format_number(x / 1e3, 0)),
             _ => format_number(x, self.decimals),
         }
     }
@@ -883,6 +889,11 @@ mod tests {
         let wide = Axis::log10(10.0, 2e6, "environment steps");
         assert_eq!(wide.ticks, [10.0, 100.0, 1000.0, 10_000.0, 100_000.0, 1e6]);
         assert_eq!(wide.format(1e6), "1M");
+        let narrow = Axis::log10(300.0, 450.0, "environment steps");
+        assert_eq!(narrow.ticks, [300.0, 350.0, 400.0, 450.0]);
+        assert_eq!(Axis::log10(1200.0, 1800.0, "steps").format(1500.0), "1500");
+        let tiny = Axis::log10(1.0, 1.5, "x");
+        assert_eq!(tiny.ticks.iter().map(|&t| tiny.format(t)).collect::<Vec<_>>(), ["1.0", "1.2", "1.4"]);
     }
 
     #[test]
