@@ -465,7 +465,8 @@ pub fn write_outputs(
         };
         write("comparison.md", &super::comparison_markdown(&rows, &title))?;
         write("comparison.csv", &super::comparison_csv(&rows))?;
-        if config.kind == "compare" {
+        // Runs read from a runs.jsonl without episode rewards have no curve to draw.
+        if config.kind == "compare" && results.iter().all(|r| r.rewards.len() == r.steps.len()) {
             let curves = comparison_curves(results, config, &comparison_curves_title(&title))
                 .map_err(|e| file_error(dir, e.to_string()))?;
             write(COMPARISON_CURVES, &curves)?;

@@ -120,7 +120,7 @@ impl Trailing {
 /// ```
 pub fn comparison_curves_svg(tasks: &[TaskCurves<'_>], title: &str) -> Result<String, PlotError> {
     let tasks: Vec<&TaskCurves> =
-        tasks.iter().filter(|t| t.learners.iter().any(|l| l.runs.iter().any(|r| !r.steps.is_empty()))).collect();
+        tasks.iter().filter(|t| t.learners.iter().any(|l| l.runs.iter().any(drawable))).collect();
     if tasks.is_empty() {
         return Err(PlotError::NoData("no runs with episodes to draw".into()));
     }
@@ -240,6 +240,11 @@ fn panel(
     frame.axes(canvas, Show::ALL)
 }
 
+/// Whether a run has episodes with their rewards.
+fn drawable(run: &ReturnCurve<'_>) -> bool {
+    !run.steps.is_empty() && !run.rewards.is_empty()
+}
+
 fn episodes(window: usize) -> String {
     if window == 1 { "1 episode".into() } else { format!("{window} episodes") }
 }
@@ -287,5 +292,13 @@ mod tests {
             min_reward: 0.0,
         };
         assert!(matches!(comparison_curves_svg(&[empty], "t"), Err(PlotError::NoData(_))));
+        let no_rewards = ReturnCurve { steps: &a, rewards: &[], converged: true };
+        let unrewarded = TaskCurves {
+            task: "x",
+            learners: vec![LearnerCurves { learner: "l", runs: vec![no_rewards] }],
+            window: 1,
+            min_reward: 0.0,
+        };
+        assert!(matches!(comparison_curves_svg(&[unrewarded], "t"), Err(PlotError::NoData(_))));
     }
 }
