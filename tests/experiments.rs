@@ -219,3 +219,31 @@ fn names_that_leave_the_output_folder_and_plans_that_differ_are_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("another plan"));
 }
+
+#[test]
+fn a_comparison_collected_from_runs_without_rewards_is_written_without_its_curves() {
+    let dir = tempfile::tempdir().unwrap();
+    let (first, merged) = (dir.path().join("first"), dir.path().join("merged"));
+    hfriq(&["experiment", "compare", "--seeds", "1", "--env", "gym-pendulum", "--out", first.to_str().unwrap()]);
+    assert!(first.join("comparison_curves.svg").is_file());
+    let runs = first.join("runs.jsonl");
+    let stripped: String = std::fs::read_to_string(&runs)
+        .unwrap()
+        .lines()
+        .map(|line| {
+            let mut run: serde_json::Value = serde_json::from_str(line).unwrap();
+            run.as_object_mut().unwrap().remove("rewards");
+            format!("{run}\n")
+        })
+        .collect();
+    std::fs::write(&runs, stripped).unwrap();
+    hfriq(&["experiment", "collect", "--out", merged.to_str().unwrap(), first.to_str().unwrap()]);
+    assert!(merged.join("comparison.md").is_file() && merged.join("learning_curves.svg").is_file());
+    assert!(!merged.join("comparison_curves.svg").exists());
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["plot", "comparison", merged.to_str().unwrap(), "--out", dir.path().join("c.svg").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("runs without the rewards of their episodes"));
+}
