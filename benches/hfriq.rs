@@ -1,11 +1,13 @@
 //! Throughput of the hot paths: one conclusion against rule count (sampled and continuous,
 //! 2 and 6 dimensions), the best-action query, one learning step, a tuning-and-merging step,
 //! whole case-I runs (directly and inside the experiment harness), and the reference
-//! framework's cart-pole and acrobot runs (whole, and one episode at the final rule count).
+//! framework's cart-pole and acrobot runs (whole, and one episode at the final rule count),
+//! and `friq-dense` against the tile-coding baseline on two Gymnasium tasks (whole runs of
+//! the comparison, per environment step).
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hfriq::env::{Acrobot, CartPole, Environment, MountainCar};
-use hfriq::experiment::{plan_table1, run_spec};
+use hfriq::experiment::{plan_compare, plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
 use hfriq::learn::{FriqLearner, QFunction, RunBuilder, Trainer};
@@ -190,9 +192,26 @@ fn reference_examples(c: &mut Criterion) {
     bench(c, "acrobot", Acrobot::new(), 110, 21_207);
 }
 
+/// The comparison's first run of `friq-dense` and of the tile-coding baseline on Mountain car
+/// and Acrobot (`hfriq experiment compare --seeds 1`), whole, per environment step: what
+/// each learner costs a step, measured in one run.
+fn gym_learners(c: &mut Criterion) {
+    let envs = ["gym-mountain-car".to_string(), "gym-acrobot".to_string()];
+    let plan = plan_compare(&envs, 1, 0).unwrap_or_default();
+    let mut group = c.benchmark_group("gym_learners");
+    group.sample_size(10);
+    for spec in plan.iter().filter(|s| s.case.ends_with("/friq-dense") || s.case.ends_with("/tile-sarsa")) {
+        let Ok(first) = run_spec(spec) else { continue };
+        group.throughput(Throughput::Elements(first.summary.total_steps as u64));
+        let id = format!("{}-{}-steps", spec.case.replace('/', "-"), first.summary.total_steps);
+        group.bench_function(id, |b| b.iter(|| black_box(run_spec(spec).map(|r| r.summary.rules).ok())));
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run, reference_examples
+    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run, reference_examples, gym_learners
 }
 criterion_main!(benches);
