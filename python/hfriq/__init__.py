@@ -8,7 +8,8 @@ keyword arguments into its calls.
   ``Discrete`` action space (or a ``Box`` one, given action values).
 - :func:`make`: hfriq's built-in environments as ``gymnasium.Env`` s.
 - :func:`train`: a whole run on a built-in environment, in Rust with the interpreter released.
-- :mod:`hfriq.experiment`: Table 1 and sweeps, on local threads or as Ray tasks.
+- :mod:`hfriq.experiment`: Table 1, sweeps and the Gymnasium comparison, on local threads or
+  as Ray tasks.
 
 Errors: :class:`ParseError` (a file that does not read; ``file``, ``line``, ``column``),
 :class:`ParameterError` (a ``ValueError`` naming the dotted ``field``), :class:`RunError` (a

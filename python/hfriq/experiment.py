@@ -1,4 +1,5 @@
-"""Experiments from Python: Table 1 and sweeps, run on local threads or as Ray tasks.
+"""Experiments from Python: Table 1, sweeps and the Gymnasium comparison, run on local
+threads or as Ray tasks.
 
 A plan is a list of run specs (JSON, one per run, each with its own seed); any executor runs
 them and the results are the same: ``executor="local"`` runs them on ``jobs`` threads in Rust,
@@ -93,3 +94,22 @@ def sweep(
     text = open(path).read() if os.path.exists(path) else str(spec)
     specs = _core.plan_sweep(text)
     return _results(specs, _run(specs, jobs, executor, shards), "Sweep")
+
+
+def compare(
+    seeds: int = 10,
+    *,
+    envs: Optional["list[str]"] = None,
+    jobs: int = 0,
+    executor: str = "local",
+    shards: Optional[int] = None,
+    base_seed: int = 0,
+) -> Results:
+    """FRIQ (presets ``friq`` and ``friq-dense``), HFRIQ with the expert rules of
+    ``experts/gym/`` and the tile-coding Sarsa(λ) baseline on the Gymnasium tasks of ``envs``
+    (all four by default), ``seeds`` paired runs each, as ``hfriq experiment compare`` runs
+    them (the same runs, the table of its ``comparison.md``)."""
+    specs = _core.plan_compare(seeds, base_seed, envs)
+    results = _run(specs, jobs, executor, shards)
+    table, rows = _core.comparison_table(specs, results)
+    return Results(runs=[json.loads(r) for r in results], table=table, rows=json.loads(rows))

@@ -4,8 +4,8 @@
 use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
 use hfriq::env;
 use hfriq::experiment::{
-    self, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, case_order, case_rows, execute_until,
-    table_markdown,
+    self, COMPARE_ENVS, COMPARISON_TITLE, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, case_order,
+    case_rows, comparison_markdown, comparison_rows, execute_until, table_markdown,
 };
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules, parse_expert_rules};
@@ -60,6 +60,18 @@ pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
     specs.iter().map(to_json).collect()
 }
 
+/// The runs of the comparison as JSON run specs, as `hfriq experiment compare` plans them:
+/// `seeds` runs of each learner (`friq`, `friq-dense`, HFRIQ with the expert rules of
+/// `experts/gym/`, the tile-coding baseline) on each task of `envs` (the four Gymnasium tasks
+/// without it), paired by seed.
+#[pyfunction]
+#[pyo3(signature = (seeds, base_seed=0, envs=None))]
+pub fn plan_compare(seeds: usize, base_seed: u64, envs: Option<Vec<String>>) -> PyResult<Vec<String>> {
+    let envs = envs.unwrap_or_else(|| COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect());
+    let specs = experiment::plan_compare(&envs, seeds, base_seed).map_err(experiment_error)?;
+    specs.iter().map(to_json).collect()
+}
+
 /// Run JSON run specs on `jobs` threads (0: all cores) with the interpreter released; returns
 /// their results as JSON, in the order of the specs, whatever the thread count. Ctrl-C ends
 /// the runs under way at their next step and raises `KeyboardInterrupt`.
@@ -103,4 +115,18 @@ pub fn case_table(specs: Vec<String>, results: Vec<String>, title: &str) -> PyRe
     results.sort_by(|a, b| (a.case.as_str(), a.index).cmp(&(b.case.as_str(), b.index)));
     let rows = case_rows(&results, &case_order(&specs), &PAPER_TABLE1);
     Ok((table_markdown(&rows, title), to_json(&rows)?))
+}
+
+/// The comparison table of results (JSON) of the runs planned as `specs` (JSON): per case in
+/// plan order, runs, converged runs, episodes and environment steps to the stop test (mean,
+/// standard deviation, median), rules or features, wall time, as `hfriq experiment compare`
+/// writes `comparison.md`. Returns the Markdown table and its rows as JSON.
+#[pyfunction]
+#[pyo3(signature = (specs, results, title=COMPARISON_TITLE))]
+pub fn comparison_table(specs: Vec<String>, results: Vec<String>, title: &str) -> PyResult<(String, String)> {
+    let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
+    let mut results: Vec<RunResult> = results.iter().map(|s| from_json("run result", s)).collect::<PyResult<_>>()?;
+    results.sort_by(|a, b| (a.case.as_str(), a.index).cmp(&(b.case.as_str(), b.index)));
+    let rows = comparison_rows(&results, &case_order(&specs));
+    Ok((comparison_markdown(&rows, title), to_json(&rows)?))
 }

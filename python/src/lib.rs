@@ -16,8 +16,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env::environments, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::plan_table1, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::plan_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::plan_compare, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::run_specs, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::case_table, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::comparison_table, m)?)?;
     errors::register(m)?;
     Ok(())
 }

@@ -60,3 +60,22 @@ def test_ctrl_c_interrupts_an_experiment_within_a_second():
     with pytest.raises(KeyboardInterrupt):
         hfriq.experiment.table1(seeds=200, jobs=2)
     assert time.monotonic() - started < 1.5
+
+
+def test_the_comparison_gives_the_clis_runs_and_table(hfriq_binary, tmp_path):
+    out = tmp_path / "cli"
+    subprocess.run(
+        [hfriq_binary, "experiment", "compare", "--seeds", "1", "--env", "gym-pendulum", "--out", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    cli = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    results = hfriq.experiment.compare(seeds=1, envs=["gym-pendulum"], jobs=2)
+    key = lambda r: (r["case"], r["index"], r["seed"], r["episodes"], r["rules"], r["total_steps"])  # noqa: E731
+    assert sorted(map(key, results.runs)) == sorted(map(key, cli))
+    assert [row["case"] for row in results.rows] == [
+        f"gym-pendulum/{learner}" for learner in ("friq", "friq-dense", "hfriq", "tile-sarsa")
+    ]
+    # The table is comparison.md's but for the wall times.
+    strip = lambda table: [line.rsplit("|", 2)[0] for line in table.splitlines()]  # noqa: E731
+    assert strip(results.table) == strip((out / "comparison.md").read_text())

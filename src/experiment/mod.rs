@@ -25,9 +25,9 @@ pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };
 pub use outputs::{
-    COMPARISON_CURVES, CaseRow, RUNS_FILE, RunsAppender, case_rows, comparison_curves_of, learning_curves_of,
-    learning_curves_svg, prepare_folder, read_jsonl, read_runs, table_csv, table_markdown, write_finished,
-    write_outputs,
+    COMPARISON_CURVES, COMPARISON_TITLE, CaseRow, RUNS_FILE, RunsAppender, case_rows, comparison_curves_of,
+    learning_curves_of, learning_curves_svg, prepare_folder, read_jsonl, read_runs, table_csv, table_markdown,
+    write_finished, write_outputs,
 };
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
 pub use stats::{Summary, quantile};

@@ -211,7 +211,7 @@ pub fn learning_curves_of(dir: &Path) -> Result<String, ExperimentError> {
 pub const COMPARISON_CURVES: &str = "comparison_curves.svg";
 
 /// The title of a comparison's table.
-const COMPARISON_TITLE: &str = "FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks";
+pub const COMPARISON_TITLE: &str = "FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks";
 
 /// The title of a comparison's curves.
 fn comparison_curves_title(title: &str) -> String {
