@@ -201,7 +201,7 @@ fn gym_learners(c: &mut Criterion) {
     let mut group = c.benchmark_group("gym_learners");
     group.sample_size(10);
     for spec in plan.iter().filter(|s| s.case.ends_with("/friq-dense") || s.case.ends_with("/tile-sarsa")) {
-        let Ok(first) = run_spec(spec) else { continue };
+        let first = run_spec(spec).unwrap_or_else(|_| unreachable!());
         group.throughput(Throughput::Elements(first.summary.total_steps as u64));
         let id = format!("{}-{}-steps", spec.case.replace('/', "-"), first.summary.total_steps);
         group.bench_function(id, |b| b.iter(|| black_box(run_spec(spec).map(|r| r.summary.rules).ok())));

@@ -15,7 +15,7 @@ impl CsvTable {
         I: IntoIterator<Item = F>,
         F: AsRef<[u8]>,
     {
-        let mut table = Self { writer: csv::WriterBuilder::new().flexible(true).from_writer(Vec::new()) };
+        let mut table = Self { writer: csv::Writer::from_writer(Vec::new()) };
         table.row(header);
         table
     }
@@ -26,13 +26,15 @@ impl CsvTable {
         I: IntoIterator<Item = F>,
         F: AsRef<[u8]>,
     {
-        // Writing to memory cannot fail, and a flexible writer takes rows of any length.
-        let _ = self.writer.write_record(fields);
+        // Writing to memory cannot fail; a row of another length than the header is a bug.
+        let written = self.writer.write_record(fields);
+        debug_assert!(written.is_ok(), "a CSV row of another length than its header: {written:?}");
     }
 
     /// The table's text.
     pub(crate) fn finish(self) -> String {
-        let bytes = self.writer.into_inner().unwrap_or_else(|e| e.into_inner().get_ref().clone());
+        // Flushing into memory cannot fail.
+        let bytes = self.writer.into_inner().ok().unwrap_or_default();
         String::from_utf8_lossy(&bytes).into_owned()
     }
 }

@@ -237,6 +237,9 @@ fn a_comparison_collected_from_runs_without_rewards_is_written_without_its_curve
         })
         .collect();
     std::fs::write(&runs, stripped).unwrap();
+    // A figure of other runs left in the folder does not stay beside these.
+    std::fs::create_dir_all(&merged).unwrap();
+    std::fs::write(merged.join("comparison_curves.svg"), "<svg/>").unwrap();
     hfriq(&["experiment", "collect", "--out", merged.to_str().unwrap(), first.to_str().unwrap()]);
     assert!(merged.join("comparison.md").is_file() && merged.join("learning_curves.svg").is_file());
     assert!(!merged.join("comparison_curves.svg").exists());

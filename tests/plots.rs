@@ -444,7 +444,7 @@ fn a_comparisons_curves_draw_its_learners_over_one_another_per_task() {
     let out = dir.path().join("compare");
     ok(&["experiment", "compare", "--seeds", "2", "--env", "gym-pendulum", "--out", out.to_str().unwrap()]);
     let f = read(&out.join("comparison_curves.svg"));
-    f.assert_title("Learning curves: FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks");
+    f.assert_title("Learning curves of FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks");
     f.assert_has(&["friq", "friq-dense", "hfriq", "tile-sarsa", "gym-pendulum", "environment steps"]);
     f.assert_has(&["inter-quartile range (25–75 %)", "the stop test's minimum", "where a converged run stopped"]);
     f.assert_has(&["stop test: mean of 20 episodes above -250", "mean reward of the last 20 episodes"]);

@@ -22,8 +22,9 @@ from . import _core
 @dataclass
 class Results:
     """What an experiment gave: every run's record (``case``, ``index``, ``seed``,
-    ``episodes``, ``rules``, ``converged``, …, ``steps`` per episode), the table of the cases
-    (Markdown, as ``hfriq experiment table1`` writes it) and its rows."""
+    ``episodes``, ``rules``, ``converged``, …, ``steps`` and ``rewards`` per episode), the
+    table of the cases (Markdown, as ``hfriq experiment table1`` writes it, or for
+    :func:`compare` its ``comparison.md``) and its rows."""
 
     runs: "list[dict]"
     table: str
@@ -55,8 +56,9 @@ def _run_shard(specs: "list[str]") -> "list[str]":
     return core.run_specs(specs, 1)
 
 
-def _results(specs: "list[str]", results: "list[str]", title: str) -> Results:
-    table, rows = _core.case_table(specs, results, title)
+def _results(specs: "list[str]", results: "list[str]", title: Optional[str], tabulate=_core.case_table) -> Results:
+    # Without a title, the table's own (the comparison's is the CLI's).
+    table, rows = tabulate(specs, results) if title is None else tabulate(specs, results, title)
     return Results(runs=[json.loads(r) for r in results], table=table, rows=json.loads(rows))
 
 
@@ -110,6 +112,4 @@ def compare(
     (all four by default), ``seeds`` paired runs each, as ``hfriq experiment compare`` runs
     them (the same runs, the table of its ``comparison.md``)."""
     specs = _core.plan_compare(seeds, base_seed, envs)
-    results = _run(specs, jobs, executor, shards)
-    table, rows = _core.comparison_table(specs, results)
-    return Results(runs=[json.loads(r) for r in results], table=table, rows=json.loads(rows))
+    return _results(specs, _run(specs, jobs, executor, shards), None, _core.comparison_table)

@@ -110,10 +110,8 @@ pub fn run_specs(py: Python<'_>, specs: Vec<String>, jobs: usize) -> PyResult<Ve
 #[pyfunction]
 #[pyo3(signature = (specs, results, title="Results"))]
 pub fn case_table(specs: Vec<String>, results: Vec<String>, title: &str) -> PyResult<(String, String)> {
-    let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
-    let mut results: Vec<RunResult> = results.iter().map(|s| from_json("run result", s)).collect::<PyResult<_>>()?;
-    results.sort_by(|a, b| (a.case.as_str(), a.index).cmp(&(b.case.as_str(), b.index)));
-    let rows = case_rows(&results, &case_order(&specs), &PAPER_TABLE1);
+    let (order, results) = parse_runs(&specs, &results)?;
+    let rows = case_rows(&results, &order, &PAPER_TABLE1);
     Ok((table_markdown(&rows, title), to_json(&rows)?))
 }
 
@@ -124,9 +122,15 @@ pub fn case_table(specs: Vec<String>, results: Vec<String>, title: &str) -> PyRe
 #[pyfunction]
 #[pyo3(signature = (specs, results, title=COMPARISON_TITLE))]
 pub fn comparison_table(specs: Vec<String>, results: Vec<String>, title: &str) -> PyResult<(String, String)> {
+    let (order, results) = parse_runs(&specs, &results)?;
+    let rows = comparison_rows(&results, &order);
+    Ok((comparison_markdown(&rows, title), to_json(&rows)?))
+}
+
+/// The cases of the plan `specs` in their order, and the results, by case and index.
+fn parse_runs(specs: &[String], results: &[String]) -> PyResult<(Vec<String>, Vec<RunResult>)> {
     let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
     let mut results: Vec<RunResult> = results.iter().map(|s| from_json("run result", s)).collect::<PyResult<_>>()?;
     results.sort_by(|a, b| (a.case.as_str(), a.index).cmp(&(b.case.as_str(), b.index)));
-    let rows = comparison_rows(&results, &case_order(&specs));
-    Ok((comparison_markdown(&rows, title), to_json(&rows)?))
+    Ok((case_order(&specs), results))
 }

@@ -1,7 +1,8 @@
 use super::{ExperimentError, Manifest, PAPER_TABLE1, RunResult, Summary};
 use crate::csv_table::CsvTable;
+use crate::learn::Convergence;
 use crate::plot::{
-    CaseCurves, LearnerCurves, PlotError, ReturnCurve, RunCurve, TaskCurves, comparison_curves_svg,
+    CaseCurves, LearnerCurves, PlotError, RewardCurve, RunCurve, TaskCurves, comparison_curves_svg,
     experiment_curves_svg,
 };
 use serde::Serialize;
@@ -150,18 +151,20 @@ fn comparison_curves(results: &[RunResult], manifest: &Manifest, title: &str) ->
         let runs = results
             .iter()
             .filter(|r| &r.case == case)
-            .map(|r| ReturnCurve { steps: &r.steps, rewards: &r.rewards, converged: r.summary.converged })
+            .map(|r| RewardCurve { steps: &r.steps, rewards: &r.rewards, converged: r.summary.converged })
             .collect();
         let learner = LearnerCurves { learner, runs };
         match tasks.iter_mut().find(|t| t.task == task) {
             Some(t) => t.learners.push(learner),
             None => {
+                // A task's learners share its stop test (the baseline takes FRIQ's): its
+                // first case's speaks for it.
                 let stop = manifest.params.get(case).map(|p| &p.convergence);
                 tasks.push(TaskCurves {
                     task,
                     learners: vec![learner],
                     window: stop.map_or(1, |c| c.window()),
-                    min_reward: stop.map_or(0.0, |c| c.min_reward()),
+                    min_reward: stop.map(Convergence::min_reward),
                 });
             }
         }
@@ -186,10 +189,10 @@ pub fn comparison_curves_of(dir: &Path) -> Result<String, ExperimentError> {
             config.kind
         )));
     }
-    if results.iter().any(|r| r.rewards.len() != r.steps.len()) {
+    if !have_episode_rewards(&results) {
         return Err(invalid("runs.jsonl: runs without the rewards of their episodes; run the comparison again".into()));
     }
-    comparison_curves(&results, &config, &comparison_curves_title(COMPARISON_TITLE)).map_err(|e| invalid(e.to_string()))
+    comparison_curves(&results, &config, &curves_title(COMPARISON_TITLE)).map_err(|e| invalid(e.to_string()))
 }
 
 /// The learning curves of the experiment folder `dir` (its `runs.jsonl` and `config.json`),
@@ -207,15 +210,19 @@ pub fn learning_curves_of(dir: &Path) -> Result<String, ExperimentError> {
         .map_err(|e| ExperimentError::Invalid(format!("{}: {e}", dir.display())))
 }
 
+/// An experiment's figure of its learning curves, a panel per case.
+const LEARNING_CURVES: &str = "learning_curves.svg";
+
 /// The comparison's figure of its learners' curves, a panel per task.
 pub const COMPARISON_CURVES: &str = "comparison_curves.svg";
 
 /// The title of a comparison's table.
 pub const COMPARISON_TITLE: &str = "FRIQ, HFRIQ and tile-coding Sarsa(λ) on the Gymnasium tasks";
 
-/// The title of a comparison's curves.
-fn comparison_curves_title(title: &str) -> String {
-    format!("Learning curves: {title}")
+/// Whether every run has the reward of each of its episodes (a `runs.jsonl` written without
+/// them has none).
+fn have_episode_rewards(results: &[RunResult]) -> bool {
+    results.iter().all(|r| r.rewards.len() == r.steps.len())
 }
 
 /// The title of an experiment's learning curves.
@@ -320,7 +327,7 @@ pub fn prepare_folder(
     let outputs = [
         format!("{table}.md"),
         format!("{table}.csv"),
-        "learning_curves.svg".into(),
+        LEARNING_CURVES.into(),
         "comparison.md".into(),
         "comparison.csv".into(),
         COMPARISON_CURVES.into(),
@@ -454,7 +461,7 @@ pub fn write_outputs(
     write(&format!("{name}.csv"), &table_csv(&rows))?;
     let curves = learning_curves_svg(results, order, paper, &curves_title(&title))
         .map_err(|e| file_error(dir, e.to_string()))?;
-    write("learning_curves.svg", &curves)?;
+    write(LEARNING_CURVES, &curves)?;
     // Learners and parameter points differ in environment steps and time, not only episodes.
     if config.kind == "compare" || config.kind == "sweep" {
         let rows = super::comparison_rows(results, order);
@@ -465,11 +472,19 @@ pub fn write_outputs(
         };
         write("comparison.md", &super::comparison_markdown(&rows, &title))?;
         write("comparison.csv", &super::comparison_csv(&rows))?;
-        // Runs read from a runs.jsonl without episode rewards have no curve to draw.
-        if config.kind == "compare" && results.iter().all(|r| r.rewards.len() == r.steps.len()) {
-            let curves = comparison_curves(results, config, &comparison_curves_title(&title))
-                .map_err(|e| file_error(dir, e.to_string()))?;
-            write(COMPARISON_CURVES, &curves)?;
+        if config.kind == "compare" {
+            if have_episode_rewards(results) {
+                let curves = comparison_curves(results, config, &curves_title(&title))
+                    .map_err(|e| file_error(dir, e.to_string()))?;
+                write(COMPARISON_CURVES, &curves)?;
+            } else {
+                // Runs read from a runs.jsonl without episode rewards have no curve to draw;
+                // a figure of other runs must not stay beside them.
+                let stale = dir.join(COMPARISON_CURVES);
+                if stale.is_file() {
+                    std::fs::remove_file(&stale).map_err(|source| ExperimentError::Write { path: stale, source })?;
+                }
+            }
         }
     }
     let config_text = serde_json::to_string_pretty(config).map_err(|e| file_error(dir, e.to_string()))?;

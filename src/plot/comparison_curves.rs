@@ -1,6 +1,6 @@
 //! The comparison's learning curves: a panel per task, its learners drawn over one another,
-//! the stop test's mean return against environment steps, the measure the comparison's
-//! table ranks them by.
+//! the stop test's mean reward against environment steps (the table counts the steps to
+//! the stop test).
 
 use super::PlotError;
 use super::style::{
@@ -13,7 +13,7 @@ use plotters::style::{Color, RGBColor};
 
 /// One run: its episodes' steps and rewards.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReturnCurve<'a> {
+pub struct RewardCurve<'a> {
     /// Steps of every episode.
     pub steps: &'a [usize],
     /// Reward of every episode.
@@ -28,7 +28,7 @@ pub struct LearnerCurves<'a> {
     /// The learner (`friq`, `tile-sarsa`, …).
     pub learner: &'a str,
     /// Its runs.
-    pub runs: Vec<ReturnCurve<'a>>,
+    pub runs: Vec<RewardCurve<'a>>,
 }
 
 /// One task's learners and its stop test.
@@ -41,8 +41,8 @@ pub struct TaskCurves<'a> {
     pub learners: Vec<LearnerCurves<'a>>,
     /// Episodes whose mean reward the stop test takes (1: each episode's own).
     pub window: usize,
-    /// The mean reward the stop test must exceed.
-    pub min_reward: f64,
+    /// The mean reward the stop test must exceed (a dashed line), if known.
+    pub min_reward: Option<f64>,
 }
 
 const WIDTH: f64 = 1100.0;
@@ -61,11 +61,11 @@ struct Trailing {
 }
 
 impl Trailing {
-    fn of(run: &ReturnCurve<'_>, window: usize) -> Option<Self> {
-        let n = run.steps.len().min(run.rewards.len());
-        if n == 0 {
+    fn of(run: &RewardCurve<'_>, window: usize) -> Option<Self> {
+        if !drawable(run) {
             return None;
         }
+        let n = run.steps.len().min(run.rewards.len());
         let window = window.max(1);
         let (mut total, mut sum) = (0usize, 0.0);
         let (mut ends, mut means) = (Vec::with_capacity(n), Vec::with_capacity(n));
@@ -95,8 +95,8 @@ impl Trailing {
 
 /// The learning curves of a comparison: a panel per task, with, for each learner, the
 /// median over its runs of the stop test's mean reward against environment steps (a
-/// logarithmic axis: learners that pass the test tens of times sooner than others stay
-/// readable) and the inter-quartile band; a dashed line at the stop test's minimum, and a
+/// logarithmic axis: runs that pass the test at step counts far apart stay readable) and
+/// the inter-quartile band; a dashed line at the stop test's minimum, and a
 /// tick where each converged run stopped. A run that has stopped counts at its last value
 /// from then on. Each panel's step axis ends at its longest converged run (its longest run
 /// when none converged).
@@ -106,14 +106,14 @@ impl Trailing {
 ///
 /// # Examples
 /// ```
-/// use hfriq::plot::{LearnerCurves, ReturnCurve, TaskCurves, comparison_curves_svg};
+/// use hfriq::plot::{LearnerCurves, RewardCurve, TaskCurves, comparison_curves_svg};
 /// let (steps, rewards) = ([200, 150, 120], [-200.0, -150.0, -120.0]);
-/// let run = ReturnCurve { steps: &steps, rewards: &rewards, converged: true };
+/// let run = RewardCurve { steps: &steps, rewards: &rewards, converged: true };
 /// let task = TaskCurves {
 ///     task: "gym-mountain-car",
 ///     learners: vec![LearnerCurves { learner: "friq-dense", runs: vec![run] }],
 ///     window: 2,
-///     min_reward: -150.0,
+///     min_reward: Some(-150.0),
 /// };
 /// let svg = comparison_curves_svg(&[task], "FRIQ against tile coding").unwrap();
 /// assert!(svg.contains("friq-dense") && svg.contains("environment steps"));
@@ -125,7 +125,7 @@ pub fn comparison_curves_svg(tasks: &[TaskCurves<'_>], title: &str) -> Result<St
         return Err(PlotError::NoData("no runs with episodes to draw".into()));
     }
     let mut learners: Vec<&str> = Vec::new();
-    for l in tasks.iter().flat_map(|t| &t.learners) {
+    for l in tasks.iter().flat_map(|t| &t.learners).filter(|l| l.runs.iter().any(drawable)) {
         if !learners.contains(&l.learner) {
             learners.push(l.learner);
         }
@@ -139,7 +139,7 @@ pub fn comparison_curves_svg(tasks: &[TaskCurves<'_>], title: &str) -> Result<St
     ]);
     let notes = vec![
         "Each learner's median over its runs of the stop test's mean reward (the mean of its window of episodes), against environment steps on a logarithmic axis.".to_string(),
-        "A run that has stopped counts at its last value from then on; each panel ends at its longest converged run.".to_string(),
+        "A run that has stopped counts at its last value from then on; each panel ends at its longest converged run (its longest run when none converged).".to_string(),
     ];
     let rows = tasks.len().div_ceil(COLUMNS);
     let header = 14.0
@@ -198,7 +198,7 @@ fn panel(
             (*learner, q)
         })
         .collect();
-    let values = bands.iter().flat_map(|(_, q)| q.iter().flat_map(|v| [v[0], v[2]])).chain([task.min_reward]);
+    let values = bands.iter().flat_map(|(_, q)| q.iter().flat_map(|v| [v[0], v[2]])).chain(task.min_reward);
     let (y_lo, y_hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     let (y_lo, y_hi) = padded(y_lo, y_hi, 0.05);
     let frame = Frame {
@@ -212,9 +212,11 @@ fn panel(
     let title_y = frame.y0 - 14.0;
     let name = fit(task.task, LABEL, (frame.x1 - frame.x0) / 2.0 / BOLD);
     let b = canvas.styled(&name, (frame.x0, title_y), LABEL, HPos::Left, INK, true)?;
-    let about = format!("stop test: mean of {} above {}", episodes(task.window), task.min_reward);
-    let about = fit(&about, SMALL, frame.x1 - b.x1 - 8.0);
-    canvas.text(&about, (b.x1 + 8.0, title_y), SMALL, HPos::Left, MUTED)?;
+    if let Some(min_reward) = task.min_reward {
+        let about = format!("stop test: mean of {} above {min_reward}", episodes(task.window));
+        let about = fit(&about, SMALL, frame.x1 - b.x1 - 8.0);
+        canvas.text(&about, (b.x1 + 8.0, title_y), SMALL, HPos::Left, MUTED)?;
+    }
     frame.grid(canvas)?;
     for (learner, q) in &bands {
         let band: Vec<(f64, f64)> = xs
@@ -225,14 +227,15 @@ fn panel(
             .collect();
         canvas.polygon(&band, colour(learner).mix(0.14))?;
     }
-    let (left, right) = (frame.px(lo, task.min_reward), frame.px(hi, task.min_reward));
-    canvas.dashed(left, right, INK.into(), 1)?;
+    if let Some(min_reward) = task.min_reward {
+        canvas.dashed(frame.px(lo, min_reward), frame.px(hi, min_reward), INK.into(), 1)?;
+    }
     for (learner, q) in &bands {
         let median: Vec<(f64, f64)> = xs.iter().zip(q).map(|(&x, v)| frame.px(x, v[1])).collect();
         canvas.line(&median, colour(learner).into(), 2)?;
     }
     for (learner, runs) in &curves {
-        for (t, _) in runs.iter().filter(|(t, c)| *c && t.total() <= hi) {
+        for (t, _) in runs.iter().filter(|(_, converged)| *converged) {
             let (x, _) = frame.px(t.total(), y_lo);
             canvas.line(&[(x, frame.y1), (x, frame.y1 - 9.0)], colour(learner).mix(0.8), 1)?;
         }
@@ -241,7 +244,7 @@ fn panel(
 }
 
 /// Whether a run has episodes with their rewards.
-fn drawable(run: &ReturnCurve<'_>) -> bool {
+fn drawable(run: &RewardCurve<'_>) -> bool {
     !run.steps.is_empty() && !run.rewards.is_empty()
 }
 
@@ -256,14 +259,14 @@ mod tests {
     #[test]
     fn a_run_reads_as_its_trailing_mean_at_the_episode_under_way() {
         let (steps, rewards) = ([100, 100, 50], [-100.0, -100.0, -50.0]);
-        let t = Trailing::of(&ReturnCurve { steps: &steps, rewards: &rewards, converged: true }, 2).unwrap();
+        let t = Trailing::of(&RewardCurve { steps: &steps, rewards: &rewards, converged: true }, 2).unwrap();
         assert_eq!(t.ends, [100.0, 200.0, 250.0]);
         assert_eq!(t.means, [-100.0, -100.0, -75.0]);
         assert_eq!(
             (t.at(1.0), t.at(100.0), t.at(101.0), t.at(240.0), t.at(10_000.0)),
             (-100.0, -100.0, -100.0, -75.0, -75.0)
         );
-        assert!(Trailing::of(&ReturnCurve { steps: &[], rewards: &[], converged: false }, 2).is_none());
+        assert!(Trailing::of(&RewardCurve { steps: &[], rewards: &[], converged: false }, 2).is_none());
     }
 
     #[test]
@@ -271,7 +274,7 @@ mod tests {
         let (a, ra) = ([200, 120], [-200.0, -120.0]);
         let learners = |name| LearnerCurves {
             learner: name,
-            runs: vec![ReturnCurve { steps: &a, rewards: &ra, converged: true }],
+            runs: vec![RewardCurve { steps: &a, rewards: &ra, converged: true }],
         };
         let tasks: Vec<TaskCurves> = ["gym-mountain-car", "gym-acrobot"]
             .into_iter()
@@ -279,7 +282,7 @@ mod tests {
                 task,
                 learners: vec![learners("friq-dense"), learners("tile-sarsa")],
                 window: 1,
-                min_reward: -150.0,
+                min_reward: Some(-150.0),
             })
             .collect();
         let svg = comparison_curves_svg(&tasks, "t").unwrap();
@@ -289,15 +292,15 @@ mod tests {
             task: "x",
             learners: vec![LearnerCurves { learner: "l", runs: vec![] }],
             window: 1,
-            min_reward: 0.0,
+            min_reward: None,
         };
         assert!(matches!(comparison_curves_svg(&[empty], "t"), Err(PlotError::NoData(_))));
-        let no_rewards = ReturnCurve { steps: &a, rewards: &[], converged: true };
+        let no_rewards = RewardCurve { steps: &a, rewards: &[], converged: true };
         let unrewarded = TaskCurves {
             task: "x",
             learners: vec![LearnerCurves { learner: "l", runs: vec![no_rewards] }],
             window: 1,
-            min_reward: 0.0,
+            min_reward: None,
         };
         assert!(matches!(comparison_curves_svg(&[unrewarded], "t"), Err(PlotError::NoData(_))));
     }

@@ -31,7 +31,7 @@ mod style;
 mod validation;
 mod value;
 
-pub use comparison_curves::{LearnerCurves, ReturnCurve, TaskCurves, comparison_curves_svg};
+pub use comparison_curves::{LearnerCurves, RewardCurve, TaskCurves, comparison_curves_svg};
 pub use errors::PlotError;
 pub use experiment_curves::{CaseCurves, RunCurve, experiment_curves_svg};
 pub use plane::{GreedyGrid, Plane, greedy_grid};

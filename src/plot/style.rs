@@ -221,8 +221,11 @@ pub(crate) struct Axis {
     pub ticks: Vec<f64>,
     decimals: usize,
     pub label: String,
-    /// Whether values map by their logarithm (ticks at 1, 2 and 5 times powers of ten).
+    /// Whether values map by their logarithm.
     log: bool,
+    /// Whether tick labels of a thousand and more read `20k`, `1M` (every such tick a whole
+    /// number of its unit).
+    compact: bool,
 }
 
 impl Axis {
@@ -230,15 +233,18 @@ impl Axis {
     pub fn continuous(lo: f64, hi: f64, label: impl Into<String>, max_ticks: usize) -> Self {
         let (lo, hi) = if hi > lo { (lo, hi) } else { padded(lo, hi, 0.0) };
         let (ticks, decimals) = nice_ticks(lo, hi, max_ticks);
-        Self { lo, hi, ticks, decimals, label: label.into(), log: false }
+        Self { lo, hi, ticks, decimals, label: label.into(), log: false, compact: false }
     }
 
-    /// A logarithmic axis over `[lo, hi]` (both above 0) of counts: ticks at 1, 2 and 5 times
-    /// the powers of ten inside it (only the powers where that would give more than ten), with
-    /// labels such as `500`, `20k`, `1M`.
+    /// A logarithmic axis over `[lo, hi]` of counts: ticks at 1, 2 and 5 times the powers of
+    /// ten inside it (only the powers where that would give more than ten; round ticks as a
+    /// linear axis has them where fewer than two would fit), labelled `500`, `20k`, `1M` when
+    /// every tick of a thousand and more is a whole number of thousands or millions, in full
+    /// otherwise. A `lo` that is not a positive number is 1, a `hi` not above `lo` (or not
+    /// finite) ten times `lo`.
     pub fn log10(lo: f64, hi: f64, label: impl Into<String>) -> Self {
-        let lo = if lo > 0.0 { lo } else { 1.0 };
-        let hi = if hi > lo { hi } else { lo * 10.0 };
+        let lo = if lo > 0.0 && lo.is_finite() { lo } else { 1.0 };
+        let hi = if hi > lo && hi.is_finite() { hi } else { lo * 10.0 };
         let decades = (lo.log10().floor() as i32)..=(hi.log10().ceil() as i32);
         let within = |multiples: &[f64]| -> Vec<f64> {
             decades
@@ -254,7 +260,12 @@ impl Axis {
             // Less than a step of 1, 2, 5 wide: round ticks as a linear axis has them.
             (ticks, decimals) = nice_ticks(lo, hi, 4);
         }
-        Self { lo, hi, ticks, decimals, label: label.into(), log: true }
+        let compact = ticks.iter().all(|&t| match t.abs() {
+            m if m >= 1e6 => (t / 1e6).fract() == 0.0,
+            m if m >= 1e3 => (t / 1e3).fract() == 0.0,
+            _ => true,
+        });
+        Self { lo, hi, ticks, decimals, label: label.into(), log: true, compact }
     }
 
     /// An axis of counts: ticks at integers only.
@@ -269,12 +280,9 @@ impl Axis {
 
     /// A tick's label.
     pub fn format(&self, x: f64) -> String {
-        // Whole thousands and millions of a logarithmic axis as `20k`, `1M`; other values
-        // in full.
-        let whole = |unit: f64| (x / unit).fract() == 0.0;
         match x.abs() {
-            m if self.log && m >= 1e6 && whole(1e6) => format!("{}M", format_number(x / 1e6, 0)),
-            m if self.log && m >= 1e3 && whole(1e3) => format!("{}k", format_number(x / 1e3, 0)),
+            m if self.compact && m >= 1e6 => format!("{}M", format_number(x / 1e6, 0)),
+            m if self.compact && m >= 1e3 => format!("{}k", format_number(x / 1e3, 0)),
             _ => format_number(x, self.decimals),
         }
     }
@@ -891,7 +899,9 @@ mod tests {
         assert_eq!(wide.format(1e6), "1M");
         let narrow = Axis::log10(300.0, 450.0, "environment steps");
         assert_eq!(narrow.ticks, [300.0, 350.0, 400.0, 450.0]);
-        assert_eq!(Axis::log10(1200.0, 1800.0, "steps").format(1500.0), "1500");
+        let mixed = Axis::log10(1100.0, 2500.0, "steps");
+        assert_eq!(mixed.ticks.iter().map(|&t| mixed.format(t)).collect::<Vec<_>>(), ["1500", "2000", "2500"]);
+        assert_eq!(Axis::log10(10.0, f64::INFINITY, "steps").hi, 100.0);
         let tiny = Axis::log10(1.0, 1.5, "x");
         assert_eq!(tiny.ticks.iter().map(|&t| tiny.format(t)).collect::<Vec<_>>(), ["1.0", "1.2", "1.4"]);
     }
