@@ -146,11 +146,10 @@ pub fn learning_curves_svg(
 /// `manifest`'s parameters against environment steps (see [`comparison_curves_svg`]).
 fn comparison_curves(results: &[RunResult], manifest: &Manifest, title: &str) -> Result<String, PlotError> {
     let mut tasks: Vec<TaskCurves> = Vec::new();
-    for case in &manifest.cases {
+    for (case, runs) in runs_by_case(results, &manifest.cases) {
         let (task, learner) = case.split_once('/').unwrap_or((case.as_str(), case.as_str()));
-        let runs = results
-            .iter()
-            .filter(|r| &r.case == case)
+        let runs = runs
+            .into_iter()
             .map(|r| RewardCurve { steps: &r.steps, rewards: &r.rewards, converged: r.summary.converged })
             .collect();
         let learner = LearnerCurves { learner, runs };

@@ -5,7 +5,7 @@
 use super::PlotError;
 use super::style::{
     Axis, BLUE, BOLD, Entry, Frame, GREEN, GREY, INK, LABEL, MUTED, ORANGE, PURPLE, SKY, SMALL, Show, Swatch,
-    VERMILION, fit, heading, padded, render, text_height,
+    VERMILION, fit, heading, heading_height, padded, render,
 };
 use crate::experiment::quantile;
 use plotters::style::text_anchor::HPos;
@@ -142,10 +142,8 @@ pub fn comparison_curves_svg(tasks: &[TaskCurves<'_>], title: &str) -> Result<St
         "A run that has stopped counts at its last value from then on; each panel ends at its longest converged run (its longest run when none converged).".to_string(),
     ];
     let rows = tasks.len().div_ceil(COLUMNS);
-    let header = 14.0
-        + text_height(super::style::TITLE)
-        + notes.len() as f64 * (text_height(super::style::SUBTITLE) + 2.0)
-        + 44.0;
+    // The heading and about a row of legend.
+    let header = heading_height(notes.len()) + 34.0;
     let height = header + rows as f64 * ROW_HEIGHT + 30.0;
     render((WIDTH as u32, height.ceil() as u32), |canvas| {
         let top = heading(canvas, title, &notes)?;

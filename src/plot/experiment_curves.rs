@@ -3,8 +3,8 @@
 
 use super::PlotError;
 use super::style::{
-    Axis, BLUE, BOLD, Canvas, Entry, Frame, INK, LABEL, MUTED, SMALL, Show, Swatch, VERMILION, fit, heading, render,
-    text_height, text_width,
+    Axis, BLUE, BOLD, Canvas, Entry, Frame, INK, LABEL, MUTED, SMALL, Show, Swatch, VERMILION, fit, heading,
+    heading_height, render, text_height, text_width,
 };
 use crate::experiment::quantile;
 use plotters::style::Color;
@@ -161,10 +161,8 @@ pub fn experiment_curves_svg(cases: &[CaseCurves<'_>], title: &str) -> Result<St
     if cases.iter().any(|c| c.paper_episodes.is_some()) {
         entries.push(Entry::new(Swatch::Dashed(VERMILION), "the paper's episodes"));
     }
-    let header = 14.0
-        + text_height(super::style::TITLE)
-        + notes.len() as f64 * (text_height(super::style::SUBTITLE) + 2.0)
-        + 44.0;
+    // The heading and about a row of legend.
+    let header = heading_height(notes.len()) + 34.0;
     let height = header + layout.len() as f64 * ROW_HEIGHT + 50.0;
     render((WIDTH as u32, height.ceil() as u32), |canvas| {
         let top = heading(canvas, title, &notes)?;

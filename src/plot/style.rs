@@ -827,6 +827,11 @@ impl Frame {
     }
 }
 
+/// The y below the title and `lines` lines under it, as [`heading`] draws them.
+pub(crate) fn heading_height(lines: usize) -> f64 {
+    14.0 + text_height(TITLE) + 4.0 + lines as f64 * (text_height(SUBTITLE) + 2.0) + 6.0
+}
+
 /// The title and the lines under it, cut to the canvas width; returns the y below them.
 pub(crate) fn heading(canvas: &mut Canvas<'_>, title: &str, lines: &[String]) -> Result<f64, PlotError> {
     let width = canvas.width - 40.0;
