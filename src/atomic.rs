@@ -35,17 +35,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         _ => Path::new("."),
     };
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    // Created exclusively (O_EXCL: never through a link planted at its name) under a name no
+    // other process can guess; removed if anything fails before the rename.
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}.tmp-{}-", std::process::id()))
+        .permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666))
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
 
 /// Remove what writes of `name` into `dir` by processes that no longer run left behind (a
@@ -55,7 +54,8 @@ pub fn remove_stale_temporaries(dir: &Path, name: &str) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };
     for entry in entries.flatten() {
         let file = entry.file_name().to_string_lossy().into_owned();
-        let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
+        let pid = file.strip_prefix(&prefix).and_then(|p| p.split('-').next()).and_then(|p| p.parse::<u32>().ok());
+        let Some(pid) = pid else { continue };
         // A temporary file of a live process is its write in progress.
         if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
             let _ = std::fs::remove_file(entry.path());
@@ -100,13 +100,41 @@ mod tests {
     fn stale_temporaries_of_dead_processes_go() {
         let dir = tempfile::tempdir().unwrap();
         // No process has pid 4194305 (above Linux's largest).
-        let stale = dir.path().join(".checkpoint.json.tmp-4194305");
-        let mine = dir.path().join(format!(".checkpoint.json.tmp-{}", std::process::id()));
+        let stale = dir.path().join(".checkpoint.json.tmp-4194305-x9Y8z7");
+        let mine = dir.path().join(format!(".checkpoint.json.tmp-{}-a1B2c3", std::process::id()));
         for p in [&stale, &mine] {
             std::fs::write(p, b"x").unwrap();
         }
         remove_stale_temporaries(dir.path(), "checkpoint.json");
         assert!(!stale.exists() && mine.exists());
+    }
+
+    #[test]
+    fn a_link_planted_at_a_temporary_name_is_not_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim");
+        std::fs::write(&victim, b"precious").unwrap();
+        // The names an older writer used: `.out.json.tmp-<pid>`, and a few with suffixes.
+        for name in [format!(".out.json.tmp-{}", std::process::id()), format!(".out.json.tmp-{}-0", std::process::id())]
+        {
+            std::os::unix::fs::symlink(&victim, dir.path().join(name)).unwrap();
+        }
+        let out = dir.path().join("out.json");
+        write_atomic(&out, b"new").unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert_eq!(std::fs::read(&out).unwrap(), b"new");
+        assert!(std::fs::symlink_metadata(&out).unwrap().file_type().is_file(), "the output is a file, not a link");
+    }
+
+    #[test]
+    fn the_output_has_the_mode_a_created_file_has() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let (out, plain) = (dir.path().join("out.json"), dir.path().join("plain.json"));
+        write_atomic(&out, b"x").unwrap();
+        std::fs::File::create(&plain).unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&out), mode(&plain), "the umask applies as to any new file");
     }
 
     #[test]

@@ -240,3 +240,21 @@ fn report_of_a_saved_run_accounts_for_every_injected_rule() {
     assert_eq!(std::fs::read_to_string(dir.path().join("after.csv")).unwrap().lines().count(), 18);
     assert!(std::fs::read_to_string(dir.path().join("after.svg")).unwrap().contains("<svg"));
 }
+
+#[test]
+fn experts_check_judges_each_rule_and_fix_makes_every_rule_correct() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hfriq(&["experts", "check", "experts/mountain_car/correct.rules"]);
+    assert_eq!(o.status.code(), Some(1), "a base with wrong rules fails: {}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(out.contains("16 of 21 rules correct (tolerance 2 steps)"), "{out}");
+    assert!(out.lines().any(|l| l.contains("-0.885") && l.contains("135 / 53 / 43") && l.ends_with("wrong")), "{out}");
+    let fixed = dir.path().join("fixed.rules");
+    let o = hfriq(&["experts", "check", "experts/mountain_car/correct.rules", "--fix", fixed.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = hfriq(&["experts", "check", fixed.to_str().unwrap()]);
+    assert!(o.status.success(), "the fixed base passes: {}", String::from_utf8_lossy(&o.stdout));
+    // Only Mountain car's dynamics are known to the oracle.
+    let o = hfriq(&["experts", "check", "experts/gym/cart-pole.rules", "--env", "gym-cart-pole"]);
+    assert_bad_input(&o, &["knows mountain-car's dynamics only"]);
+}

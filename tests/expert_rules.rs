@@ -184,3 +184,76 @@ proptest! {
         let _ = parse(&words.join(" "));
     }
 }
+
+#[test]
+fn an_expert_rule_with_a_cell_reach_speaks_only_in_its_own_cell() {
+    let env = MountainCar::new();
+    let mut local = params();
+    local.injection.reach = hfriq::knowledge::ExpertReach::Cell;
+    let expert = parse("if position is -0.475 and velocity is 0.014 then force is 1\n").unwrap();
+    let q_of = |p: &FriqParams, with_expert: bool, state: [f64; 2]| {
+        let mut run = hfriq::learn::RunBuilder::new(p.clone(), env.spec());
+        if with_expert {
+            run = run.experts(expert.clone(), None);
+        }
+        let mut trainer = run.build().unwrap();
+        trainer.action_values(env.spec(), &state).unwrap()
+    };
+    // In its cell the rule and its alternatives decide.
+    assert_eq!(q_of(&local, true, [-0.475, 0.014]), vec![-500.0, -500.0, 1000.0]);
+    // One velocity step away, in the next cell, the interpolation is that of the corner rules
+    // alone; a rule that speaks everywhere sets that cell's values too.
+    assert_eq!(q_of(&local, true, [-0.475, 0.042]), q_of(&local, false, [-0.475, 0.042]));
+    assert_ne!(q_of(&params(), true, [-0.475, 0.042]), q_of(&params(), false, [-0.475, 0.042]));
+}
+
+#[test]
+fn the_oracle_judges_the_shipped_correct_base_rule_by_rule() {
+    let p = params();
+    let correct = load_expert_rules(
+        Path::new("experts/mountain_car/correct.rules"),
+        ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
+    )
+    .unwrap();
+    let judged = hfriq::knowledge::judge_mountain_car(&correct, &[-1.0, 0.0, 1.0], [0.1025, 0.014], 2);
+    let wrong: Vec<usize> =
+        correct.rules.iter().zip(&judged).filter(|(_, j)| !j.correct).map(|(r, _)| r.line).collect();
+    // Distilled from an interpolated base, five of its 21 rules are wrong on their own, such as
+    // "at -0.885 moving right slowly, push left" (43 steps to the goal pushing right, 135 left).
+    assert_eq!(wrong, vec![5, 7, 12, 17, 21]);
+    let seven = &judged[correct.rules.iter().position(|r| r.line == 7).unwrap()];
+    assert_eq!(seven.steps, vec![Some(135), Some(53), Some(43)]);
+    assert_eq!(seven.best(), Some(2));
+}
+
+#[test]
+fn a_bound_on_the_td_target_stops_the_runaway_through_the_goal() {
+    let env = MountainCar::new();
+    let correct = load_expert_rules(
+        Path::new("experts/mountain_car/correct.rules"),
+        ExpertSchema { dimensions: &params().rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
+    )
+    .unwrap();
+    let largest_q = |p: FriqParams| {
+        let mut trainer = hfriq::learn::RunBuilder::new(p, env.spec()).experts(correct.clone(), None).build().unwrap();
+        let mut car = MountainCar::new();
+        for _ in 0..20 {
+            trainer.run_episode(&mut car).unwrap();
+        }
+        trainer.learner().rule_base().consequents().iter().copied().fold(f64::MIN, f64::max)
+    };
+    // Bootstrapped through the goal, the goal's cell climbs by about 500 a visit.
+    assert!(largest_q(params()) > 2000.0);
+    let mut bounded = params();
+    bounded.update.max_target = Some(1000.0);
+    assert!(largest_q(bounded) <= 1000.0);
+}
+
+#[test]
+fn minus_zero_is_the_state_zero_so_a_conflict_with_it_is_found() {
+    let e = parse("if position is -0.475 and velocity is 0 then force is 1\nif position is -0.475 and velocity is -0 then force is -1\n")
+        .unwrap_err();
+    assert!(e.to_string().contains("line 1"), "{e}");
+    let b = parse("if position is -0.475 and velocity is -0.0 then force is 1\n").unwrap();
+    assert!(b.rules[0].state[1].is_sign_positive());
+}

@@ -80,6 +80,24 @@ enum ExpertsKind {
     Partial(DrawArgs),
     /// COUNT rules with random states (grid terms) and actions (case d).
     Random(DrawArgs),
+    /// Judge each rule of a Mountain car base against the task's own solution: the fewest steps
+    /// to the goal from the rule's state with its action held in its grid cell, against the
+    /// other actions (value iteration on a fine grid, exact rollouts); exit 1 if any is wrong.
+    Check(CheckArgs),
+}
+
+#[derive(Debug, Args)]
+struct CheckArgs {
+    /// The expert rules to judge.
+    rules: PathBuf,
+    /// Steps more than the best action's that an action may take and still be correct.
+    #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
+    tolerance: usize,
+    /// Write the base with each wrong rule's action replaced by the best action at its state.
+    #[arg(long, value_name = "FILE.rules")]
+    fix: Option<PathBuf>,
+    #[command(flatten)]
+    setup: Setup,
 }
 
 #[derive(Debug, Args)]
@@ -105,6 +123,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         ExpertsKind::Fragment(d) => ("fragment", d),
         ExpertsKind::Partial(d) => ("partial", d),
         ExpertsKind::Random(d) => ("random", d),
+        ExpertsKind::Check(c) => return check_run(c),
     };
     let (environment, params) = draw.setup.load()?;
     let from = load_experts(&draw.from, &params, environment.as_ref())?;
@@ -113,6 +132,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
     let drawn = match &args.kind {
         ExpertsKind::Fragment(_) => fragment(&from, draw.count.unwrap_or(10), &mut rng),
         ExpertsKind::Partial(_) => partial(&from, draw.count.unwrap_or(6), actions, &mut rng),
+        ExpertsKind::Check(_) => unreachable!("judged above"),
         ExpertsKind::Random(_) => {
             random_base(draw.count.unwrap_or(from.rules.len()), &params.rules.dimensions, actions, &mut rng)
         }
@@ -126,4 +146,61 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
     write_file(&draw.out, render_expert_rules(&drawn, &params.rules.dimensions, &header).as_bytes())?;
     outln!("{} rules written to {}", drawn.rules.len(), draw.out.display());
     Ok(())
+}
+
+/// How many steps more than the best an action may take at a rule's state and still be
+/// judged correct: a step of the oracle's fine grid is a step of error in its estimate.
+pub const DEFAULT_TOLERANCE: usize = 2;
+
+fn check_run(args: &CheckArgs) -> Result<(), CliError> {
+    let (environment, params) = args.setup.load()?;
+    let spec = environment.spec();
+    if spec.name != "mountain-car" {
+        return Err(CliError::Input(format!(
+            "experts check: the oracle knows mountain-car's dynamics only, not {}",
+            spec.name
+        )));
+    }
+    if let Some(out) = &args.fix {
+        super::check_output(out)?;
+    }
+    let experts = load_experts(&args.rules, &params, environment.as_ref())?;
+    let half_widths =
+        params.episode.observation_grid.as_ref().map_or([0.0, 0.0], |grid| [grid[0].step / 2.0, grid[1].step / 2.0]);
+    let judged = hfriq::knowledge::judge_mountain_car(&experts, &spec.actions, half_widths, args.tolerance);
+    let force = &params.rules.dimensions[2];
+    let names: Vec<&str> =
+        spec.actions.iter().map(|&a| force.term_of(a).map_or("?", |(term, _)| term.name.as_str())).collect();
+    outln!("line  position  velocity  action  steps to the goal ({})  verdict", names.join(" / "));
+    for (rule, judgement) in experts.rules.iter().zip(&judged) {
+        let steps: Vec<String> = judgement.steps.iter().map(|s| s.map_or("never".into(), |s| s.to_string())).collect();
+        outln!(
+            "{:>4}  {:>8}  {:>8}  {:>6}  {:<28}  {}",
+            rule.line,
+            rule.state[0],
+            rule.state[1],
+            rule.action,
+            steps.join(" / "),
+            if judgement.correct { "correct" } else { "wrong" }
+        );
+    }
+    let wrong = judged.iter().filter(|j| !j.correct).count();
+    if let Some(out) = &args.fix {
+        let mut fixed = experts.clone();
+        for (rule, judgement) in fixed.rules.iter_mut().zip(&judged) {
+            if let (false, Some(best)) = (judgement.correct, judgement.best()) {
+                rule.action = spec.actions[best];
+            }
+        }
+        let header = format!(
+            "hfriq experts check {} --tolerance {} --fix: each wrong action replaced by the best one",
+            args.rules.display(),
+            args.tolerance
+        );
+        write_file(out, render_expert_rules(&fixed, &params.rules.dimensions, &header).as_bytes())?;
+        outln!("{wrong} actions fixed in {}", out.display());
+        return Ok(());
+    }
+    outln!("{} of {} rules correct (tolerance {} steps)", judged.len() - wrong, judged.len(), args.tolerance);
+    if wrong > 0 { Err(CliError::Run(format!("{wrong} wrong rules"))) } else { Ok(()) }
 }

@@ -31,6 +31,20 @@ impl MountainCar {
     /// Velocity bound.
     pub const MAX_SPEED: f64 = 0.07;
 
+    /// The state after one step with `force` from `(position, velocity)`: the physics alone,
+    /// for planners that look ahead ([`crate::knowledge::MountainCarOracle`]).
+    pub fn transition(position: f64, velocity: f64, force: f64) -> (f64, f64) {
+        // Left-to-right evaluation, as the reference writes it.
+        let mut v = (velocity + 0.001 * force - 0.0025 * (3.0 * position).cos()) * 0.999;
+        v = v.clamp(-Self::MAX_SPEED, Self::MAX_SPEED);
+        let mut x = position + v;
+        if x <= Self::WALL {
+            x = Self::WALL;
+            v = 0.0;
+        }
+        (x, v)
+    }
+
     /// A car at the start state.
     pub fn new() -> Self {
         let spec = EnvSpec {
@@ -72,15 +86,7 @@ impl Environment for MountainCar {
     }
 
     fn step(&mut self, action: usize, observation: &mut [f64]) -> StepOutcome {
-        let force = self.spec.actions[action];
-        // Left-to-right evaluation, as the reference writes it.
-        let mut v = (self.velocity + 0.001 * force - 0.0025 * (3.0 * self.position).cos()) * 0.999;
-        v = v.clamp(-Self::MAX_SPEED, Self::MAX_SPEED);
-        let mut x = self.position + v;
-        if x <= Self::WALL {
-            x = Self::WALL;
-            v = 0.0;
-        }
+        let (x, v) = Self::transition(self.position, self.velocity, self.spec.actions[action]);
         self.position = x;
         self.velocity = v;
         observation[0] = x;

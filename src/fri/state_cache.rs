@@ -78,6 +78,8 @@ pub(crate) struct Rules<'a> {
     pub five: &'a Five,
     pub scaled: &'a [Vec<f64>],
     pub version: u64,
+    /// The rule base, for the rules' reach.
+    pub base: &'a crate::rules::RuleBase,
 }
 
 /// The actions of a query and their coordinates in the vague environment, scaled once for
@@ -139,6 +141,7 @@ impl CachedState {
         }
         let m = rules.scaled.first().map_or(0, Vec::len);
         rules.five.squared_distances(&scaled_state[..n - 1], &rules.scaled[..n - 1], state_d2);
+        rules.base.mask_out_of_reach(state, state_d2);
         let action_column = &rules.scaled[n - 1];
         self.actions.clear();
         self.actions.extend_from_slice(actions);

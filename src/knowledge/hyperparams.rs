@@ -116,6 +116,23 @@ pub struct InjectionParams {
     /// Q(s, a') is about the expert's own value. `None`: the expert rule alone.
     #[serde(default)]
     pub alternatives_q: Option<f64>,
+    /// Where an injected rule and its alternatives take part in the interpolation.
+    #[serde(default)]
+    pub reach: ExpertReach,
+}
+
+/// Where an injected expert rule (and its alternatives) speaks (docs/design.md §5.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ExpertReach {
+    /// At every point, as any rule: its consequent spreads over its neighbours by the
+    /// interpolation (the paper's reading).
+    #[default]
+    Everywhere,
+    /// Only within its own cell: half a step of the observation grid each way (without a
+    /// grid, half the spacing of the dimension's terms, else a twentieth of its range). "If
+    /// position is LEFT3 and velocity is RIGHT1" then says nothing of the other cells.
+    Cell,
 }
 
 impl InjectionParams {

@@ -35,8 +35,9 @@ pub fn inject(base: &mut RuleBase, experts: &ExpertBase, q_init: f64) -> Result<
 
 /// [`inject`], then with `params.alternatives_q` a learned rule for each other action of
 /// `actions` at each expert state, with that consequent (a corner rule there is replaced, any
-/// other rule there is kept): the expert's preference of its action at its state. Returns the
-/// ids of the expert rules.
+/// other rule there is kept): the expert's preference of its action at its state. With a
+/// `reach` (per state dimension, see [`RuleBase::reach`]) the injected rules speak only within
+/// it of their state. Returns the ids of the expert rules.
 ///
 /// # Errors
 /// As [`inject`].
@@ -48,8 +49,8 @@ pub fn inject(base: &mut RuleBase, experts: &ExpertBase, q_init: f64) -> Result<
 /// let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
 /// let mut base = RuleBase::with_corners(dims).unwrap();
 /// let experts = ExpertBase { rules: vec![ExpertRule { state: vec![0.0], action: 1.0, line: 1 }], allow_conflicts: false };
-/// let params = InjectionParams { alternatives_q: Some(-500.0) };
-/// inject_with(&mut base, &experts, 1000.0, &params, &[-1.0, 0.0, 1.0]).unwrap();
+/// let params = InjectionParams { alternatives_q: Some(-500.0), ..Default::default() };
+/// inject_with(&mut base, &experts, 1000.0, &params, &[-1.0, 0.0, 1.0], None).unwrap();
 /// assert_eq!(base.len(), 4 + 1 + 2, "the expert and its two alternatives");
 /// let at = |a: f64| base.find_exact(&[0.0, a]).map(|i| (base.kind(i), base.q(i)));
 /// assert_eq!(at(1.0), Some((RuleKind::Expert, 1000.0)));
@@ -61,8 +62,17 @@ pub fn inject_with(
     q_init: f64,
     params: &InjectionParams,
     actions: &[f64],
+    reach: Option<&[f64]>,
 ) -> Result<Vec<RuleId>, RuleError> {
     let ids = inject(base, experts, q_init)?;
+    let local = |base: &mut RuleBase, id: RuleId| {
+        if let (Some(reach), Some(i)) = (reach, base.index_of(id)) {
+            base.set_reach(i, Some(reach.to_vec()));
+        }
+    };
+    for &id in &ids {
+        local(base, id);
+    }
     let Some(q_other) = params.alternatives_q else { return Ok(ids) };
     for rule in &experts.rules {
         for &a in actions {
@@ -71,7 +81,8 @@ pub fn inject_with(
             if take_corner_at(base, &point) {
                 continue;
             }
-            base.push(RuleKind::Learned, &point, q_other, None)?;
+            let id = base.push(RuleKind::Learned, &point, q_other, None)?;
+            local(base, id);
         }
     }
     Ok(ids)

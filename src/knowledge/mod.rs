@@ -8,15 +8,19 @@ mod expert_bases;
 mod hyperparams;
 mod injection;
 mod merging;
+mod oracle;
 mod pruning;
 mod report;
 mod tuning;
 
 pub use editor::RuleEditor;
 pub use expert_bases::{fragment, partial, random_base};
-pub use hyperparams::{InjectionParams, MergingParams, ParamError, PruningParams, TunedConsequents, TuningParams};
+pub use hyperparams::{
+    ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams, TunedConsequents, TuningParams,
+};
 pub use injection::{inject, inject_with};
 pub use merging::{DistanceMerging, MergeType, merge_close, merge_type};
+pub use oracle::{Judgement, MountainCarOracle, ORACLE_GRID, judge_mountain_car};
 pub use pruning::prune_redundant;
 pub use report::{
     ExpertFate, Fate, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary, validation_report,

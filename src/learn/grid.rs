@@ -124,6 +124,14 @@ impl ObservationGrid {
         Ok(Self { dimensions })
     }
 
+    /// The quantiser of state dimension `k`.
+    ///
+    /// # Panics
+    /// When `k` is not a state dimension.
+    pub fn dimension(&self, k: usize) -> &GridQuantiser {
+        &self.dimensions[k]
+    }
+
     /// The number of state dimensions.
     pub fn len(&self) -> usize {
         self.dimensions.len()

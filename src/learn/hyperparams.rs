@@ -6,7 +6,7 @@
 
 use super::{InsertionTest, LearnError, ObservationGrid};
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
-use crate::knowledge::{InjectionParams, MergingParams, ParamError, PruningParams, TuningParams};
+use crate::knowledge::{ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams, TuningParams};
 use crate::rules::{Dimension, RuleBase, RuleKind};
 use serde::{Deserialize, Serialize};
 
@@ -184,6 +184,11 @@ pub struct UpdateParams {
     /// moves every traced rule by `dQ` times its trace. 0: off (the one-step update).
     #[serde(default)]
     pub trace_decay: f64,
+    /// The largest TD target `r + gamma Q(s', a')`: a bound on what any return can be
+    /// (Mountain car's: its goal reward, 1000), so that a value bootstrapped through the goal
+    /// cannot grow without end (docs/results.md). `None`: no bound.
+    #[serde(default)]
+    pub max_target: Option<f64>,
 }
 
 /// When a TD update is large, and where it then puts a new rule.
@@ -622,6 +627,31 @@ impl FriqConfig {
     /// The observation grid, when observations are quantised.
     pub fn observation_grid(&self) -> Option<&ObservationGrid> {
         self.observation_grid.as_ref()
+    }
+
+    /// How far from its state, per state dimension, an injected expert rule speaks
+    /// (`injection.reach`, docs/design.md §5.4); `None` when everywhere.
+    pub fn expert_reach(&self) -> Option<Vec<f64>> {
+        if self.params.injection.reach == ExpertReach::Everywhere {
+            return None;
+        }
+        let half_spacing = |points: &[f64]| {
+            points.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|d| *d > 0.0).fold(f64::INFINITY, f64::min) / 2.0
+        };
+        let dimensions = &self.params.rules.dimensions;
+        let reach = (0..dimensions.len() - 1)
+            .map(|k| {
+                let grid = self.observation_grid().map(|g| half_spacing(g.dimension(k).points()));
+                let terms: Vec<f64> = dimensions[k].terms.iter().map(|t| t.value).collect();
+                let term_reach = half_spacing(&terms);
+                match grid {
+                    Some(r) if r.is_finite() => r,
+                    _ if term_reach.is_finite() => term_reach,
+                    _ => (dimensions[k].hi - dimensions[k].lo) / 20.0,
+                }
+            })
+            .collect();
+        Some(reach)
     }
 }
 

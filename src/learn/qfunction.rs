@@ -128,6 +128,7 @@ impl QFunction {
     pub fn value(&mut self, point: &[f64]) -> Result<f64, FriError> {
         self.five.scale_point(point, &mut self.point)?;
         self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
+        self.base.mask_out_of_reach(&point[..point.len().saturating_sub(1)], &mut self.d2);
         // Its own scratch: `weights` belongs to the last `value_and_weights`.
         self.scratch.resize(self.d2.len(), 0.0);
         self.five.raw_weights(&self.d2, &mut self.scratch);
@@ -173,6 +174,7 @@ impl QFunction {
         self.weights.resize(m, 0.0);
         self.five.scale_point(point, &mut self.point)?;
         self.five.squared_distances(&self.point, &self.scaled, &mut self.d2);
+        self.base.mask_out_of_reach(&point[..n - 1], &mut self.d2);
         self.five.raw_weights(&self.d2, &mut self.weights);
         Ok(self.five.normalise_weighted(&self.d2, &mut self.weights, self.base.consequents())?.value)
     }
@@ -280,7 +282,26 @@ impl QFunction {
     /// # Errors
     /// As [`QFunction::value`].
     pub fn gradient(&mut self, point: &[f64]) -> Result<Gradient, FriError> {
-        self.five.gradient(point, self.base.columns(), self.base.consequents())
+        let state = &point[..point.len().saturating_sub(1)];
+        if !self.base.has_local_rules() {
+            return self.five.gradient(point, self.base.columns(), self.base.consequents());
+        }
+        // The rules out of reach take no part: the gradient of the others, zero for them.
+        let within: Vec<usize> = (0..self.base.len()).filter(|&i| self.base.reaches_state(i, state)).collect();
+        let columns: Vec<Vec<f64>> =
+            self.base.columns().iter().map(|column| within.iter().map(|&i| column[i]).collect()).collect();
+        let q: Vec<f64> = within.iter().map(|&i| self.base.q(i)).collect();
+        let part = self.five.gradient(point, &columns, &q)?;
+        let m = self.base.len();
+        let mut gradient =
+            Gradient { value: part.value, d_consequent: vec![0.0; m], d_antecedent: vec![vec![0.0; m]; columns.len()] };
+        for (j, &i) in within.iter().enumerate() {
+            gradient.d_consequent[i] = part.d_consequent[j];
+            for (all, own) in gradient.d_antecedent.iter_mut().zip(&part.d_antecedent) {
+                all[i] = own[j];
+            }
+        }
+        Ok(gradient)
     }
 
     /// The greedy action for `state`: its index into `actions` and its Q value; ties go to the
@@ -298,7 +319,7 @@ impl QFunction {
         let (slot, entry) = self.cache.slot_for(&self.key);
         if !entry.is_fresh(self.version, actions) {
             let scaled_actions = self.scaled_actions.of(actions, &self.five.dims()[n - 1])?;
-            let rules = Rules { five: &self.five, scaled: &self.scaled, version: self.version };
+            let rules = Rules { five: &self.five, scaled: &self.scaled, version: self.version, base: &self.base };
             entry.fill(&rules, state, actions, scaled_actions, &mut self.point, &mut self.state_d2)?;
         }
         entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;

@@ -107,7 +107,8 @@ impl RunBuilder {
         initial.set_preset(self.preset.clone());
         if let Some((experts, q_init)) = &self.experts {
             let q = q_init.unwrap_or(self.expert_q);
-            inject_with(&mut initial, experts, q, &config.params().injection, &self.actions)?;
+            let reach = config.expert_reach();
+            inject_with(&mut initial, experts, q, &config.params().injection, &self.actions, reach.as_deref())?;
         }
         let mut learner = FriqLearner::new(config, initial)?;
         learner.merge_initial()?;

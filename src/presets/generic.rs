@@ -106,6 +106,7 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             update_limit: false,
             zero_terminal_value: true,
             trace_decay: 0.0,
+            max_target: None,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

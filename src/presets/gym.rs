@@ -95,6 +95,7 @@ fn build(shape: Shape) -> FriqParams {
             update_limit: false,
             zero_terminal_value: true,
             trace_decay: 0.0,
+            max_target: None,
         },
         insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion, max_rules: None },
         tuning: None,

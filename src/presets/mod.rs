@@ -21,7 +21,7 @@ mod reference;
 pub use generic::generic;
 
 use crate::env::EnvSpec;
-use crate::knowledge::InjectionParams;
+use crate::knowledge::{ExpertReach, InjectionParams};
 use crate::learn::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
     InterpolationParams, LearnError, RuleBaseParams, UniverseParams, UpdateParams,
@@ -113,7 +113,7 @@ fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> 
 /// Each expert rule comes with rules for the other actions at its state at -500: the
 /// expert's preference kept (30 seeds of Table 1: II.a 27 -> 2 episodes; see the README).
 fn mountain_car_injection() -> InjectionParams {
-    InjectionParams { alternatives_q: Some(-500.0) }
+    InjectionParams { alternatives_q: Some(-500.0), reach: ExpertReach::Everywhere }
 }
 
 fn convergence() -> Convergence {
@@ -149,6 +149,7 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             update_limit: quirk,
             zero_terminal_value: false,
             trace_decay: 0.0,
+            max_target: None,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -4.0, test: Insertion::Grid, max_rules: None },
         tuning: None,
@@ -191,6 +192,7 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
             update_limit: false,
             zero_terminal_value: false,
             trace_decay: 0.0,
+            max_target: None,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

@@ -60,6 +60,7 @@ fn reference(
             update_limit: quirk,
             zero_terminal_value: false,
             trace_decay: 0.0,
+            max_target: None,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -200.0, test: Insertion::Terms, max_rules: None },
         tuning: None,

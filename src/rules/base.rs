@@ -25,6 +25,10 @@ pub struct RuleBase {
     columns: Vec<Vec<f64>>,
     consequents: Vec<f64>,
     injected: Vec<Option<Vec<f64>>>,
+    /// Per rule, its reach (see [`Rule::reach`]).
+    reaches: Vec<Option<Vec<f64>>>,
+    /// How many rules have a reach: none, and interpolation takes every rule everywhere.
+    local_rules: usize,
     next_id: u64,
     merges: Vec<MergeRecord>,
     /// Merges that absorbed a rule other than an expert rule: counted, not kept, so the log
@@ -99,6 +103,8 @@ impl RuleBase {
             columns: vec![Vec::new(); n],
             consequents: Vec::new(),
             injected: Vec::new(),
+            reaches: Vec::new(),
+            local_rules: 0,
             next_id: 1,
             merges: Vec::new(),
             other_merges: 0,
@@ -154,6 +160,9 @@ impl RuleBase {
             if let Some(injected) = &rule.injected {
                 base.check_point(&format!("rules[{i}].injected"), injected)?;
             }
+            if let Some(reach) = &rule.reach {
+                check_reach(&format!("rules[{i}].reach"), reach, base.dimensions.len() - 1)?;
+            }
             if !rule.q.is_finite() {
                 return Err(RuleError::invalid(format!("rules[{i}].q"), format!("{} is not finite", rule.q)));
             }
@@ -167,6 +176,8 @@ impl RuleBase {
                 ));
             }
             base.append(rule.id, rule.kind, &rule.antecedent, rule.q, rule.injected);
+            let last = base.len() - 1;
+            base.set_reach(last, rule.reach);
         }
         base.next_id = next_id;
         Ok(base)
@@ -205,6 +216,7 @@ impl RuleBase {
         }
         self.consequents.push(q);
         self.injected.push(injected);
+        self.reaches.push(None);
     }
 
     fn check_point(&self, field: &str, point: &[f64]) -> Result<(), RuleError> {
@@ -238,7 +250,56 @@ impl RuleBase {
         }
         self.consequents.remove(index);
         self.injected.remove(index);
+        if self.reaches.remove(index).is_some() {
+            self.local_rules -= 1;
+        }
         rule
+    }
+
+    /// Rule `index`'s reach: how far from its state, per state dimension, a point may lie and
+    /// still take the rule into its interpolation (`None`: everywhere).
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
+    pub fn reach(&self, index: usize) -> Option<&[f64]> {
+        self.reaches[index].as_deref()
+    }
+
+    /// Set rule `index`'s reach (`None`: everywhere). A reach has one non-negative, finite
+    /// half-width per state dimension; this is checked by the readers and the injection.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
+    pub fn set_reach(&mut self, index: usize, reach: Option<Vec<f64>>) {
+        self.local_rules = self.local_rules + usize::from(reach.is_some()) - usize::from(self.reaches[index].is_some());
+        self.reaches[index] = reach;
+    }
+
+    /// Put the rules whose reach does not take in `state` out of an interpolation at it:
+    /// their squared distances `d2` become infinite, their weights zero. Nothing is done
+    /// when no rule has a reach.
+    pub fn mask_out_of_reach(&self, state: &[f64], d2: &mut [f64]) {
+        if self.local_rules > 0 {
+            for (i, d) in d2.iter_mut().enumerate() {
+                if !self.reaches_state(i, state) {
+                    *d = f64::INFINITY;
+                }
+            }
+        }
+    }
+
+    /// Whether any rule has a reach.
+    pub fn has_local_rules(&self) -> bool {
+        self.local_rules > 0
+    }
+
+    /// Whether rule `index` takes part in the interpolation at a point with state `state`:
+    /// everywhere unless it has a reach, then within it.
+    #[inline]
+    pub fn reaches_state(&self, index: usize, state: &[f64]) -> bool {
+        self.reaches[index].as_ref().is_none_or(|reach| {
+            reach.iter().zip(state).zip(&self.columns).all(|((&r, &x), column)| (x - column[index]).abs() <= r)
+        })
     }
 
     /// Number of rules.
@@ -493,6 +554,7 @@ impl RuleBase {
             antecedent: self.antecedent(index),
             q: self.consequents[index],
             injected: self.injected[index].clone(),
+            reach: self.reaches[index].clone(),
         }
     }
 
@@ -500,6 +562,17 @@ impl RuleBase {
     pub fn rules(&self) -> Vec<Rule> {
         (0..self.len()).map(|i| self.rule(i)).collect()
     }
+}
+
+/// A reach read from a file: one finite, non-negative half-width per state dimension.
+fn check_reach(field: &str, reach: &[f64], states: usize) -> Result<(), RuleError> {
+    if reach.len() != states {
+        return Err(RuleError::invalid(field, format!("has {} half-widths, expected {states}", reach.len())));
+    }
+    if let Some(k) = reach.iter().position(|r| !(r.is_finite() && *r >= 0.0)) {
+        return Err(RuleError::invalid(format!("{field}[{k}]"), format!("{} is not a finite width >= 0", reach[k])));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -559,6 +632,7 @@ mod tests {
                 antecedent: vec![0.0, 0.0, 0.0],
                 q: 0.0,
                 injected,
+                reach: None,
             },
         };
         for _ in 0..1000 {

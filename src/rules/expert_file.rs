@@ -290,7 +290,8 @@ fn parse_value(dim: &Dimension, word: &str) -> Result<f64, String> {
             if x < dim.lo || x > dim.hi {
                 Err(format!("value {word} is outside the range of {} [{}, {}]", dim.name, dim.lo, dim.hi))
             } else {
-                Ok(x)
+                // −0 is the state 0: adding 0 makes it +0, so the two are one rule's state.
+                Ok(x + 0.0)
             }
         }
         Ok(_) => Err(format!("value '{word}' of {} is not a finite number", dim.name)),

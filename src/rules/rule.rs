@@ -51,4 +51,9 @@ pub struct Rule {
     /// tuned form can be compared with it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub injected: Option<Vec<f64>>,
+    /// For a rule that speaks only near its own state (an injected expert rule and its
+    /// alternatives, docs/design.md §5.4): how far, per state dimension, from its state a point
+    /// may lie and still take the rule into its interpolation. `None`: everywhere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach: Option<Vec<f64>>,
 }

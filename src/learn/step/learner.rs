@@ -172,7 +172,8 @@ impl FriqLearner {
         let p = &self.config.params;
         let mut at = self.q.evaluate(&self.point)?;
         let q_sa = at.value();
-        let td = reward + p.update.gamma * q_next - q_sa;
+        let target = reward + p.update.gamma * q_next;
+        let td = p.update.max_target.map_or(target, |max| target.min(max)) - q_sa;
         let dq = p.update.alpha * td;
         if !dq.is_finite() {
             let what = format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})");
