@@ -53,3 +53,11 @@ run sign-success-floor "$out/bases/sign.rules" --set convergence.min_reward=-999
 run shipped-max-target "$shipped" --set update.max_target=1000
 run sign-max-target "$out/bases/sign.rules" --set update.max_target=1000
 run decisive-max-target "$out/bases/decisive.rules" --set update.max_target=1000
+# The preset hfriq and the checked base (docs/results.md, "A vague environment in which
+# velocity counts"); the neutral control under it: experiments/neutral-rule.sh 30 hfriq.
+checked=experts/mountain_car/correct-checked.rules
+run checked-hfriq "$checked" --preset hfriq
+run checked-hfriq-other-draws "$checked" --preset hfriq --base-seed 1
+run energy-pumping-21-hfriq experts/mountain_car/energy-pumping-21.rules --preset hfriq
+run checked-friq-reference "$checked"
+run shipped-hfriq "$shipped" --preset hfriq

@@ -3,15 +3,16 @@
 # state and action with q = 0, the corner rules' value, and no alternatives. Case I is one
 # deterministic run of a chaotic process, and 30 such neutral perturbations of it give the
 # spread that the expert cases of Table 1 are measured against.
-# Usage: experiments/neutral-rule.sh [RUNS] (default 30); prints each run's episodes and rules
-# and their mean and median.
+# Usage: experiments/neutral-rule.sh [RUNS] [PRESET] (default 30 runs, friq-reference); prints
+# each run's episodes and rules and their mean and median.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-30}
+preset=${2:-friq-reference}
 hfriq=${HFRIQ:-target/release/hfriq}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$hfriq" params | sed 's/"alternatives_q": -500.0/"alternatives_q": null/' > "$tmp/neutral.json"
+"$hfriq" params --preset "$preset" | sed 's/"alternatives_q": -500.0/"alternatives_q": null/' > "$tmp/neutral.json"
 for seed in $(seq 0 $((runs - 1))); do
   "$hfriq" experts random --from experts/mountain_car/correct.rules --count 1 --seed "$seed" --out "$tmp/one.rules" > /dev/null
   "$hfriq" train -q --params "$tmp/neutral.json" --expert "$tmp/one.rules" --q-init 0 --jsonl - | tail -1

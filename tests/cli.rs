@@ -254,6 +254,11 @@ fn experts_check_judges_each_rule_and_fix_makes_every_rule_correct() {
     assert!(o.status.success(), "{}", stderr(&o));
     let o = hfriq(&["experts", "check", fixed.to_str().unwrap()]);
     assert!(o.status.success(), "the fixed base passes: {}", String::from_utf8_lossy(&o.stdout));
+    let kept = dir.path().join("kept.rules");
+    let o = hfriq(&["experts", "check", "experts/mountain_car/correct.rules", "--keep", kept.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&kept).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("if ")).count(), 16, "{text}");
     // Only Mountain car's dynamics are known to the oracle.
     let o = hfriq(&["experts", "check", "experts/gym/cart-pole.rules", "--env", "gym-cart-pole"]);
     assert_bad_input(&o, &["knows mountain-car's dynamics only"]);

@@ -257,3 +257,31 @@ fn minus_zero_is_the_state_zero_so_a_conflict_with_it_is_found() {
     let b = parse("if position is -0.475 and velocity is -0.0 then force is 1\n").unwrap();
     assert!(b.rules[0].state[1].is_sign_positive());
 }
+
+#[test]
+fn the_checked_base_is_correct_rule_by_rule_and_with_the_hfriq_preset_solves_the_task_at_once() {
+    let env = MountainCar::new();
+    let p = preset("hfriq", env.spec()).unwrap();
+    let schema = ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] };
+    let checked = load_expert_rules(Path::new("experts/mountain_car/correct-checked.rules"), schema).unwrap();
+    assert_eq!(checked.rules.len(), 16);
+    let judged = hfriq::knowledge::judge_mountain_car(&checked, &[-1.0, 0.0, 1.0], [0.1025, 0.014], 2);
+    assert!(judged.iter().all(|j| j.correct), "{judged:?}");
+    // Case II.a of docs/results.md: stable from the first episode.
+    let mut trainer = hfriq::learn::RunBuilder::new(p, env.spec()).experts(checked, None).build().unwrap();
+    let summary = trainer.run(&mut MountainCar::new(), &mut []).unwrap();
+    assert!(summary.converged && summary.episodes == 2, "{summary:?}");
+    assert_eq!(summary.rules, 66);
+}
+
+#[test]
+fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_and_no_bootstrap_through_the_goal() {
+    let env = MountainCar::new();
+    let (reference, hfriq) = (preset("friq-reference", env.spec()).unwrap(), preset("hfriq", env.spec()).unwrap());
+    assert_eq!(hfriq.interpolation.universes[1].scaling, vec![(-0.1, 0.205 / 0.028)]);
+    assert!(hfriq.update.zero_terminal_value && !reference.update.zero_terminal_value);
+    let mut same = hfriq.clone();
+    same.interpolation = reference.interpolation.clone();
+    same.update.zero_terminal_value = false;
+    assert_eq!(same, reference, "nothing else differs");
+}

@@ -94,8 +94,11 @@ struct CheckArgs {
     #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
     tolerance: usize,
     /// Write the base with each wrong rule's action replaced by the best action at its state.
-    #[arg(long, value_name = "FILE.rules")]
+    #[arg(long, value_name = "FILE.rules", conflicts_with = "keep")]
     fix: Option<PathBuf>,
+    /// Write the base's correct rules alone.
+    #[arg(long, value_name = "FILE.rules")]
+    keep: Option<PathBuf>,
     #[command(flatten)]
     setup: Setup,
 }
@@ -161,7 +164,7 @@ fn check_run(args: &CheckArgs) -> Result<(), CliError> {
             spec.name
         )));
     }
-    if let Some(out) = &args.fix {
+    if let Some(out) = args.fix.as_ref().or(args.keep.as_ref()) {
         super::check_output(out)?;
     }
     let experts = load_experts(&args.rules, &params, environment.as_ref())?;
@@ -199,6 +202,23 @@ fn check_run(args: &CheckArgs) -> Result<(), CliError> {
         );
         write_file(out, render_expert_rules(&fixed, &params.rules.dimensions, &header).as_bytes())?;
         outln!("{wrong} actions fixed in {}", out.display());
+        return Ok(());
+    }
+    if let Some(out) = &args.keep {
+        let mut kept = experts.clone();
+        kept.rules = experts.rules.iter().zip(&judged).filter(|(_, j)| j.correct).map(|(r, _)| r.clone()).collect();
+        if kept.rules.is_empty() {
+            return Err(CliError::Run(format!("{}: no rule is correct, so none is kept", args.rules.display())));
+        }
+        let header = format!(
+            "hfriq experts check {} --tolerance {} --keep: its {} correct rules of {}",
+            args.rules.display(),
+            args.tolerance,
+            kept.rules.len(),
+            experts.rules.len()
+        );
+        write_file(out, render_expert_rules(&kept, &params.rules.dimensions, &header).as_bytes())?;
+        outln!("{} correct rules of {} kept in {}", kept.rules.len(), experts.rules.len(), out.display());
         return Ok(());
     }
     outln!("{} of {} rules correct (tolerance {} steps)", judged.len() - wrong, judged.len(), args.tolerance);

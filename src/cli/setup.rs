@@ -18,7 +18,7 @@ pub struct Setup {
     #[arg(long)]
     pub env: Option<String>,
     /// Parameter preset: friq-reference (Mountain car's default), friq-reference-plain, paper,
-    /// paper-normalised; friq for the gym-* environments (their default) and friq-dense.
+    /// paper-normalised, hfriq; friq for the gym-* environments (their default) and friq-dense.
     #[arg(long)]
     pub preset: Option<String>,
     /// Parameters from a JSON file (as `hfriq params` prints them) instead of a preset.

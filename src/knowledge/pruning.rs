@@ -17,6 +17,7 @@ fn distances(base: &RuleBase, five: &Five, states: &[Vec<f64>], actions: &[f64])
             five.scale_point(&point, &mut scaled_point)?;
             let mut row = Vec::new();
             five.squared_distances(&scaled_point, &scaled, &mut row);
+            base.mask_out_of_reach(s, &mut row);
             rows.push(row);
         }
     }

@@ -182,6 +182,11 @@ fn greedy_at(base: &RuleBase, five: &Five, state: &[f64], actions: &[f64]) -> Re
     if actions.is_empty() {
         return Err(FriError::DimensionMismatch { expected: 1, found: 0 });
     }
+    if base.has_local_rules() {
+        // Rules with a reach speak only within it: the Q-function knows where.
+        let mut q = crate::learn::QFunction::new(base.clone(), five.clone())?;
+        return Ok(actions[q.best_action(state, actions)?.0]);
+    }
     let mut point = state.to_vec();
     point.push(0.0);
     let mut values = Vec::with_capacity(actions.len());

@@ -28,10 +28,10 @@ use crate::learn::{
 };
 use crate::rules::Dimension;
 
-/// The preset names: Mountain car's four, and `friq` and `friq-dense` for each Gymnasium
+/// The preset names: Mountain car's five, and `friq` and `friq-dense` for each Gymnasium
 /// environment.
 pub const PRESETS: &[&str] =
-    &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "friq", "friq-dense"];
+    &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "hfriq", "friq", "friq-dense"];
 
 /// The preset the environment described by `spec` trains with when none is named.
 pub fn default_preset(spec: &EnvSpec) -> &'static str {
@@ -74,7 +74,7 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         ("cart-pole", "friq-reference-plain") => Some(reference::cart_pole(false)),
         ("acrobot", "friq-reference") => Some(reference::acrobot(true)),
         ("acrobot", "friq-reference-plain") => Some(reference::acrobot(false)),
-        ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised") => None,
+        ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised" | "hfriq") => None,
         _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
     };
     if let Some(params) = for_env {
@@ -84,9 +84,24 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         "friq-reference" => mountain_car_reference(true),
         "friq-reference-plain" => mountain_car_reference(false),
         "paper" => mountain_car_paper(false),
+        "hfriq" => mountain_car_hfriq(),
         _ => mountain_car_paper(true),
     })
 }
+
+/// `friq-reference` where expert knowledge pays (docs/results.md): a vague environment in
+/// which a step of the velocity grid weighs what a step of the position grid does (scaling
+/// 0.205 / 0.028 on velocity, 1 on position and force), so an expert rule speaks for the
+/// states near it in both, and no bootstrap through the goal, so values cannot run away there.
+fn mountain_car_hfriq() -> FriqParams {
+    let mut params = mountain_car_reference(true);
+    params.interpolation.universes = reference_universes(true, [1.0, HFRIQ_VELOCITY_SCALING, 1.0]);
+    params.update.zero_terminal_value = true;
+    params
+}
+
+/// The `hfriq` preset's velocity scaling: the position grid's step over the velocity grid's.
+pub const HFRIQ_VELOCITY_SCALING: f64 = 0.205 / 0.028;
 
 fn mountain_car_dimensions() -> Vec<Dimension> {
     vec![
@@ -220,7 +235,10 @@ mod tests {
             let spec = environment.spec();
             for &name in PRESETS {
                 let expected = match (env, name) {
-                    ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised") => true,
+                    (
+                        "mountain-car",
+                        "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised" | "hfriq",
+                    ) => true,
                     ("cart-pole" | "acrobot", "friq-reference" | "friq-reference-plain") => true,
                     (e, "friq" | "friq-dense") => e.starts_with("gym-"),
                     _ => false,
