@@ -61,3 +61,11 @@ run checked-hfriq-other-draws "$checked" --preset hfriq --base-seed 1
 run energy-pumping-21-hfriq experts/mountain_car/energy-pumping-21.rules --preset hfriq
 run checked-friq-reference "$checked"
 run shipped-hfriq "$shipped" --preset hfriq
+# What slows III.d under hfriq: each optimisation part off, then the path tolerance at 1 over
+# three sets of draws.
+for part in tuning merging pruning; do
+  run "checked-hfriq-no-$part" "$checked" --preset hfriq --set-optimised "$part=null"
+done
+for seed in 0 1 2; do
+  run "checked-hfriq-path-1-draws-$seed" "$checked" --preset hfriq --base-seed "$seed" --set-optimised pruning.path_tolerance=1
+done

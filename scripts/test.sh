@@ -22,5 +22,8 @@ fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet maturin numpy gymnasium pytest ray
 "$venv/bin/python" -m pip install --quiet "$root/python"
-# The Python tests compare against the CLI that `cargo test` has just built.
-HFRIQ_BIN="$root/target/debug/hfriq" RAY_DISABLE_USAGE_STATS=1 "$venv/bin/python" -m pytest -q "$root/python/tests"
+# The Python tests compare against the CLI that `cargo test` has just built, in cargo's
+# target folder (CARGO_TARGET_DIR when set, relative to the project as cargo reads it).
+target_dir="${CARGO_TARGET_DIR:-target}"
+case "$target_dir" in /*) ;; *) target_dir="$root/$target_dir" ;; esac
+HFRIQ_BIN="$target_dir/debug/hfriq" RAY_DISABLE_USAGE_STATS=1 "$venv/bin/python" -m pytest -q "$root/python/tests"
