@@ -11,7 +11,7 @@ hfriq=${HFRIQ:-target/release/hfriq}
 mkdir -p "$out/bases"
 shipped=experts/mountain_car/correct.rules
 verdicts="$out/bases/verdicts.txt"
-"$hfriq" experts check "$shipped" > "$verdicts" || true
+"$hfriq" experts check "$shipped" > "$verdicts" 2> /dev/null || true
 # sign: the shipped states, each pushing the way the car moves.
 grep '^if' "$shipped" | awk '{a = ($8 > 0) ? 1 : -1; print "if position is "$4" and velocity is "$8" then force is "a}' > "$out/bases/sign.rules"
 # kept16: the shipped rules the oracle judges correct.
@@ -69,3 +69,6 @@ done
 for seed in 0 1 2; do
   run "checked-hfriq-path-1-draws-$seed" "$checked" --preset hfriq --base-seed "$seed" --set-optimised pruning.path_tolerance=1
 done
+"$hfriq" experiment table1 --seeds 90 --preset hfriq --correct "$checked" --set-optimised pruning.path_tolerance=1 \
+  --out "$out/checked-hfriq-path-1-90-seeds" --force > /dev/null
+python3 experiments/summarise.py --median "$out/checked-hfriq-path-1-90-seeds"
