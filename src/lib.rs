@@ -42,6 +42,7 @@ pub mod presets;
 pub mod reduce;
 pub mod rules;
 pub mod seeds;
+pub mod suggest;
 
 mod atomic;
 mod csv_table;

@@ -263,3 +263,22 @@ fn experts_check_judges_each_rule_and_fix_makes_every_rule_correct() {
     let o = hfriq(&["experts", "check", "experts/gym/cart-pole.rules", "--env", "gym-cart-pole"]);
     assert_bad_input(&o, &["knows mountain-car's dynamics only"]);
 }
+
+#[test]
+fn a_mistyped_environment_preset_or_parameter_is_answered_with_what_was_meant() {
+    let o = hfriq(&["train", "--env", "gym-cartpole"]);
+    assert_bad_input(&o, &["did you mean 'gym-cart-pole'?", "available: mountain-car"]);
+    let o = hfriq(&["train", "--preset", "friq-refrence"]);
+    assert_bad_input(&o, &["did you mean 'friq-reference'?"]);
+    let o = hfriq(&["train", "--env", "gym-pendulum", "--preset", "hfriq"]);
+    assert_bad_input(&o, &["its presets: friq, friq-dense"]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    let table1 =
+        |set: &str| hfriq(&["experiment", "table1", "--seeds", "1", "--set", set, "--out", out.to_str().unwrap()]);
+    assert_bad_input(&table1("update.alfa=0.3"), &["did you mean 'update.alpha'?"]);
+    assert_bad_input(
+        &table1("prunning.q_tolerance=20"),
+        &["'pruning.q_tolerance' is one of the optimised parameters", "--set-optimised"],
+    );
+}

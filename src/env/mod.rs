@@ -144,8 +144,8 @@ pub trait Environment: Send {
 #[allow(missing_docs)] // the variant docs name the fields
 pub enum EnvError {
     /// No environment has that name.
-    #[error("unknown environment '{name}' (available: {available})")]
-    Unknown { name: String, available: String },
+    #[error("unknown environment '{name}'{suggestion} (available: {available})")]
+    Unknown { name: String, suggestion: String, available: String },
 }
 
 /// One registered environment: its name, a line about it, and how to make it.
@@ -212,6 +212,10 @@ pub fn describe(name: &str) -> &'static str {
 pub fn by_name(name: &str) -> Result<Box<dyn Environment>, EnvError> {
     match REGISTRY.iter().find(|r| r.name == name) {
         Some(r) => Ok((r.make)()),
-        None => Err(EnvError::Unknown { name: name.to_string(), available: ENVIRONMENTS.join(", ") }),
+        None => Err(EnvError::Unknown {
+            name: name.to_string(),
+            suggestion: crate::suggest::did_you_mean(name, ENVIRONMENTS.iter().copied()),
+            available: ENVIRONMENTS.join(", "),
+        }),
     }
 }

@@ -78,12 +78,31 @@ fn finite(value: &toml::Value) -> bool {
 /// The value at the dotted path `key` of parameters as JSON; a number in the path indexes a
 /// list (`interpolation.universes.2.scaling`).
 fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Result<&'a mut serde_json::Value, ExperimentError> {
+    let mut paths = Vec::new();
+    dotted_paths(params, "", &mut paths);
     key.split('.')
         .try_fold(params, |v, part| match (v, part.parse::<usize>()) {
             (serde_json::Value::Array(items), Ok(i)) => items.get_mut(i),
             (v, _) => v.get_mut(part),
         })
-        .ok_or_else(|| ExperimentError::Invalid(format!("'{key}' is not a parameter here (see `hfriq params`)")))
+        .ok_or_else(|| {
+            let hint = crate::suggest::did_you_mean(key, paths.iter().map(String::as_str));
+            ExperimentError::Invalid(format!("'{key}' is not a parameter here{hint} (see `hfriq params`)"))
+        })
+}
+
+/// Every dotted path of `value` (groups and their fields, list items by index), below `prefix`.
+fn dotted_paths(value: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
+    let mut visit = |name: String, child: &serde_json::Value| {
+        let path = if prefix.is_empty() { name } else { format!("{prefix}.{name}") };
+        dotted_paths(child, &path, out);
+        out.push(path);
+    };
+    match value {
+        serde_json::Value::Object(fields) => fields.iter().for_each(|(k, v)| visit(k.clone(), v)),
+        serde_json::Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| visit(i.to_string(), v)),
+        _ => {}
+    }
 }
 
 /// `params` with the parameter at each dotted path `key` (as `hfriq params` prints them) set
@@ -99,9 +118,31 @@ pub fn set_parameters(
 ) -> Result<FriqParams, ExperimentError> {
     let mut json = serde_json::to_value(params).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     for (key, value) in settings {
-        *slot_of(&mut json, key)? = value.clone();
+        match slot_of(&mut json, key) {
+            Ok(slot) => *slot = value.clone(),
+            Err(e) => return Err(optimised_hint(params, key).map_or(e, ExperimentError::Invalid)),
+        }
     }
     serde_json::from_value(json).map_err(|e| ExperimentError::Invalid(format!("parameters: {e}")))
+}
+
+/// For a key that is no parameter of `params` but is close to one that `--optimize` turns on
+/// (`pruning.q_tolerance` of a run without pruning): the message that says where it belongs.
+fn optimised_hint(params: &FriqParams, key: &str) -> Option<String> {
+    let mut mine = Vec::new();
+    dotted_paths(&serde_json::to_value(params).ok()?, "", &mut mine);
+    if crate::suggest::closest(key, mine.iter().map(String::as_str)).is_some() {
+        return None;
+    }
+    let mut optimised = params.clone();
+    optimised.optimize();
+    let mut theirs = Vec::new();
+    dotted_paths(&serde_json::to_value(&optimised).ok()?, "", &mut theirs);
+    let near = crate::suggest::closest(key, theirs.iter().map(String::as_str))?;
+    Some(format!(
+        "'{key}' is not a parameter here; '{near}' is one of the optimised parameters (`--optimize`; \
+         in `hfriq experiment table1`, `--set-optimised`)"
+    ))
 }
 
 /// Plan a sweep: the cartesian product of the grid (keys in sorted order), each point a case

@@ -11,11 +11,11 @@ pub enum LearnError {
     #[error("{field}: {reason}")]
     InvalidParameter { field: String, reason: String },
     /// No preset has that name.
-    #[error("unknown preset '{name}' (available: {available})")]
-    UnknownPreset { name: String, available: String },
+    #[error("unknown preset '{name}'{suggestion} (available: {available})")]
+    UnknownPreset { name: String, suggestion: String, available: String },
     /// The preset is not defined for the environment.
-    #[error("preset '{preset}' is not defined for environment '{env}'")]
-    PresetNotForEnv { preset: String, env: String },
+    #[error("preset '{preset}' is not defined for environment '{env}' (its presets: {available})")]
+    PresetNotForEnv { preset: String, env: String, available: String },
     /// A value became NaN or infinite during learning.
     #[error("numerical failure at episode {episode}, step {step}: {what}")]
     NotFinite { episode: usize, step: usize, what: String },

@@ -33,6 +33,20 @@ use crate::rules::Dimension;
 pub const PRESETS: &[&str] =
     &["friq-reference", "friq-reference-plain", "paper", "paper-normalised", "hfriq", "friq", "friq-dense"];
 
+/// The presets defined for the environment `spec` describes, in [`PRESETS`] order.
+pub fn presets_for(spec: &EnvSpec) -> impl Iterator<Item = &'static str> + '_ {
+    PRESETS.iter().copied().filter(move |&name| preset_defined(name, spec))
+}
+
+/// Whether preset `name` (one of [`PRESETS`]) is defined for the environment `spec` describes.
+fn preset_defined(name: &str, spec: &EnvSpec) -> bool {
+    matches!(
+        (spec.name.as_str(), name),
+        ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised" | "hfriq")
+            | ("cart-pole" | "acrobot", "friq-reference" | "friq-reference-plain")
+    ) || (spec.name.starts_with("gym-") && matches!(name, "friq" | "friq-dense"))
+}
+
 /// The preset the environment described by `spec` trains with when none is named.
 pub fn default_preset(spec: &EnvSpec) -> &'static str {
     spec.default_preset
@@ -59,7 +73,11 @@ const FORCE_TERMS: [&str; 3] = ["LEFT", "STOPPED", "RIGHT"];
 /// ```
 pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
     if !PRESETS.contains(&name) {
-        return Err(LearnError::UnknownPreset { name: name.into(), available: PRESETS.join(", ") });
+        return Err(LearnError::UnknownPreset {
+            name: name.into(),
+            suggestion: crate::suggest::did_you_mean(name, presets_for(spec)),
+            available: PRESETS.join(", "),
+        });
     }
     let for_env = match (spec.name.as_str(), name) {
         ("gym-cart-pole", "friq") => Some(gym::cart_pole()),
@@ -75,7 +93,10 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         ("acrobot", "friq-reference") => Some(reference::acrobot(true)),
         ("acrobot", "friq-reference-plain") => Some(reference::acrobot(false)),
         ("mountain-car", "friq-reference" | "friq-reference-plain" | "paper" | "paper-normalised" | "hfriq") => None,
-        _ => return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone() }),
+        _ => {
+            let available = presets_for(spec).collect::<Vec<_>>().join(", ");
+            return Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone(), available });
+        }
     };
     if let Some(params) = for_env {
         return Ok(params);
@@ -229,6 +250,15 @@ mod tests {
     use crate::env::{ENVIRONMENTS, by_name};
 
     #[test]
+    fn a_mistyped_or_misplaced_preset_is_named_with_what_would_do() {
+        let car = by_name("mountain-car").unwrap();
+        let e = preset("friq-refrence", car.spec()).unwrap_err().to_string();
+        assert!(e.contains("did you mean 'friq-reference'?"), "{e}");
+        let e = preset("friq-dense", car.spec()).unwrap_err().to_string();
+        assert!(e.contains("its presets: friq-reference, friq-reference-plain, paper, paper-normalised, hfriq"), "{e}");
+    }
+
+    #[test]
     fn each_preset_is_for_its_environments_only() {
         for &env in ENVIRONMENTS {
             let environment = by_name(env).unwrap();
@@ -245,6 +275,7 @@ mod tests {
                 };
                 let made = preset(name, spec);
                 assert_eq!(made.is_ok(), expected, "{name} on {env}: {made:?}");
+                assert_eq!(presets_for(spec).any(|p| p == name), expected, "presets_for: {name} on {env}");
                 if let Ok(params) = made {
                     params.check_for(spec).unwrap();
                 }
