@@ -282,3 +282,11 @@ fn a_mistyped_environment_preset_or_parameter_is_answered_with_what_was_meant() 
         &["'pruning.q_tolerance' is one of the optimised parameters", "--set-optimised"],
     );
 }
+
+#[test]
+fn q_init_without_expert_rules_is_refused_as_it_would_change_nothing() {
+    let o = hfriq(&["train", "--q-init", "NaN"]);
+    assert_bad_input(&o, &["--expert"]);
+    let o = hfriq(&["train", "--q-init", "5", "--max-episodes", "1"]);
+    assert_bad_input(&o, &["--expert"]);
+}

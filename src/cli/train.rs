@@ -24,7 +24,7 @@ pub struct TrainArgs {
     #[arg(long)]
     optimize: bool,
     /// Initial consequent of expert rules (default: the environment's expert q, e.g. 1000 on Mountain car).
-    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    #[arg(long, value_name = "Q", allow_negative_numbers = true, requires = "expert")]
     q_init: Option<f64>,
     /// Seed of every random stream of the run.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
