@@ -76,19 +76,41 @@ fn finite(value: &toml::Value) -> bool {
 }
 
 /// The value at the dotted path `key` of parameters as JSON; a number in the path indexes a
-/// list (`interpolation.universes.2.scaling`).
-fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Result<&'a mut serde_json::Value, ExperimentError> {
-    let mut paths = Vec::new();
-    dotted_paths(params, "", &mut paths);
-    key.split('.')
-        .try_fold(params, |v, part| match (v, part.parse::<usize>()) {
-            (serde_json::Value::Array(items), Ok(i)) => items.get_mut(i),
-            (v, _) => v.get_mut(part),
-        })
-        .ok_or_else(|| {
-            let hint = crate::suggest::did_you_mean(key, paths.iter().map(String::as_str));
-            ExperimentError::Invalid(format!("'{key}' is not a parameter here{hint} (see `hfriq params`)"))
-        })
+/// list (`interpolation.universes.2.scaling`). `None` when there is none: the caller names the
+/// key with [`not_a_parameter`].
+fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Option<&'a mut serde_json::Value> {
+    key.split('.').try_fold(params, |v, part| match (v, part.parse::<usize>()) {
+        (serde_json::Value::Array(items), Ok(i)) => items.get_mut(i),
+        (v, _) => v.get_mut(part),
+    })
+}
+
+/// The error for `key`, no parameter of `params`: with the closest parameter it has, or else
+/// the closest that `--optimize` turns on (`pruning.q_tolerance` of a run without pruning).
+fn not_a_parameter(params: &FriqParams, key: &str) -> ExperimentError {
+    let paths_of = |p: &FriqParams| {
+        let mut paths = Vec::new();
+        if let Ok(json) = serde_json::to_value(p) {
+            dotted_paths(&json, "", &mut paths);
+        }
+        paths
+    };
+    let mine = paths_of(params);
+    if let Some(near) = crate::suggest::closest(key, mine.iter().map(String::as_str)) {
+        return ExperimentError::Invalid(format!(
+            "'{key}' is not a parameter here; did you mean '{near}'? (see `hfriq params`)"
+        ));
+    }
+    let mut optimised = params.clone();
+    optimised.optimize();
+    let theirs = paths_of(&optimised);
+    match crate::suggest::closest(key, theirs.iter().map(String::as_str)) {
+        Some(near) => ExperimentError::Invalid(format!(
+            "'{key}' is not a parameter here; '{near}' is one of the optimised parameters (`--optimize`; \
+             in `hfriq experiment table1`, `--set-optimised`)"
+        )),
+        None => ExperimentError::Invalid(format!("'{key}' is not a parameter here (see `hfriq params`)")),
+    }
 }
 
 /// Every dotted path of `value` (groups and their fields, list items by index), below `prefix`.
@@ -118,31 +140,9 @@ pub fn set_parameters(
 ) -> Result<FriqParams, ExperimentError> {
     let mut json = serde_json::to_value(params).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     for (key, value) in settings {
-        match slot_of(&mut json, key) {
-            Ok(slot) => *slot = value.clone(),
-            Err(e) => return Err(optimised_hint(params, key).map_or(e, ExperimentError::Invalid)),
-        }
+        *slot_of(&mut json, key).ok_or_else(|| not_a_parameter(params, key))? = value.clone();
     }
     serde_json::from_value(json).map_err(|e| ExperimentError::Invalid(format!("parameters: {e}")))
-}
-
-/// For a key that is no parameter of `params` but is close to one that `--optimize` turns on
-/// (`pruning.q_tolerance` of a run without pruning): the message that says where it belongs.
-fn optimised_hint(params: &FriqParams, key: &str) -> Option<String> {
-    let mut mine = Vec::new();
-    dotted_paths(&serde_json::to_value(params).ok()?, "", &mut mine);
-    if crate::suggest::closest(key, mine.iter().map(String::as_str)).is_some() {
-        return None;
-    }
-    let mut optimised = params.clone();
-    optimised.optimize();
-    let mut theirs = Vec::new();
-    dotted_paths(&serde_json::to_value(&optimised).ok()?, "", &mut theirs);
-    let near = crate::suggest::closest(key, theirs.iter().map(String::as_str))?;
-    Some(format!(
-        "'{key}' is not a parameter here; '{near}' is one of the optimised parameters (`--optimize`; \
-         in `hfriq experiment table1`, `--set-optimised`)"
-    ))
 }
 
 /// Plan a sweep: the cartesian product of the grid (keys in sorted order), each point a case
@@ -205,7 +205,7 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
                     json.as_f64().ok_or_else(|| ExperimentError::Invalid(format!("q_init: {json} is not a number")))?;
                 continue;
             }
-            *slot_of(&mut params, key)? = json;
+            *slot_of(&mut params, key).ok_or_else(|| not_a_parameter(&base, key))? = json;
         }
         let params: FriqParams = serde_json::from_value(params)
             .map_err(|e| ExperimentError::Invalid(format!("sweep point {}: {e}", label.join(","))))?;

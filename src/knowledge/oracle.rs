@@ -1,7 +1,7 @@
 //! What the right action is, known without any rule base: Mountain car's dynamics are known
 //! and deterministic, so the fewest steps to the goal from every state can be computed by value
 //! iteration on a fine grid, and each action judged by exact rollouts from the true state
-//! (docs/results.md, *The correct base*).
+//! (docs/results.md, *What "correct" means, judged without the base*).
 
 use crate::env::MountainCar;
 use crate::rules::ExpertBase;
@@ -184,9 +184,9 @@ impl MountainCarOracle {
     }
 
     /// Whether `force` at `(x, v)` reaches the goal within `tolerance` steps of the best of
-    /// `forces`, with the steps of each.
+    /// `forces`, each taken for one step ([`rollout`](Self::rollout)), with the steps of each.
     pub fn judge(&self, x: f64, v: f64, force: f64, forces: &[f64], tolerance: usize) -> Judgement {
-        self.judge_holding(x, v, force, forces, [0.0, 0.0], tolerance)
+        judgement(force, forces, tolerance, |f| self.rollout(x, v, f))
     }
 
     /// [`judge`](Self::judge) with each action held as in
@@ -200,15 +200,24 @@ impl MountainCarOracle {
         half_widths: [f64; 2],
         tolerance: usize,
     ) -> Judgement {
-        let steps: Vec<Option<usize>> = forces.iter().map(|&f| self.rollout_holding(x, v, f, half_widths)).collect();
-        let best = steps.iter().flatten().copied().min();
-        let own = self.rollout_holding(x, v, force, half_widths);
-        let correct = match (own, best) {
-            (Some(own), Some(best)) => own <= best + tolerance,
-            _ => false,
-        };
-        Judgement { correct, steps, own }
+        judgement(force, forces, tolerance, |f| self.rollout_holding(x, v, f, half_widths))
     }
+}
+
+/// The verdict on `force` among `forces`, each rolled out by `steps_with`.
+fn judgement(force: f64, forces: &[f64], tolerance: usize, steps_with: impl Fn(f64) -> Option<usize>) -> Judgement {
+    let steps: Vec<Option<usize>> = forces.iter().map(|&f| steps_with(f)).collect();
+    let best = steps.iter().flatten().copied().min();
+    // The rule's own action is usually one of those just rolled out.
+    let own = match forces.iter().position(|&f| f == force) {
+        Some(j) => steps[j],
+        None => steps_with(force),
+    };
+    let correct = match (own, best) {
+        (Some(own), Some(best)) => own <= best + tolerance,
+        _ => false,
+    };
+    Judgement { correct, steps, own }
 }
 
 /// The oracle's verdict on one state → action rule.

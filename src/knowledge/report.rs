@@ -140,6 +140,9 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
     let n = five.dims().len();
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     let mut rows = Vec::with_capacity(injected.len());
+    // Rules with a reach speak only within it: the Q-function knows where (built once).
+    let mut local =
+        base.has_local_rules().then(|| crate::learn::QFunction::new(base.clone(), five.clone())).transpose()?;
     for (index, r) in injected.iter().enumerate() {
         for (k, dim) in five.dims().iter().enumerate() {
             a[k] = dim.scaled_exact(r.original[k])?;
@@ -147,7 +150,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
         }
         let moved = a.iter().zip(&b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
         let action = r.original[n - 1];
-        let greedy_action = greedy_at(base, five, &r.original[..n - 1], actions)?;
+        let greedy_action = greedy_at(base, five, local.as_mut(), &r.original[..n - 1], actions)?;
         let fate = if !r.alive {
             let into = final_survivor(base, r.id);
             Fate::Merged { into, into_number: number_of(into) }
@@ -177,14 +180,19 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
     Ok(rows)
 }
 
-/// The greedy action of `base` at `state` (ties to the first of `actions`).
-fn greedy_at(base: &RuleBase, five: &Five, state: &[f64], actions: &[f64]) -> Result<f64, FriError> {
+/// The greedy action of `base` at `state` (ties to the first of `actions`); `local`, the
+/// Q-function of a base whose rules have a reach, answers for it.
+fn greedy_at(
+    base: &RuleBase,
+    five: &Five,
+    local: Option<&mut crate::learn::QFunction>,
+    state: &[f64],
+    actions: &[f64],
+) -> Result<f64, FriError> {
     if actions.is_empty() {
         return Err(FriError::DimensionMismatch { expected: 1, found: 0 });
     }
-    if base.has_local_rules() {
-        // Rules with a reach speak only within it: the Q-function knows where.
-        let mut q = crate::learn::QFunction::new(base.clone(), five.clone())?;
+    if let Some(q) = local {
         return Ok(actions[q.best_action(state, actions)?.0]);
     }
     let mut point = state.to_vec();
