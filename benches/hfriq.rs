@@ -7,7 +7,7 @@
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hfriq::env::{Acrobot, CartPole, Environment, MountainCar};
-use hfriq::experiment::{plan_compare, plan_table1, run_spec};
+use hfriq::experiment::{Table1Presets, plan_compare, plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
 use hfriq::learn::{FriqLearner, QFunction, RunBuilder, Trainer};
@@ -148,7 +148,7 @@ fn whole_run(c: &mut Criterion) {
     group.bench_function("direct", |b| b.iter(|| black_box(learned_base(&params).0.rule_base().len())));
     let correct =
         ExpertBase { rules: vec![ExpertRule { state: vec![-0.5, 0.0], action: 1.0, line: 0 }], allow_conflicts: false };
-    let plan = plan_table1("mountain-car", "friq-reference", &correct, 1, 0).unwrap_or_default();
+    let plan = plan_table1("mountain-car", &Table1Presets::of(&spec), &correct, 1, 0).unwrap_or_default();
     group.bench_function("in_harness", |b| b.iter(|| black_box(run_spec(&plan[0]).map(|r| r.summary.rules).ok())));
     group.finish();
 }

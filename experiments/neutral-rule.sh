@@ -14,7 +14,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$hfriq" params --preset "$preset" | sed 's/"alternatives_q": -500.0/"alternatives_q": null/' > "$tmp/neutral.json"
 for seed in $(seq 0 $((runs - 1))); do
-  "$hfriq" experts random --from experts/mountain_car/correct.rules --count 1 --seed "$seed" --out "$tmp/one.rules" > /dev/null
+  "$hfriq" experts random --from experts/mountain_car/distilled.rules --count 1 --seed "$seed" --out "$tmp/one.rules" > /dev/null
   "$hfriq" train -q --params "$tmp/neutral.json" --expert "$tmp/one.rules" --q-init 0 --jsonl - | tail -1
 done | python3 -c '
 import json, statistics, sys

@@ -1,12 +1,12 @@
 """One line per experiment folder: episodes (mean over converged runs, never-converged count)
 and rules per Table 1 case. Usage: python3 experiments/summarise.py [--median] DIR...
-(--median: the median episodes beside the mean, and cases II.a ... III.d only)."""
+(--median: the median episodes beside the mean, and the cases after I only)."""
 import collections
 import json
 import statistics
 import sys
 
-CASES = ["I", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"]
+CASES = ["I", "II.0", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"]
 median = "--median" in sys.argv
 for folder in [a for a in sys.argv[1:] if a != "--median"]:
     runs = collections.defaultdict(list)
@@ -15,7 +15,8 @@ for folder in [a for a in sys.argv[1:] if a != "--median"]:
             run = json.loads(line)
             runs[run["case"]].append(run)
     cells = []
-    for case in CASES[1:] if median else CASES:
+    # II.0, the neutral control, where the folder has it.
+    for case in [c for c in (CASES[1:] if median else CASES) if c != "II.0" or runs[c]]:
         done = [r for r in runs[case] if r["converged"]]
         never = len(runs[case]) - len(done)
         episodes = statistics.mean(r["episodes"] for r in done) if done else float("nan")

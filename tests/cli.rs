@@ -244,18 +244,18 @@ fn report_of_a_saved_run_accounts_for_every_injected_rule() {
 #[test]
 fn experts_check_judges_each_rule_and_fix_makes_every_rule_correct() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hfriq(&["experts", "check", "experts/mountain_car/correct.rules"]);
+    let o = hfriq(&["experts", "check", "experts/mountain_car/distilled.rules"]);
     assert_eq!(o.status.code(), Some(1), "a base with wrong rules fails: {}", stderr(&o));
     let out = String::from_utf8(o.stdout).unwrap();
     assert!(out.contains("16 of 21 rules correct (tolerance 2 steps)"), "{out}");
     assert!(out.lines().any(|l| l.contains("-0.885") && l.contains("135 / 53 / 43") && l.ends_with("wrong")), "{out}");
     let fixed = dir.path().join("fixed.rules");
-    let o = hfriq(&["experts", "check", "experts/mountain_car/correct.rules", "--fix", fixed.to_str().unwrap()]);
+    let o = hfriq(&["experts", "check", "experts/mountain_car/distilled.rules", "--fix", fixed.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = hfriq(&["experts", "check", fixed.to_str().unwrap()]);
     assert!(o.status.success(), "the fixed base passes: {}", String::from_utf8_lossy(&o.stdout));
     let kept = dir.path().join("kept.rules");
-    let o = hfriq(&["experts", "check", "experts/mountain_car/correct.rules", "--keep", kept.to_str().unwrap()]);
+    let o = hfriq(&["experts", "check", "experts/mountain_car/distilled.rules", "--keep", kept.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&kept).unwrap();
     assert_eq!(text.lines().filter(|l| l.starts_with("if ")).count(), 16, "{text}");

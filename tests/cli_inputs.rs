@@ -178,5 +178,5 @@ fn table1_runs_from_any_folder() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(std::fs::read_to_string(dir.path().join("t/runs.jsonl")).unwrap().lines().count(), 9);
+    assert_eq!(std::fs::read_to_string(dir.path().join("t/runs.jsonl")).unwrap().lines().count(), 10);
 }

@@ -78,7 +78,7 @@ fn an_output_into_a_missing_folder_fails_before_the_run() {
     for flag in ["--save", "--jsonl", "--report"] {
         let mut args = vec!["train", "--max-episodes", "5", flag, "no/such/folder/out"];
         if flag == "--report" {
-            args.extend(["--expert", "experts/mountain_car/correct.rules"]);
+            args.extend(["--expert", "experts/mountain_car/distilled.rules"]);
         }
         let out = hfriq().current_dir(env!("CARGO_MANIFEST_DIR")).args(&args).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{flag}");

@@ -71,15 +71,15 @@ fn an_interrupted_table1_keeps_its_finished_runs_and_the_rerun_runs_the_rest() {
     assert_eq!(stopped.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted") && err.contains(&format!("--out {}", part.display())), "{err}");
     let kept = runs_without_time(&part).len();
-    assert!((1..9).contains(&kept), "{kept} of 9 runs kept");
-    assert!(err.contains(&format!("{kept} of 9 runs finished")), "{err}");
+    assert!((1..10).contains(&kept), "{kept} of 10 runs kept");
+    assert!(err.contains(&format!("{kept} of 10 runs finished")), "{err}");
     assert!(!part.join("table1.md").exists(), "no table of a part of the runs");
 
     let rerun = hfriq(&part_args);
     let out = String::from_utf8_lossy(&rerun.stdout);
     assert!(rerun.status.success(), "{}", String::from_utf8_lossy(&rerun.stderr));
     assert!(
-        out.contains(&format!("{} runs in", 9 - kept)) && out.contains(&format!("({kept} more finished earlier)")),
+        out.contains(&format!("{} runs in", 10 - kept)) && out.contains(&format!("({kept} more finished earlier)")),
         "{out}"
     );
 

@@ -3,22 +3,26 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // tests may fail loudly
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::experiment::{RunResult, RunSpec, execute, execute_until, plan_table1};
+use hfriq::experiment::{RunResult, RunSpec, Table1Presets, execute, execute_until, plan_table1};
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules};
 use std::path::Path;
 use std::process::Command;
 
 fn correct() -> hfriq::rules::ExpertBase {
-    let p = preset("friq-reference", MountainCar::new().spec()).unwrap();
+    let p = preset("hfriq", MountainCar::new().spec()).unwrap();
     let path = format!("{}/experts/mountain_car/correct.rules", env!("CARGO_MANIFEST_DIR"));
     load_expert_rules(Path::new(&path), ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] })
         .unwrap()
 }
 
+fn presets() -> Table1Presets {
+    Table1Presets::of(MountainCar::new().spec())
+}
+
 /// A short plan: Table 1 with 2 runs per case, each at most `episodes` episodes.
 fn short_plan(episodes: usize) -> Vec<RunSpec> {
-    let mut specs = plan_table1("mountain-car", "friq-reference", &correct(), 2, 7).unwrap();
+    let mut specs = plan_table1("mountain-car", &presets(), &correct(), 2, 7).unwrap();
     for s in &mut specs {
         s.params.episode.max_episodes = episodes;
     }
@@ -60,18 +64,43 @@ fn results_do_not_depend_on_the_thread_count() {
     let one = without_time(execute(&specs, 1, &|_| {}).unwrap());
     let two = without_time(execute(&specs, 2, &|_| {}).unwrap());
     assert_eq!(one, two);
-    assert_eq!(one.len(), 18);
+    assert_eq!(one.len(), 20);
     // Draws differ between indices, and II and III of one index share theirs.
-    assert_ne!(specs[4].experts, specs[5].experts, "II.b #0 and #1 draw different fragments");
-    let ii_b = specs.iter().find(|s| s.case == "II.b" && s.index == 1).unwrap();
+    let run = |case: &str, index: usize| specs.iter().find(|s| s.case == case && s.index == index).unwrap();
+    assert_ne!(run("II.b", 0).experts, run("II.b", 1).experts, "II.b #0 and #1 draw different fragments");
+    assert_ne!(run("II.0", 0).experts, run("II.0", 1).experts, "and so do the neutral rules of II.0");
+    let ii_b = run("II.b", 1);
     let iii_b = specs.iter().find(|s| s.case == "III.b" && s.index == 1).unwrap();
     assert_eq!(ii_b.experts, iii_b.experts);
     assert_ne!(ii_b.seed, iii_b.seed);
 }
 
+/// Case I runs the reference's learner; the cases with expert rules Mountain car's expert
+/// preset, the control II.0 one neutral rule: q at the corners' value and no alternatives.
+#[test]
+fn table1_runs_case_one_as_the_reference_and_the_rest_under_the_expert_preset() {
+    let spec = MountainCar::new().spec().clone();
+    let specs = plan_table1("mountain-car", &presets(), &correct(), 1, 0).unwrap();
+    let case = |name: &str| specs.iter().find(|s| s.case == name).unwrap();
+    assert_eq!(case("I").params, preset("friq-reference", &spec).unwrap());
+    assert!(case("I").experts.is_none());
+    let hfriq = preset("hfriq", &spec).unwrap();
+    for name in ["II.a", "II.b", "II.c", "II.d"] {
+        assert_eq!(case(name).params, hfriq, "{name}");
+        assert_eq!(case(name).q_init, 1000.0);
+    }
+    let mut optimised = hfriq.clone();
+    optimised.optimize();
+    assert_eq!(case("III.b").params, optimised);
+    let neutral = case("II.0");
+    assert_eq!((neutral.experts.as_ref().unwrap().len(), neutral.q_init), (1, hfriq.rules.initial_q));
+    assert_eq!(neutral.params.injection.alternatives_q, None);
+    assert_eq!(case("II.a").experts.as_ref().unwrap().len(), 16, "the checked correct base");
+}
+
 #[test]
 fn case_one_in_the_harness_is_the_reference_run() {
-    let specs: Vec<RunSpec> = plan_table1("mountain-car", "friq-reference", &correct(), 1, 0).unwrap();
+    let specs: Vec<RunSpec> = plan_table1("mountain-car", &presets(), &correct(), 1, 0).unwrap();
     let result = hfriq::experiment::run_spec(&specs[0]).unwrap();
     assert_eq!(
         (result.case.as_str(), result.summary.episodes, result.summary.rules, result.summary.converged),
@@ -122,12 +151,12 @@ fn three_shards_collect_to_the_unsharded_result() {
     let table = |p: &Path| std::fs::read_to_string(p.join("table1.csv")).unwrap();
     assert_eq!(table(&collected), table(&d("whole")));
     assert!(table(&collected).starts_with("case,runs,not_converged,"));
-    assert_eq!(table(&collected).lines().count(), 10);
+    assert_eq!(table(&collected).lines().count(), 11, "a header and the ten cases");
     for file in ["table1.md", "learning_curves.svg", "config.json"] {
         assert!(collected.join(file).exists(), "{file}");
     }
     // A shard alone is only its part.
-    assert_eq!(runs_without_time(&d("shard1")).len(), 6);
+    assert_eq!(runs_without_time(&d("shard1")).len(), 7);
 }
 
 #[test]

@@ -146,7 +146,7 @@ fn the_correct_base_alone_reaches_the_goal() {
     let mut env = MountainCar::new();
     let config = params().check(2, &[-1.0, 0.0, 1.0]).unwrap();
     let mut base = config.corner_rule_base();
-    inject(&mut base, &experts("correct"), 1000.0).unwrap();
+    inject(&mut base, &experts("distilled"), 1000.0).unwrap();
     let mut q = QFunction::new(base, config.five().clone()).unwrap();
     let outcome = evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
     assert!(outcome.succeeded, "{outcome:?}");
@@ -157,7 +157,7 @@ fn learning_from_the_correct_base_converges_faster_than_without() {
     let mut env = MountainCar::new();
     let config = params().check(2, &env.spec().actions).unwrap();
     let mut base = config.corner_rule_base();
-    let ids = inject(&mut base, &experts("correct"), 1000.0).unwrap();
+    let ids = inject(&mut base, &experts("distilled"), 1000.0).unwrap();
     assert_eq!(ids.len(), 21);
     let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 0);
     let summary = trainer.run(&mut env, &mut []).unwrap();
@@ -211,7 +211,7 @@ fn an_expert_rule_with_a_cell_reach_speaks_only_in_its_own_cell() {
 fn the_oracle_judges_the_shipped_correct_base_rule_by_rule() {
     let p = params();
     let correct = load_expert_rules(
-        Path::new("experts/mountain_car/correct.rules"),
+        Path::new("experts/mountain_car/distilled.rules"),
         ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
     )
     .unwrap();
@@ -230,7 +230,7 @@ fn the_oracle_judges_the_shipped_correct_base_rule_by_rule() {
 fn a_bound_on_the_td_target_stops_the_runaway_through_the_goal() {
     let env = MountainCar::new();
     let correct = load_expert_rules(
-        Path::new("experts/mountain_car/correct.rules"),
+        Path::new("experts/mountain_car/distilled.rules"),
         ExpertSchema { dimensions: &params().rules.dimensions, actions: &[-1.0, 0.0, 1.0] },
     )
     .unwrap();
@@ -263,7 +263,7 @@ fn the_checked_base_is_correct_rule_by_rule_and_with_the_hfriq_preset_solves_the
     let env = MountainCar::new();
     let p = preset("hfriq", env.spec()).unwrap();
     let schema = ExpertSchema { dimensions: &p.rules.dimensions, actions: &[-1.0, 0.0, 1.0] };
-    let checked = load_expert_rules(Path::new("experts/mountain_car/correct-checked.rules"), schema).unwrap();
+    let checked = load_expert_rules(Path::new("experts/mountain_car/correct.rules"), schema).unwrap();
     assert_eq!(checked.rules.len(), 16);
     let judged = hfriq::knowledge::judge_mountain_car(&checked, &[-1.0, 0.0, 1.0], [0.1025, 0.014], 2);
     assert!(judged.iter().all(|j| j.correct), "{judged:?}");
@@ -283,5 +283,15 @@ fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_and_no_bo
     let mut same = hfriq.clone();
     same.interpolation = reference.interpolation.clone();
     same.update.zero_terminal_value = false;
-    assert_eq!(same, reference, "nothing else differs");
+    same.optimised = None;
+    assert_eq!(same, reference, "nothing else differs, but what --optimize turns on");
+    // Optimised, it prunes at path tolerance 1 and once more at convergence; the reference
+    // keeps the defaults.
+    let (mut reference, mut hfriq) = (reference, hfriq);
+    reference.optimize();
+    hfriq.optimize();
+    let pruning = |p: &hfriq::learn::FriqParams| p.pruning.clone().unwrap();
+    assert_eq!((pruning(&reference).path_tolerance, pruning(&reference).converged_tolerance), (10.0, None));
+    assert_eq!((pruning(&hfriq).path_tolerance, pruning(&hfriq).converged_tolerance), (1.0, Some(50.0)));
+    assert_eq!((hfriq.tuning, hfriq.merging), (reference.tuning, reference.merging));
 }

@@ -35,21 +35,25 @@ fn run(preset_name: &str, path: Option<&str>, optimize: bool) -> (RunSummary, Ru
 }
 
 fn report(base: &RuleBase) -> Vec<hfriq::knowledge::ExpertFate> {
+    report_under("friq-reference", base)
+}
+
+fn report_under(preset_name: &str, base: &RuleBase) -> Vec<hfriq::knowledge::ExpertFate> {
     let env = MountainCar::new();
-    let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
+    let config = preset(preset_name, env.spec()).unwrap().check_for(env.spec()).unwrap();
     validation_report(base, config.five(), &env.spec().actions).unwrap()
 }
 
 #[test]
 fn the_correct_base_speeds_learning_up_and_the_optimisation_shrinks_it() {
-    let (ii, _) = run("friq-reference", Some("experts/mountain_car/correct.rules"), false);
-    let (iii, base) = run("friq-reference", Some("experts/mountain_car/correct.rules"), true);
+    let (ii, _) = run("friq-reference", Some("experts/mountain_car/distilled.rules"), false);
+    let (iii, base) = run("friq-reference", Some("experts/mountain_car/distilled.rules"), true);
     assert_eq!((ii.episodes, ii.rules), (2, 88), "II.a");
     assert_eq!((iii.episodes, iii.rules), (2, 87), "III.a");
     assert!(ii.episodes < CASE_I.0 && iii.episodes <= ii.episodes);
     assert!(iii.rules < ii.rules && iii.rules < CASE_I.1);
-    let (confirmed, corrected, merged) = fate_counts(&report(&base));
-    assert_eq!(confirmed + corrected + merged, 21);
+    let counts = fate_counts(&report(&base));
+    assert_eq!(counts.confirmed + counts.unverified + counts.corrected + counts.merged, 21);
 }
 
 #[test]
@@ -72,14 +76,17 @@ fn reversed_experts_are_found_wrong_and_never_confirmed_against_the_policy() {
         for r in &rows {
             let action = r.original[2];
             match &r.fate {
-                Fate::Confirmed => assert_eq!(r.greedy_action, action, "{r:?}"),
+                Fate::Confirmed | Fate::Unverified { .. } => assert_eq!(r.greedy_action, action, "{r:?}"),
                 Fate::Corrected { prefers: Some(a), .. } => assert_ne!(*a, action),
                 Fate::Corrected { moved, prefers: None } => assert!(*moved),
                 Fate::Merged { .. } => {}
             }
         }
-        let (confirmed, corrected, merged) = fate_counts(&rows);
-        assert!(corrected + merged > confirmed, "optimize={optimize}: most are found wrong ({rows:?})");
+        let counts = fate_counts(&rows);
+        assert!(
+            counts.corrected + counts.merged > counts.confirmed,
+            "optimize={optimize}: most are found wrong ({rows:?})"
+        );
     }
 }
 
@@ -89,4 +96,48 @@ fn the_continuous_protocol_converges_optimised_with_fewer_rules() {
     let (optimised, _) = run("paper-normalised", None, true);
     assert_eq!((plain.episodes, plain.rules), (69, 409));
     assert_eq!((optimised.episodes, optimised.rules), (29, 165));
+}
+
+/// Under `hfriq`, Mountain car's expert preset, the correct base pays on its own and
+/// optimised; `--optimize` then prunes, and once the stop test passes keeps only what the
+/// policy needs: the same greedy episode from fewer rules.
+#[test]
+fn under_hfriq_the_correct_base_pays_and_the_optimised_base_is_smaller_with_the_same_policy() {
+    let correct = Some("experts/mountain_car/correct.rules");
+    let (ii, _) = run("hfriq", correct, false);
+    let (iii, base) = run("hfriq", correct, true);
+    assert_eq!((ii.episodes, ii.rules), (2, 66), "II.a");
+    assert_eq!((iii.episodes, iii.rules), (2, 56), "III.a");
+    let mut env = MountainCar::new();
+    let mut params = preset("hfriq", env.spec()).unwrap();
+    params.optimize();
+    let config = params.check_for(env.spec()).unwrap();
+    let mut q = hfriq::learn::QFunction::new(base, config.five().clone()).unwrap();
+    let greedy = hfriq::learn::evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
+    assert_eq!(greedy.steps, iii.final_steps, "the pruned base drives the last episode's path");
+}
+
+/// The paper's Table 2 base under `hfriq --optimize`: a rule that no update reached, or whose
+/// action only its own vote holds, agrees with the policy on its own word and is reported as
+/// unverified, never confirmed.
+#[test]
+fn a_rule_confirmed_on_its_own_word_is_unverified() {
+    let (_, base) = run("hfriq", Some("experts/mountain_car/random.rules"), true);
+    let rows = report_under("hfriq", &base);
+    let counts = fate_counts(&rows);
+    assert_eq!((counts.confirmed, counts.unverified, counts.corrected, counts.merged), (4, 5, 5, 3));
+    let mut untouched = 0;
+    for r in &rows {
+        let never_updated = r.final_q == 1000.0;
+        match &r.fate {
+            Fate::Confirmed => assert!(!never_updated, "confirmed on no evidence: {r:?}"),
+            Fate::Unverified { untouched: u, without_it } => {
+                assert_eq!(*u, never_updated, "{r:?}");
+                assert!(*u || without_it.is_some_and(|a| a != r.original[2]), "{r:?}");
+                untouched += usize::from(*u);
+            }
+            _ => {}
+        }
+    }
+    assert!(untouched >= 3, "the rules that kept their injected q: {rows:?}");
 }

@@ -222,7 +222,7 @@ fn the_report_accounts_for_every_injected_rule() {
     assert_eq!(rows[14].original, vec![-0.885, 0.042, 1.0]);
     for r in &rows {
         match &r.fate {
-            Fate::Confirmed => assert_eq!(r.greedy_action, r.original[2], "{r:?}"),
+            Fate::Confirmed | Fate::Unverified { .. } => assert_eq!(r.greedy_action, r.original[2], "{r:?}"),
             Fate::Corrected { moved, prefers } => {
                 assert!(*moved || prefers.is_some(), "{r:?}");
                 assert_eq!(prefers.is_some(), r.greedy_action != r.original[2], "{r:?}");

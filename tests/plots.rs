@@ -307,7 +307,7 @@ fn an_experiments_curves_have_a_panel_per_case_and_say_how_stopped_runs_count() 
     ok(&["experiment", "table1", "--seeds", "2", "--jobs", "1", "--out", out.to_str().unwrap()]);
     let f = read(&out.join("learning_curves.svg"));
     f.assert_title("Learning curves of Table 1");
-    f.assert_has(&["I", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"]);
+    f.assert_has(&["I", "II.0", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"]);
     f.assert_has(&["median of the runs", "inter-quartile range (25–75 %)", "the paper's episodes"]);
     f.assert_has(&["where a converged run stopped (one tick a run)", "episode", "steps per episode"]);
     f.starting("Steps per episode over each case's runs. A run that has stopped counts at its last episode's steps");
@@ -315,9 +315,11 @@ fn an_experiments_curves_have_a_panel_per_case_and_say_how_stopped_runs_count() 
     assert!(f.has("2 runs; paper 29"), "{:?}", f.texts());
     f.assert_integer_ticks();
     f.assert_no_overprint();
-    // The rows are the groups: I alone, then II.a–d, then III.a–d, each row at one height.
+    // The rows are the groups: I with the control II.0, then II.a–d, then III.a–d, each row
+    // at one height.
     let y = |case: &str| f.labels.iter().find(|l| l.text == case).unwrap().y;
-    assert!(y("I") < y("II.a") && y("II.a") == y("II.d") && y("II.d") < y("III.a") && y("III.a") == y("III.d"));
+    assert!(y("I") == y("II.0") && y("I") < y("II.a") && y("II.a") == y("II.d"));
+    assert!(y("II.d") < y("III.a") && y("III.a") == y("III.d"));
     // `hfriq plot experiment` draws the same figure from the folder.
     let again = dir.path().join("again.svg");
     ok(&["plot", "experiment", out.to_str().unwrap(), "--out", again.to_str().unwrap()]);
@@ -343,9 +345,10 @@ fn the_validation_plot_has_a_legend_the_fates_and_units() {
     let f = read(&report.with_extension("svg"));
     f.assert_title("Expert validation report: experts/mountain_car/random.rules");
     f.assert_has(&["injected force", "LEFT (-1)", "STOPPED (0)", "RIGHT (1)", "fate"]);
-    f.assert_has(&["where it was injected", "confirmed", "corrected", "merged (where it was merged)"]);
+    f.assert_has(&["where it was injected", "confirmed", "unverified (on its own word)", "corrected"]);
+    f.assert_has(&["merged (where it was merged)"]);
     f.assert_has(&["position (m)", "velocity (m/step)", "R#", "largest move", "merged into R#1"]);
-    f.starting("position × velocity, the dimensions in which the rules moved most; 8 of 17 expert rules confirmed");
+    f.starting("position × velocity, the dimensions in which the rules moved most; 4 of 17 expert rules confirmed");
     // Every one of the 17 rules has its row in the table, and a label on the plot.
     let table_x = f.labels.iter().find(|l| l.text == "R#").unwrap().x;
     let mut rows: Vec<usize> = f.labels.iter().filter(|l| l.x == table_x).filter_map(|l| l.text.parse().ok()).collect();

@@ -69,17 +69,19 @@ def table1(
     executor: str = "local",
     shards: Optional[int] = None,
     base_seed: int = 0,
-    preset: str = "friq-reference",
+    preset: Optional[str] = None,
+    reference_preset: Optional[str] = None,
     correct: Union[str, "os.PathLike[str]", None] = None,
 ) -> Results:
-    """The nine run cases of the paper's Table 1 on Mountain car, ``seeds`` runs each, as
-    ``hfriq experiment table1 --seeds N`` runs them (the same runs, the same table).
-    ``correct`` is the correct expert base (a path or the text of a ``.rules`` file; the
-    repository's by default)."""
+    """The run cases of the paper's Table 1 on Mountain car, with the neutral control II.0,
+    ``seeds`` runs each, as ``hfriq experiment table1 --seeds N`` runs them (the same runs,
+    the same table). ``preset`` is the learner of the cases with expert rules (``hfriq`` by
+    default), ``reference_preset`` case I's (``friq-reference``); ``correct`` is the correct
+    expert base (a path or the text of a ``.rules`` file; the repository's by default)."""
     text = None
     if correct is not None:
         text = open(correct).read() if os.path.exists(os.fspath(correct)) else str(correct)
-    specs = _core.plan_table1(seeds, base_seed, preset, text)
+    specs = _core.plan_table1(seeds, base_seed, preset, text, reference_preset)
     title = f"Table 1: {seeds} runs per case (base seed {base_seed})"
     return _results(specs, _run(specs, jobs, executor, shards), title)
 

@@ -8,7 +8,7 @@ use hfriq::experiment::set_parameters;
 use hfriq::knowledge::{report_csv, report_markdown, validation_report};
 use hfriq::learn::{EpisodeRecord, Flow, FriqParams, LearnError, Observer, RunBuilder, RunSummary, Trainer};
 use hfriq::plot::{most_moved_dimensions, validation_svg};
-use hfriq::presets::{generic, preset};
+use hfriq::presets::{default_preset, generic, preset};
 use hfriq::rules::{
     ExpertSchema, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
 };
@@ -84,10 +84,12 @@ impl Observer for Records {
 }
 
 /// The parameters of a new agent: a full parameter set (JSON, as `hfriq params` prints it), or
-/// a preset (the environment's default without one), then `optimize`, then dotted settings.
+/// a preset (the environment's default without one, its expert preset with `experts`), then
+/// `optimize`, then dotted settings.
 fn parameters(
     spec: &EnvSpec,
     builtin: bool,
+    experts: bool,
     preset_name: Option<&str>,
     params_json: Option<&str>,
     optimize: bool,
@@ -104,7 +106,7 @@ fn parameters(
         })?,
         (None, Some(name)) if !builtin && name == "friq" => generic(spec).map_err(learn_error)?,
         (None, Some(name)) => preset(name, spec).map_err(learn_error)?,
-        (None, None) if builtin => preset(spec.default_preset, spec).map_err(learn_error)?,
+        (None, None) if builtin => preset(default_preset(spec, experts), spec).map_err(learn_error)?,
         (None, None) => generic(spec).map_err(learn_error)?,
     };
     if optimize {
@@ -173,7 +175,16 @@ impl AgentCore {
         // A built-in environment's preset as it is: the saved rule base names it, so that
         // `hfriq evaluate` and `distill` read it with the same interpolation.
         let preset_as_is = builtin.is_some() && params.is_none() && settings.is_empty();
-        let params = parameters(&spec, builtin.is_some(), preset.as_deref(), params.as_deref(), optimize, &settings)?;
+        let with_experts = experts.is_some() || experts_path.is_some();
+        let params = parameters(
+            &spec,
+            builtin.is_some(),
+            with_experts,
+            preset.as_deref(),
+            params.as_deref(),
+            optimize,
+            &settings,
+        )?;
         let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
         let expert_base = match (&experts, &experts_path) {
             (Some(text), _) => Some(parse_expert_rules(text, Path::new("<experts>"), schema).map_err(expert_error)?),
@@ -182,7 +193,7 @@ impl AgentCore {
         };
         let mut run = RunBuilder::new(params.clone(), &spec).seed(seed);
         if preset_as_is {
-            run = run.preset(preset.as_deref().unwrap_or(spec.default_preset));
+            run = run.preset(preset.as_deref().unwrap_or(default_preset(&spec, with_experts)));
         }
         if let Some(base) = expert_base {
             run = run.experts(base, q_init);

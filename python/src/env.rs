@@ -169,6 +169,7 @@ pub fn custom_spec(
         terminal,
         time_limit,
         default_preset: "friq",
+        expert_preset: "friq",
         reward_scale,
     })
 }

@@ -4,8 +4,9 @@
 use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
 use hfriq::env;
 use hfriq::experiment::{
-    self, COMPARE_ENVS, COMPARISON_TITLE, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, case_order,
-    case_rows, comparison_markdown, comparison_rows, execute_until, table_markdown,
+    self, COMPARE_ENVS, COMPARISON_TITLE, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec,
+    TABLE1_CORRECT_NAME, TABLE1_CORRECT_RULES, Table1Presets, case_order, case_rows, comparison_markdown,
+    comparison_rows, execute_until, table_markdown,
 };
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules, parse_expert_rules};
@@ -15,9 +16,6 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-/// The correct expert base of Table 1 (case II.a), as the repository ships it.
-const CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
-
 fn to_json<T: serde::Serialize>(value: &T) -> PyResult<String> {
     serde_json::to_string(value).map_err(|e| crate::errors::RunError::new_err(e.to_string()))
 }
@@ -26,19 +24,32 @@ fn from_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> PyResult
     serde_json::from_str(text).map_err(|e| parameter_error(what, format!("{what}: {e}")))
 }
 
-/// The runs of Table 1 as JSON run specs: `seeds` runs of each of the nine cases on Mountain
-/// car with `preset`, the correct base from `correct` (the text of a `.rules` file; the
-/// repository's `experts/mountain_car/correct.rules` without one).
+/// The runs of Table 1 as JSON run specs: `seeds` runs of each of its ten cases on Mountain
+/// car, case I with `reference_preset` and the others with `preset_name` (Mountain car's
+/// `friq-reference` and `hfriq` without them), the correct base from `correct` (the text of a
+/// `.rules` file; the repository's `experts/mountain_car/correct.rules` without one).
 #[pyfunction]
-#[pyo3(signature = (seeds, base_seed=0, preset_name="friq-reference", correct=None))]
-pub fn plan_table1(seeds: usize, base_seed: u64, preset_name: &str, correct: Option<&str>) -> PyResult<Vec<String>> {
+#[pyo3(signature = (seeds, base_seed=0, preset_name=None, correct=None, reference_preset=None))]
+pub fn plan_table1(
+    seeds: usize,
+    base_seed: u64,
+    preset_name: Option<String>,
+    correct: Option<&str>,
+    reference_preset: Option<String>,
+) -> PyResult<Vec<String>> {
     let environment = env::by_name("mountain-car").map_err(|e| parameter_error("env", e.to_string()))?;
-    let params = preset(preset_name, environment.spec()).map_err(learn_error)?;
+    let own = Table1Presets::of(environment.spec());
+    let presets = Table1Presets {
+        reference: reference_preset.unwrap_or(own.reference),
+        experts: preset_name.unwrap_or(own.experts),
+    };
+    preset(&presets.reference, environment.spec()).map_err(learn_error)?;
+    let params = preset(&presets.experts, environment.spec()).map_err(learn_error)?;
     let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
-    let correct =
-        parse_expert_rules(correct.unwrap_or(CORRECT_RULES), Path::new("<correct>"), schema).map_err(expert_error)?;
+    let (text, name) = correct.map_or((TABLE1_CORRECT_RULES, TABLE1_CORRECT_NAME), |text| (text, "<correct>"));
+    let correct = parse_expert_rules(text, Path::new(name), schema).map_err(expert_error)?;
     let specs =
-        experiment::plan_table1("mountain-car", preset_name, &correct, seeds, base_seed).map_err(experiment_error)?;
+        experiment::plan_table1("mountain-car", &presets, &correct, seeds, base_seed).map_err(experiment_error)?;
     specs.iter().map(to_json).collect()
 }
 

@@ -113,13 +113,15 @@ def test_experts_optimisation_and_the_validation_report(tmp_path, repo):
         "mountain-car", experts=repo / "experts/mountain_car/random.rules", optimize=True
     )
     agent.train()
-    assert agent.summary()["episodes"] == 45 and agent.summary()["rules"] == 94
+    # With expert rules, Mountain car learns with its expert preset, hfriq.
+    assert agent.summary()["episodes"] == 55 and agent.summary()["rules"] == 90
     fates = agent.validation()
     assert len(fates) == 17
     kinds = [f["fate"]["fate"] for f in fates]
-    assert (kinds.count("confirmed"), kinds.count("corrected"), kinds.count("merged")) == (8, 6, 3)
+    counts = tuple(kinds.count(k) for k in ("confirmed", "unverified", "corrected", "merged"))
+    assert counts == (4, 5, 5, 3)
     agent.write_report(tmp_path / "r.md")
-    assert "8 of 17 expert rules confirmed, 6 corrected, 3 merged." in (tmp_path / "r.md").read_text()
+    assert "4 of 17 expert rules confirmed, 5 unverified, 5 corrected, 3 merged." in (tmp_path / "r.md").read_text()
     assert (tmp_path / "r.csv").exists() and (tmp_path / "r.svg").read_text().startswith("<svg")
     text = "if position is -0.5 and velocity is 0.0 then force is 1\n"
     assert len(hfriq.Agent.for_builtin("mountain-car", experts=text).rules) > 8

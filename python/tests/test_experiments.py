@@ -26,7 +26,7 @@ def test_table1_locally_and_on_ray_gives_the_cli_runs(hfriq_binary, tmp_path, re
     cli = _cli_runs(hfriq_binary, tmp_path, 2)
     local = hfriq.experiment.table1(seeds=2, jobs=2)
     assert _runs(local) == cli
-    assert "II.a" in local.table and len(local.rows) == 9
+    assert "II.a" in local.table and "II.0" in local.table and len(local.rows) == 10
     import ray
 
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)

@@ -4,8 +4,9 @@ use clap::{Args, Subcommand};
 use hfriq::env;
 use hfriq::experiment::{
     COMPARE_ENVS, CaseRow, ComparisonRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
-    TABLE1_SEED_DERIVATION, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare, plan_sweep,
-    plan_table1, prepare_folder, read_jsonl, read_runs, set_parameters, utc_timestamp, write_finished, write_outputs,
+    TABLE1_CORRECT_NAME, TABLE1_CORRECT_RULES, TABLE1_SEED_DERIVATION, Table1Presets, Table1Settings, collect_results,
+    comparison_rows, execute_until, plan_compare, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs,
+    set_parameters, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::presets::preset;
 use hfriq::rules::{ExpertSchema, parse_expert_rules};
@@ -13,11 +14,6 @@ use hfriq::rules::{ExpertSchema, parse_expert_rules};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
-
-/// Table 1's correct expert base, built in so that the command works from any folder.
-const CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
-/// The name it goes by in errors and in the manifest.
-const BUILT_IN_CORRECT: &str = "experts/mountain_car/correct.rules (built in)";
 
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
@@ -27,7 +23,8 @@ pub struct ExperimentArgs {
 
 #[derive(Debug, Subcommand)]
 enum ExperimentCommand {
-    /// The nine run cases of the paper's Table 1 over many seeds, in parallel.
+    /// The nine run cases of the paper's Table 1 and the neutral control II.0 over many seeds, in
+    /// parallel: case I with friq-reference, the others with hfriq.
     Table1 {
         #[command(flatten)]
         plan: Table1Plan,
@@ -102,13 +99,18 @@ struct Table1Plan {
     #[arg(long, default_value_t = 0)]
     base_seed: u64,
     /// The correct expert base (a); fragment, partial and random bases are drawn per run
-    /// (default: experts/mountain_car/correct.rules, built into hfriq).
+    /// (default: experts/mountain_car/correct.rules, built into hfriq; the base of earlier
+    /// tables is experts/mountain_car/distilled.rules).
     #[arg(long, value_name = "FILE.rules")]
     correct: Option<PathBuf>,
-    /// Parameter preset.
-    #[arg(long, default_value = "friq-reference")]
-    preset: String,
-    /// The expert rules' initial consequent (default: the environment's expert q, 1000).
+    /// The preset of the cases with expert rules, II.0 to III.d (default: hfriq).
+    #[arg(long)]
+    preset: Option<String>,
+    /// Case I's preset (default: friq-reference, the reference's run).
+    #[arg(long, value_name = "PRESET")]
+    reference_preset: Option<String>,
+    /// The expert rules' initial consequent, II.a to III.d (default: the environment's expert
+    /// q, 1000).
     #[arg(long, value_name = "Q", allow_negative_numbers = true)]
     q_init: Option<f64>,
     /// Set a parameter of every case (a dotted path as `hfriq params` prints it, and a JSON
@@ -151,12 +153,12 @@ struct RunOptions {
 pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
     match args.command {
         ExperimentCommand::Table1 { plan, run } => {
-            let specs = table1_specs(&plan)?;
-            let manifest = Manifest::of("table1", &specs, Some(plan.settings()));
+            let (specs, presets) = table1_specs(&plan)?;
+            let manifest = Manifest::of("table1", &specs, Some(plan.settings(&presets)));
             run_and_write(&specs, &run, "table1", &manifest)
         }
         ExperimentCommand::Plan { what: PlanWhat::Table1 { plan } } => {
-            let specs = table1_specs(&plan)?;
+            let (specs, _) = table1_specs(&plan)?;
             let mut out = String::new();
             for s in &specs {
                 out.push_str(&serde_json::to_string(s).map_err(|e| CliError::Run(e.to_string()))?);
@@ -209,39 +211,51 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
 }
 
 impl Table1Plan {
-    fn settings(&self) -> Table1Settings {
+    fn settings(&self, presets: &Table1Presets) -> Table1Settings {
         Table1Settings {
             base_seed: self.base_seed,
-            correct: self.correct.clone().unwrap_or_else(|| PathBuf::from(BUILT_IN_CORRECT)),
-            preset: self.preset.clone(),
+            correct: self.correct.clone().unwrap_or_else(|| PathBuf::from(TABLE1_CORRECT_NAME)),
+            preset: presets.experts.clone(),
+            reference_preset: presets.reference.clone(),
             seed_derivation: TABLE1_SEED_DERIVATION.into(),
             seeds: self.seeds,
         }
     }
+
+    /// The presets: the flags, else Mountain car's own.
+    fn presets(&self, spec: &hfriq::env::EnvSpec) -> Table1Presets {
+        let own = Table1Presets::of(spec);
+        Table1Presets {
+            reference: self.reference_preset.clone().unwrap_or(own.reference),
+            experts: self.preset.clone().unwrap_or(own.experts),
+        }
+    }
 }
 
-fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
+fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets), CliError> {
     if plan.seeds == 0 {
         return Err(CliError::Input("--seeds must be at least 1".into()));
     }
     let environment = env::by_name("mountain-car")?;
-    let params = preset(&plan.preset, environment.spec())?;
+    let presets = plan.presets(environment.spec());
+    preset(&presets.reference, environment.spec()).map_err(|e| CliError::Input(format!("--reference-preset: {e}")))?;
+    let params = preset(&presets.experts, environment.spec())?;
     let correct = match &plan.correct {
         Some(path) => load_experts(path, &params, environment.as_ref())?,
         None => {
             let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
-            parse_expert_rules(CORRECT_RULES, Path::new(BUILT_IN_CORRECT), schema)
+            parse_expert_rules(TABLE1_CORRECT_RULES, Path::new(TABLE1_CORRECT_NAME), schema)
                 .map_err(|e| CliError::Input(e.to_string()))?
         }
     };
-    let mut specs = plan_table1("mountain-car", &plan.preset, &correct, plan.seeds, plan.base_seed)
+    let mut specs = plan_table1("mountain-car", &presets, &correct, plan.seeds, plan.base_seed)
         .map_err(|e| CliError::Input(e.to_string()))?;
     let (all, optimised) = (settings(&plan.set)?, settings(&plan.set_optimised)?);
     if let Some(q) = plan.q_init {
         if !q.is_finite() {
             return Err(CliError::Input(format!("--q-init {q} must be a finite number")));
         }
-        specs.iter_mut().for_each(|s| s.q_init = q);
+        specs.iter_mut().filter(|s| s.experts.is_some() && s.case != "II.0").for_each(|s| s.q_init = q);
     }
     for spec in &mut specs {
         let mut changes = all.clone();
@@ -259,7 +273,7 @@ fn table1_specs(plan: &Table1Plan) -> Result<Vec<RunSpec>, CliError> {
             spec.check().map_err(|e| CliError::Input(format!("case {case}: {e}")))?;
         }
     }
-    Ok(specs)
+    Ok((specs, presets))
 }
 
 fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {

@@ -18,7 +18,8 @@ pub struct Setup {
     #[arg(long)]
     pub env: Option<String>,
     /// Parameter preset: friq-reference (Mountain car's default), friq-reference-plain, paper,
-    /// paper-normalised, hfriq; friq for the gym-* environments (their default) and friq-dense.
+    /// paper-normalised, hfriq (Mountain car's default with --expert); friq for the gym-*
+    /// environments (their default) and friq-dense.
     #[arg(long)]
     pub preset: Option<String>,
     /// Parameters from a JSON file (as `hfriq params` prints them) instead of a preset.
@@ -32,15 +33,32 @@ impl Setup {
         self.load_for(None, None)
     }
 
-    /// The name of the preset the parameters come from (none for `--params`): `--preset`,
-    /// else `learned_with` (the preset a rule base records), else the environment's default.
-    pub fn preset_name<'a>(&'a self, environment: &dyn Environment, learned_with: Option<&'a str>) -> Option<&'a str> {
-        self.params.is_none().then(|| self.named_preset(environment, learned_with))
+    /// As [`Setup::load`], for learning from expert rules when `experts`: then the default
+    /// preset is the environment's expert preset.
+    pub fn load_learning(&self, experts: bool) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
+        self.load_with(None, None, experts)
     }
 
-    /// `--preset`, else `learned_with`, else the environment's default.
-    fn named_preset<'a>(&'a self, environment: &dyn Environment, learned_with: Option<&'a str>) -> &'a str {
-        self.preset.as_deref().or(learned_with).unwrap_or_else(|| default_preset(environment.spec()))
+    /// The name of the preset the parameters come from (none for `--params`): `--preset`,
+    /// else `learned_with` (the preset a rule base records), else the environment's default
+    /// (its expert preset when learning from `experts`).
+    pub fn preset_name<'a>(
+        &'a self,
+        environment: &dyn Environment,
+        learned_with: Option<&'a str>,
+        experts: bool,
+    ) -> Option<&'a str> {
+        self.params.is_none().then(|| self.named_preset(environment, learned_with, experts))
+    }
+
+    /// `--preset`, else `learned_with`, else the environment's default (or expert) preset.
+    fn named_preset<'a>(
+        &'a self,
+        environment: &dyn Environment,
+        learned_with: Option<&'a str>,
+        experts: bool,
+    ) -> &'a str {
+        self.preset.as_deref().or(learned_with).unwrap_or_else(|| default_preset(environment.spec(), experts))
     }
 
     /// The environment (`--env`, else `made_for`, else Mountain car) and the parameters for
@@ -51,9 +69,18 @@ impl Setup {
         made_for: Option<&str>,
         learned_with: Option<&str>,
     ) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
+        self.load_with(made_for, learned_with, false)
+    }
+
+    fn load_with(
+        &self,
+        made_for: Option<&str>,
+        learned_with: Option<&str>,
+        experts: bool,
+    ) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
         let environment = env::by_name(self.env.as_deref().or(made_for).unwrap_or(DEFAULT_ENV))?;
         let params = match &self.params {
-            None => preset(self.named_preset(environment.as_ref(), learned_with), environment.spec())?,
+            None => preset(self.named_preset(environment.as_ref(), learned_with, experts), environment.spec())?,
             Some(path) => {
                 let text =
                     std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;

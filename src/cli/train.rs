@@ -332,7 +332,7 @@ fn claim_run_folder(dir: &std::path::Path, force: bool) -> Result<(), CliError> 
 
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.
 fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer), CliError> {
-    let (environment, mut params) = args.setup.load()?;
+    let (environment, mut params) = args.setup.load_learning(args.expert.is_some())?;
     let spec = environment.spec().clone();
     if let Some(n) = args.max_episodes {
         params.episode.max_episodes = n;
@@ -344,7 +344,7 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer)
         params.optimize();
     }
     let mut run = RunBuilder::new(params, &spec).seed(args.seed);
-    if let Some(name) = args.setup.preset_name(environment.as_ref(), None) {
+    if let Some(name) = args.setup.preset_name(environment.as_ref(), None, args.expert.is_some()) {
         run = run.preset(name);
     }
     // Checked first, so that a bad parameter is named before the expert file is read.

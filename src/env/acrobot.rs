@@ -56,6 +56,7 @@ impl Acrobot {
             terminal: Terminal::Goal,
             time_limit: None,
             default_preset: "friq-reference",
+            expert_preset: "friq-reference",
             // 1000 steps at -10
             reward_scale: 10000.0,
         };

@@ -89,6 +89,7 @@ impl CartPole {
             terminal: Terminal::Failure,
             time_limit: None,
             default_preset: "friq-reference",
+            expert_preset: "friq-reference",
             // A failed episode totals about -14 000, a good one about +5 000.
             reward_scale: 20000.0,
         };

@@ -99,6 +99,9 @@ pub struct EnvSpec {
     pub time_limit: Option<usize>,
     /// The preset it trains with when none is named.
     pub default_preset: &'static str,
+    /// The preset it trains with from expert rules when none is named (Mountain car: `hfriq`,
+    /// under which a fragment of a correct base pays; docs/results.md).
+    pub expert_preset: &'static str,
     /// How far apart the total rewards of a bad and a good episode lie (Mountain car: 1000
     /// steps at -10). Tolerances on rewards are fractions of it,
     /// so they follow the environment.

@@ -60,6 +60,7 @@ impl MountainCar {
             terminal: Terminal::Goal,
             time_limit: None,
             default_preset: "friq-reference",
+            expert_preset: "hfriq",
             // 1000 steps at -10
             reward_scale: 10000.0,
         };

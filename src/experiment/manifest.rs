@@ -15,8 +15,10 @@ pub struct Table1Settings {
     pub base_seed: u64,
     /// The correct expert base's file.
     pub correct: PathBuf,
-    /// The parameter preset.
+    /// The preset of the cases with expert rules.
     pub preset: String,
+    /// Case I's preset.
+    pub reference_preset: String,
     /// How the run seeds and expert draws derive from the base seed.
     pub seed_derivation: String,
     /// Runs per case.

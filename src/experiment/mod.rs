@@ -32,4 +32,6 @@ pub use outputs::{
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
 pub use stats::{Summary, quantile};
 pub use sweep::{SweepSpec, plan_sweep, set_parameters};
-pub use table1::{PAPER_TABLE1, TABLE1_CASES, plan_table1, run_seed};
+pub use table1::{
+    PAPER_TABLE1, TABLE1_CASES, TABLE1_CORRECT_NAME, TABLE1_CORRECT_RULES, Table1Presets, plan_table1, run_seed,
+};

@@ -55,9 +55,10 @@ fn default_env() -> String {
     "mountain-car".into()
 }
 impl SweepSpec {
-    /// The preset's name: the one given, or the default of `env` (the sweep's environment).
+    /// The preset's name: the one given, or the default of `env` (the sweep's environment),
+    /// its expert preset when the sweep injects expert rules.
     pub fn preset_name<'a>(&'a self, env: &EnvSpec) -> &'a str {
-        self.preset.as_deref().unwrap_or(env.default_preset)
+        self.preset.as_deref().unwrap_or_else(|| crate::presets::default_preset(env, self.expert.is_some()))
     }
 }
 

@@ -5,10 +5,10 @@ use crate::presets::preset;
 use crate::rules::ExpertBase;
 use crate::seeds::{derive_seed, stream};
 
-/// The run cases of the paper's Table 1, in its order.
-pub const TABLE1_CASES: [&str; 9] = ["I", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"];
+/// The run cases of Table 1, in the paper's order, with the neutral control II.0 after case I.
+pub const TABLE1_CASES: [&str; 10] = ["I", "II.0", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"];
 
-/// The paper's Table 1: (case, episodes, rules).
+/// The paper's Table 1: (case, episodes, rules). II.0 is hfriq's and has no row there.
 pub const PAPER_TABLE1: [(&str, f64, f64); 9] = [
     ("I", 29.0, 110.0),
     ("II.a", 10.0, 124.3),
@@ -21,6 +21,34 @@ pub const PAPER_TABLE1: [(&str, f64, f64); 9] = [
     ("III.d", 37.0, 86.0),
 ];
 
+/// Table 1's correct base as the repository ships it (`experts/mountain_car/correct.rules`),
+/// built in so that the experiment runs from any folder.
+pub const TABLE1_CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
+
+/// The name the built-in correct base goes by in errors and in the manifest.
+pub const TABLE1_CORRECT_NAME: &str = "experts/mountain_car/correct.rules (built in)";
+
+/// The learners of Table 1: case I's, and that of the cases with expert rules (II.x, III.x
+/// and the neutral control II.0).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Table1Presets {
+    /// Case I's preset: the reference's run, without knowledge.
+    pub reference: String,
+    /// The preset of the cases with expert rules.
+    pub experts: String,
+}
+
+impl Table1Presets {
+    /// The environment's own: its default preset for case I, its expert preset for the rest
+    /// (Mountain car: `friq-reference` and `hfriq`).
+    pub fn of(spec: &crate::env::EnvSpec) -> Self {
+        Self {
+            reference: crate::presets::default_preset(spec, false).into(),
+            experts: crate::presets::default_preset(spec, true).into(),
+        }
+    }
+}
+
 /// The seed of run `index` of `case`: `derive_seed(base_seed, "table1/<case>/<index>")`
 /// (FNV-1a of the name, mixed with the base seed by SplitMix64; see [`derive_seed`]). It does
 /// not depend on the thread count, the shard, or the other runs.
@@ -28,17 +56,20 @@ pub fn run_seed(base_seed: u64, case: &str, index: usize) -> u64 {
     derive_seed(base_seed, &format!("table1/{case}/{index}"))
 }
 
-/// Plan Table 1: every case × `seeds` runs. Case I learns from the corner rules; II.x inject
-/// an expert base; III.x inject the same base with the knowledge-base optimisation on. The
-/// bases: (a) `correct`; (b) 10 of it; (c) it with 6 actions changed; (d) 17 random rules —
-/// (b)–(d) drawn afresh for each index from the stream `table1/draw/<kind>/<index>` of the
-/// base seed, the same draw for II and III of one index, so the two are paired.
+/// Plan Table 1: every case × `seeds` runs. Case I learns from the corner rules with
+/// `presets.reference`; the other cases with `presets.experts`. II.x inject an expert base;
+/// III.x inject the same base with the knowledge-base optimisation on. The bases: (0) one
+/// neutral rule, the control: a random grid state and action with q = 0, the corner rules'
+/// value, and no alternatives, which carries no knowledge but perturbs the run as any rule
+/// does; (a) `correct`; (b) 10 of it; (c) it with 6 actions changed; (d) 17 random rules —
+/// (0) and (b)–(d) drawn afresh for each index from the stream `table1/draw/<kind>/<index>`
+/// of the base seed, the same draw for II and III of one index, so the two are paired.
 ///
 /// # Errors
 /// [`ExperimentError::Invalid`] for an unknown environment or preset.
 pub fn plan_table1(
     env_name: &str,
-    preset_name: &str,
+    presets: &Table1Presets,
     correct: &ExpertBase,
     seeds: usize,
     base_seed: u64,
@@ -53,9 +84,13 @@ pub fn plan_table1(
     }
     let environment = env::by_name(env_name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let spec = environment.spec();
-    let params = preset(preset_name, spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let invalid = |e: crate::learn::LearnError| ExperimentError::Invalid(e.to_string());
+    let reference = preset(&presets.reference, spec).map_err(invalid)?;
+    let params = preset(&presets.experts, spec).map_err(invalid)?;
     let mut optimised = params.clone();
     optimised.optimize();
+    let mut neutral = params.clone();
+    neutral.injection.alternatives_q = None;
     let planned = |base: &ExpertBase| -> Vec<PlannedExpert> {
         base.rules.iter().map(|r| PlannedExpert { state: r.state.clone(), action: r.action }).collect()
     };
@@ -63,12 +98,21 @@ pub fn plan_table1(
     for case in TABLE1_CASES {
         for index in 0..seeds {
             let draw = |kind: &str| stream(base_seed, &format!("table1/draw/{kind}/{index}"));
+            let random =
+                |count: usize, kind: &str| random_base(count, &params.rules.dimensions, &spec.actions, &mut draw(kind));
             let experts = match case.split_once('.').map_or("", |(_, x)| x) {
                 "" => None,
+                "0" => Some(planned(&random(1, "neutral"))),
                 "a" => Some(planned(correct)),
                 "b" => Some(planned(&fragment(correct, 10, &mut draw("fragment")))),
                 "c" => Some(planned(&partial(correct, 6, &spec.actions, &mut draw("partial")))),
-                _ => Some(planned(&random_base(17, &params.rules.dimensions, &spec.actions, &mut draw("random")))),
+                _ => Some(planned(&random(17, "random"))),
+            };
+            let params = match case {
+                "I" => reference.clone(),
+                "II.0" => neutral.clone(),
+                _ if case.starts_with("III") => optimised.clone(),
+                _ => params.clone(),
             };
             specs.push(RunSpec {
                 version: env!("CARGO_PKG_VERSION").into(),
@@ -76,9 +120,9 @@ pub fn plan_table1(
                 index,
                 seed: run_seed(base_seed, case, index),
                 env: env_name.into(),
-                params: if case.starts_with("III") { optimised.clone() } else { params.clone() },
+                params,
                 experts,
-                q_init: spec.expert_q,
+                q_init: if case == "II.0" { neutral.rules.initial_q } else { spec.expert_q },
                 baseline: None,
             });
         }

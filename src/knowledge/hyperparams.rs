@@ -162,11 +162,17 @@ pub struct PruningParams {
     /// The largest change at the grid states the episode visited (any action): below the TD
     /// update that inserts a rule, so that the next episode does not put back what was taken.
     pub path_tolerance: f64,
+    /// Once the stop test passes, one more pass that keeps the policy alone: a learned rule
+    /// goes when, without it, the greedy action at every grid state is the same and its value
+    /// moves by at most this much; the other actions' values may move as long as they stay
+    /// below it. Learning is over, so nothing relearns what this pass takes. `None`: no pass.
+    #[serde(default)]
+    pub converged_tolerance: Option<f64>,
 }
 
 impl Default for PruningParams {
     fn default() -> Self {
-        Self { q_tolerance: 50.0, path_tolerance: 10.0 }
+        Self { q_tolerance: 50.0, path_tolerance: 10.0, converged_tolerance: None }
     }
 }
 
@@ -176,7 +182,10 @@ impl PruningParams {
     /// # Errors
     /// [`ParamError`] naming the field.
     pub fn check(&self) -> Result<(), ParamError> {
-        for (field, t) in [("q_tolerance", self.q_tolerance), ("path_tolerance", self.path_tolerance)] {
+        let converged = self.converged_tolerance.map(|t| ("converged_tolerance", t));
+        for (field, t) in
+            [("q_tolerance", self.q_tolerance), ("path_tolerance", self.path_tolerance)].into_iter().chain(converged)
+        {
             if !(t.is_finite() && t >= 0.0) {
                 return Err(param_error(field, format!("{t} must be a non-negative number")));
             }

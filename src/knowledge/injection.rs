@@ -28,7 +28,9 @@ pub fn inject(base: &mut RuleBase, experts: &ExpertBase, q_init: f64) -> Result<
         let mut point = rule.state.clone();
         point.push(rule.action);
         take_corner_at(base, &point);
-        ids.push(base.push(RuleKind::Expert, &point, q_init, Some(point.clone()))?);
+        let id = base.push(RuleKind::Expert, &point, q_init, Some(point.clone()))?;
+        base.set_injected_q(base.len() - 1, Some(q_init));
+        ids.push(id);
     }
     Ok(ids)
 }

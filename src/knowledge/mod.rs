@@ -21,8 +21,9 @@ pub use hyperparams::{
 pub use injection::{inject, inject_with};
 pub use merging::{DistanceMerging, MergeType, merge_close, merge_type};
 pub use oracle::{Judgement, MountainCarOracle, ORACLE_GRID, judge_mountain_car};
-pub use pruning::prune_redundant;
+pub use pruning::{prune_redundant, prune_to_policy};
 pub use report::{
-    ExpertFate, Fate, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary, validation_report,
+    ExpertFate, Fate, FateCounts, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary,
+    validation_report,
 };
 pub use tuning::{GradientTuning, tune};

@@ -16,9 +16,19 @@ pub const MOVED_RATE: f64 = 40.0;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "fate", rename_all = "snake_case")]
 pub enum Fate {
-    /// Still in the rule base, where it was injected, and the learned greedy action at its
-    /// injected state is its action.
+    /// Still in the rule base, where it was injected, the learned greedy action at its
+    /// injected state is its action, and learning bears it out: its value was updated, and
+    /// the base without the rule prefers its action there too.
     Confirmed,
+    /// Still in the rule base, where it was injected, and the greedy action at its state is
+    /// its action, but on the rule's own word: its value never left the injected one, or only
+    /// its own vote holds the action (or both).
+    Unverified {
+        /// Whether its value is still the one it was injected with (no update reached it).
+        untouched: bool,
+        /// The greedy action at its state of the base without the rule, when it is another.
+        without_it: Option<f64>,
+    },
     /// Still in the rule base, but moved away from where it was injected, or its injected
     /// state now prefers another action (or both).
     Corrected {
@@ -38,10 +48,11 @@ pub enum Fate {
 }
 
 impl Fate {
-    /// The fate's one word: `confirmed`, `corrected` or `merged`.
+    /// The fate's one word: `confirmed`, `unverified`, `corrected` or `merged`.
     pub fn word(&self) -> &'static str {
         match self {
             Fate::Confirmed => "confirmed",
+            Fate::Unverified { .. } => "unverified",
             Fate::Corrected { .. } => "corrected",
             Fate::Merged { .. } => "merged",
         }
@@ -110,6 +121,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
         original: Vec<f64>,
         last: Vec<f64>,
         q: f64,
+        injected_q: Option<f64>,
         alive: bool,
     }
     let mut injected: Vec<Injected> = (0..base.len())
@@ -119,6 +131,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
                 original: inj.to_vec(),
                 last: base.antecedent(i),
                 q: base.q(i),
+                injected_q: base.injected_q(i),
                 alive: true,
             })
         })
@@ -130,6 +143,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
                 original: inj.clone(),
                 last: m.absorbed.antecedent.clone(),
                 q: m.absorbed.q,
+                injected_q: m.absorbed.injected_q,
                 alive: false,
             });
         }
@@ -157,7 +171,20 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
         } else {
             let moved = (0..n).any(|k| (r.last[k] - r.original[k]).abs() > dims[k].length() / MOVED_RATE);
             let prefers = (greedy_action != action).then_some(greedy_action);
-            if moved || prefers.is_some() { Fate::Corrected { moved, prefers } } else { Fate::Confirmed }
+            if moved || prefers.is_some() {
+                Fate::Corrected { moved, prefers }
+            } else {
+                // The evidence: an update reached the rule (a base written before injected
+                // values were kept says nothing here), and the others agree without it.
+                let untouched = r.injected_q.is_some_and(|q| q == r.q);
+                let without_it = greedy_without(base, five, r.id, &r.original[..n - 1], actions)?;
+                let without_it = (without_it != action).then_some(without_it);
+                if untouched || without_it.is_some() {
+                    Fate::Unverified { untouched, without_it }
+                } else {
+                    Fate::Confirmed
+                }
+            }
         };
         let last_action = r.last[n - 1];
         let tuned_action = actions
@@ -207,10 +234,39 @@ fn greedy_at(
     Ok(actions[argmax(&values)])
 }
 
-/// The counts of the three fates: (confirmed, corrected, merged).
-pub fn fate_counts(rows: &[ExpertFate]) -> (usize, usize, usize) {
+/// The greedy action at `state` of `base` without the rule `id`.
+fn greedy_without(base: &RuleBase, five: &Five, id: RuleId, state: &[f64], actions: &[f64]) -> Result<f64, FriError> {
+    let mut without = base.clone();
+    if let Some(i) = without.index_of(id) {
+        without.remove(i);
+    }
+    let mut local =
+        without.has_local_rules().then(|| crate::learn::QFunction::new(without.clone(), five.clone())).transpose()?;
+    greedy_at(&without, five, local.as_mut(), state, actions)
+}
+
+/// How many rules of a report met each fate.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct FateCounts {
+    /// Confirmed on evidence.
+    pub confirmed: usize,
+    /// Agreeing with the policy on their own word alone.
+    pub unverified: usize,
+    /// Moved, or their state prefers another action.
+    pub corrected: usize,
+    /// Merged away.
+    pub merged: usize,
+}
+
+/// The counts of the four fates.
+pub fn fate_counts(rows: &[ExpertFate]) -> FateCounts {
     let count = |word: &str| rows.iter().filter(|r| r.fate.word() == word).count();
-    (count("confirmed"), count("corrected"), count("merged"))
+    FateCounts {
+        confirmed: count("confirmed"),
+        unverified: count("unverified"),
+        corrected: count("corrected"),
+        merged: count("merged"),
+    }
 }
 
 /// Follow the merge log from `id` to the rule it finally went into.
@@ -230,6 +286,16 @@ fn final_survivor(base: &RuleBase, id: RuleId) -> RuleId {
 fn fate_text(f: &Fate, action_name: &dyn Fn(f64) -> String) -> String {
     match f {
         Fate::Confirmed => "confirmed".into(),
+        Fate::Unverified { untouched, without_it } => {
+            let mut what = Vec::new();
+            if *untouched {
+                what.push("never updated".to_string());
+            }
+            if let Some(a) = without_it {
+                what.push(format!("without it its state prefers {}", action_name(*a)));
+            }
+            format!("unverified ({})", what.join("; "))
+        }
         Fate::Corrected { moved, prefers } => {
             let mut what = Vec::new();
             if *moved {
@@ -251,10 +317,13 @@ fn number(x: f64) -> String {
     if s == "-0" { "0".into() } else { s.into() }
 }
 
-/// The summary line: "k of n expert rules confirmed, j corrected, m merged."
+/// The summary line: "k of n expert rules confirmed, u unverified, j corrected, m merged."
 pub fn report_summary(rows: &[ExpertFate]) -> String {
-    let (confirmed, corrected, merged) = fate_counts(rows);
-    format!("{confirmed} of {} expert rules confirmed, {corrected} corrected, {merged} merged.", rows.len())
+    let FateCounts { confirmed, unverified, corrected, merged } = fate_counts(rows);
+    format!(
+        "{confirmed} of {} expert rules confirmed, {unverified} unverified, {corrected} corrected, {merged} merged.",
+        rows.len()
+    )
 }
 
 /// The report as a Markdown table; `dimensions` are the rule base's. "moved" is the vague
@@ -318,6 +387,9 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
     for r in rows {
         let (moved_away, prefers, into) = match &r.fate {
             Fate::Confirmed => (String::new(), String::new(), String::new()),
+            Fate::Unverified { without_it, .. } => {
+                (String::new(), without_it.map_or(String::new(), |a| format!("{a:?}")), String::new())
+            }
             Fate::Corrected { moved, prefers } => {
                 (moved.to_string(), prefers.map_or(String::new(), |a| format!("{a:?}")), String::new())
             }

@@ -319,11 +319,31 @@ pub struct FriqParams {
     /// grid (the grid protocol's rule-base reduction); `None`: off.
     #[serde(default)]
     pub pruning: Option<PruningParams>,
+    /// The groups [`FriqParams::optimize`] turns on, where they are set otherwise than their
+    /// defaults (a preset whose optimisation differs, such as `hfriq`'s pruning); `None`: the
+    /// defaults.
+    #[serde(default)]
+    pub optimised: Option<OptimisedGroups>,
     /// How expert rules are injected (only used when there are expert rules).
     #[serde(default)]
     pub injection: InjectionParams,
     /// The stop test.
     pub convergence: Convergence,
+}
+
+/// The tuning, merging and pruning that `--optimize` turns on, each `None` for its default.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimisedGroups {
+    /// Gradient tuning (default: [`TuningParams::default`]).
+    #[serde(default)]
+    pub tuning: Option<TuningParams>,
+    /// Merging (default: the paper's rates, [`MergingParams::paper`]).
+    #[serde(default)]
+    pub merging: Option<MergingParams>,
+    /// Pruning, on an observation grid (default: [`PruningParams::default`]).
+    #[serde(default)]
+    pub pruning: Option<PruningParams>,
 }
 
 /// Validated parameters with the interpolator, quantisers and range data built.
@@ -513,14 +533,16 @@ impl FriqParams {
     /// also removed at the end of each episode ([`PruningParams`]), since grid neighbours never
     /// come close enough to merge, and the start state is quantised too, so that every
     /// observation is on the grid (the reference uses it as it is, and the distance test would
-    /// put the first rules off the grid). A group that is already on keeps its values.
+    /// put the first rules off the grid). A group that is already on keeps its values; one
+    /// that [`FriqParams::optimised`] sets takes its values from there.
     pub fn optimize(&mut self) {
         let n = self.rules.dimensions.len();
+        let groups = self.optimised.clone().unwrap_or_default();
         // Groups already on (parameters from a file) keep their values.
-        self.tuning.get_or_insert_with(TuningParams::default);
-        self.merging.get_or_insert_with(|| MergingParams::paper(n));
+        self.tuning.get_or_insert_with(|| groups.tuning.unwrap_or_default());
+        self.merging.get_or_insert_with(|| groups.merging.unwrap_or_else(|| MergingParams::paper(n)));
         if self.episode.observation_grid.is_some() {
-            self.pruning.get_or_insert_with(PruningParams::default);
+            self.pruning.get_or_insert_with(|| groups.pruning.unwrap_or_default());
             self.episode.quantise_start = true;
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
@@ -600,6 +622,17 @@ impl FriqParams {
             p.check().map_err(in_group("pruning"))?;
             if observation_grid.is_none() {
                 return Err(LearnError::param("pruning", "needs an episode.observation_grid to judge rules on"));
+            }
+        }
+        if let Some(groups) = &self.optimised {
+            if let Some(t) = &groups.tuning {
+                t.check().map_err(in_group("optimised.tuning"))?;
+            }
+            if let Some(m) = &groups.merging {
+                m.check(dimensions.len()).map_err(in_group("optimised.merging"))?;
+            }
+            if let Some(p) = &groups.pruning {
+                p.check().map_err(in_group("optimised.pruning"))?;
             }
         }
         self.injection.check().map_err(in_group("injection"))?;

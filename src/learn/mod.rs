@@ -31,7 +31,7 @@ pub use errors::{LearnError, check_interrupt};
 pub use grid::{GridQuantiser, ObservationGrid};
 pub use hyperparams::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqConfig, FriqParams, GridParams, Insertion, InsertionParams,
-    InterpolationParams, Quantisation, RuleBaseParams, UniverseParams, UpdateParams,
+    InterpolationParams, OptimisedGroups, Quantisation, RuleBaseParams, UniverseParams, UpdateParams,
 };
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{Evaluation, QFunction, Shift, Weights};

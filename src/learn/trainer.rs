@@ -328,9 +328,12 @@ impl Trainer {
         self.snapshot = now;
         let test = &self.learner.config().params().convergence;
         let rules = self.learner.rule_base().len();
-        let (record, converged) =
+        let (mut record, converged) =
             outcome.judge(episode, rules, max_q_change, test, &mut self.previous, &mut self.recent_rewards);
         self.converged = converged;
+        if converged && self.learner.prune_converged(actions)? > 0 {
+            record.rules = self.learner.rule_base().len();
+        }
         Ok(record)
     }
 }

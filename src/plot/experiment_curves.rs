@@ -36,7 +36,8 @@ const WIDTH: f64 = 1100.0;
 const ROW_HEIGHT: f64 = 200.0;
 
 /// The cases in rows: by the part of the label before its first `.` (`I`, `II`, `III`) when
-/// every label is a short `GROUP` or `GROUP.x`, otherwise in order; at most four a row.
+/// every label is a short `GROUP` or `GROUP.x`, otherwise in order; at most four a row. A
+/// control `GROUP.0` (Table 1's II.0, no knowledge) sits beside the case before it (case I).
 fn rows<'c, 'a>(cases: &'c [CaseCurves<'a>]) -> Vec<Vec<&'c CaseCurves<'a>>> {
     let short = |c: &str| c.len() <= 12 && c.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '.');
     let mut rows: Vec<Vec<&CaseCurves>> = Vec::new();
@@ -44,7 +45,9 @@ fn rows<'c, 'a>(cases: &'c [CaseCurves<'a>]) -> Vec<Vec<&'c CaseCurves<'a>>> {
         let group = |c: &str| c.split('.').next().unwrap_or_default().to_string();
         for c in cases {
             match rows.last_mut() {
-                Some(row) if group(row[0].case) == group(c.case) && row.len() < COLUMNS => row.push(c),
+                Some(row) if (group(row[0].case) == group(c.case) || c.case.ends_with(".0")) && row.len() < COLUMNS => {
+                    row.push(c);
+                }
                 _ => rows.push(vec![c]),
             }
         }
@@ -254,13 +257,13 @@ mod tests {
 
     #[test]
     fn table1_cases_group_by_their_roman_number() {
-        let labels = ["I", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"];
+        let labels = ["I", "II.0", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"];
         let cases: Vec<CaseCurves> =
             labels.iter().map(|c| CaseCurves { case: c, runs: vec![], paper_episodes: None }).collect();
         let grouped: Vec<Vec<&str>> = rows(&cases).iter().map(|r| r.iter().map(|c| c.case).collect()).collect();
         assert_eq!(
             grouped,
-            [vec!["I"], vec!["II.a", "II.b", "II.c", "II.d"], vec!["III.a", "III.b", "III.c", "III.d"]]
+            [vec!["I", "II.0"], vec!["II.a", "II.b", "II.c", "II.d"], vec!["III.a", "III.b", "III.c", "III.d"]]
         );
         let sweep = ["max_episodes=3,tuning.eta=0.001", "max_episodes=3,tuning.eta=0.01"];
         let cases: Vec<CaseCurves> =

@@ -1,5 +1,5 @@
 //! The validation plot: where each injected expert rule was injected and where it ended, by
-//! fate (confirmed, corrected, merged), in the plane of the two state dimensions in which the
+//! fate (confirmed, unverified, corrected, merged), in the plane of the two state dimensions in which the
 //! rules moved most, with a table of the fates and how far each rule moved.
 
 use super::PlotError;
@@ -54,6 +54,7 @@ pub fn most_moved_dimensions(rows: &[ExpertFate], dimensions: &[Dimension]) -> (
 fn fate_marker(fate: &Fate) -> (Marker, bool) {
     match fate {
         Fate::Confirmed => (Marker::Circle, true),
+        Fate::Unverified { .. } => (Marker::Square, true),
         Fate::Corrected { .. } => (Marker::Triangle, true),
         Fate::Merged { .. } => (Marker::Cross, false),
     }
@@ -63,6 +64,16 @@ fn fate_marker(fate: &Fate) -> (Marker, bool) {
 fn fate_words(fate: &Fate, action: &dyn Fn(f64) -> String) -> String {
     match fate {
         Fate::Confirmed => "confirmed".into(),
+        Fate::Unverified { untouched, without_it } => {
+            let mut what = Vec::new();
+            if *untouched {
+                what.push("never updated".to_string());
+            }
+            if let Some(a) = without_it {
+                what.push(format!("without it {}", action(*a)));
+            }
+            format!("unverified: {}", what.join(", "))
+        }
         Fate::Corrected { moved, prefers } => {
             let mut what = Vec::new();
             if *moved {
@@ -91,7 +102,7 @@ const SAME_PLACE: f64 = 13.0;
 /// The validation plot of the report `rows` of `base`: in the plane of the state dimensions
 /// `axes` (see [`most_moved_dimensions`]), each injected rule's place of injection (a ring
 /// in its action's colour), a line to where it ended when it moved, and its fate there (a
-/// dot if confirmed, a triangle if corrected, a cross where it was merged, with a dotted
+/// dot if confirmed, a square if unverified, a triangle if corrected, a cross where it was merged, with a dotted
 /// line to the rule it went into); rules injected at one state are drawn side by side. A
 /// table beside it gives each rule's fate and its largest move in % of a range; `env` names
 /// the units.
@@ -277,6 +288,7 @@ fn side_panel(
         Entry::new(Swatch::Marker(Marker::Circle, None, INK), "where it was injected"),
         Entry::new(Swatch::Line(INK, 2), "moved to where it ended"),
         Entry::new(Swatch::Marker(Marker::Circle, Some(INK), INK), "confirmed"),
+        Entry::new(Swatch::Marker(Marker::Square, Some(INK), INK), "unverified (on its own word)"),
         Entry::new(Swatch::Marker(Marker::Triangle, Some(INK), INK), "corrected"),
         Entry::new(Swatch::Marker(Marker::Cross, None, INK), "merged (where it was merged)"),
         Entry::new(Swatch::Dashed(MUTED), "into the rule it went into"),

@@ -40,6 +40,7 @@ const DEFAULT_MAX_STEPS: usize = 1000;
 ///     terminal: Terminal::Goal,
 ///     time_limit: Some(200),
 ///     default_preset: "friq",
+///     expert_preset: "friq",
 ///     reward_scale: 200.0,
 /// };
 /// let params = hfriq::presets::generic(&spec).unwrap();
@@ -117,6 +118,7 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         tuning: None,
         merging: None,
         pruning: None,
+        optimised: None,
         injection: InjectionParams::default(),
         convergence: Convergence::MeanReward { window: 20, min_reward: f64::MAX },
     })

@@ -101,6 +101,7 @@ fn build(shape: Shape) -> FriqParams {
         tuning: None,
         merging: None,
         pruning: None,
+        optimised: None,
         injection: InjectionParams::default(),
         convergence: Convergence::MeanReward { window: shape.window, min_reward: shape.min_reward },
     }

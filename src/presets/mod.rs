@@ -21,10 +21,10 @@ mod reference;
 pub use generic::generic;
 
 use crate::env::EnvSpec;
-use crate::knowledge::{ExpertReach, InjectionParams};
+use crate::knowledge::{ExpertReach, InjectionParams, PruningParams};
 use crate::learn::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
-    InterpolationParams, LearnError, RuleBaseParams, UniverseParams, UpdateParams,
+    InterpolationParams, LearnError, OptimisedGroups, RuleBaseParams, UniverseParams, UpdateParams,
 };
 use crate::rules::Dimension;
 
@@ -47,9 +47,10 @@ fn preset_defined(name: &str, spec: &EnvSpec) -> bool {
     ) || (spec.name.starts_with("gym-") && matches!(name, "friq" | "friq-dense"))
 }
 
-/// The preset the environment described by `spec` trains with when none is named.
-pub fn default_preset(spec: &EnvSpec) -> &'static str {
-    spec.default_preset
+/// The preset the environment described by `spec` trains with when none is named: its
+/// expert preset when it learns from expert rules (`with_experts`), else its default.
+pub fn default_preset(spec: &EnvSpec, with_experts: bool) -> &'static str {
+    if with_experts { spec.expert_preset } else { spec.default_preset }
 }
 
 const POSITION_GRID: [f64; 10] = [-1.5, -1.295, -1.09, -0.885, -0.68, -0.475, -0.27, -0.065, 0.14, 0.345];
@@ -118,6 +119,10 @@ fn mountain_car_hfriq() -> FriqParams {
     let mut params = mountain_car_reference(true);
     params.interpolation.universes = reference_universes(true, [1.0, HFRIQ_VELOCITY_SCALING, 1.0]);
     params.update.zero_terminal_value = true;
+    // `--optimize` prunes so that the next episode does not relearn what went (path tolerance
+    // 1), and once the stop test passes keeps only what the policy needs (docs/results.md).
+    let pruning = PruningParams { path_tolerance: 1.0, converged_tolerance: Some(50.0), ..PruningParams::default() };
+    params.optimised = Some(OptimisedGroups { pruning: Some(pruning), ..OptimisedGroups::default() });
     params
 }
 
@@ -191,6 +196,7 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
         tuning: None,
         merging: None,
         pruning: None,
+        optimised: None,
         injection: mountain_car_injection(),
         convergence: convergence(),
     }
@@ -239,6 +245,7 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
         tuning: None,
         merging: None,
         pruning: None,
+        optimised: None,
         injection: mountain_car_injection(),
         convergence: convergence(),
     }

@@ -66,6 +66,7 @@ fn reference(
         tuning: None,
         merging: None,
         pruning: None,
+        optimised: None,
         injection: InjectionParams::default(),
         convergence: Convergence::Reference { min_reward: 0.0, max_q_change },
     }

@@ -25,6 +25,8 @@ pub struct RuleBase {
     columns: Vec<Vec<f64>>,
     consequents: Vec<f64>,
     injected: Vec<Option<Vec<f64>>>,
+    /// Per rule, the consequent it was injected with (see [`Rule::injected_q`]).
+    injected_qs: Vec<Option<f64>>,
     /// Per rule, its reach (see [`Rule::reach`]).
     reaches: Vec<Option<Vec<f64>>>,
     /// How many rules have a reach: none, and interpolation takes every rule everywhere.
@@ -103,6 +105,7 @@ impl RuleBase {
             columns: vec![Vec::new(); n],
             consequents: Vec::new(),
             injected: Vec::new(),
+            injected_qs: Vec::new(),
             reaches: Vec::new(),
             local_rules: 0,
             next_id: 1,
@@ -163,8 +166,10 @@ impl RuleBase {
             if let Some(reach) = &rule.reach {
                 check_reach(&format!("rules[{i}].reach"), reach, base.dimensions.len() - 1)?;
             }
-            if !rule.q.is_finite() {
-                return Err(RuleError::invalid(format!("rules[{i}].q"), format!("{} is not finite", rule.q)));
+            for (field, q) in [("q", Some(rule.q)), ("injected_q", rule.injected_q)] {
+                if let Some(q) = q.filter(|q| !q.is_finite()) {
+                    return Err(RuleError::invalid(format!("rules[{i}].{field}"), format!("{q} is not finite")));
+                }
             }
             if !seen.insert(rule.id) {
                 return Err(RuleError::invalid(format!("rules[{i}].id"), format!("duplicate id {}", rule.id.0)));
@@ -178,6 +183,7 @@ impl RuleBase {
             base.append(rule.id, rule.kind, &rule.antecedent, rule.q, rule.injected);
             let last = base.len() - 1;
             base.set_reach(last, rule.reach);
+            base.injected_qs[last] = rule.injected_q;
         }
         base.next_id = next_id;
         Ok(base)
@@ -216,6 +222,7 @@ impl RuleBase {
         }
         self.consequents.push(q);
         self.injected.push(injected);
+        self.injected_qs.push(None);
         self.reaches.push(None);
     }
 
@@ -250,6 +257,7 @@ impl RuleBase {
         }
         self.consequents.remove(index);
         self.injected.remove(index);
+        self.injected_qs.remove(index);
         if self.reaches.remove(index).is_some() {
             self.local_rules -= 1;
         }
@@ -487,6 +495,22 @@ impl RuleBase {
         self.injected[index].as_deref()
     }
 
+    /// The consequent rule `index` was injected with (see [`Rule::injected_q`]).
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
+    pub fn injected_q(&self, index: usize) -> Option<f64> {
+        self.injected_qs[index]
+    }
+
+    /// Set the consequent rule `index` was injected with.
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
+    pub fn set_injected_q(&mut self, index: usize, q: Option<f64>) {
+        self.injected_qs[index] = q;
+    }
+
     /// Set the injected antecedent of rule `index`.
     ///
     /// # Panics
@@ -554,6 +578,7 @@ impl RuleBase {
             antecedent: self.antecedent(index),
             q: self.consequents[index],
             injected: self.injected[index].clone(),
+            injected_q: self.injected_qs[index],
             reach: self.reaches[index].clone(),
         }
     }
@@ -632,6 +657,7 @@ mod tests {
                 antecedent: vec![0.0, 0.0, 0.0],
                 q: 0.0,
                 injected,
+                injected_q: None,
                 reach: None,
             },
         };

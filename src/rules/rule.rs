@@ -51,6 +51,10 @@ pub struct Rule {
     /// tuned form can be compared with it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub injected: Option<Vec<f64>>,
+    /// For an expert rule, the consequent it was injected with: while `q` is still this, no
+    /// update has reached the rule, and what it says is the expert's word alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub injected_q: Option<f64>,
     /// For a rule that speaks only near its own state (an injected expert rule and its
     /// alternatives, docs/design.md §5.4): how far, per state dimension, from its state a point
     /// may lie and still take the rule into its interpolation. `None`: everywhere.

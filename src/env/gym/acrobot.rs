@@ -57,6 +57,7 @@ impl GymAcrobot {
             terminal: Terminal::Goal,
             time_limit: Some(500),
             default_preset: "friq",
+            expert_preset: "friq",
             // 500 steps at -1
             reward_scale: 500.0,
         };

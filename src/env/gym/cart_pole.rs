@@ -55,6 +55,7 @@ impl GymCartPole {
             terminal: Terminal::Failure,
             time_limit: Some(500),
             default_preset: "friq",
+            expert_preset: "friq",
             // 0 to 500 steps at +1
             reward_scale: 500.0,
         };

@@ -46,6 +46,7 @@ impl GymMountainCar {
             terminal: Terminal::Goal,
             time_limit: Some(200),
             default_preset: "friq",
+            expert_preset: "friq",
             // 200 steps at -1
             reward_scale: 200.0,
         };

@@ -60,6 +60,7 @@ impl GymPendulum {
             terminal: Terminal::Never,
             time_limit: Some(200),
             default_preset: "friq",
+            expert_preset: "friq",
             // 200 steps between about -16.3 and 0
             reward_scale: 3300.0,
         };

@@ -1,6 +1,6 @@
 use super::{ConsequentStep, EligibilityTraces, InsertionTest};
 use crate::fri::FriError;
-use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant};
+use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant, prune_to_policy};
 use crate::learn::{FriqConfig, LearnError, QFunction, Weights};
 use crate::rules::{RuleBase, RuleId, RuleKind};
 
@@ -142,6 +142,21 @@ impl FriqLearner {
         }
         self.visited.fill(false);
         Ok(())
+    }
+
+    /// After the stop test has passed: remove the learned rules the policy does not need, if
+    /// pruning asks for it (`pruning.converged_tolerance`); returns how many went.
+    ///
+    /// # Errors
+    /// As [`FriqLearner::end_episode`].
+    pub fn prune_converged(&mut self, actions: &[f64]) -> Result<usize, LearnError> {
+        let Some((params, states)) = &self.pruning else { return Ok(0) };
+        let Some(tolerance) = params.converged_tolerance else { return Ok(0) };
+        let removed = prune_to_policy(&mut self.q, self.config.five(), states, actions, tolerance)?;
+        for &i in &removed {
+            self.consequents.limit_mut().on_removed(i);
+        }
+        Ok(removed.len())
     }
 
     /// The greedy action in `state` and its Q value.
