@@ -209,9 +209,43 @@ fn gym_learners(c: &mut Criterion) {
     group.finish();
 }
 
+/// Injecting n expert rules (random grid states of a 2-D state space, with their
+/// alternatives) into the corner rules: per rule, flat in n when injection is linear.
+fn injection(c: &mut Criterion) {
+    use hfriq::knowledge::{InjectionParams, inject_with};
+    let mut group = c.benchmark_group("inject");
+    group.sample_size(10);
+    let grid: Vec<f64> = (0..=400).map(|i| -1.0 + f64::from(i) / 200.0).collect();
+    let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("y", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
+    let params = InjectionParams { alternatives_q: Some(-500.0), ..Default::default() };
+    for n in [2_000usize, 8_000, 32_000] {
+        let mut rng = hfriq::seeds::stream(1, "bench/inject");
+        let rules = (0..n)
+            .map(|_| ExpertRule {
+                state: vec![grid[rng.random_range(0..grid.len())], grid[rng.random_range(0..grid.len())]],
+                action: [-1.0, 0.0, 1.0][rng.random_range(0..3)],
+                line: 0,
+            })
+            .collect();
+        let experts = ExpertBase { rules, allow_conflicts: true };
+        let corners = RuleBase::with_corners(dims.clone()).unwrap_or_else(|_| unreachable!());
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_function(BenchmarkId::from_parameter(n), |b| {
+            b.iter_batched(
+                || corners.clone(),
+                |mut base| {
+                    inject_with(&mut base, &experts, 1000.0, &params, &[-1.0, 0.0, 1.0], None).map(|ids| ids.len()).ok()
+                },
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run, reference_examples, gym_learners
+    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run, reference_examples, gym_learners, injection
 }
 criterion_main!(benches);

@@ -290,3 +290,66 @@ fn q_init_without_expert_rules_is_refused_as_it_would_change_nothing() {
     let o = hfriq(&["train", "--q-init", "5", "--max-episodes", "1"]);
     assert_bad_input(&o, &["--expert"]);
 }
+
+#[test]
+fn quiet_training_keeps_the_summary_line() {
+    let o = hfriq(&["train", "-q", "--max-episodes", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(out.lines().count(), 1, "{out}");
+    assert!(out.starts_with("did not converge after 2 episodes with "), "{out}");
+}
+
+#[test]
+fn completion_scripts_name_the_commands() {
+    for shell in ["bash", "zsh", "fish"] {
+        let o = hfriq(&["completions", shell]);
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        let script = String::from_utf8_lossy(&o.stdout);
+        assert!(script.contains("train") && script.contains("experiment"), "{shell}: {script}");
+    }
+    assert_eq!(hfriq(&["completions", "tcsh"]).status.code(), Some(2));
+}
+
+#[test]
+fn two_outputs_naming_one_file_are_refused_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let x = dir.path().join("x.json");
+    let x = x.to_str().unwrap();
+    let o = hfriq(&["train", "-q", "--save", x, "--jsonl", x]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--save and --jsonl both name"), "{}", stderr(&o));
+    let csv = dir.path().join("r.csv");
+    let report = dir.path().join("r.md");
+    let o = hfriq(&[
+        "train",
+        "--expert",
+        "experts/mountain_car/fragment.rules",
+        "--jsonl",
+        csv.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--report's CSV and --jsonl both name"), "{}", stderr(&o));
+    assert!(!csv.exists() && !report.exists(), "nothing written");
+}
+
+#[test]
+fn a_draw_beyond_the_bound_is_refused_before_it_is_made() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.rules");
+    let o = hfriq(&[
+        "experts",
+        "random",
+        "--from",
+        "experts/mountain_car/correct.rules",
+        "--count",
+        "100000000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--count 100000000: at most 100000 rules a draw"), "{}", stderr(&o));
+    assert!(!out.exists());
+}

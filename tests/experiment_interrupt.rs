@@ -146,6 +146,21 @@ fn an_experiment_does_not_overwrite_other_results_without_force() {
     assert!(table1("9", true).status.success());
     assert_ne!(std::fs::read(out.join("runs.jsonl")).unwrap(), before, "--force replaces them");
 
+    // Anything a run depends on that differs is another experiment: Q_init, the correct base.
+    let same_seeds = |extra: &[&str]| {
+        let mut args = vec!["experiment", "table1", "--seeds", "1", "--base-seed", "9", "--out", o];
+        args.extend(["--set", "episode.max_episodes=2"]);
+        args.extend(extra);
+        hfriq(&args)
+    };
+    let fragment = "experts/mountain_car/fragment.rules";
+    for extra in [&["--q-init", "5"][..], &["--correct", fragment]] {
+        let refused = same_seeds(extra);
+        assert_eq!(refused.status.code(), Some(2), "{extra:?}: {}", String::from_utf8_lossy(&refused.stderr));
+        assert!(String::from_utf8_lossy(&refused.stderr).contains("another experiment"), "{extra:?}");
+    }
+    assert!(same_seeds(&[]).status.success(), "the same plan finds its runs done");
+
     let other = dir.path().join("other");
     std::fs::create_dir(&other).unwrap();
     std::fs::write(other.join("notes.txt"), "mine").unwrap();

@@ -208,6 +208,63 @@ fn resume_refuses_what_it_cannot_honour() {
     let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
     assert!(checkpoint.contains("\"checkpoint_every\":1"), "the interval is kept");
     assert_eq!(std::fs::read_to_string(out.join("episodes.jsonl")).unwrap().lines().count(), 6);
+    // A checkpoint edited to name another environment disagrees with the rule base it holds.
+    let edited = checkpoint.replacen("\"env\":\"mountain-car\"", "\"env\":\"gym-mountain-car\"", 1);
+    assert_ne!(edited, checkpoint);
+    std::fs::write(out.join("checkpoint.json"), edited).unwrap();
+    let o = train(&["--resume", out.to_str().unwrap(), "--max-episodes", "6"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("env") && err.contains("made for 'mountain-car'"), "{err}");
+}
+
+/// A run folder holds one run at a time: while another process holds its lock, a second
+/// `train --out` or `--resume` into it is refused before it starts.
+#[test]
+fn a_folder_in_use_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let train =
+        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_hfriq")).args(["train", "-q"]).args(args).output().unwrap();
+    let o = train(&["--max-episodes", "1", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let held = std::fs::OpenOptions::new().write(true).open(out.join(".hfriq.lock")).unwrap();
+    held.try_lock().unwrap();
+    for args in [vec!["--out", out.to_str().unwrap(), "--force"], vec!["--resume", out.to_str().unwrap()]] {
+        let o = train(&[&["--max-episodes", "2"][..], &args].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("another hfriq is running"), "{args:?}");
+    }
+    drop(held);
+    let o = train(&["--max-episodes", "2", "--resume", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// `--report` on a resumed run writes the report of the run's expert rules; a run without
+/// them is refused before it resumes.
+#[test]
+fn a_resumed_run_writes_the_report_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let (with, without) = (dir.path().join("with"), dir.path().join("without"));
+    let train =
+        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_hfriq")).args(["train", "-q"]).args(args).output().unwrap();
+    let expert = ["--expert", "experts/mountain_car/fragment.rules"];
+    let o = train(&[&expert[..], &["--max-episodes", "2", "--out", with.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = dir.path().join("r.md");
+    let o = train(&["--resume", with.to_str().unwrap(), "--max-episodes", "3", "--report", report.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&report).unwrap();
+    assert!(text.contains(&format!("Expert validation report: the run in {}", with.display())), "{text}");
+    assert!(text.contains("of 10 expert rules confirmed"), "{text}");
+    let o = train(&["--max-episodes", "1", "--out", without.to_str().unwrap()]);
+    assert!(o.status.success());
+    let o =
+        train(&["--resume", without.to_str().unwrap(), "--max-episodes", "2", "--report", report.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no expert rules"), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = train(&["--max-episodes", "1", "--report", report.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "a report with no expert rules");
 }
 
 /// A signal inside a long episode is honoured at the next step: the run ends with exit 130

@@ -270,8 +270,11 @@ impl AgentCore {
             ));
         }
         self.interrupt.store(false, Ordering::Relaxed);
-        let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
         let budget = self.budget(max_episodes);
+        if budget == 0 || self.trainer.is_done() {
+            return Ok(Vec::new());
+        }
+        let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
         let mut records = Records::new(callback, progress, budget as u64, self.interrupt.clone());
         let start = self.trainer.episodes();
         let outcome = self.trainer.run_until(&mut python_env, &mut [&mut records], |t, _, _| {
@@ -303,6 +306,9 @@ impl AgentCore {
         let mut environment = env::by_name(&name).map_err(|e| parameter_error("env", e.to_string()))?;
         self.interrupt.store(false, Ordering::Relaxed);
         let budget = self.budget(max_episodes);
+        if budget == 0 || self.trainer.is_done() {
+            return Ok(Vec::new());
+        }
         let mut records = Records::new(None, progress, budget as u64, self.interrupt.clone());
         let start = self.trainer.episodes();
         let interrupt = self.interrupt.clone();
@@ -428,7 +434,7 @@ impl AgentCore {
 }
 
 impl AgentCore {
-    /// Episodes a call may run: `max_episodes`, or what the episode budget leaves.
+    /// Episodes a call may run: `max_episodes` (0: none), or what the episode budget leaves.
     fn budget(&self, max_episodes: Option<usize>) -> usize {
         let limit = self.trainer.learner().config().params().episode.max_episodes;
         max_episodes.unwrap_or_else(|| limit.saturating_sub(self.trainer.episodes()))

@@ -59,6 +59,10 @@ pub fn read_observation(obs: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<()>
             out.len()
         )));
     }
+    if let Some((k, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        // A grid would snap it to an edge and answer as if it were a state.
+        return Err(crate::errors::value_error(format!("observation[{k}] is {x}: observations must be finite")));
+    }
     out.copy_from_slice(&values);
     Ok(())
 }

@@ -69,6 +69,22 @@ def test_infinite_bounds_need_an_override():
     assert len(agent.fit(env)) == 2
 
 
+def test_observations_must_be_finite_and_boxes_not_too_large():
+    agent = hfriq.Agent.for_builtin("mountain-car")
+    assert agent.train(max_episodes=0) == [] and agent.summary()["episodes"] == 0, "no episode"
+    for bad in (np.nan, np.inf, -np.inf):
+        with pytest.raises(ValueError, match=r"observation\[1\] is .*must be finite"):
+            agent.predict(np.array([-0.5, bad]))
+        with pytest.raises(ValueError, match="must be finite"):
+            agent.q_values(np.array([bad, 0.0]))
+    for n in (24, 63, 64):
+        box = gymnasium.spaces.Box(-1.0, 1.0, shape=(n,))
+        env = gymnasium.make("CartPole-v1").unwrapped
+        env.spec, env.observation_space = None, box
+        with pytest.raises(ValueError, match=f"{n + 1} dimensions make 2\\^{n + 1} corner rules; at most 20"):
+            hfriq.Agent.for_env(env)
+
+
 def test_own_loop_with_act_and_observe_gives_the_same_episodes_as_fit():
     env = gymnasium.make("CartPole-v1")
     fitted = hfriq.Agent.for_env(env, seed=0)

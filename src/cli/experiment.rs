@@ -191,7 +191,7 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
         }
         ExperimentCommand::Sweep { spec, run } => {
             let text =
-                std::fs::read_to_string(&spec).map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
+                hfriq::read_text_bounded(&spec).map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
             let sweep: SweepSpec =
                 toml::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
             let experts = match &sweep.expert {

@@ -128,6 +128,12 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         ExpertsKind::Random(d) => ("random", d),
         ExpertsKind::Check(c) => return check_run(c),
     };
+    if let Some(count) = draw.count.filter(|&c| c > hfriq::knowledge::MAX_DRAWN_RULES) {
+        return Err(CliError::Input(format!(
+            "--count {count}: at most {} rules a draw",
+            hfriq::knowledge::MAX_DRAWN_RULES
+        )));
+    }
     let (environment, params) = draw.setup.load()?;
     let from = load_experts(&draw.from, &params, environment.as_ref())?;
     let actions = &environment.spec().actions;

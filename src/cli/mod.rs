@@ -37,7 +37,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Train an agent (defaults: the friq-reference preset on Mountain car).
+    /// Train an agent (defaults: the friq-reference preset on Mountain car, hfriq with --expert).
     Train(train::TrainArgs),
     /// Print a preset's parameters as JSON (edit them and train with --params FILE).
     Params(params::ParamsArgs),
@@ -60,6 +60,13 @@ enum Command {
     Experts(experts::ExpertsArgs),
     /// The environments: list them, or play a file of actions and print each step.
     Env(env::EnvArgs),
+    /// Print a completion script for a shell, e.g. `hfriq completions bash >
+    /// ~/.local/share/bash-completion/completions/hfriq`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
 
 /// Write `text` to standard output: a closed pipe is [`CliError::ClosedPipe`], another
@@ -85,13 +92,44 @@ fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
 }
 
 /// Check that a file can be written at `path` before the work that makes it: its folder exists
-/// and it is not a folder itself.
+/// and takes new files (a temporary file is made there and removed), and it is not a folder
+/// itself.
 fn check_output(path: &std::path::Path) -> Result<(), CliError> {
     if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.is_dir()) {
         return Err(CliError::Input(format!("{}: the folder {} does not exist", path.display(), folder.display())));
     }
     if path.is_dir() {
         return Err(CliError::Input(format!("{}: is a folder, not a file", path.display())));
+    }
+    // Device files (/dev/null, /dev/full) are written in place, not beside.
+    if !path.starts_with("/dev") {
+        let folder = path.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        tempfile::Builder::new()
+            .prefix(".hfriq-probe")
+            .tempfile_in(folder)
+            .map_err(|e| io_error(&e, format!("{}: cannot write in {}: {e}", path.display(), folder.display())))?;
+    }
+    Ok(())
+}
+
+/// Check the outputs of a command, each named by its flag: each can be written, and no two
+/// name one file (they would overwrite each other).
+fn check_outputs(outputs: &[(&str, Option<&std::path::Path>)]) -> Result<(), CliError> {
+    let given: Vec<(&str, &std::path::Path)> = outputs.iter().filter_map(|&(flag, p)| Some((flag, p?))).collect();
+    for (i, &(flag, path)) in given.iter().enumerate() {
+        check_output(path)?;
+        let same = |other: &std::path::Path| {
+            other == path
+                || std::fs::canonicalize(other).ok().zip(std::fs::canonicalize(path).ok()).is_some_and(|(a, b)| a == b)
+        };
+        if let Some((other_flag, _)) = given[..i].iter().find(|(_, other)| same(other))
+            && !path.starts_with("/dev")
+        {
+            return Err(CliError::Input(format!(
+                "{other_flag} and {flag} both name {}: one would overwrite the other",
+                path.display()
+            )));
+        }
     }
     Ok(())
 }
@@ -120,6 +158,14 @@ fn interrupt_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
     flag
 }
 
+/// The completion script of `shell` on standard output.
+fn completions(shell: clap_complete::Shell) -> Result<(), CliError> {
+    use clap::CommandFactory;
+    let mut script = Vec::new();
+    clap_complete::generate(shell, &mut Cli::command(), "hfriq", &mut script);
+    print_out(&String::from_utf8_lossy(&script))
+}
+
 /// Parse the arguments, run the command, and turn the outcome into an exit code:
 /// 0 success, 1 a run that failed, 2 bad usage or bad input.
 pub fn main() -> ExitCode {
@@ -132,6 +178,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Train(args) => train::run(args),
+        Command::Completions { shell } => completions(shell),
         Command::Show(args) => show::run(args),
         Command::Params(args) => params::run(args),
         Command::Evaluate(args) => evaluate::run(args),

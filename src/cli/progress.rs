@@ -33,8 +33,16 @@ impl ProgressObserver {
         self.failure.take()
     }
 
+    /// An episode's line: not with `-q`.
     fn say(&mut self, line: &str) {
-        if self.quiet || self.failure.is_some() {
+        if !self.quiet {
+            self.tell(line);
+        }
+    }
+
+    /// A line that `-q` keeps (the summary).
+    fn tell(&mut self, line: &str) {
+        if self.failure.is_some() {
             return;
         }
         let to_stderr = self.lines_to_stderr;
@@ -69,7 +77,7 @@ impl Observer for ProgressObserver {
 
     fn on_end(&mut self, s: &RunSummary) {
         self.bar.finish_and_clear();
-        self.say(&format!(
+        self.tell(&format!(
             "{} after {} episodes with {} rules; last episode {} steps, reward {} ({} steps in all)",
             if s.converged { "converged" } else { "did not converge" },
             s.episodes,

@@ -83,7 +83,7 @@ impl Setup {
             None => preset(self.named_preset(environment.as_ref(), learned_with, experts), environment.spec())?,
             Some(path) => {
                 let text =
-                    std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+                    hfriq::read_text_bounded(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
                 // A byte-order mark, as some editors write it, is not part of the text.
                 let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
                 let params: FriqParams = serde_json::from_str(text).map_err(|e| {

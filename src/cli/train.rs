@@ -38,8 +38,9 @@ pub struct TrainArgs {
     /// Write one JSON object per episode and a summary line to PATH (`-` for stdout).
     #[arg(long, value_name = "PATH")]
     jsonl: Option<PathBuf>,
-    /// Write the expert validation report (Markdown; CSV and SVG beside it).
-    #[arg(long, value_name = "PATH.md", requires = "expert")]
+    /// Write the expert validation report (Markdown; CSV and SVG beside it); with --expert, or
+    /// with --resume of a run that has expert rules.
+    #[arg(long, value_name = "PATH.md")]
     report: Option<PathBuf>,
     /// Folder of the run: `checkpoint.json` (with --checkpoint-every, and at the end),
     /// `episodes.jsonl`, `rules.json`, and the figures `curves.svg` (steps, reward and rules
@@ -65,7 +66,7 @@ pub struct TrainArgs {
     /// Save the final rule base (JSON, see `hfriq show`).
     #[arg(long, value_name = "PATH")]
     save: Option<PathBuf>,
-    /// No per-episode lines (the progress bar and errors still show).
+    /// No per-episode lines (the summary line, the progress bar and errors still show).
     #[arg(long, short)]
     quiet: bool,
     /// The learner: FRIQ (with its presets, experts and optimisation), or the tile-coding
@@ -88,14 +89,26 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     if args.learner == Learner::TileSarsa {
         return run_baseline(&args);
     }
-    // An output that cannot be written fails now, not after the run.
-    let outputs =
-        [args.save.as_deref(), args.report.as_deref(), args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")];
-    for path in outputs.into_iter().flatten() {
-        super::check_output(path)?;
+    if args.report.is_some() && args.expert.is_none() && args.resume.is_none() {
+        return Err(CliError::Input(
+            "--report: a report of expert rules needs --expert (or --resume of a run with expert rules)".into(),
+        ));
     }
+    // An output that cannot be written fails now, not after the run.
+    let beside = |extension: &str| args.report.as_ref().map(|p| p.with_extension(extension));
+    let (report_csv, report_svg) = (beside("csv"), beside("svg"));
+    super::check_outputs(&[
+        ("--save", args.save.as_deref()),
+        ("--report", args.report.as_deref()),
+        ("--report's CSV", report_csv.as_deref()),
+        ("--report's SVG", report_svg.as_deref()),
+        ("--jsonl", args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")),
+    ])?;
+    // A folder holds one run at a time: its lock is held until this command ends.
+    let mut _lock = None;
     let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
+            _lock = Some(lock_run_folder(dir, false)?);
             let path = dir.join(CHECKPOINT_FILE);
             let mut checkpoint = Checkpoint::read(&path)?;
             if let Some(n) = args.max_episodes {
@@ -109,12 +122,21 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 checkpoint.params.episode.max_episodes = n;
             }
             let mut environment = env::by_name(&checkpoint.env)?;
+            // The rule base and parameters first: they say which environment the run is on.
+            let spec = environment.spec();
+            let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
             checkpoint.check_environment(&path, environment.as_ref())?;
             if let Some(random) = &checkpoint.env_random {
                 environment.set_random_state(random.clone());
             }
-            let spec = environment.spec();
-            let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
+            let base = trainer.learner().rule_base();
+            let injected = (0..base.len()).any(|i| base.injected(i).is_some()) || !base.merges().is_empty();
+            if args.report.is_some() && !injected {
+                return Err(CliError::Input(format!(
+                    "--report: the run in {} has no expert rules to report on",
+                    dir.display()
+                )));
+            }
             let every = args.checkpoint_every.or(checkpoint.checkpoint_every);
             (environment, trainer, checkpoint.episodes, Some(dir.clone()), every)
         }
@@ -122,6 +144,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             let (environment, trainer) = fresh(&args)?;
             // Checked once the flags and inputs are known good, before the run.
             if let Some(dir) = &args.out {
+                _lock = Some(lock_run_folder(dir, true)?);
                 claim_run_folder(dir, args.force)?;
             }
             (environment, trainer, Vec::new(), args.out.clone(), args.checkpoint_every)
@@ -216,8 +239,13 @@ fn write_report(
     episodes: usize,
     rules: usize,
 ) -> Result<(), CliError> {
-    let (Some(path), Some(expert)) = (&args.report, &args.expert) else { return Ok(()) };
-    let title = format!("Expert validation report: {} ({episodes} episodes, {rules} rules)", expert.display());
+    let Some(path) = &args.report else { return Ok(()) };
+    let experts = match (&args.expert, &args.resume) {
+        (Some(expert), _) => expert.display().to_string(),
+        (None, Some(dir)) => format!("the run in {}", dir.display()),
+        (None, None) => return Ok(()),
+    };
+    let title = format!("Expert validation report: {experts} ({episodes} episodes, {rules} rules)");
     let learner = trainer.learner();
     super::report::write_report(learner.rule_base(), learner.config().five(), &spec.actions, &spec.name, path, &title)
 }
@@ -303,6 +331,32 @@ fn finish_jsonl(path: &std::path::Path, jsonl: JsonlObserver<Sink>) -> Result<()
 /// command quietly), to a file naming it.
 fn jsonl_error(path: &std::path::Path, e: std::io::Error) -> CliError {
     if path.as_os_str() == "-" { super::stdout_error(e) } else { CliError::Run(format!("{}: {e}", path.display())) }
+}
+
+/// The lock file of a run folder.
+const LOCK_FILE: &str = ".hfriq.lock";
+
+/// Take the run folder `dir` for this command (made first when `create`): an advisory lock on
+/// its lock file, which the system releases when the process ends, however it ends. Another
+/// hfriq holding it is refused.
+fn lock_run_folder(dir: &std::path::Path, create: bool) -> Result<std::fs::File, CliError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::Input(format!("--out {}: exists and is not a folder", dir.display())));
+    }
+    let path = dir.join(LOCK_FILE);
+    let io = |e: std::io::Error| super::io_error(&e, format!("--out {}: {e}", dir.display()));
+    if create && !dir.exists() {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let file = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&path).map_err(io)?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(CliError::Input(format!(
+            "{}: another hfriq is running in this folder; wait for it, or choose another --out",
+            dir.display()
+        ))),
+        Err(std::fs::TryLockError::Error(e)) => Err(io(e)),
+    }
 }
 
 /// Check that `dir` holds no run, before this one starts in it; with `force`, remove the

@@ -34,6 +34,17 @@ pub struct PlannedRun {
     pub index: usize,
     /// Its seed.
     pub seed: u64,
+    /// A hash of its whole run spec (parameters, expert rules, `q_init`, environment; 64-bit
+    /// FNV-1a of its JSON through SplitMix64): a resume whose plan differs in anything a run
+    /// depends on is another experiment.
+    #[serde(default)]
+    pub spec_hash: String,
+}
+
+/// The [`PlannedRun::spec_hash`] of `spec`.
+pub fn spec_hash(spec: &RunSpec) -> String {
+    let json = serde_json::to_string(spec).unwrap_or_default();
+    format!("{:016x}", crate::seeds::derive_seed(0, &json))
 }
 
 /// An experiment's `config.json`: the version that planned it, its kind (`table1`, `run`,
@@ -74,7 +85,10 @@ impl Manifest {
             hfriq_version: env!("CARGO_PKG_VERSION").into(),
             kind: kind.into(),
             params,
-            runs: specs.iter().map(|s| PlannedRun { case: s.case.clone(), index: s.index, seed: s.seed }).collect(),
+            runs: specs
+                .iter()
+                .map(|s| PlannedRun { case: s.case.clone(), index: s.index, seed: s.seed, spec_hash: spec_hash(s) })
+                .collect(),
             table1,
         }
     }
@@ -85,7 +99,7 @@ impl Manifest {
     /// [`ExperimentError::File`] for a file that cannot be read or is not a manifest.
     pub fn read(path: &Path) -> Result<Self, ExperimentError> {
         let file_error = |message: String| ExperimentError::File { path: path.into(), message };
-        let text = std::fs::read_to_string(path).map_err(|e| file_error(e.to_string()))?;
+        let text = crate::read_text_bounded(path).map_err(|e| file_error(e.to_string()))?;
         serde_json::from_str(&text).map_err(|e| file_error(e.to_string()))
     }
 

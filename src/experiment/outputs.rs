@@ -252,7 +252,7 @@ pub fn read_runs(path: &Path) -> Result<Vec<RunResult>, ExperimentError> {
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] naming the line that is not a `T`.
 pub fn read_jsonl<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, ExperimentError> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::read_text_bounded(path)
         .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
     parse_jsonl(&text, path)
 }
@@ -351,7 +351,7 @@ pub fn prepare_folder(
 /// The runs of `config`'s plan in `path`, each once; a last line without its newline is a
 /// write that a kill cut short, and is left out.
 fn read_finished(path: &Path, config: &Manifest) -> Result<Vec<RunResult>, ExperimentError> {
-    let text = match std::fs::read_to_string(path) {
+    let text = match crate::read_text_bounded(path) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(ExperimentError::File { path: path.into(), message: e.to_string() }),

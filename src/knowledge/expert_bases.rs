@@ -2,6 +2,10 @@
 //! and a random base. Each draw takes its own named random stream.
 
 use crate::rules::{Dimension, ExpertBase, ExpertRule};
+
+/// The most rules a draw makes (`hfriq experts random --count`): far beyond any expert base,
+/// and small enough to hold.
+pub const MAX_DRAWN_RULES: usize = 100_000;
 use rand::RngExt;
 use rand_pcg::Pcg64;
 

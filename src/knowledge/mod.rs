@@ -14,7 +14,7 @@ mod report;
 mod tuning;
 
 pub use editor::RuleEditor;
-pub use expert_bases::{fragment, partial, random_base};
+pub use expert_bases::{MAX_DRAWN_RULES, fragment, partial, random_base};
 pub use hyperparams::{
     ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams, TunedConsequents, TuningParams,
 };

@@ -100,7 +100,7 @@ impl Checkpoint {
     /// [`LearnError::Rules`] naming the file for an unreadable, foreign, newer or malformed
     /// checkpoint.
     pub fn read(path: &Path) -> Result<Self, LearnError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
+        let text = crate::read_text_bounded(path).map_err(|source| RuleError::Io { path: path.into(), source })?;
         Self::parse(&text, path)
     }
 
@@ -206,6 +206,14 @@ impl Checkpoint {
         })?;
         base.check_dimensions(&self.params.rules.dimensions)
             .map_err(|e| content("rule_base".into(), format!("{e} (params.rules)")))?;
+        // The checkpoint, its rule base and its parameters speak of one environment.
+        if let Some(made_for) = base.env().filter(|&name| name != self.env) {
+            return Err(content(
+                "env".into(),
+                format!("'{}', but the rule base it holds was made for '{made_for}'", self.env),
+            )
+            .into());
+        }
         let config = self.params.clone().check(state_dims, actions)?;
         let learner = FriqLearner::new(config, base)?;
         Ok(Trainer::resume(learner, self.trainer.clone()))

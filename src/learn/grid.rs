@@ -142,6 +142,11 @@ impl ObservationGrid {
         self.dimensions.is_empty()
     }
 
+    /// How many grid states there are (saturating: counted before any is made).
+    pub fn state_count(&self) -> usize {
+        self.dimensions.iter().fold(1usize, |n, g| n.saturating_mul(g.points().len()))
+    }
+
     /// Every grid state: the cartesian product of the dimensions' points, the last dimension
     /// fastest.
     pub fn states(&self) -> Vec<Vec<f64>> {

@@ -488,7 +488,8 @@ impl InterpolationParams {
     }
 }
 
-/// The most rules [`RuleBaseParams::grid_start`] may start from.
+/// The most rules [`RuleBaseParams::grid_start`] may start from, and the most grid states
+/// pruning judges after each episode.
 const MAX_GRID_START_RULES: usize = 100_000;
 
 impl RuleBaseParams {
@@ -574,21 +575,22 @@ impl FriqParams {
             let Some(grid) = &observation_grid else {
                 return Err(LearnError::param("rules.grid_start", "needs an episode.observation_grid"));
             };
-            let states = grid.states();
-            if states.len().saturating_mul(actions.len()) > MAX_GRID_START_RULES {
+            // Counted before the states are made: a grid of millions is refused, not built.
+            let count = grid.state_count();
+            if count.saturating_mul(actions.len()) > MAX_GRID_START_RULES {
                 return Err(LearnError::param(
                     "rules.grid_start",
-                    format!(
-                        "{} grid states × {} actions: at most {MAX_GRID_START_RULES} rules",
-                        states.len(),
-                        actions.len()
-                    ),
+                    format!("{count} grid states × {} actions: at most {MAX_GRID_START_RULES} rules", actions.len()),
                 ));
             }
-            for state in states {
+            // The grid points are distinct, so only the corners can already be there.
+            let corners = corner_base.len();
+            for state in grid.states() {
                 for &a in actions {
                     let point: Vec<f64> = state.iter().copied().chain([a]).collect();
-                    if corner_base.find_exact(&point).is_none() {
+                    let at_corner =
+                        (0..corners).any(|i| point.iter().enumerate().all(|(k, &x)| corner_base.coordinate(i, k) == x));
+                    if !at_corner {
                         corner_base
                             .push(RuleKind::Learned, &point, self.rules.initial_q, None)
                             .map_err(|e| LearnError::param("rules.grid_start", e.to_string()))?;
@@ -620,8 +622,17 @@ impl FriqParams {
         }
         if let Some(p) = &self.pruning {
             p.check().map_err(in_group("pruning"))?;
-            if observation_grid.is_none() {
+            let Some(grid) = &observation_grid else {
                 return Err(LearnError::param("pruning", "needs an episode.observation_grid to judge rules on"));
+            };
+            if grid.state_count() > MAX_GRID_START_RULES {
+                return Err(LearnError::param(
+                    "pruning",
+                    format!(
+                        "judges every grid state after each episode: {} states; at most {MAX_GRID_START_RULES}",
+                        grid.state_count()
+                    ),
+                ));
             }
         }
         if let Some(groups) = &self.optimised {
@@ -698,6 +709,31 @@ mod tests {
         let mut params = preset("friq-reference", env.spec()).unwrap_or_else(|_| unreachable!());
         change(&mut params);
         params.check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default()
+    }
+
+    /// A grid of 10^8 states is refused when it is checked, before any state is made.
+    #[test]
+    fn a_grid_too_large_to_start_from_or_prune_on_is_refused_at_once() {
+        let env = crate::env::by_name("gym-cart-pole").unwrap_or_else(|_| unreachable!());
+        let mut params = preset("friq-dense", env.spec()).unwrap_or_else(|_| unreachable!());
+        let fine = |lo: f64, hi: f64| {
+            let step = (hi - lo) / 99.0;
+            super::GridParams::nearest(
+                (0..100).map(|i| if i == 99 { hi } else { lo + step * f64::from(i) }).collect(),
+                step,
+            )
+        };
+        let ranges: Vec<(f64, f64)> = params.rules.dimensions[..4].iter().map(|d| (d.lo, d.hi)).collect();
+        params.episode.observation_grid = Some(ranges.iter().map(|&(lo, hi)| fine(lo, hi)).collect());
+        let started = std::time::Instant::now();
+        let e = params.clone().check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.starts_with("rules.grid_start: 100000000 grid states × 2 actions: at most 100000"), "{e}");
+        params.rules.grid_start = false;
+        params.update.trace_decay = 0.0;
+        params.pruning = Some(crate::knowledge::PruningParams::default());
+        let e = params.check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.starts_with("pruning: judges every grid state after each episode: 100000000 states"), "{e}");
+        assert!(started.elapsed().as_secs_f64() < 1.0, "counted, not built");
     }
 
     #[test]

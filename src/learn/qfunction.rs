@@ -211,8 +211,9 @@ impl QFunction {
         let entry = self.cache.held().map(|(slot, action)| (self.cache.get(slot), action));
         // Normalised weights are raw weights times `scale`: the cached raw ones times the
         // inverse of their sum, or our own times 1.
-        let (raw, scale) = match entry {
-            Some((entry, j)) if let Some(share) = entry.share(j) => {
+        let share = entry.and_then(|(entry, j)| entry.share(j));
+        let (raw, scale) = match (entry, share) {
+            (Some((entry, j)), Some(share)) => {
                 let mut bad = None;
                 if share > threshold {
                     for &i in entry.exact(j).iter().filter(|&&i| i < limit) {
@@ -226,8 +227,8 @@ impl QFunction {
                 }
                 return bad.map_or(Ok(()), Err);
             }
-            Some((entry, j)) => (entry.raw(j), entry.inverse_sum(j)),
-            None => (&self.weights[..], 1.0),
+            (Some((entry, j)), None) => (entry.raw(j), entry.inverse_sum(j)),
+            (None, _) => (&self.weights[..], 1.0),
         };
         Self::shift_by(&mut self.base, raw, scale, limit, threshold, shift)
     }

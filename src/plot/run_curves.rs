@@ -78,7 +78,7 @@ pub fn parse_run_log(text: &str, path: &Path) -> Result<RunLog, PlotError> {
 /// [`PlotError::File`] when it cannot be read, otherwise as [`parse_run_log`].
 pub fn read_run_log(path: &Path) -> Result<RunLog, PlotError> {
     let text =
-        std::fs::read_to_string(path).map_err(|e| PlotError::File { path: path.into(), message: e.to_string() })?;
+        crate::read_text_bounded(path).map_err(|e| PlotError::File { path: path.into(), message: e.to_string() })?;
     parse_run_log(&text, path)
 }
 

@@ -1,5 +1,9 @@
 use super::{Dimension, MergeRecord, Rule, RuleError, RuleId, RuleKind};
 
+/// The most dimensions (states and the action) a base of corner rules may have: 2^20 corner
+/// rules, about a million, already make every conclusion slow.
+pub const MAX_CORNER_DIMENSIONS: usize = 20;
+
 /// A sparse fuzzy rule base stored as columns (structure of arrays): `column(k)[i]` is
 /// coordinate `k` of rule `i`, so interpolation runs over contiguous memory.
 ///
@@ -130,11 +134,23 @@ impl RuleBase {
     /// grid and the action set, which may lie inside the ranges).
     ///
     /// # Errors
-    /// As [`RuleBase::new`], and [`RuleError::Invalid`] when `corners` has the wrong length or
-    /// a corner lies outside its range.
+    /// As [`RuleBase::new`], and [`RuleError::Invalid`] when `corners` has the wrong length, a
+    /// corner lies outside its range, or there are more than [`MAX_CORNER_DIMENSIONS`]
+    /// dimensions.
     pub fn with_corners_at(dimensions: Vec<Dimension>, corners: &[(f64, f64)]) -> Result<Self, RuleError> {
+        let n = dimensions.len();
+        if n > MAX_CORNER_DIMENSIONS {
+            // Checked before any allocation: 2^n rules, each n coordinates.
+            return Err(RuleError::invalid(
+                "dimensions",
+                format!(
+                    "{n} dimensions make 2^{n} corner rules; at most {MAX_CORNER_DIMENSIONS} dimensions (2^{MAX_CORNER_DIMENSIONS} = {} corner rules: {} state dimensions and the action)",
+                    1usize << MAX_CORNER_DIMENSIONS,
+                    MAX_CORNER_DIMENSIONS - 1
+                ),
+            ));
+        }
         let mut base = Self::new(dimensions)?;
-        let n = base.dimensions.len();
         if corners.len() != n {
             return Err(RuleError::invalid("corners", format!("{} pairs for {n} dimensions", corners.len())));
         }
@@ -226,7 +242,7 @@ impl RuleBase {
         self.reaches.push(None);
     }
 
-    fn check_point(&self, field: &str, point: &[f64]) -> Result<(), RuleError> {
+    pub(crate) fn check_point(&self, field: &str, point: &[f64]) -> Result<(), RuleError> {
         if point.len() != self.dimensions.len() {
             return Err(RuleError::invalid(
                 field,
@@ -642,6 +658,16 @@ mod tests {
         assert!(RuleBase::from_rules(dims(), rules.clone(), 8).is_err());
         rules[1].id = rules[0].id;
         assert!(RuleBase::from_rules(dims(), rules, 9).is_err());
+    }
+
+    #[test]
+    fn corner_rules_are_bounded_before_they_are_made() {
+        let dims = |n: usize| (0..n).map(|k| Dimension::new(format!("x{k}"), 0.0, 1.0)).collect::<Vec<_>>();
+        assert_eq!(RuleBase::with_corners(dims(3)).unwrap().len(), 8);
+        for n in [21, 63, 64, 100] {
+            let e = RuleBase::with_corners(dims(n)).unwrap_err().to_string();
+            assert!(e.contains(&format!("{n} dimensions make 2^{n} corner rules; at most 20")), "{e}");
+        }
     }
 
     #[test]

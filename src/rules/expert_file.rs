@@ -86,7 +86,7 @@ const MAX_LINE: usize = 4096;
 /// [`ExpertFileError`] naming the file, line and column: unreadable or non-UTF-8 file, and every
 /// parse error of [`parse_expert_rules`].
 pub fn load_expert_rules(path: &Path, schema: ExpertSchema<'_>) -> Result<ExpertBase, ExpertFileError> {
-    let bytes = std::fs::read(path).map_err(|e| ExpertFileError {
+    let bytes = crate::read_bounded(path).map_err(|e| ExpertFileError {
         path: path.to_path_buf(),
         line: 0,
         column: 0,

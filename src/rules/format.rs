@@ -80,7 +80,7 @@ pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
 /// it is not valid JSON of this format, [`RuleError::Content`] naming the field when a value is
 /// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …).
 pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
-    let bytes = std::fs::read(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
+    let bytes = crate::read_bounded(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
     read_rule_base(&bytes, path)
 }
 
@@ -150,11 +150,21 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
     })?;
     for (i, m) in file.merges.iter().enumerate() {
         let beyond = m.survivor.0 >= file.next_id || m.absorbed.id.0 >= file.next_id;
-        if beyond || !m.absorbed.q.is_finite() || m.absorbed.antecedent.iter().any(|x| !x.is_finite()) {
+        let q_finite = m.absorbed.q.is_finite() && m.absorbed.injected_q.is_none_or(f64::is_finite);
+        if beyond || !q_finite {
             return Err(content(
                 &format!("merges[{i}]"),
                 format!("names a rule beyond next_id {} or holds a value that is not finite", file.next_id),
             ));
+        }
+        // The report reads the absorbed rule's points as the base's: of its length, in its ranges.
+        let points = std::iter::once(("antecedent", &m.absorbed.antecedent))
+            .chain(m.absorbed.injected.as_ref().map(|p| ("injected", p)));
+        for (name, point) in points {
+            base.check_point(&format!("merges[{i}].absorbed.{name}"), point).map_err(|e| match e {
+                RuleError::Invalid { field, reason } => RuleError::Content { path: path.to_path_buf(), field, reason },
+                other => other,
+            })?;
         }
     }
     base.set_merges(file.merges);
@@ -205,5 +215,26 @@ mod tests {
         let e = parse_rule_base(&text, p).unwrap_err();
         assert!(e.to_string().contains("rules[4].antecedent[0]"), "{e}");
         assert!(parse_rule_base("", p).unwrap_err().to_string().contains("empty"));
+    }
+
+    #[test]
+    fn a_merge_record_is_checked_as_a_rule_of_the_base() {
+        use crate::rules::{MergeRecord, RuleId};
+        let mut b = base();
+        let mut absorbed = b.rule(4);
+        absorbed.id = RuleId(0);
+        let record = |absorbed: crate::rules::Rule| MergeRecord { episode: 1, step: 1, survivor: RuleId(1), absorbed };
+        b.set_merges(vec![record(absorbed.clone())]);
+        assert!(parse_rule_base(&rule_base_to_json(&b), Path::new("m.json")).is_ok());
+        for (field, antecedent, injected) in [
+            ("merges[0].absorbed.antecedent", vec![0.1], Some(vec![0.2, 1.0])),
+            ("merges[0].absorbed.injected[0]", vec![0.1, 1.0], Some(vec![5.0, 1.0])),
+        ] {
+            let mut bad = absorbed.clone();
+            (bad.antecedent, bad.injected) = (antecedent, injected);
+            b.set_merges(vec![record(bad)]);
+            let e = parse_rule_base(&rule_base_to_json(&b), Path::new("m.json")).unwrap_err();
+            assert!(e.to_string().contains(field), "{e}");
+        }
     }
 }

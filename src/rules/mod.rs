@@ -11,7 +11,7 @@ mod lineage;
 mod rule;
 mod table;
 
-pub use base::RuleBase;
+pub use base::{MAX_CORNER_DIMENSIONS, RuleBase};
 pub use dimension::{Dimension, Term};
 pub use errors::RuleError;
 pub use expert_file::{
