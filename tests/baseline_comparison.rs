@@ -120,11 +120,17 @@ fn friq_lambda_carries_a_td_error_back_to_the_rules_of_the_step_before() {
     }
     assert_eq!(values[0], 0.0, "the one-step update leaves s0 alone");
     assert!(values[1] < -0.1, "the trace of s0's corner rule took the error: {}", values[1]);
+    // Traces follow rules by index, which the optimisation moves and removes: asked for
+    // together they are refused, and `--optimize` turns them off.
     let mut params = preset("friq", &spec).unwrap();
     params.update.trace_decay = 0.9;
-    params.optimize();
+    let mut optimised = params.clone();
+    params.tuning = Some(hfriq::knowledge::TuningParams::default());
     let error = params.check_for(&spec).unwrap_err().to_string();
     assert!(error.contains("update.trace_decay"), "{error}");
+    optimised.optimize();
+    assert_eq!(optimised.update.trace_decay, 0.0);
+    assert!(optimised.check_for(&spec).is_ok());
 }
 
 /// `friq-dense` starts from a rule at every grid point for every action, learns on the

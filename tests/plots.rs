@@ -399,6 +399,8 @@ fn the_validation_plot_of_pendulum_is_in_the_dimension_its_rules_moved_in() {
         "-q",
         "--env",
         "gym-pendulum",
+        "--preset",
+        "friq",
         "--expert",
         "experts/gym/pendulum.rules",
         "--optimize",

@@ -128,11 +128,13 @@ fn a_checkpoint_that_disagrees_with_itself_is_refused() {
     }
 }
 
-/// A short Pendulum run into the run folder `out`, which it must finish.
+/// A short Pendulum run into the run folder `out`, which it must finish (the preset `friq`,
+/// which grows its base from the corners, so it needs new rule ids).
 fn pendulum_run(out: &Path, episodes: usize) {
     let episodes = episodes.to_string();
     let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
-        .args(["train", "-q", "--env", "gym-pendulum", "--max-episodes", &episodes, "--out", out.to_str().unwrap()])
+        .args(["train", "-q", "--env", "gym-pendulum", "--preset", "friq", "--max-episodes", &episodes])
+        .args(["--out", out.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

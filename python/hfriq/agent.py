@@ -12,7 +12,7 @@ import numpy as np
 from ._core import AgentCore
 
 #: Gymnasium environments hfriq has bit-exact twins of: an agent for one of them takes the
-#: twin's presets (``friq``), so it learns as ``hfriq train --env <twin>`` does.
+#: twin's presets (``friq-dense`` by default), so it learns as ``hfriq train --env <twin>`` does.
 GYMNASIUM_TWINS = {
     "CartPole-v1": "gym-cart-pole",
     "MountainCar-v0": "gym-mountain-car",

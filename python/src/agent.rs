@@ -277,10 +277,16 @@ impl AgentCore {
         let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
         let mut records = Records::new(callback, progress, budget as u64, self.interrupt.clone());
         let start = self.trainer.episodes();
+        // As in `train`: an interrupt inside an episode leaves the agent after its last whole one.
+        let mut last_whole = self.trainer.clone();
         let outcome = self.trainer.run_until(&mut python_env, &mut [&mut records], |t, _, _| {
+            last_whole = t.clone();
             Ok::<_, LearnError>(if t.episodes() - start >= budget { Flow::Stop } else { Flow::Continue })
         });
         records.finish();
+        if matches!(outcome, Err(LearnError::Interrupted { .. })) {
+            self.trainer = last_whole;
+        }
         if let Some(e) = python_env.take_error().or(records.error.take()) {
             return Err(e);
         }
@@ -312,11 +318,15 @@ impl AgentCore {
         let mut records = Records::new(None, progress, budget as u64, self.interrupt.clone());
         let start = self.trainer.episodes();
         let interrupt = self.interrupt.clone();
+        // The trainer after its last whole episode: an interrupt inside an episode leaves the
+        // agent as it stood then, learning and count together.
+        let mut last_whole = self.trainer.clone();
         let trainer = &mut self.trainer;
         let (outcome, signal) = py.detach(|| {
             std::thread::scope(|scope| {
                 let worker = scope.spawn(|| {
                     let outcome = trainer.run_until(environment.as_mut(), &mut [&mut records], |t, _, _| {
+                        last_whole = t.clone();
                         Ok::<_, LearnError>(if t.episodes() - start >= budget { Flow::Stop } else { Flow::Continue })
                     });
                     interrupt.store(true, Ordering::Relaxed);
@@ -336,6 +346,9 @@ impl AgentCore {
             })
         });
         records.finish();
+        if matches!(outcome, Err(LearnError::Interrupted { .. })) {
+            self.trainer = last_whole;
+        }
         if let Some(e) = signal {
             return Err(e);
         }

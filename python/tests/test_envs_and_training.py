@@ -46,8 +46,24 @@ def test_ctrl_c_interrupts_a_long_rust_run_within_a_second():
     started = time.monotonic()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        hfriq.train("gym-acrobot")
+        # A run that cannot pass its stop test: it goes on until interrupted.
+        hfriq.train("gym-acrobot", params={"episode.max_episodes": 100000, "convergence.min_reward": 1e9})
     assert time.monotonic() - started < 1.5
+
+
+def test_an_interrupted_agent_is_left_after_its_last_whole_episode():
+    params = {"episode.max_episodes": 100000, "convergence.min_reward": 1e9}
+    agent = hfriq.Agent.for_builtin("gym-acrobot", params=params)
+    timer = threading.Timer(0.3, lambda: signal.raise_signal(signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        agent.train()
+    episodes = agent.summary()["episodes"]
+    assert episodes > 0, "whole episodes ran before the interrupt"
+    again = hfriq.Agent.for_builtin("gym-acrobot", params=params)
+    again.train(max_episodes=episodes)
+    assert again.summary() == agent.summary()
+    assert again.rules == agent.rules, "no learning of the interrupted episode is kept"
 
 
 def test_ctrl_c_interrupts_fit_on_a_python_environment():

@@ -65,9 +65,12 @@ impl TileSarsaParams {
     /// grids leave most tiles unvisited.
     ///
     /// # Errors
-    /// [`LearnError::InvalidParameter`] for an environment whose default preset cannot be made.
+    /// [`LearnError::InvalidParameter`] for an environment whose preset cannot be made.
     pub fn for_env(spec: &EnvSpec) -> Result<Self, LearnError> {
-        let friq = crate::presets::preset(spec.default_preset, spec)
+        // The tiling spans the `friq` preset's corners, the observation bounds, where the task
+        // has it (`friq-dense`, the Gymnasium default, narrows Acrobot's velocities).
+        let name = if crate::presets::presets_for(spec).any(|p| p == "friq") { "friq" } else { spec.default_preset };
+        let friq = crate::presets::preset(name, spec)
             .map_err(|e| LearnError::param("baseline", format!("{}: {e}", spec.name)))?;
         let dims = spec.observation.len();
         let tiles = if dims <= 3 { 8 } else { 6 };

@@ -18,8 +18,8 @@ pub struct Setup {
     #[arg(long)]
     pub env: Option<String>,
     /// Parameter preset: friq-reference (Mountain car's default), friq-reference-plain, paper,
-    /// paper-normalised, hfriq (Mountain car's default with --expert); friq for the gym-*
-    /// environments (their default) and friq-dense.
+    /// paper-normalised, hfriq (Mountain car's default with --expert); friq-dense (the gym-*
+    /// environments' default) and friq for them.
     #[arg(long)]
     pub preset: Option<String>,
     /// Parameters from a JSON file (as `hfriq params` prints them) instead of a preset.

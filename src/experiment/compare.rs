@@ -21,8 +21,9 @@ const GYM_EXPERTS: [(&str, &str); 4] = [
 ];
 
 /// The learners of the comparison: FRIQ with the preset `friq` (from the corner rules) and
-/// `friq-dense` (from a grid of rules, with traces), HFRIQ (`friq` with the expert rules of
-/// `experts/gym/`), and the tile-coding Sarsa(λ) baseline.
+/// `friq-dense` (from a grid of rules, with traces; the Gymnasium tasks' default), HFRIQ (the
+/// task's expert preset, `friq-dense`, with the expert rules of `experts/gym/`), and the
+/// tile-coding Sarsa(λ) baseline.
 pub const COMPARE_LEARNERS: [&str; 4] = ["friq", "friq-dense", "hfriq", "tile-sarsa"];
 
 /// Plan the comparison: for each of `envs`, each learner of [`COMPARE_LEARNERS`] × `seeds`
@@ -54,7 +55,10 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
         };
         let environment = env::by_name(name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
         let spec = environment.spec();
-        let params = preset(spec.default_preset, spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let invalid = |e: crate::learn::LearnError| ExperimentError::Invalid(e.to_string());
+        let params = preset("friq", spec).map_err(invalid)?;
+        // HFRIQ learns with the environment's expert preset, the learner `train --expert` uses.
+        let with_experts = preset(crate::presets::default_preset(spec, true), spec).map_err(invalid)?;
         let file = format!("experts/gym/{}.rules (built in)", name.trim_start_matches("gym-"));
         let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
         let experts: ExpertBase =
@@ -71,7 +75,11 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
                     index,
                     seed: derive_seed(base_seed, &format!("compare/{name}/{index}")),
                     env: name.clone(),
-                    params: if learner == "friq-dense" { dense.clone() } else { params.clone() },
+                    params: match learner {
+                        "friq-dense" => dense.clone(),
+                        "hfriq" => with_experts.clone(),
+                        _ => params.clone(),
+                    },
                     experts: (learner == "hfriq").then(|| planned.clone()),
                     q_init: spec.expert_q,
                     baseline: (learner == "tile-sarsa").then(|| baseline.clone()),

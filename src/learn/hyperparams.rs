@@ -535,7 +535,8 @@ impl FriqParams {
     /// come close enough to merge, and the start state is quantised too, so that every
     /// observation is on the grid (the reference uses it as it is, and the distance test would
     /// put the first rules off the grid). A group that is already on keeps its values; one
-    /// that [`FriqParams::optimised`] sets takes its values from there.
+    /// that [`FriqParams::optimised`] sets takes its values from there. Eligibility traces
+    /// are turned off: they follow rules by index, which the optimisation moves and removes.
     pub fn optimize(&mut self) {
         let n = self.rules.dimensions.len();
         let groups = self.optimised.clone().unwrap_or_default();
@@ -551,6 +552,9 @@ impl FriqParams {
         if matches!(self.insertion.test, Insertion::Grid | Insertion::Terms) {
             self.insertion.test = Insertion::Distance { rates: vec![40.0; n] };
         }
+        // Traces follow rules by index, and the optimisation moves and removes rules: it learns
+        // without them (`friq-dense`, the Gymnasium tasks' default, has them).
+        self.update.trace_decay = 0.0;
     }
 
     /// Validate against the environment `spec` describes ([`FriqParams::check`] with its

@@ -56,8 +56,8 @@ impl GymAcrobot {
             expert_q: 10.0,
             terminal: Terminal::Goal,
             time_limit: Some(500),
-            default_preset: "friq",
-            expert_preset: "friq",
+            default_preset: "friq-dense",
+            expert_preset: "friq-dense",
             // 500 steps at -1
             reward_scale: 500.0,
         };

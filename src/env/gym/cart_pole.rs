@@ -54,8 +54,8 @@ impl GymCartPole {
             expert_q: 200.0,
             terminal: Terminal::Failure,
             time_limit: Some(500),
-            default_preset: "friq",
-            expert_preset: "friq",
+            default_preset: "friq-dense",
+            expert_preset: "friq-dense",
             // 0 to 500 steps at +1
             reward_scale: 500.0,
         };

@@ -45,8 +45,8 @@ impl GymMountainCar {
             expert_q: 10.0,
             terminal: Terminal::Goal,
             time_limit: Some(200),
-            default_preset: "friq",
-            expert_preset: "friq",
+            default_preset: "friq-dense",
+            expert_preset: "friq-dense",
             // 200 steps at -1
             reward_scale: 200.0,
         };

@@ -59,8 +59,8 @@ impl GymPendulum {
             expert_q: 10.0,
             terminal: Terminal::Never,
             time_limit: Some(200),
-            default_preset: "friq",
-            expert_preset: "friq",
+            default_preset: "friq-dense",
+            expert_preset: "friq-dense",
             // 200 steps between about -16.3 and 0
             reward_scale: 3300.0,
         };
