@@ -182,6 +182,15 @@ fn a_sweep_runs_every_grid_point() {
         assert!(rows.iter().all(|r| r.len() == columns), "{file}: {text}");
         assert!(rows.iter().any(|r| &r[0] == "episode.max_episodes=3,tuning.eta=0.001"), "{file}: {text}");
     }
+    // The same grid under another name, into the same folder, is another sweep.
+    let renamed = std::fs::read_to_string(&spec).unwrap().replace("name = \"eta\"", "name = \"eta2\"");
+    std::fs::write(&spec, renamed).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .args(["experiment", "sweep", spec.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another experiment"));
     std::fs::write(&spec, "name = \"bad\"\n[grid]\n\"no.such.key\" = [1]\n").unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
         .args(["experiment", "sweep", spec.to_str().unwrap()])

@@ -204,7 +204,7 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             };
             let specs = plan_sweep(&sweep, experts.as_ref())
                 .map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
-            let manifest = Manifest::of("sweep", &specs, None);
+            let manifest = Manifest::of_sweep(&sweep.name, &specs);
             run_and_write(&specs, &run, &sweep.name, &manifest)
         }
     }

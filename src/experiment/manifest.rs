@@ -66,6 +66,9 @@ pub struct Manifest {
     pub runs: Vec<PlannedRun>,
     /// How a Table 1 plan was made, when it is one.
     pub table1: Option<Table1Settings>,
+    /// A sweep's name, which names its tables: a rerun under another name is another sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
 }
 
 /// The derivation of Table 1's seeds, as the manifest records it.
@@ -90,7 +93,13 @@ impl Manifest {
                 .map(|s| PlannedRun { case: s.case.clone(), index: s.index, seed: s.seed, spec_hash: spec_hash(s) })
                 .collect(),
             table1,
+            name: None,
         }
+    }
+
+    /// The manifest of the sweep `name`'s plan `specs`.
+    pub fn of_sweep(name: &str, specs: &[RunSpec]) -> Self {
+        Self { name: Some(name.into()), ..Self::of("sweep", specs, None) }
     }
 
     /// Read a manifest.
