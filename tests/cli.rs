@@ -353,3 +353,25 @@ fn a_draw_beyond_the_bound_is_refused_before_it_is_made() {
     assert!(stderr(&o).contains("--count 100000000: at most 100000 rules a draw"), "{}", stderr(&o));
     assert!(!out.exists());
 }
+
+/// `reached_goal` is the goal: on cart-pole, which has none, an episode whose pole fell is
+/// `terminated`, never `reached_goal`; an episode cut by the time limit is `truncated`.
+#[test]
+fn the_jsonl_says_goal_terminated_and_truncated_apart() {
+    let records = |args: &[&str]| -> Vec<serde_json::Value> {
+        let o = hfriq(&[&["train", "-q", "--jsonl", "-"][..], args].concat());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        text.lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .filter(|v: &serde_json::Value| v.get("episode").is_some())
+            .collect()
+    };
+    let cart_pole = records(&["--env", "gym-cart-pole", "--max-episodes", "5"]);
+    assert!(cart_pole.iter().any(|r| r["terminated"] == true), "a pole fell");
+    assert!(cart_pole.iter().all(|r| r["reached_goal"] == false));
+    let mountain_car = records(&["--max-episodes", "3"]);
+    assert_eq!(mountain_car[0]["truncated"], true, "the first episode runs out of steps: {:?}", mountain_car[0]);
+    let goal = records(&["--expert", "experts/mountain_car/correct.rules", "--max-episodes", "2"]);
+    assert!(goal.iter().all(|r| r["reached_goal"] == true && r["terminated"] == true && r["truncated"] == false));
+}

@@ -217,7 +217,8 @@ class Agent:
         with the agent's seed; ``terminated`` and ``truncated`` as Gymnasium means them) until
         the stop test passes, the episode budget is spent, or ``max_episodes`` more have run.
         Returns a record per episode (``episode``, ``steps``, ``reward``, ``rules``,
-        ``max_q_change``, ``terminated``); ``callback`` gets each as it ends. ``progress``
+        ``max_q_change``, ``terminated``, ``truncated``, ``reached_goal``: the goal, on the tasks
+        that have one); ``callback`` gets each as it ends. ``progress``
         shows a bar on stderr (by default when stderr is a terminal)."""
         return self._core.fit(env, self._gym_actions, max_episodes, callback, _progress(progress))
 

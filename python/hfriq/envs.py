@@ -63,3 +63,14 @@ class HfriqEnv(gymnasium.Env):
 def make(name: str) -> HfriqEnv:
     """The built-in environment ``name`` as a ``gymnasium.Env``: ``hfriq.make("gym-cart-pole")``."""
     return HfriqEnv(name)
+
+
+def _register() -> None:
+    """Put the built-in environments in Gymnasium's registry as ``hfriq/<name>``, so that
+    ``gymnasium.make("hfriq/mountain-car")`` makes one; each truncates at its own time limit."""
+    for name, _ in _environments():
+        if f"hfriq/{name}" not in gymnasium.registry:
+            gymnasium.register(id=f"hfriq/{name}", entry_point="hfriq.envs:HfriqEnv", kwargs={"name": name})
+
+
+_register()

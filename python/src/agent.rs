@@ -27,7 +27,9 @@ fn record_dict<'py>(py: Python<'py>, r: &EpisodeRecord) -> PyResult<Bound<'py, P
     d.set_item("reward", r.reward)?;
     d.set_item("rules", r.rules)?;
     d.set_item("max_q_change", r.max_q_change)?;
-    d.set_item("terminated", r.reached_goal)?;
+    d.set_item("terminated", r.terminated)?;
+    d.set_item("truncated", r.truncated)?;
+    d.set_item("reached_goal", r.reached_goal)?;
     Ok(d)
 }
 

@@ -19,6 +19,24 @@ def test_every_builtin_environment_passes_gymnasiums_checker(name):
     assert obs in env.observation_space
 
 
+@pytest.mark.parametrize("name", sorted(hfriq.environments()))
+def test_every_builtin_environment_is_in_gymnasiums_registry(name):
+    import gymnasium
+
+    env = gymnasium.make(f"hfriq/{name}")
+    check_env(env.unwrapped, skip_render_check=True)
+    ours, made = hfriq.make(name), env
+    a, _ = ours.reset(seed=3)
+    b, _ = made.reset(seed=3)
+    np.testing.assert_array_equal(a, b)
+    action = np.array([1.0], dtype=np.float32) if name == "gym-pendulum" else 0
+    for _ in range(5):
+        (x, r, term, trunc, _), (y, s, term2, trunc2, _) = ours.step(action), made.step(action)
+        np.testing.assert_array_equal(x, y)
+        assert (r, term, trunc) == (s, term2, trunc2)
+    env.close()
+
+
 def test_builtin_gym_environments_are_gymnasiums():
     import gymnasium
 

@@ -71,7 +71,7 @@ impl Observer for ProgressObserver {
             r.reward,
             r.rules,
             r.max_q_change,
-            if r.reached_goal { self.terminal_mark } else { "" }
+            if r.terminated { self.terminal_mark } else { "" }
         ));
     }
 

@@ -69,6 +69,11 @@ pub struct EpisodeOutcome {
     pub reward: f64,
     /// Whether it ended in a terminal state.
     pub terminated: bool,
+    /// Whether it ended without one: the environment's time limit or `max_steps`.
+    pub truncated: bool,
+    /// Whether it ended at the goal (a terminal state of an environment whose terminal states
+    /// are goals, [`crate::env::Terminal::Goal`]).
+    pub reached_goal: bool,
     /// Whether it succeeded as the environment counts success ([`crate::env::Terminal`]: the
     /// goal reached; the pole still up at the end; any episode of Pendulum).
     pub succeeded: bool,
@@ -94,7 +99,9 @@ impl EpisodeOutcome {
             reward: self.reward,
             rules,
             max_q_change,
-            reached_goal: self.terminated,
+            reached_goal: self.reached_goal,
+            terminated: self.terminated,
+            truncated: self.truncated,
         };
         let passed = test.passes(previous.as_ref(), recent, &record);
         *previous = Some(record.clone());
@@ -142,7 +149,14 @@ impl EpisodeRun {
         }
         let action =
             agent.act(&state, actions).map_err(|source| LearnError::Interpolation { episode, step: 0, source })?.0;
-        let outcome = EpisodeOutcome { steps: 0, reward: 0.0, terminated: false, succeeded: terminal.succeeded(false) };
+        let outcome = EpisodeOutcome {
+            steps: 0,
+            reward: 0.0,
+            terminated: false,
+            truncated: false,
+            reached_goal: false,
+            succeeded: terminal.succeeded(false),
+        };
         Ok(Self { episode, next: state.clone(), state, action, outcome })
     }
 
@@ -189,10 +203,13 @@ impl EpisodeRun {
         self.action = next_action;
         if result.terminated || result.truncated {
             self.outcome.terminated = result.terminated;
+            self.outcome.truncated = !result.terminated;
+            self.outcome.reached_goal = result.terminated && terminal == crate::env::Terminal::Goal;
             self.outcome.succeeded = terminal.succeeded(result.terminated);
             return Ok(true);
         }
-        Ok(step >= protocol.max_steps)
+        self.outcome.truncated = step >= protocol.max_steps;
+        Ok(self.outcome.truncated)
     }
 }
 

@@ -14,9 +14,15 @@ pub struct EpisodeRecord {
     pub rules: usize,
     /// Largest consequent change of a rule since the end of the previous episode.
     pub max_q_change: f64,
-    /// Whether the episode ended in a terminal state (the goal on Mountain car; the name is
-    /// the JSONL field's).
+    /// Whether the episode ended at the goal (Mountain car, Acrobot; never on cart-pole or
+    /// Pendulum, which have none).
     pub reached_goal: bool,
+    /// Whether it ended in a terminal state (the goal, or the pole fallen).
+    #[serde(default)]
+    pub terminated: bool,
+    /// Whether it ended without one: the environment's time limit or `max_steps`.
+    #[serde(default)]
+    pub truncated: bool,
 }
 
 /// How a run ended.

@@ -105,6 +105,8 @@ mod tests {
                 rules: 0,
                 max_q_change: 0.0,
                 reached_goal: false,
+                terminated: false,
+                truncated: true,
             })
         }
         fn summary(&self) -> RunSummary {

@@ -82,7 +82,14 @@ impl Evaluator<'_> {
         self.evaluations += 1;
         (self.progress)(self.evaluations);
         if base.is_empty() {
-            return Ok(EpisodeOutcome { steps: 0, reward: f64::NEG_INFINITY, terminated: false, succeeded: false });
+            return Ok(EpisodeOutcome {
+                steps: 0,
+                reward: f64::NEG_INFINITY,
+                terminated: false,
+                truncated: false,
+                reached_goal: false,
+                succeeded: false,
+            });
         }
         let mut q = QFunction::new(base.clone(), self.config.five().clone())?;
         evaluate_greedy(self.env, self.config, &mut q, 0)
@@ -118,7 +125,14 @@ pub fn reduce(
     let mut eval = Evaluator {
         env,
         config,
-        baseline: EpisodeOutcome { steps: 0, reward: 0.0, terminated: false, succeeded: false },
+        baseline: EpisodeOutcome {
+            steps: 0,
+            reward: 0.0,
+            terminated: false,
+            truncated: false,
+            reached_goal: false,
+            succeeded: false,
+        },
         params,
         evaluations: 0,
         progress,
