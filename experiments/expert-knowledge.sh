@@ -3,7 +3,7 @@
 # from correct bases made and judged by the oracle (`hfriq experts check`), with the reach of
 # injected rules and the terminal value changed one at a time.
 # Usage: experiments/expert-knowledge.sh [OUT] (default runs/expert-knowledge); prints one
-# Markdown row per study: mean / median / rules of each case II.a ... III.d.
+# Markdown row per study: mean / median / rules of each case II.0 (the control) ... III.d.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/expert-knowledge}
