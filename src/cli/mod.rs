@@ -101,8 +101,7 @@ fn check_output(path: &std::path::Path) -> Result<(), CliError> {
     if path.is_dir() {
         return Err(CliError::Input(format!("{}: is a folder, not a file", path.display())));
     }
-    // Device files (/dev/null, /dev/full) are written in place, not beside.
-    if !path.starts_with("/dev") {
+    if !is_device(path) {
         let folder = path.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
         tempfile::Builder::new()
             .prefix(".hfriq-probe")
@@ -110,6 +109,12 @@ fn check_output(path: &std::path::Path) -> Result<(), CliError> {
             .map_err(|e| io_error(&e, format!("{}: cannot write in {}: {e}", path.display(), folder.display())))?;
     }
     Ok(())
+}
+
+/// Whether `path` is a device file (/dev/null, /dev/full): written in place, not beside, and
+/// shared by any number of outputs.
+fn is_device(path: &std::path::Path) -> bool {
+    path.starts_with("/dev")
 }
 
 /// Check the outputs of a command, each named by its flag: each can be written, and no two
@@ -123,7 +128,7 @@ fn check_outputs(outputs: &[(&str, Option<&std::path::Path>)]) -> Result<(), Cli
                 || std::fs::canonicalize(other).ok().zip(std::fs::canonicalize(path).ok()).is_some_and(|(a, b)| a == b)
         };
         if let Some((other_flag, _)) = given[..i].iter().find(|(_, other)| same(other))
-            && !path.starts_with("/dev")
+            && !is_device(path)
         {
             return Err(CliError::Input(format!(
                 "{other_flag} and {flag} both name {}: one would overwrite the other",

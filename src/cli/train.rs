@@ -108,7 +108,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let mut _lock = None;
     let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
-            _lock = Some(lock_run_folder(dir, false)?);
+            _lock = Some(lock_run_folder(dir, "--resume", false)?);
             let path = dir.join(CHECKPOINT_FILE);
             let mut checkpoint = Checkpoint::read(&path)?;
             if let Some(n) = args.max_episodes {
@@ -144,7 +144,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             let (environment, trainer) = fresh(&args)?;
             // Checked once the flags and inputs are known good, before the run.
             if let Some(dir) = &args.out {
-                _lock = Some(lock_run_folder(dir, true)?);
+                _lock = Some(lock_run_folder(dir, "--out", true)?);
                 claim_run_folder(dir, args.force)?;
             }
             (environment, trainer, Vec::new(), args.out.clone(), args.checkpoint_every)
@@ -336,15 +336,15 @@ fn jsonl_error(path: &std::path::Path, e: std::io::Error) -> CliError {
 /// The lock file of a run folder.
 const LOCK_FILE: &str = ".hfriq.lock";
 
-/// Take the run folder `dir` for this command (made first when `create`): an advisory lock on
-/// its lock file, which the system releases when the process ends, however it ends. Another
-/// hfriq holding it is refused.
-fn lock_run_folder(dir: &std::path::Path, create: bool) -> Result<std::fs::File, CliError> {
+/// Take the run folder `dir` of `flag` for this command (made first when `create`): an
+/// advisory lock on its lock file, which the system releases when the process ends, however
+/// it ends. Another hfriq holding it is refused.
+fn lock_run_folder(dir: &std::path::Path, flag: &str, create: bool) -> Result<std::fs::File, CliError> {
     if dir.exists() && !dir.is_dir() {
-        return Err(CliError::Input(format!("--out {}: exists and is not a folder", dir.display())));
+        return Err(CliError::Input(format!("{flag} {}: exists and is not a folder", dir.display())));
     }
     let path = dir.join(LOCK_FILE);
-    let io = |e: std::io::Error| super::io_error(&e, format!("--out {}: {e}", dir.display()));
+    let io = |e: std::io::Error| super::io_error(&e, format!("{flag} {}: {e}", dir.display()));
     if create && !dir.exists() {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
@@ -352,7 +352,7 @@ fn lock_run_folder(dir: &std::path::Path, create: bool) -> Result<std::fs::File,
     match file.try_lock() {
         Ok(()) => Ok(file),
         Err(std::fs::TryLockError::WouldBlock) => Err(CliError::Input(format!(
-            "{}: another hfriq is running in this folder; wait for it, or choose another --out",
+            "{flag} {}: another hfriq is running in this folder; wait for it, or choose another folder",
             dir.display()
         ))),
         Err(std::fs::TryLockError::Error(e)) => Err(io(e)),
