@@ -135,3 +135,47 @@ fn a_resumed_gym_run_ends_as_the_whole_run() {
     assert_eq!((rest.episodes, rest.rules, rest.converged), (whole.episodes, whole.rules, whole.converged));
     assert_eq!(rest.total_steps, whole.total_steps);
 }
+
+/// gym-mountain-car's expert preset teaches its expert rules to the grid (`friq-dense`,
+/// `injection.placement = "taught"`): the shipped base cuts the steps to the stop test, the
+/// same rules reversed still converge, and the validation report flags them.
+#[test]
+fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
+    use hfriq::knowledge::{Fate, validation_report};
+    use hfriq::presets::default_preset;
+    let run = |experts: Option<&str>| {
+        let mut environment = env::by_name("gym-mountain-car").unwrap();
+        let spec = environment.spec().clone();
+        let params = preset(default_preset(&spec, experts.is_some()), &spec).unwrap();
+        assert_eq!(params.injection.placement, hfriq::knowledge::ExpertPlacement::Taught);
+        let mut run = RunBuilder::new(params, &spec).seed(31);
+        if let Some(text) = experts {
+            let dimensions = run.params().rules.dimensions.clone();
+            let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+            run = run.experts(hfriq::rules::parse_expert_rules(text, Path::new("e.rules"), schema).unwrap(), None);
+        }
+        let mut trainer = run.build().unwrap();
+        let rules_before = trainer.learner().rule_base().len();
+        while !trainer.is_done() {
+            trainer.run_episode(environment.as_mut()).unwrap();
+        }
+        let base = trainer.learner().rule_base();
+        assert_eq!(base.len(), rules_before, "taught rules add none");
+        let rows = validation_report(base, trainer.learner().config().five(), &spec.actions).unwrap();
+        (trainer.summary(), rows)
+    };
+    let shipped =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/mountain-car.rules")).unwrap();
+    let reversed =
+        shipped.replace("is LEFT\n", "is X\n").replace("is RIGHT\n", "is LEFT\n").replace("is X\n", "is RIGHT\n");
+    assert_ne!(reversed, shipped);
+    let (alone, _) = run(None);
+    let (with, rows) = run(Some(&shipped));
+    let (against, flagged) = run(Some(&reversed));
+    assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
+    // Seed 31: 10 354, 2 929 and 7 576 steps.
+    assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
+    assert!(rows.len() == 4 && rows.iter().all(|r| r.fate == Fate::Confirmed), "{rows:?}");
+    let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
+    assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
+}

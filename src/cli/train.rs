@@ -130,7 +130,9 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 environment.set_random_state(random.clone());
             }
             let base = trainer.learner().rule_base();
-            let injected = (0..base.len()).any(|i| base.injected(i).is_some()) || !base.merges().is_empty();
+            let injected = (0..base.len()).any(|i| base.injected(i).is_some())
+                || !base.merges().is_empty()
+                || !base.taught().is_empty();
             if args.report.is_some() && !injected {
                 return Err(CliError::Input(format!(
                     "--report: the run in {} has no expert rules to report on",

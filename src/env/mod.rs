@@ -89,9 +89,12 @@ pub struct EnvSpec {
     pub actions: Vec<f64>,
     /// The environment's own action space.
     pub action_space: ActionSpace,
-    /// The Q value an expert rule starts with unless the user sets one: above the returns the learner can see, so the expert action wins until learning
-    /// corrects it (Mountain car: `g_max`, docs/design.md §5.2; cart-pole: 200, twice its best
-    /// discounted return; the gym environments with rewards ≤ 0: 10).
+    /// The Q value an expert rule starts with unless the user sets one, for the
+    /// environment's expert preset (Mountain car: `g_max`, above the returns the learner can
+    /// see, so the expert action wins until learning corrects it, docs/design.md §5.2). On the
+    /// gym tasks whose expert rules are taught (§5.7), the value their action is taught:
+    /// `friq-dense`'s optimistic start (Mountain car −40, Acrobot 100), or above it (cart-pole
+    /// 250 against 150); Pendulum: 10.
     pub expert_q: f64,
     /// What a terminal state means.
     pub terminal: Terminal,

@@ -119,6 +119,23 @@ pub struct InjectionParams {
     /// Where an injected rule and its alternatives take part in the interpolation.
     #[serde(default)]
     pub reach: ExpertReach,
+    /// Whether an expert rule becomes a rule of its own or is taught to the rules already
+    /// there.
+    #[serde(default)]
+    pub placement: ExpertPlacement,
+}
+
+/// How an expert rule enters the Q rule base (docs/design.md §5.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ExpertPlacement {
+    /// A Q rule at the expert's state and action (eq. 2, the paper's reading).
+    #[default]
+    Rules,
+    /// No rule is added: the rules already there (a dense grid) take the expert's values at
+    /// its state by the smallest change of their consequents that makes the interpolation
+    /// give them (`Q(s, A) = q_init`, and `Q(s, a') = alternatives_q` for the other actions).
+    Taught,
 }
 
 /// Where an injected expert rule (and its alternatives) speaks (docs/design.md §5.4).

@@ -1,4 +1,5 @@
 use super::InjectionParams;
+use crate::learn::{QFunction, Shift};
 use crate::rules::{ExpertBase, RuleBase, RuleError, RuleId, RuleKind};
 
 /// Inject expert rules (eq. 2) into `base` as Q rules (docs/design.md §5.2): antecedent = state and action,
@@ -104,6 +105,80 @@ pub fn inject_with(
     Ok(ids)
 }
 
+/// The most sweeps [`teach`] makes over the expert rules.
+const TEACHING_SWEEPS: usize = 200;
+
+/// Teach the expert rules to the rules of `q` without adding any ([`ExpertPlacement::Taught`],
+/// docs/design.md §5.7): at each expert state `s` the interpolation is moved toward `q_init`
+/// for the expert's action and, with `params.alternatives_q`, toward that value for every
+/// other action of `actions`. Each taught expert is recorded in the base
+/// ([`RuleBase::taught`]) for the validation report.
+///
+/// Each target in turn is met by the smallest change of the consequents that meets it (a
+/// projection: rule `i` moves by `w_i (target - Q) / Σ w_j²`, the learner's own update with
+/// the step that lands on the target), and no consequent leaves the range of the targets
+/// and of the consequents before. The sweeps over the targets stop when none is off by more
+/// than a millionth of its size, or after [`TEACHING_SWEEPS`]. Targets that the rules can
+/// meet within that range are then all met, with the rules far from every expert state left
+/// almost as they were; targets that ask for more (two experts close by with different
+/// actions, where an unbounded fit would push neighbouring rules thousands apart) end in
+/// between.
+///
+/// [`ExpertPlacement::Taught`]: super::ExpertPlacement::Taught
+///
+/// # Errors
+/// [`RuleError`] when an expert state lies outside the ranges (or the universes).
+pub fn teach(
+    q: &mut QFunction,
+    experts: &ExpertBase,
+    q_init: f64,
+    params: &InjectionParams,
+    actions: &[f64],
+) -> Result<(), RuleError> {
+    let mut targets = Vec::new();
+    for rule in &experts.rules {
+        for &a in actions {
+            let target = if a == rule.action { Some(q_init) } else { params.alternatives_q };
+            if let Some(target) = target {
+                targets.push((rule.state.iter().copied().chain([a]).collect::<Vec<f64>>(), target));
+            }
+        }
+    }
+    let (lo, hi) = targets
+        .iter()
+        .map(|t| t.1)
+        .chain(q.base().consequents().iter().copied())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    for _ in 0..TEACHING_SWEEPS {
+        let mut worst: f64 = 0.0;
+        for (point, target) in &targets {
+            let at = q.evaluate(point).map_err(|e| RuleError::invalid("expert state", e.to_string()))?;
+            let off = target - at.value();
+            worst = worst.max(off.abs() / target.abs().max(1.0));
+            let weights = at.into_weights();
+            let norm: f64 = weights.as_slice().iter().map(|w| w * w).sum();
+            if norm > 0.0 && off != 0.0 {
+                // Every value stays within [lo, hi], so none can stop being finite.
+                let _ = q.update_with(&weights, usize::MAX, 0.0, Shift::Own { dq: off / norm });
+                for (i, &w) in weights.as_slice().iter().enumerate() {
+                    let qi = q.base().q(i);
+                    if w > 0.0 && !(lo..=hi).contains(&qi) {
+                        q.set_q(i, qi.clamp(lo, hi));
+                    }
+                }
+            }
+        }
+        if worst <= 1e-6 {
+            break;
+        }
+    }
+    for rule in &experts.rules {
+        let point: Vec<f64> = rule.state.iter().copied().chain([rule.action]).collect();
+        q.record_taught(&point, q_init)?;
+    }
+    Ok(())
+}
+
 /// The first rule at each point of a rule base, by id and kind, so that injecting n rules
 /// looks each point up once instead of scanning the base (n² for large bases).
 struct PointIndex(rustc_hash::FxHashMap<Vec<u64>, (RuleId, RuleKind)>);
@@ -201,5 +276,76 @@ mod tests {
         by_scan(&mut scanned, &experts, &params, &actions);
         let points = |b: &RuleBase| (0..b.len()).map(|i| (b.kind(i), b.antecedent(i), b.q(i))).collect::<Vec<_>>();
         assert_eq!(points(&indexed), points(&scanned));
+    }
+
+    /// The learner of gym-mountain-car's `friq-dense` (a rule at every grid point) and the
+    /// environment's actions.
+    fn dense_mountain_car() -> (QFunction, Vec<f64>) {
+        let spec = crate::env::by_name("gym-mountain-car").unwrap().spec().clone();
+        let config = crate::presets::preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
+        (QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap(), spec.actions)
+    }
+
+    #[test]
+    fn teaching_meets_the_targets_without_adding_a_rule() {
+        let (mut q, actions) = dense_mountain_car();
+        let before = q.base().clone();
+        // One state on the grid, one between grid points.
+        let experts = ExpertBase {
+            rules: vec![
+                ExpertRule { state: vec![before.coordinate(0, 0), before.coordinate(0, 1)], action: 1.0, line: 1 },
+                ExpertRule { state: vec![-0.52, 0.013], action: -1.0, line: 2 },
+            ],
+            allow_conflicts: false,
+        };
+        let params = InjectionParams { alternatives_q: Some(-100.0), ..Default::default() };
+        teach(&mut q, &experts, -40.0, &params, &actions).unwrap();
+        assert_eq!(q.base().len(), before.len(), "no rule is added");
+        let value = |q: &mut QFunction, rule: &ExpertRule, a: f64| {
+            q.value(&rule.state.iter().copied().chain([a]).collect::<Vec<f64>>()).unwrap()
+        };
+        // On a grid point the targets are met (200 sweeps meet them to a few hundredths).
+        for &a in &actions {
+            let target = if a == 1.0 { -40.0 } else { -100.0 };
+            let v = value(&mut q, &experts.rules[0], a);
+            assert!((v - target).abs() < 0.05, "{a}: {v}");
+        }
+        // Between grid points the range bounds the fit; the expert's action still leads by far.
+        let own = value(&mut q, &experts.rules[1], -1.0);
+        assert!((own + 40.0).abs() < 0.05, "{own}");
+        for a in [0.0, 1.0] {
+            let other = value(&mut q, &experts.rules[1], a);
+            assert!(other < own - 50.0, "{a}: {other} against {own}");
+        }
+        let c = q.base().consequents();
+        assert!(c.iter().all(|v| (-100.0..=-40.0).contains(v)), "values stay within the targets' range");
+        let taught = q.base().taught();
+        assert_eq!(taught.len(), 2);
+        assert_eq!(taught[1].antecedent, vec![-0.52, 0.013, -1.0]);
+        assert!(taught.iter().all(|t| t.id.0 >= before.next_id() && t.q == -40.0), "fresh ids: {taught:?}");
+    }
+
+    #[test]
+    fn teaching_what_the_rules_already_say_changes_nothing() {
+        let (mut q, actions) = dense_mountain_car();
+        let before = q.base().consequents().to_vec();
+        let experts = ExpertBase {
+            rules: vec![ExpertRule { state: vec![-0.3, 0.01], action: 0.0, line: 1 }],
+            allow_conflicts: false,
+        };
+        // Every rule starts at -40: an expert that asks for -40 everywhere asks for nothing.
+        let params = InjectionParams { alternatives_q: Some(-40.0), ..Default::default() };
+        teach(&mut q, &experts, -40.0, &params, &actions).unwrap();
+        assert_eq!(q.base().consequents(), &before[..]);
+    }
+
+    #[test]
+    fn contradicting_experts_end_in_between_within_the_range() {
+        let (mut q, actions) = dense_mountain_car();
+        let rule = |action: f64, line| ExpertRule { state: vec![-0.5, 0.0], action, line };
+        let experts = ExpertBase { rules: vec![rule(1.0, 1), rule(-1.0, 2)], allow_conflicts: true };
+        let params = InjectionParams { alternatives_q: Some(-100.0), ..Default::default() };
+        teach(&mut q, &experts, -40.0, &params, &actions).unwrap();
+        assert!(q.base().consequents().iter().all(|v| v.is_finite() && (-100.0..=-40.0).contains(v)));
     }
 }

@@ -204,6 +204,35 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
             fate,
         });
     }
+    // Taught experts are no rules: their word is in the values at their state. Learning bore
+    // one out when the greedy action there is its action and the value taught there moved.
+    for t in base.taught() {
+        let state = &t.antecedent[..n - 1];
+        let action = t.antecedent[n - 1];
+        let greedy_action = greedy_at(base, five, local.as_mut(), state, actions)?;
+        let final_q = match local.as_mut() {
+            Some(q) => q.value(&t.antecedent)?,
+            None => five.conclusion(&t.antecedent, base.columns(), base.consequents())?,
+        };
+        let fate = if greedy_action != action {
+            Fate::Corrected { moved: false, prefers: Some(greedy_action) }
+        } else if final_q == t.q {
+            Fate::Unverified { untouched: true, without_it: None }
+        } else {
+            Fate::Confirmed
+        };
+        rows.push(ExpertFate {
+            number: rows.len() + 1,
+            id: t.id,
+            original: t.antecedent.clone(),
+            tuned: t.antecedent.clone(),
+            tuned_action: action,
+            moved: 0.0,
+            final_q,
+            greedy_action,
+            fate,
+        });
+    }
     Ok(rows)
 }
 

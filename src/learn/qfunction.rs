@@ -400,6 +400,19 @@ impl QFunction {
         self.base.set_injected(index, injected);
     }
 
+    /// Record an expert rule taught at `antecedent` with value `q` (see
+    /// [`RuleBase::record_taught`]); consequents and weights stay as they are.
+    ///
+    /// # Errors
+    /// As [`RuleBase::record_taught`].
+    pub fn record_taught(
+        &mut self,
+        antecedent: &[f64],
+        q: f64,
+    ) -> Result<crate::rules::RuleId, crate::rules::RuleError> {
+        self.base.record_taught(antecedent, q)
+    }
+
     /// Record a merge in the rule base's log.
     pub fn record_merge(&mut self, record: MergeRecord) {
         self.base.record_merge(record);

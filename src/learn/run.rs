@@ -1,6 +1,6 @@
 use super::{FriqConfig, FriqLearner, FriqParams, LearnError, Trainer};
 use crate::env::EnvSpec;
-use crate::knowledge::inject_with;
+use crate::knowledge::{ExpertPlacement, inject_with, teach};
 use crate::rules::{ExpertBase, RuleBase};
 
 /// One place where a run is assembled: parameters checked against the environment, the
@@ -105,12 +105,18 @@ impl RunBuilder {
         // The run's parameters are what the base learns with from here on, so a starting base
         // learned with a preset but continued with other parameters names none.
         initial.set_preset(self.preset.clone());
-        if let Some((experts, q_init)) = &self.experts {
+        let injection = config.params().injection.clone();
+        let taught = injection.placement == ExpertPlacement::Taught;
+        if let (Some((experts, q_init)), false) = (&self.experts, taught) {
             let q = q_init.unwrap_or(self.expert_q);
             let reach = config.expert_reach();
-            inject_with(&mut initial, experts, q, &config.params().injection, &self.actions, reach.as_deref())?;
+            inject_with(&mut initial, experts, q, &injection, &self.actions, reach.as_deref())?;
         }
         let mut learner = FriqLearner::new(config, initial)?;
+        if let (Some((experts, q_init)), true) = (&self.experts, taught) {
+            let q = q_init.unwrap_or(self.expert_q);
+            teach(learner.q_function_mut(), experts, q, &injection, &self.actions)?;
+        }
         learner.merge_initial()?;
         Ok(learner)
     }

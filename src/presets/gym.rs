@@ -4,7 +4,7 @@
 //! state is worth 0), optimistic corner rules, and a stop test at the return that counts as
 //! solving the task. The README lists the episodes and rules each reaches.
 
-use crate::knowledge::InjectionParams;
+use crate::knowledge::{ExpertPlacement, InjectionParams};
 use crate::learn::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
     InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
@@ -235,6 +235,14 @@ pub(super) struct Dense {
     pub action_scaling: Option<f64>,
     /// The Shepard exponent, or the number of dimensions.
     pub lambda: Option<f64>,
+    /// How expert rules enter the base (with the environment's `expert_q`).
+    pub injection: InjectionParams,
+}
+
+/// Expert rules taught to the grid's rules (docs/design.md §5.7), the other actions at
+/// `alternatives_q` at each expert state.
+fn taught(alternatives_q: f64) -> InjectionParams {
+    InjectionParams { alternatives_q: Some(alternatives_q), placement: ExpertPlacement::Taught, ..Default::default() }
 }
 
 /// `friq-dense`: `base` learning on observations as they are, from a rule at every point of
@@ -258,6 +266,7 @@ fn dense(mut base: FriqParams, dense: Dense) -> FriqParams {
     base.update.trace_decay = dense.trace_decay;
     base.update.weight_threshold = dense.weight_threshold;
     base.interpolation.lambda = dense.lambda;
+    base.injection = dense.injection;
     if let (Some(factor), Some(action)) = (dense.action_scaling, base.interpolation.universes.last_mut()) {
         action.scaling = vec![(action.lo, factor)];
     }
@@ -265,7 +274,9 @@ fn dense(mut base: FriqParams, dense: Dense) -> FriqParams {
 }
 
 /// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 150 (above the
-/// `friq` corners' 100), trace decay 0.7.
+/// `friq` corners' 100), trace decay 0.7. Expert rules are taught: their push at 250 (the
+/// environment's `expert_q`), the other push held at the grid's 150, so an expert raises the
+/// optimism of its action and lowers none.
 pub(super) fn cart_pole_dense() -> FriqParams {
     dense(
         cart_pole(),
@@ -277,13 +288,15 @@ pub(super) fn cart_pole_dense() -> FriqParams {
             initial_q: 150.0,
             action_scaling: None,
             lambda: None,
+            injection: taught(150.0),
         },
     )
 }
 
 /// `gym-mountain-car`'s `friq-dense`: a 10 × 9 grid (the `friq` positions, velocities
 /// 0.0175 apart), rules from q = −40 (the value of a state some 40 steps from the goal),
-/// forces 5 apart.
+/// forces 5 apart. Expert rules are taught: their force at the grid's −40 (the environment's
+/// `expert_q`), the other forces at −100 at their states.
 pub(super) fn mountain_car_dense() -> FriqParams {
     dense(
         mountain_car(),
@@ -295,6 +308,7 @@ pub(super) fn mountain_car_dense() -> FriqParams {
             initial_q: -40.0,
             action_scaling: Some(5.0),
             lambda: None,
+            injection: taught(-100.0),
         },
     )
 }
@@ -311,6 +325,7 @@ pub(super) fn pendulum_dense() -> FriqParams {
             initial_q: 0.0,
             action_scaling: None,
             lambda: None,
+            injection: InjectionParams::default(),
         },
     )
 }
@@ -319,7 +334,9 @@ pub(super) fn pendulum_dense() -> FriqParams {
 /// square, joint velocities at ±3 rad/s (`velocity1`) and ±2 and ±6 (`velocity2`, whose sign
 /// a good policy follows), Shepard exponent 2 (smooth between rules this far apart), torques 5
 /// apart and every rule at q = 100, optimism that keeps the greedy learner trying until the
-/// values are learned.
+/// values are learned. Expert rules are taught: their torque at 100 (the environment's
+/// `expert_q`), the others at −100 at their states (added as rules, even a neutral one at the
+/// start state stops every run).
 pub(super) fn acrobot_dense() -> FriqParams {
     dense(
         acrobot_within(3.0, 6.0),
@@ -331,6 +348,7 @@ pub(super) fn acrobot_dense() -> FriqParams {
             initial_q: 100.0,
             action_scaling: Some(5.0),
             lambda: Some(2.0),
+            injection: taught(-100.0),
         },
     )
 }

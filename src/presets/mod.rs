@@ -154,7 +154,7 @@ fn reference_universes(sampled: bool, scaling: [f64; 3]) -> Vec<UniverseParams> 
 /// Each expert rule comes with rules for the other actions at its state at -500: the
 /// expert's preference kept (30 seeds of Table 1: II.a 27 -> 2 episodes; see the README).
 fn mountain_car_injection() -> InjectionParams {
-    InjectionParams { alternatives_q: Some(-500.0), reach: ExpertReach::Everywhere }
+    InjectionParams { alternatives_q: Some(-500.0), reach: ExpertReach::Everywhere, ..Default::default() }
 }
 
 fn convergence() -> Convergence {

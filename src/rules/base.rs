@@ -1,4 +1,4 @@
-use super::{Dimension, MergeRecord, Rule, RuleError, RuleId, RuleKind};
+use super::{Dimension, MergeRecord, Rule, RuleError, RuleId, RuleKind, TaughtExpert};
 
 /// The most dimensions (states and the action) a base of corner rules may have: 2^20 corner
 /// rules, about a million, already make every conclusion slow.
@@ -37,6 +37,8 @@ pub struct RuleBase {
     local_rules: usize,
     next_id: u64,
     merges: Vec<MergeRecord>,
+    /// Expert rules taught to the rules rather than added (see [`TaughtExpert`]).
+    taught: Vec<TaughtExpert>,
     /// Merges that absorbed a rule other than an expert rule: counted, not kept, so the log
     /// follows the rule count rather than the run's length.
     other_merges: u64,
@@ -114,6 +116,7 @@ impl RuleBase {
             local_rules: 0,
             next_id: 1,
             merges: Vec::new(),
+            taught: Vec::new(),
             other_merges: 0,
             env: None,
             preset: None,
@@ -203,6 +206,34 @@ impl RuleBase {
         }
         base.next_id = next_id;
         Ok(base)
+    }
+
+    /// The expert rules taught to the rules, in teaching order.
+    pub fn taught(&self) -> &[TaughtExpert] {
+        &self.taught
+    }
+
+    /// Record an expert rule taught at `antecedent` (state, then action) with value `q`,
+    /// under a fresh id.
+    ///
+    /// # Errors
+    /// As [`RuleBase::push`].
+    pub fn record_taught(&mut self, antecedent: &[f64], q: f64) -> Result<RuleId, RuleError> {
+        self.check_point("antecedent", antecedent)?;
+        if !q.is_finite() {
+            return Err(RuleError::invalid("q", format!("{q} is not finite")));
+        }
+        let id = RuleId(self.next_id);
+        self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
+            RuleError::invalid("next_id", format!("rule ids are exhausted: {} has no successor", self.next_id))
+        })?;
+        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q });
+        Ok(id)
+    }
+
+    /// Set the taught expert rules (a loaded file's).
+    pub fn set_taught(&mut self, taught: Vec<TaughtExpert>) {
+        self.taught = taught;
     }
 
     /// Append a rule with a fresh id.

@@ -11,7 +11,7 @@
 //! ```
 //! Numbers are written with round-trip precision; unknown fields are rejected.
 
-use super::{Dimension, MergeRecord, Rule, RuleBase, RuleError};
+use super::{Dimension, MergeRecord, Rule, RuleBase, RuleError, TaughtExpert};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -36,6 +36,9 @@ struct RuleBaseFile {
     rules: Vec<Rule>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     merges: Vec<MergeRecord>,
+    /// Expert rules taught to the rules rather than added.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    taught: Vec<TaughtExpert>,
     /// Merges of learned rules, counted.
     #[serde(default, skip_serializing_if = "is_zero")]
     other_merges: u64,
@@ -56,6 +59,7 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
         next_id: base.next_id(),
         rules: base.rules(),
         merges: base.merges().to_vec(),
+        taught: base.taught().to_vec(),
         other_merges: base.other_merges(),
     };
     // Serialising plain data with finite numbers cannot fail.
@@ -167,7 +171,20 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
             })?;
         }
     }
+    for (i, t) in file.taught.iter().enumerate() {
+        if t.id.0 >= file.next_id || !t.q.is_finite() {
+            return Err(content(
+                &format!("taught[{i}]"),
+                format!("names an id beyond next_id {} or holds a value that is not finite", file.next_id),
+            ));
+        }
+        base.check_point(&format!("taught[{i}].antecedent"), &t.antecedent).map_err(|e| match e {
+            RuleError::Invalid { field, reason } => RuleError::Content { path: path.to_path_buf(), field, reason },
+            other => other,
+        })?;
+    }
     base.set_merges(file.merges);
+    base.set_taught(file.taught);
     base.set_other_merges(file.other_merges);
     base.set_env(file.env);
     base.set_preset(file.preset);
@@ -215,6 +232,23 @@ mod tests {
         let e = parse_rule_base(&text, p).unwrap_err();
         assert!(e.to_string().contains("rules[4].antecedent[0]"), "{e}");
         assert!(parse_rule_base("", p).unwrap_err().to_string().contains("empty"));
+    }
+
+    #[test]
+    fn taught_experts_round_trip_and_are_checked() {
+        let mut b = base();
+        let id = b.record_taught(&[0.5, -1.0], 10.0).unwrap();
+        assert_eq!(id.0 + 1, b.next_id(), "a fresh id");
+        let text = rule_base_to_json(&b);
+        let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
+        assert_eq!(back.taught(), b.taught());
+        let outside = text.replace("0.5,\n        -1.0", "5.0,\n        -1.0");
+        assert_ne!(outside, text);
+        let e = parse_rule_base(&outside, Path::new("t.json")).unwrap_err().to_string();
+        assert!(e.contains("taught[0].antecedent[0]"), "{e}");
+        let beyond = text.replace(&format!("\"id\": {}", id.0), "\"id\": 99");
+        let e = parse_rule_base(&beyond, Path::new("t.json")).unwrap_err().to_string();
+        assert!(e.contains("taught[0]") && e.contains("next_id"), "{e}");
     }
 
     #[test]

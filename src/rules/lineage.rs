@@ -16,3 +16,17 @@ pub struct MergeRecord {
     /// The rule that went, as it was just before the merge.
     pub absorbed: Rule,
 }
+
+/// An expert rule taught to the rules already there instead of added as one
+/// (`injection.placement = "taught"`): its id (drawn from the base's ids, so no rule ever has
+/// it), its state and action, and the value it was taught with, for the validation report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaughtExpert {
+    /// Its id.
+    pub id: RuleId,
+    /// The expert's state, then its action.
+    pub antecedent: Vec<f64>,
+    /// The value `Q(s, A)` was taught.
+    pub q: f64,
+}

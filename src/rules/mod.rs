@@ -21,7 +21,7 @@ pub use expert_file::{
 pub use format::{
     FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, read_rule_base, rule_base_to_json, save_rule_base,
 };
-pub use lineage::MergeRecord;
+pub use lineage::{MergeRecord, TaughtExpert};
 pub use rule::{Rule, RuleId, RuleKind};
 pub use table::{render_csv, render_table};
 

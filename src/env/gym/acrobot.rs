@@ -53,7 +53,7 @@ impl GymAcrobot {
             action_name: "torque".into(),
             actions: TORQUES.to_vec(),
             action_space: ActionSpace::Discrete,
-            expert_q: 10.0,
+            expert_q: 100.0,
             terminal: Terminal::Goal,
             time_limit: Some(500),
             default_preset: "friq-dense",

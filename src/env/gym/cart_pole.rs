@@ -51,7 +51,7 @@ impl GymCartPole {
             action_name: "push".into(),
             actions: vec![-1.0, 1.0],
             action_space: ActionSpace::Discrete,
-            expert_q: 200.0,
+            expert_q: 250.0,
             terminal: Terminal::Failure,
             time_limit: Some(500),
             default_preset: "friq-dense",

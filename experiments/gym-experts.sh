@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Expert rules on the Gymnasium tasks with the defaults: for each task, the learner alone and
+# with the shipped, the second and the reversed base (experts/gym/), seeds 31-40. Prints, per
+# run, converged of 10 and the median environment steps to the stop test of the converged runs.
+# Usage: experiments/gym-experts.sh [HFRIQ]   (default: target/release/hfriq)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+hfriq=${1:-target/release/hfriq}
+summarise() {
+  python3 -c '
+import json, statistics, sys
+runs = [json.loads(l)["summary"] for l in sys.stdin if l.startswith("{\"summary\"")]
+done = [r["total_steps"] for r in runs if r["converged"]]
+median = statistics.median(done) if done else float("nan")
+print(f"{len(done)} of {len(runs)} converged, median steps {median:.0f}")'
+}
+for task in mountain-car cart-pole acrobot pendulum; do
+  for base in none "experts/gym/$task.rules" "experts/gym/second/$task.rules" "experts/gym/reversed/$task.rules"; do
+    flags=()
+    [ "$base" != none ] && flags=(--expert "$base")
+    printf 'gym-%s %s: ' "$task" "$base"
+    for seed in $(seq 31 40); do
+      "$hfriq" train --env "gym-$task" --seed "$seed" "${flags[@]}" -q --jsonl - | tail -n 1
+    done | summarise
+  done
+done
