@@ -20,7 +20,7 @@ for task in mountain-car cart-pole acrobot pendulum; do
     [ "$base" != none ] && flags=(--expert "$base")
     printf 'gym-%s %s: ' "$task" "$base"
     for seed in $(seq 31 40); do
-      "$hfriq" train --env "gym-$task" --seed "$seed" "${flags[@]}" -q --jsonl - | tail -n 1
+      "$hfriq" train --env "gym-$task" --seed "$seed" "${flags[@]}" -q --jsonl - 2>/dev/null | tail -n 1
     done | summarise
   done
 done

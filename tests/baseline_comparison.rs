@@ -160,8 +160,9 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
         let summary = trainer.run(env, &mut []).unwrap();
         (summary.converged, summary.episodes, summary.rules)
     };
-    assert_eq!(run(&mut GymMountainCar::new()), (true, 33, 270));
-    assert_eq!(run(&mut GymPendulum::new()), (true, 85, 675));
+    // The window passes at episodes 33 and 85, the greedy check of ten fresh seeds one later.
+    assert_eq!(run(&mut GymMountainCar::new()), (true, 34, 270));
+    assert_eq!(run(&mut GymPendulum::new()), (true, 86, 675));
     assert_eq!(run(&mut GymAcrobot::new()), (true, 66, 384));
 }
 

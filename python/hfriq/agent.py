@@ -298,8 +298,11 @@ class Agent:
         return self._core.summary()[2]
 
     def summary(self) -> dict:
-        """The run so far."""
+        """The run so far; ``evaluation`` is the stop test's last greedy evaluation on fresh
+        seeds (mean and sd of the reward, successes), or None where it made none (an
+        environment driven from Python: the window of rewards decides alone)."""
         episodes, rules, converged, final_steps, final_reward, total_steps = self._core.summary()
+        evaluation = self._core.evaluation_json()
         return dict(
             episodes=episodes,
             rules=rules,
@@ -307,6 +310,7 @@ class Agent:
             final_steps=final_steps,
             final_reward=final_reward,
             total_steps=total_steps,
+            evaluation=None if evaluation is None else json.loads(evaluation),
         )
 
     def save(self, path: Union[str, "os.PathLike[str]"]) -> None:

@@ -252,6 +252,11 @@ impl AgentCore {
         (s.episodes, s.rules, s.converged, s.final_steps, s.final_reward, s.total_steps)
     }
 
+    /// The run's last greedy evaluation on fresh seeds (JSON), where the stop test made one.
+    fn evaluation_json(&self) -> Option<String> {
+        self.trainer.summary().evaluation.and_then(|e| serde_json::to_string(&e).ok())
+    }
+
     /// Learn on the Python environment `env` (Gymnasium's `reset` and `step`), giving it
     /// `actions[i]` for action `i`, until the stop test passes, the episode budget is spent,
     /// or `max_episodes` more have run; returns the episodes' records.

@@ -192,7 +192,9 @@ mod tests {
             ("bounds[0]", |p| p.bounds[0] = (1.0, 1.0)),
             ("alpha", |p| p.alpha = f64::NAN),
             ("gamma", |p| p.gamma = 1.5),
-            ("convergence.window", |p| p.convergence = Convergence::MeanReward { window: 0, min_reward: 0.0 }),
+            ("convergence.window", |p| {
+                p.convergence = Convergence::MeanReward { window: 0, min_reward: 0.0, greedy_episodes: 0 }
+            }),
         ];
         for (field, break_it) in cases {
             let mut p = base.clone();

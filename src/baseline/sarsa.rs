@@ -92,6 +92,19 @@ impl TileSarsa {
         (pick, best)
     }
 
+    /// The greedy action and its value, ties to the first action: the policy with learning
+    /// off, which draws nothing from the exploration stream.
+    pub fn greedy_first(&mut self, state: &[f64], actions: usize) -> (usize, f64) {
+        let mut best = (0, f64::NEG_INFINITY);
+        for a in 0..actions {
+            let q = self.value(state, a);
+            if q > best.1 {
+                best = (a, q);
+            }
+        }
+        best
+    }
+
     /// One Sarsa(λ) update of `(state, action) -> reward` with `q_next = Q(s', a')` (0 at a
     /// terminal state).
     ///
@@ -144,6 +157,19 @@ impl Agent for Acting<'_> {
             }
             other => other,
         })
+    }
+}
+
+/// The baseline's greedy policy as an episode agent, learning off.
+pub(crate) struct GreedyTiles<'a>(pub(crate) &'a mut TileSarsa);
+
+impl Agent for GreedyTiles<'_> {
+    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        Ok(self.0.greedy_first(state, actions.len()))
+    }
+
+    fn learn(&mut self, _: &[f64], _: f64, _: f64, _: f64) -> Result<(), LearnError> {
+        Ok(())
     }
 }
 

@@ -1,7 +1,11 @@
-use super::{TileSarsa, TileSarsaParams, sarsa::Acting};
+use super::{
+    TileSarsa, TileSarsaParams,
+    sarsa::{Acting, GreedyTiles},
+};
 use crate::env::{EnvSpec, Environment};
 use crate::learn::{
-    EpisodeProtocol, EpisodeRecord, EpisodeRunner, Flow, LearnError, Observer, RunSummary, play_episode, run_episodes,
+    EpisodeProtocol, EpisodeRecord, EpisodeRunner, Flow, GreedyEvaluation, LearnError, Observer, RunSummary,
+    evaluate_on_fresh_seeds, play_episode, run_episodes,
 };
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -36,6 +40,8 @@ pub struct TileSarsaTrainer {
     converged: bool,
     /// The weights at the end of the previous episode (for `max_q_change`).
     snapshot: Vec<f64>,
+    /// The last greedy evaluation of the stop test.
+    evaluation: Option<GreedyEvaluation>,
     interrupt: Option<Arc<AtomicBool>>,
 }
 
@@ -58,6 +64,7 @@ impl TileSarsaTrainer {
             total_steps: 0,
             previous: None,
             recent_rewards: VecDeque::new(),
+            evaluation: None,
             converged: false,
             interrupt: None,
         })
@@ -77,6 +84,11 @@ impl TileSarsaTrainer {
     /// Whether the run is over: converged, or the episode budget spent.
     pub fn is_done(&self) -> bool {
         self.converged || self.episode >= self.learner.config().params().max_episodes
+    }
+
+    /// Whether the episode just run is the budget's last.
+    fn is_last_episode(&self) -> bool {
+        self.episode >= self.learner.config().params().max_episodes
     }
 
     /// Run until the stop test passes or `max_episodes` have run, telling `observers`.
@@ -115,8 +127,17 @@ impl TileSarsaTrainer {
         self.snapshot.copy_from_slice(weights);
         let test = &self.learner.config().params().convergence;
         let features = self.learner.features_used();
-        let (record, converged) =
+        let (record, mut converged) =
             outcome.judge(episode, features, max_q_change, test, &mut self.previous, &mut self.recent_rewards);
+        let (n, min_reward) = (test.greedy_episodes(), test.min_reward());
+        if n > 0 && (converged || self.is_last_episode()) {
+            // On a copy: a tile first seen here would otherwise take an index of the table.
+            let mut probe = self.learner.clone();
+            let mut greedy = GreedyTiles(&mut probe);
+            let evaluation = evaluate_on_fresh_seeds(env, &self.protocol, self.seed, episode, n, &mut greedy)?;
+            converged &= evaluation.solves(min_reward);
+            self.evaluation = Some(evaluation);
+        }
         self.converged = converged;
         Ok(record)
     }
@@ -131,6 +152,7 @@ impl TileSarsaTrainer {
             final_steps: last.map_or(0, |r| r.steps),
             final_reward: last.map_or(0.0, |r| r.reward),
             total_steps: self.total_steps,
+            evaluation: self.evaluation.clone(),
         }
     }
 }

@@ -77,8 +77,14 @@ impl Observer for ProgressObserver {
 
     fn on_end(&mut self, s: &RunSummary) {
         self.bar.finish_and_clear();
+        let greedy = s.evaluation.as_ref().map_or(String::new(), |e| {
+            format!(
+                "; greedy on {} fresh seeds: reward {:.1} ± {:.1}, {} of {} succeed",
+                e.episodes, e.mean_reward, e.sd_reward, e.successes, e.episodes
+            )
+        });
         self.tell(&format!(
-            "{} after {} episodes with {} rules; last episode {} steps, reward {} ({} steps in all)",
+            "{} after {} episodes with {} rules; last episode {} steps, reward {} ({} steps in all){greedy}",
             if s.converged { "converged" } else { "did not converge" },
             s.episodes,
             s.rules,

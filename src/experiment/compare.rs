@@ -111,6 +111,13 @@ pub struct ComparisonRow {
     pub size: Summary,
     /// Wall time per run in milliseconds, over all runs.
     pub wall_ms: Summary,
+    /// The mean reward of each run's last greedy evaluation on fresh seeds, over the runs
+    /// that made one.
+    pub greedy_reward: Summary,
+    /// Greedy episodes on fresh seeds that succeeded, of all the runs' last evaluations.
+    pub greedy_successes: usize,
+    /// Greedy episodes on fresh seeds, of all the runs' last evaluations.
+    pub greedy_episodes: usize,
 }
 
 /// The comparison's rows, in `order`.
@@ -132,6 +139,14 @@ pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<Compariso
                 steps_all: of(&|r| r.summary.total_steps as f64, false),
                 size: of(&|r| r.summary.rules as f64, false),
                 wall_ms: of(&|r| r.wall_ms, false),
+                greedy_reward: Summary::of(
+                    &runs
+                        .iter()
+                        .filter_map(|r| r.summary.evaluation.as_ref().map(|e| e.mean_reward))
+                        .collect::<Vec<_>>(),
+                ),
+                greedy_successes: runs.iter().filter_map(|r| r.summary.evaluation.as_ref()).map(|e| e.successes).sum(),
+                greedy_episodes: runs.iter().filter_map(|r| r.summary.evaluation.as_ref()).map(|e| e.episodes).sum(),
             }
         })
         .collect()
@@ -152,16 +167,21 @@ pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
     let split = rows.iter().all(|r| r.case.contains('/'));
     out.push_str(if split { "| task | learner " } else { "| case " });
     out.push_str(
-        "| converged | episodes | environment steps | median steps | steps of all runs | rules / features | wall ms |\n",
+        "| converged | episodes | environment steps | median steps | steps of all runs | rules / features | greedy on \
+         fresh seeds | wall ms |\n",
     );
-    out.push_str(if split { "|---|---|---|---|---|---|---|---|---|\n" } else { "|---|---|---|---|---|---|---|---|\n" });
+    out.push_str(if split {
+        "|---|---|---|---|---|---|---|---|---|---|\n"
+    } else {
+        "|---|---|---|---|---|---|---|---|---|\n"
+    });
     for r in rows {
         let case = if split { r.case.replacen('/', " | ", 1) } else { r.case.clone() };
         let ms = |s: &Summary| format!("{:.0} ± {:.0}", s.mean, s.sd);
         let passed = |text: String| if r.converged == 0 { "—".to_string() } else { text };
         let _ = writeln!(
             out,
-            "| {case} | {} of {} | {} | {} | {} | {} | {} | {:.0} |",
+            "| {case} | {} of {} | {} | {} | {} | {} | {} | {} | {:.0} |",
             r.converged,
             r.runs,
             passed(ms(&r.episodes)),
@@ -169,6 +189,11 @@ pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
             passed(format!("{:.0}", r.steps_median)),
             ms(&r.steps_all),
             ms(&r.size),
+            if r.greedy_episodes == 0 {
+                "—".to_string()
+            } else {
+                format!("{:.1}; {} of {} succeed", r.greedy_reward.mean, r.greedy_successes, r.greedy_episodes)
+            },
             r.wall_ms.mean
         );
     }
@@ -176,7 +201,9 @@ pub fn comparison_markdown(rows: &[ComparisonRow], title: &str) -> String {
         "\nMean ± sample standard deviation. Episodes, environment steps and their median to the stop test over the \
          converged runs; \
          \"steps of all runs\" counts a run that never passed with its whole budget. Rules for FRIQ and HFRIQ, \
-         tile features in use for the baseline.\n",
+         tile features in use for the baseline. \"Greedy on fresh seeds\": each run's last greedy evaluation \
+         (learning off, on environment seeds no learning episode used; the stop test asks it to pass), its mean \
+         reward averaged over the runs, and the greedy episodes that succeeded.\n",
     );
     out
 }
@@ -197,6 +224,9 @@ pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
         "size_mean",
         "size_sd",
         "wall_ms_mean",
+        "greedy_reward_mean",
+        "greedy_successes",
+        "greedy_episodes",
     ]);
     for r in rows {
         let mut fields = vec![r.case.clone(), r.runs.to_string(), r.converged.to_string()];
@@ -212,10 +242,12 @@ pub fn comparison_csv(rows: &[ComparisonRow]) -> String {
                 r.size.mean,
                 r.size.sd,
                 r.wall_ms.mean,
+                r.greedy_reward.mean,
             ]
             .iter()
             .map(|x| format!("{x:?}")),
         );
+        fields.extend([r.greedy_successes.to_string(), r.greedy_episodes.to_string()]);
         table.row(fields);
     }
     table.finish()
@@ -240,10 +272,18 @@ mod tests {
             steps_all: Summary::of(&[500.0; 3]),
             size: Summary::of(&[10.0; 3]),
             wall_ms: Summary::of(&[1.0; 3]),
+            greedy_reward: Summary::of(&[-120.0, -130.0]),
+            greedy_successes: 19,
+            greedy_episodes: if converged == 0 { 0 } else { 20 },
         };
         let table = comparison_markdown(&[row("t/a", 3, &[100.0, 200.0, 900.0]), row("t/b", 0, &[])], "T");
-        assert!(table.contains("| t | a | 3 of 3 | 4 ± 4 | 400 ± 436 | 200 | 500 ± 0 | 10 ± 0 | 1 |"), "{table}");
-        assert!(table.contains("| t | b | 0 of 3 | — | — | — | 500 ± 0 | 10 ± 0 | 1 |"), "{table}");
+        assert!(
+            table.contains(
+                "| t | a | 3 of 3 | 4 ± 4 | 400 ± 436 | 200 | 500 ± 0 | 10 ± 0 | -125.0; 19 of 20 succeed | 1 |"
+            ),
+            "{table}"
+        );
+        assert!(table.contains("| t | b | 0 of 3 | — | — | — | 500 ± 0 | 10 ± 0 | — | 1 |"), "{table}");
         let csv = comparison_csv(&[row("t/a", 3, &[100.0, 200.0, 900.0])]);
         assert!(csv.lines().nth(1).unwrap().contains(",400.0,435.88989435406734,200.0,500.0,"), "{csv}");
     }

@@ -243,7 +243,7 @@ fn check_observation(obs: &[f64], episode: usize, step: usize) -> Result<(), Lea
     }
 }
 
-struct Greedy<'a>(&'a mut QFunction);
+pub(crate) struct Greedy<'a>(pub(crate) &'a mut QFunction);
 
 impl Agent for Greedy<'_> {
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {

@@ -227,6 +227,13 @@ pub enum Convergence {
         window: usize,
         /// The mean must exceed this.
         min_reward: f64,
+        /// With more than 0, the test also runs this many greedy episodes on fresh
+        /// environment seeds when the window passes, and passes only if their mean reward
+        /// exceeds `min_reward` too and nine in ten of them succeed
+        /// ([`super::GreedyEvaluation::solves`]): "converged" then means that the policy
+        /// solves the task with learning off.
+        #[serde(default)]
+        greedy_episodes: usize,
     },
 }
 
@@ -235,6 +242,14 @@ impl Convergence {
     pub fn min_reward(&self) -> f64 {
         match self {
             Convergence::Reference { min_reward, .. } | Convergence::MeanReward { min_reward, .. } => *min_reward,
+        }
+    }
+
+    /// The greedy episodes on fresh seeds the test asks to pass as well (0: none).
+    pub fn greedy_episodes(&self) -> usize {
+        match self {
+            Convergence::Reference { .. } => 0,
+            Convergence::MeanReward { greedy_episodes, .. } => *greedy_episodes,
         }
     }
 
@@ -264,7 +279,7 @@ impl Convergence {
                     && record.reward > min_reward
                     && record.max_q_change < max_q_change
             }),
-            Convergence::MeanReward { window, min_reward } => {
+            Convergence::MeanReward { window, min_reward, .. } => {
                 recent.push_back(record.reward);
                 if recent.len() > window {
                     recent.pop_front();
@@ -745,7 +760,9 @@ mod tests {
         assert_eq!(error_of(|p| p.update.alpha = 2.0), "update.alpha: 2 must lie in [0, 1]");
         assert_eq!(error_of(|p| p.episode.max_steps = 0), "episode.max_steps: must be at least 1");
         assert_eq!(
-            error_of(|p| p.convergence = super::Convergence::MeanReward { window: 0, min_reward: 0.0 }),
+            error_of(
+                |p| p.convergence = super::Convergence::MeanReward { window: 0, min_reward: 0.0, greedy_episodes: 0 }
+            ),
             "convergence.window: must be at least 1"
         );
         assert_eq!(

@@ -14,6 +14,7 @@
 mod checkpoint;
 mod episode;
 mod errors;
+mod evaluation;
 mod grid;
 mod hyperparams;
 mod observer;
@@ -28,6 +29,8 @@ pub use checkpoint::{CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, RunState
 pub(crate) use episode::{Agent, play_episode};
 pub use episode::{EpisodeOutcome, EpisodeProtocol, evaluate_greedy};
 pub use errors::{LearnError, check_interrupt};
+pub(crate) use evaluation::evaluate_on_fresh_seeds;
+pub use evaluation::{GreedyEvaluation, evaluation_seed};
 pub use grid::{GridQuantiser, ObservationGrid};
 pub use hyperparams::{
     ConsequentUpdate, Convergence, EpisodeParams, FriqConfig, FriqParams, GridParams, Insertion, InsertionParams,

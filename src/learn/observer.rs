@@ -38,8 +38,12 @@ pub struct RunSummary {
     pub final_steps: usize,
     /// Total reward of the last episode.
     pub final_reward: f64,
-    /// Steps over all episodes.
+    /// Steps over all episodes (learning episodes: greedy evaluations are not counted).
     pub total_steps: usize,
+    /// The last greedy evaluation on fresh seeds, where the stop test makes them
+    /// (`convergence.greedy_episodes`): at the episode the test passed, or after the last.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evaluation: Option<super::GreedyEvaluation>,
 }
 
 /// Side effects of a run live here, never in the learner: progress, logs, checkpoints.

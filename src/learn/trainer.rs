@@ -1,4 +1,5 @@
-use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol, EpisodeRun, play_episode};
+use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol, EpisodeRun, Greedy, play_episode};
+use super::evaluation::{GreedyEvaluation, evaluate_on_fresh_seeds};
 use super::training_loop::{EpisodeRunner, Flow, RunOutcome, run_episodes};
 use super::{EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
 use crate::env::{EnvSpec, Environment, StepOutcome};
@@ -46,6 +47,8 @@ pub struct Trainer {
     snapshot: Vec<(RuleId, f64)>,
     converged: bool,
     recent_rewards: VecDeque<f64>,
+    /// The last greedy evaluation of the stop test.
+    evaluation: Option<GreedyEvaluation>,
     /// Set from outside (a signal handler) to end the run inside an episode.
     interrupt: Option<Arc<AtomicBool>>,
     /// The episode driven from outside, while one is under way.
@@ -68,6 +71,7 @@ impl Trainer {
             snapshot,
             converged: false,
             recent_rewards: VecDeque::new(),
+            evaluation: None,
             interrupt: None,
             online: None,
         }
@@ -98,6 +102,7 @@ impl Trainer {
             exploration: self.exploration.clone(),
             update_limit: self.learner.update_limit(),
             recent_rewards: self.recent_rewards.iter().copied().collect(),
+            evaluation: self.evaluation.clone(),
         }
     }
 
@@ -116,6 +121,7 @@ impl Trainer {
             snapshot: state.snapshot,
             converged: state.converged,
             recent_rewards: state.recent_rewards.into(),
+            evaluation: state.evaluation,
             interrupt: None,
             online: None,
         }
@@ -224,6 +230,7 @@ impl Trainer {
             final_steps: last.map_or(0, |r| r.steps),
             final_reward: last.map_or(0.0, |r| r.reward),
             total_steps: self.total_steps,
+            evaluation: self.evaluation.clone(),
         }
     }
 
@@ -235,7 +242,7 @@ impl Trainer {
         let (episode, reset_seed) = self.begin_episode();
         let protocol = self.protocol.clone();
         let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
-        self.finish_episode(outcome, &env.spec().actions)
+        self.finish_episode(outcome, Some(env))
     }
 
     /// Count a new episode and tell the learner; returns its number and the seed of its
@@ -315,21 +322,50 @@ impl Trainer {
             self.online = Some(run);
             return Ok(None);
         }
-        self.finish_episode(run.outcome(), &spec.actions).map(Some)
+        // No environment of its own here: the window decides alone (the greedy check needs
+        // episodes that hfriq drives).
+        self.finish_episode_in(run.outcome(), &spec.actions, None).map(Some)
     }
 
-    /// End the learner's episode and apply the stop test to what it gave.
-    fn finish_episode(&mut self, outcome: EpisodeOutcome, actions: &[f64]) -> Result<EpisodeRecord, LearnError> {
+    /// End the learner's episode and apply the stop test to what it gave, in `env`.
+    fn finish_episode(
+        &mut self,
+        outcome: EpisodeOutcome,
+        env: Option<&mut dyn Environment>,
+    ) -> Result<EpisodeRecord, LearnError> {
+        let actions = env.as_ref().map(|e| e.spec().actions.clone()).unwrap_or_default();
+        self.finish_episode_in(outcome, &actions, env)
+    }
+
+    /// [`Trainer::finish_episode`] over `actions`; the greedy check of the stop test runs
+    /// only with an environment.
+    fn finish_episode_in(
+        &mut self,
+        outcome: EpisodeOutcome,
+        actions: &[f64],
+        env: Option<&mut dyn Environment>,
+    ) -> Result<EpisodeRecord, LearnError> {
         let episode = self.episode;
         self.learner.end_episode(actions)?;
         self.total_steps += outcome.steps;
         let now = snapshot(&self.learner);
         let max_q_change = max_change(&self.snapshot, &now);
         self.snapshot = now;
-        let test = &self.learner.config().params().convergence;
+        let test = self.learner.config().params().convergence.clone();
         let rules = self.learner.rule_base().len();
-        let (mut record, converged) =
-            outcome.judge(episode, rules, max_q_change, test, &mut self.previous, &mut self.recent_rewards);
+        let (mut record, mut converged) =
+            outcome.judge(episode, rules, max_q_change, &test, &mut self.previous, &mut self.recent_rewards);
+        let last = episode >= self.learner.config().params().episode.max_episodes;
+        if let (Some(env), n @ 1..) = (env, test.greedy_episodes())
+            && (converged || last)
+        {
+            // On a copy: its state cache then stays the learner's own.
+            let (protocol, mut probe) = (self.protocol.clone(), self.learner.q_function().clone());
+            let mut greedy = Greedy(&mut probe);
+            let evaluation = evaluate_on_fresh_seeds(env, &protocol, self.seed, episode, n, &mut greedy)?;
+            converged &= evaluation.solves(test.min_reward());
+            self.evaluation = Some(evaluation);
+        }
         self.converged = converged;
         if converged && self.learner.prune_converged(actions)? > 0 {
             record.rules = self.learner.rule_base().len();
@@ -361,6 +397,9 @@ pub struct TrainerState {
     /// The rewards of the stop test's window, oldest first.
     #[serde(default)]
     pub recent_rewards: Vec<f64>,
+    /// The last greedy evaluation of the stop test.
+    #[serde(default)]
+    pub evaluation: Option<GreedyEvaluation>,
 }
 
 /// The trainer as an episode agent: epsilon-greedy selection, learner updates.

@@ -111,6 +111,7 @@ mod tests {
         }
         fn summary(&self) -> RunSummary {
             RunSummary {
+                evaluation: None,
                 episodes: self.episodes,
                 rules: 0,
                 converged: self.episodes >= self.converge_at,

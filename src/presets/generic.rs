@@ -120,6 +120,6 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
         pruning: None,
         optimised: None,
         injection: InjectionParams::default(),
-        convergence: Convergence::MeanReward { window: 20, min_reward: f64::MAX },
+        convergence: Convergence::MeanReward { window: 20, min_reward: f64::MAX, greedy_episodes: 0 },
     })
 }

@@ -103,9 +103,17 @@ fn build(shape: Shape) -> FriqParams {
         pruning: None,
         optimised: None,
         injection: InjectionParams::default(),
-        convergence: Convergence::MeanReward { window: shape.window, min_reward: shape.min_reward },
+        convergence: Convergence::MeanReward {
+            window: shape.window,
+            min_reward: shape.min_reward,
+            greedy_episodes: GREEDY_EPISODES,
+        },
     }
 }
+
+/// The greedy episodes on fresh seeds that the stop test asks to pass as well (as many as
+/// stable-baselines3's `evaluate_policy` runs by default).
+const GREEDY_EPISODES: usize = 10;
 
 const SIDES: &[(&str, f64)] = &[("LEFT", -1.0), ("CENTRE", 0.0), ("RIGHT", 1.0)];
 const SIGNED: &[(&str, f64)] = &[("NEGATIVE", -1.0), ("ZERO", 0.0), ("POSITIVE", 1.0)];
