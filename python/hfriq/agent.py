@@ -299,8 +299,9 @@ class Agent:
 
     def summary(self) -> dict:
         """The run so far; ``evaluation`` is the stop test's last greedy evaluation on fresh
-        seeds (mean and sd of the reward, successes), or None where it made none (an
-        environment driven from Python: the window of rewards decides alone)."""
+        seeds (mean and sd of the reward, successes), or None where it made none (episodes
+        stepped by your own loop with :meth:`act` and :meth:`observe`: the window of rewards
+        decides alone)."""
         episodes, rules, converged, final_steps, final_reward, total_steps = self._core.summary()
         evaluation = self._core.evaluation_json()
         return dict(

@@ -60,9 +60,15 @@ impl TileSarsaParams {
         }
     }
 
-    /// The baseline of an environment: 8 tiles per dimension (Sutton and Barto's Mountain car
-    /// grid) on Mountain car and Pendulum, 6 on the 4- and 6-dimensional tasks, where finer
-    /// grids leave most tiles unvisited.
+    /// The baseline of an environment: the best tile-coding Sarsa(λ) settings known for the
+    /// Gymnasium tasks, and otherwise 8 tiles per dimension (Sutton and Barto's Mountain car
+    /// grid) where there are at most 3 dimensions and 6 beyond.
+    /// - gym-cart-pole: 8 tiles per dimension hashed into 4 096 features, γ = 1, ε = 0.1;
+    /// - gym-acrobot: 4 tiles on each cos and sin, 8 on each velocity over Acrobot-v1's
+    ///   bounds, hashed into 16 384, γ = 1;
+    /// - gym-mountain-car: 8 × 8 into 4 096, greedy (Sutton and Barto's).
+    ///
+    /// All use 8 tilings, α = 0.5 shared by them and λ = 0.9.
     ///
     /// # Errors
     /// [`LearnError::InvalidParameter`] for an environment whose preset cannot be made.
@@ -73,15 +79,34 @@ impl TileSarsaParams {
         let friq = crate::presets::preset(name, spec)
             .map_err(|e| LearnError::param("baseline", format!("{}: {e}", spec.name)))?;
         let dims = spec.observation.len();
-        let tiles = if dims <= 3 { 8 } else { 6 };
-        // Sutton and Barto's 4096 for Mountain car; room for every tile visited elsewhere
-        // (Acrobot's six dimensions fill 2^16 within its budget).
-        let memory = match dims {
-            0..=2 => 4096,
-            3..=4 => 1 << 16,
-            _ => 1 << 20,
-        };
-        Ok(Self::classic(&friq, tiles, memory))
+        match spec.name.as_str() {
+            "gym-cart-pole" => {
+                let mut params = Self::classic(&friq, 8, 4096);
+                (params.gamma, params.epsilon) = (1.0, 0.1);
+                Ok(params)
+            }
+            "gym-acrobot" => {
+                let mut params = Self::classic(&friq, 4, 16_384);
+                params.tiles = vec![4, 4, 4, 4, 8, 8];
+                // Over Acrobot-v1's own velocity bounds (4π, 9π), undiscounted: 4 of 4 seeds
+                // converge (median 67 280 steps) where the `friq` bounds and γ = 0.99 give 0.
+                params.gamma = 1.0;
+                let pi = std::f64::consts::PI;
+                params.bounds[4] = (-4.0 * pi, 4.0 * pi);
+                params.bounds[5] = (-9.0 * pi, 9.0 * pi);
+                Ok(params)
+            }
+            _ => {
+                let tiles = if dims <= 3 { 8 } else { 6 };
+                // Sutton and Barto's 4096 for Mountain car; room for every tile visited elsewhere.
+                let memory = match dims {
+                    0..=2 => 4096,
+                    3..=4 => 1 << 16,
+                    _ => 1 << 20,
+                };
+                Ok(Self::classic(&friq, tiles, memory))
+            }
+        }
     }
 
     /// Validate against an environment with `state_dims` state dimensions.
