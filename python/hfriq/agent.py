@@ -10,6 +10,7 @@ from typing import Any, Callable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from ._core import AgentCore
+from ._core import environments as _environments
 
 #: Gymnasium environments hfriq has bit-exact twins of: an agent for one of them takes the
 #: twin's presets (``friq-dense`` by default), so it learns as ``hfriq train --env <twin>`` does.
@@ -77,11 +78,16 @@ class Agent:
 
     Make one with :meth:`for_env` (any Gymnasium environment), :meth:`for_builtin` (one of
     hfriq's environments) or :meth:`load` (a saved rule base).
+
+    stable-baselines3's names work too: :meth:`learn` (``total_timesteps``), :meth:`predict`
+    (``(action, state)``, deterministic), :meth:`save` to ``.zip`` and :meth:`load` without
+    an environment.
     """
 
-    def __init__(self, core: AgentCore, gym_actions: Sequence[Any]):
+    def __init__(self, core: AgentCore, gym_actions: Sequence[Any], env: Any = None):
         self._core = core
         self._gym_actions = list(gym_actions)
+        self._env = env
 
     # ----------------------------------------------------------------------------- creation
     @classmethod
@@ -128,7 +134,7 @@ class Agent:
                 gym_actions = [int(space.start) + i for i in range(n)]
             else:
                 gym_actions = [np.array([v], dtype=space.dtype) for v in core.spec()[3]]
-            return cls(core, gym_actions)
+            return cls(core, gym_actions, env)
         observation_space = env.observation_space
         if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
             raise ValueError(f"observation space {observation_space}: hfriq needs a one-dimensional Box")
@@ -175,7 +181,7 @@ class Agent:
             terminal="goal",
             **common,
         )
-        return cls(core, gym_actions)
+        return cls(core, gym_actions, env)
 
     @classmethod
     def for_builtin(
@@ -198,9 +204,21 @@ class Agent:
         return cls(core, list(range(len(core.spec()[3]))))
 
     @classmethod
-    def load(cls, path: Union[str, "os.PathLike[str]"], env: Any, **kwargs: Any) -> "Agent":
+    def load(cls, path: Union[str, "os.PathLike[str]"], env: Any = None, **kwargs: Any) -> "Agent":
         """An agent for ``env`` (a Gymnasium environment or a built-in name) that starts from
-        the rule base saved at ``path`` (by :meth:`save` or ``hfriq train --save``)."""
+        the rule base saved at ``path`` (by :meth:`save` or ``hfriq train --save``, JSON or
+        ``.zip``). Without ``env``, the environment the rule base names: a built-in one, or
+        else a Gymnasium id, made with ``gymnasium.make``.
+
+        Raises ``ValueError`` when there is no ``env`` and the rule base names none."""
+        if env is None:
+            env = AgentCore.environment_of(os.fspath(path))
+            if env is None:
+                raise ValueError(f"{os.fspath(path)}: the rule base names no environment; pass env=")
+            if env not in dict(_environments()):
+                import gymnasium
+
+                env = gymnasium.make(env)
         if isinstance(env, str):
             return cls.for_builtin(env, start_from=path, **kwargs)
         return cls.for_env(env, start_from=path, **kwargs)
@@ -227,6 +245,27 @@ class Agent:
         wholly in Rust with the interpreter released; returns the records as :meth:`fit`."""
         return self._core.train(max_episodes, _progress(progress))
 
+    def learn(
+        self,
+        total_timesteps: int,
+        callback: Optional[Callable[[dict], Any]] = None,
+        progress_bar: bool = False,
+        env: Any = None,
+    ) -> "Agent":
+        """Learn for at least ``total_timesteps`` more environment steps (whole episodes), or
+        until the stop test passes or the episode budget is spent; stable-baselines3's name.
+        The environment is ``env``, else the one the agent was made for (:meth:`for_env`),
+        else its built-in one, wholly in Rust. ``callback`` gets each episode's record (with
+        a Python environment). Returns the agent."""
+        if total_timesteps < 0:
+            raise ValueError(f"total_timesteps: {total_timesteps} must be at least 0")
+        env = env if env is not None else self._env
+        if env is None:
+            self._core.train(None, bool(progress_bar), int(total_timesteps))
+        else:
+            self._core.fit(env, self._gym_actions, None, callback, bool(progress_bar), int(total_timesteps))
+        return self
+
     def act(self, observation: Any) -> int:
         """The action for ``observation`` in an episode of your own loop: at the episode's
         reset observation the first action; afterwards the one chosen for the last
@@ -252,9 +291,20 @@ class Agent:
         return self._gym_actions[action]
 
     # ----------------------------------------------------------------------------- queries
-    def predict(self, observation: Any) -> int:
+    def greedy_action(self, observation: Any) -> int:
         """The greedy action index at ``observation`` (learning off)."""
         return self._core.predict(observation)
+
+    def predict(
+        self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> "tuple[Any, None]":
+        """stable-baselines3's ``predict``: the greedy Gymnasium action at ``observation``
+        and ``None`` for the state (the policy has none). hfriq's policy is greedy, so
+        ``deterministic=False`` is refused with ``ValueError``."""
+        del state, episode_start  # no recurrent state
+        if not deterministic:
+            raise ValueError("deterministic=False: hfriq's policy is greedy; its exploration is the learner's own")
+        return self.gym_action(self._core.predict(observation)), None
 
     def q_values(self, observation: Any) -> np.ndarray:
         """The Q value of every action at ``observation``."""
@@ -315,7 +365,8 @@ class Agent:
         )
 
     def save(self, path: Union[str, "os.PathLike[str]"]) -> None:
-        """Save the rule base in the CLI's JSON format (written atomically)."""
+        """Save the rule base in the CLI's JSON format (written atomically); a name ending in
+        ``.zip`` gets a zip archive holding it as ``rules.json``."""
         self._core.save(os.fspath(path))
 
     def validation(self) -> "list[dict]":

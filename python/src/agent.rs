@@ -252,6 +252,12 @@ impl AgentCore {
         (s.episodes, s.rules, s.converged, s.final_steps, s.final_reward, s.total_steps)
     }
 
+    /// The environment the rule base saved at `path` names, if any.
+    #[staticmethod]
+    fn environment_of(path: PathBuf) -> PyResult<Option<String>> {
+        Ok(load_rule_base(&path).map_err(rule_error)?.env().map(str::to_string))
+    }
+
     /// The run's last greedy evaluation on fresh seeds (JSON), where the stop test made one.
     fn evaluation_json(&self) -> Option<String> {
         self.trainer.summary().evaluation.and_then(|e| serde_json::to_string(&e).ok())
@@ -259,8 +265,10 @@ impl AgentCore {
 
     /// Learn on the Python environment `env` (Gymnasium's `reset` and `step`), giving it
     /// `actions[i]` for action `i`, until the stop test passes, the episode budget is spent,
-    /// or `max_episodes` more have run; returns the episodes' records.
-    #[pyo3(signature = (env, actions, max_episodes=None, callback=None, progress=false))]
+    /// or `max_episodes` more have run, or the episode in which `max_steps` more environment
+    /// steps were reached has ended; returns the episodes' records.
+    #[pyo3(signature = (env, actions, max_episodes=None, callback=None, progress=false, max_steps=None))]
+    #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn fit<'py>(
         &mut self,
         py: Python<'py>,
@@ -269,6 +277,7 @@ impl AgentCore {
         max_episodes: Option<usize>,
         callback: Option<Py<PyAny>>,
         progress: bool,
+        max_steps: Option<usize>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         if actions.len() != self.spec.actions.len() {
             return Err(parameter_error(
@@ -283,12 +292,12 @@ impl AgentCore {
         }
         let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
         let mut records = Records::new(callback, progress, budget as u64, self.interrupt.clone());
-        let start = self.trainer.episodes();
+        let (start, start_steps) = (self.trainer.episodes(), self.trainer.summary().total_steps);
         // As in `train`: an interrupt inside an episode leaves the agent after its last whole one.
         let mut last_whole = self.trainer.clone();
         let outcome = self.trainer.run_until(&mut python_env, &mut [&mut records], |t, _, _| {
             last_whole = t.clone();
-            Ok::<_, LearnError>(if t.episodes() - start >= budget { Flow::Stop } else { Flow::Continue })
+            Ok::<_, LearnError>(spent(t, start, budget, start_steps, max_steps))
         });
         records.finish();
         if matches!(outcome, Err(LearnError::Interrupted { .. })) {
@@ -303,12 +312,13 @@ impl AgentCore {
 
     /// Learn on the built-in environment the agent was made for, wholly in Rust with the
     /// interpreter released; Ctrl-C stops it within a tenth of a second.
-    #[pyo3(signature = (max_episodes=None, progress=false))]
+    #[pyo3(signature = (max_episodes=None, progress=false, max_steps=None))]
     fn train<'py>(
         &mut self,
         py: Python<'py>,
         max_episodes: Option<usize>,
         progress: bool,
+        max_steps: Option<usize>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let Some(name) = self.builtin.clone() else {
             return Err(parameter_error(
@@ -323,7 +333,7 @@ impl AgentCore {
             return Ok(Vec::new());
         }
         let mut records = Records::new(None, progress, budget as u64, self.interrupt.clone());
-        let start = self.trainer.episodes();
+        let (start, start_steps) = (self.trainer.episodes(), self.trainer.summary().total_steps);
         let interrupt = self.interrupt.clone();
         // The trainer after its last whole episode: an interrupt inside an episode leaves the
         // agent as it stood then, learning and count together.
@@ -334,7 +344,7 @@ impl AgentCore {
                 let worker = scope.spawn(|| {
                     let outcome = trainer.run_until(environment.as_mut(), &mut [&mut records], |t, _, _| {
                         last_whole = t.clone();
-                        Ok::<_, LearnError>(if t.episodes() - start >= budget { Flow::Stop } else { Flow::Continue })
+                        Ok::<_, LearnError>(spent(t, start, budget, start_steps, max_steps))
                     });
                     interrupt.store(true, Ordering::Relaxed);
                     outcome
@@ -451,6 +461,13 @@ impl AgentCore {
         write(&path.with_extension("csv"), report_csv(&rows, &names))?;
         write(&path.with_extension("svg"), svg)
     }
+}
+
+/// Whether a call that began at episode `start` and step `start_steps` has spent its
+/// `budget` of episodes, or its `max_steps` of environment steps.
+fn spent(t: &Trainer, start: usize, budget: usize, start_steps: usize, max_steps: Option<usize>) -> Flow {
+    let steps = t.summary().total_steps - start_steps;
+    if t.episodes() - start >= budget || max_steps.is_some_and(|m| steps >= m) { Flow::Stop } else { Flow::Continue }
 }
 
 impl AgentCore {

@@ -55,7 +55,8 @@ def test_an_environment_hfriq_does_not_ship():
     assert 1 <= len(records) <= 60
     # It learns to walk right: the last episodes are short.
     assert records[-1]["steps"] < 20, records[-5:]
-    assert agent.predict(np.array([0.5])) == 1
+    assert agent.greedy_action(np.array([0.5])) == 1
+    assert agent.predict(np.array([0.5])) == (1, None), "stable-baselines3's (action, state)"
     q = agent.q_values(np.array([0.5]))
     assert q.shape == (2,) and q[1] > q[0]
 
@@ -74,7 +75,7 @@ def test_observations_must_be_finite_and_boxes_not_too_large():
     assert agent.train(max_episodes=0) == [] and agent.summary()["episodes"] == 0, "no episode"
     for bad in (np.nan, np.inf, -np.inf):
         with pytest.raises(ValueError, match=r"observation\[1\] is .*must be finite"):
-            agent.predict(np.array([-0.5, bad]))
+            agent.greedy_action(np.array([-0.5, bad]))
         with pytest.raises(ValueError, match="must be finite"):
             agent.q_values(np.array([bad, 0.0]))
     for n in (24, 63, 64):
@@ -120,7 +121,7 @@ def test_rules_save_and_load(tmp_path):
     loaded = hfriq.Agent.load(path, "mountain-car")
     assert loaded.rules == rules
     state = np.array([-0.5, 0.0])
-    assert loaded.predict(state) == agent.predict(state)
+    assert loaded.greedy_action(state) == agent.greedy_action(state)
     np.testing.assert_array_equal(loaded.q_values(state), agent.q_values(state))
 
 
@@ -141,3 +142,31 @@ def test_experts_optimisation_and_the_validation_report(tmp_path, repo):
     assert (tmp_path / "r.csv").exists() and (tmp_path / "r.svg").read_text().startswith("<svg")
     text = "if position is -0.5 and velocity is 0.0 then force is 1\n"
     assert len(hfriq.Agent.for_builtin("mountain-car", experts=text).rules) > 8
+
+
+def test_stable_baselines3_names(tmp_path):
+    import gymnasium
+
+    env = gymnasium.make("CartPole-v1")
+    agent = hfriq.Agent.for_env(env, seed=2)
+    assert agent.learn(total_timesteps=600) is agent
+    steps = agent.summary()["total_steps"]
+    assert 600 <= steps < 600 + 500, "whole episodes, stopping at the first past the budget"
+    observation, _ = env.reset(seed=5)
+    action, state = agent.predict(observation, deterministic=True)
+    assert state is None and action in (0, 1) and action == agent.gym_action(agent.greedy_action(observation))
+    with pytest.raises(ValueError, match="deterministic=False"):
+        agent.predict(observation, deterministic=False)
+    with pytest.raises(ValueError, match="total_timesteps"):
+        agent.learn(total_timesteps=-1)
+    # A .zip is a zip archive, and loads without naming the environment.
+    path = tmp_path / "model.zip"
+    agent.save(path)
+    assert path.read_bytes()[:4] == b"PK\x03\x04"
+    loaded = hfriq.Agent.load(path)
+    assert loaded.rules == agent.rules
+    assert loaded.predict(observation) == agent.predict(observation)
+    # A built-in environment learns wholly in Rust by the same name.
+    builtin = hfriq.Agent.for_builtin("gym-mountain-car", seed=1)
+    builtin.learn(total_timesteps=1000)
+    assert builtin.summary()["total_steps"] >= 1000

@@ -57,4 +57,4 @@ def test_errors_raised_by_the_environment_come_through():
     with pytest.raises(RuntimeError, match="the environment broke"):
         agent.fit(Broken(), max_episodes=1)
     with pytest.raises(ValueError, match="observation of 2 values"):
-        agent.predict([0.0, 1.0])
+        agent.greedy_action([0.0, 1.0])

@@ -68,24 +68,67 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
     text
 }
 
-/// Save atomically to `path`.
+/// The one entry of a zipped rule base.
+pub const ZIP_ENTRY: &str = "rules.json";
+
+/// Whether `path` names a zipped rule base (`.zip`, as stable-baselines3 users save models).
+fn is_zip_path(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("zip"))
+}
+
+/// `json` as a zip archive of the one entry [`ZIP_ENTRY`], with a fixed timestamp, so the
+/// same rule base gives the same bytes.
+fn zipped(json: &[u8]) -> Result<Vec<u8>, zip::result::ZipError> {
+    use std::io::Write;
+    let mut writer = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    writer.start_file(ZIP_ENTRY, options)?;
+    writer.write_all(json)?;
+    Ok(writer.finish()?.into_inner())
+}
+
+/// Save atomically to `path`: JSON, or a zip archive holding it as [`ZIP_ENTRY`] when the
+/// name ends in `.zip`.
 ///
 /// # Errors
 /// [`RuleError::Io`] when the file cannot be written.
 pub fn save_rule_base(base: &RuleBase, path: &Path) -> Result<(), RuleError> {
-    crate::atomic::write_atomic(path, rule_base_to_json(base).as_bytes())
-        .map_err(|source| RuleError::Io { path: path.to_path_buf(), source })
+    let json = rule_base_to_json(base);
+    let io = |source| RuleError::Io { path: path.to_path_buf(), source };
+    let bytes = if is_zip_path(path) {
+        zipped(json.as_bytes()).map_err(|e| io(std::io::Error::other(e.to_string())))?
+    } else {
+        json.into_bytes()
+    };
+    crate::atomic::write_atomic(path, &bytes).map_err(io)
 }
 
-/// Load a rule base from `path`.
+/// Load a rule base from `path`: JSON, or a zip archive holding it as [`ZIP_ENTRY`] (told by
+/// its first bytes, whatever the name).
 ///
 /// # Errors
 /// [`RuleError::Io`] when it cannot be read, [`RuleError::Syntax`] with line and column when
 /// it is not valid JSON of this format, [`RuleError::Content`] naming the field when a value is
-/// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …).
+/// wrong (foreign format, unsupported version, a rule outside its ranges, a duplicate id, …),
+/// or naming [`ZIP_ENTRY`] for an archive without it.
 pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
     let bytes = crate::read_bounded(path).map_err(|source| RuleError::Io { path: path.to_path_buf(), source })?;
-    read_rule_base(&bytes, path)
+    if !bytes.starts_with(b"PK\x03\x04") {
+        return read_rule_base(&bytes, path);
+    }
+    let content = |reason: String| RuleError::Content { path: path.to_path_buf(), field: ZIP_ENTRY.into(), reason };
+    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(bytes)).map_err(|e| content(e.to_string()))?;
+    let entry = archive.by_name(ZIP_ENTRY).map_err(|e| content(format!("the archive has no {ZIP_ENTRY}: {e}")))?;
+    let mut json = Vec::new();
+    // The entry is read within the bound of every input, however far it would inflate.
+    std::io::Read::read_to_end(&mut std::io::Read::take(entry, crate::input::MAX_INPUT_BYTES + 1), &mut json)
+        .map_err(|e| content(e.to_string()))?;
+    if json.len() as u64 > crate::input::MAX_INPUT_BYTES {
+        return Err(content(format!("inflates past {} bytes", crate::input::MAX_INPUT_BYTES)));
+    }
+    read_rule_base(&json, path)
 }
 
 /// Parse the bytes of a rule-base file; `path` names the source in errors.
@@ -232,6 +275,27 @@ mod tests {
         let e = parse_rule_base(&text, p).unwrap_err();
         assert!(e.to_string().contains("rules[4].antecedent[0]"), "{e}");
         assert!(parse_rule_base("", p).unwrap_err().to_string().contains("empty"));
+    }
+
+    #[test]
+    fn a_zip_name_saves_an_archive_that_loads_as_the_json() {
+        let dir = tempfile::tempdir().unwrap();
+        let (json, zip) = (dir.path().join("m.json"), dir.path().join("m.zip"));
+        let b = base();
+        save_rule_base(&b, &json).unwrap();
+        save_rule_base(&b, &zip).unwrap();
+        let bytes = std::fs::read(&zip).unwrap();
+        assert!(bytes.starts_with(b"PK\x03\x04"), "a zip archive");
+        assert_eq!(load_rule_base(&zip).unwrap(), load_rule_base(&json).unwrap());
+        save_rule_base(&b, &zip).unwrap();
+        assert_eq!(std::fs::read(&zip).unwrap(), bytes, "the same bytes again");
+        // An archive without the entry is named as such.
+        let other = dir.path().join("other.zip");
+        let mut writer = zip::ZipWriter::new(std::fs::File::create(&other).unwrap());
+        writer.start_file("x.txt", zip::write::SimpleFileOptions::default()).unwrap();
+        writer.finish().unwrap();
+        let e = load_rule_base(&other).unwrap_err().to_string();
+        assert!(e.contains("other.zip") && e.contains("rules.json"), "{e}");
     }
 
     #[test]
