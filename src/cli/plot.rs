@@ -6,11 +6,11 @@ use hfriq::experiment::{comparison_curves_of, learning_curves_of};
 use hfriq::fri::Five;
 use hfriq::knowledge::validation_report;
 use hfriq::learn::QFunction;
-use hfriq::learn::{EpisodeRecord, RunSummary};
+use hfriq::learn::{Convergence, EpisodeRecord, RunSummary};
 use hfriq::plot::RunLog;
 use hfriq::plot::{
-    Plane, PlotError, most_moved_dimensions, policy_map_svg, read_run_log, run_curves_svg, validation_svg,
-    value_map_svg,
+    Plane, PlotError, StopLine, most_moved_dimensions, policy_map_svg, read_run_log, run_curves_svg,
+    run_curves_svg_with, validation_svg, value_map_svg,
 };
 use hfriq::rules::RuleBase;
 use std::path::{Path, PathBuf};
@@ -131,10 +131,13 @@ pub fn write_run_figures(
     base: &RuleBase,
     five: &Five,
     spec: &EnvSpec,
+    test: &Convergence,
 ) -> Result<(), CliError> {
     let run = RunLog { episodes: episodes.to_vec(), summary: Some(summary.clone()) };
     let curves = dir.join("curves.svg");
-    let svg = run_curves_svg(&run, &format!("Training run ({})", spec.name)).map_err(|e| plot_error(&curves, e))?;
+    let stop = StopLine::of(test);
+    let svg = run_curves_svg_with(&run, &format!("Training run ({})", spec.name), stop)
+        .map_err(|e| plot_error(&curves, e))?;
     write_file(&curves, svg.as_bytes())?;
     let policy = dir.join("policy.svg");
     let plane =

@@ -223,7 +223,15 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         folder.finish(&trainer, environment.as_ref(), &summary)?;
         let learner = trainer.learner();
         let five = learner.config().five();
-        super::plot::write_run_figures(dir, folder.episodes(), &summary, learner.rule_base(), five, &spec)?;
+        super::plot::write_run_figures(
+            dir,
+            folder.episodes(),
+            &summary,
+            learner.rule_base(),
+            five,
+            &spec,
+            &learner.config().params().convergence,
+        )?;
     }
     if let Some(path) = &args.save {
         save_rule_base(trainer.learner().rule_base(), path)?;

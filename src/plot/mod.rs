@@ -36,7 +36,7 @@ pub use errors::PlotError;
 pub use experiment_curves::{CaseCurves, RunCurve, experiment_curves_svg};
 pub use plane::{GreedyGrid, Plane, greedy_grid};
 pub use policy::policy_map_svg;
-pub use run_curves::{RunLog, parse_run_log, read_run_log, run_curves_svg};
+pub use run_curves::{RunLog, StopLine, parse_run_log, read_run_log, run_curves_svg, run_curves_svg_with};
 pub use style::{axis_label, format_number, nice_ticks, unit_of};
 pub use validation::{most_moved_dimensions, validation_svg};
 pub use value::value_map_svg;

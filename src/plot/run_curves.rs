@@ -3,7 +3,7 @@
 
 use super::PlotError;
 use super::style::{
-    Axis, BLUE, Canvas, Entry, Frame, Marker, Show, Swatch, WHITE_FILL, heading, padded, render, text_height,
+    Axis, BLUE, Canvas, Entry, Frame, Marker, Show, Swatch, VERMILION, WHITE_FILL, heading, padded, render, text_height,
 };
 use crate::learn::{EpisodeRecord, RunSummary};
 use serde::Deserialize;
@@ -84,6 +84,42 @@ pub fn read_run_log(path: &Path) -> Result<RunLog, PlotError> {
 
 /// The size of the figure.
 const SIZE: (u32, u32) = (900, 700);
+/// The moving average's window when the stop test names none (the Gymnasium presets').
+const MOVING_WINDOW: usize = 20;
+
+/// What the reward panel shows of the stop test: its window (the moving average's) and the
+/// mean reward it asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopLine {
+    /// Episodes of the moving average.
+    pub window: usize,
+    /// The mean reward the test asks to exceed, drawn as a dashed line.
+    pub min_reward: f64,
+}
+
+impl StopLine {
+    /// The line of a mean-reward stop test; `None` for the reference's, which asks no mean.
+    pub fn of(test: &crate::learn::Convergence) -> Option<Self> {
+        match *test {
+            crate::learn::Convergence::MeanReward { window, min_reward, .. } => Some(Self { window, min_reward }),
+            crate::learn::Convergence::Reference { .. } => None,
+        }
+    }
+}
+
+/// The mean of each episode's last `window` rewards, from the `window`-th episode on.
+fn moving_average(values: &[f64], window: usize) -> Vec<(usize, f64)> {
+    if window == 0 || values.len() < window {
+        return Vec::new();
+    }
+    let mut sum: f64 = values[..window].iter().sum();
+    let mut out = vec![(window, sum / window as f64)];
+    for i in window..values.len() {
+        sum += values[i] - values[i - window];
+        out.push((i + 1, sum / window as f64));
+    }
+    out
+}
 /// Episode markers are drawn up to this many episodes (beyond, the line alone).
 const MARKED_EPISODES: usize = 300;
 
@@ -104,6 +140,16 @@ const MARKED_EPISODES: usize = 300;
 /// assert!(svg.contains("steps") && svg.contains("total reward") && svg.contains("episode"));
 /// ```
 pub fn run_curves_svg(log: &RunLog, title: &str) -> Result<String, PlotError> {
+    run_curves_svg_with(log, title, None)
+}
+
+/// [`run_curves_svg`] with the reward panel showing the moving average over the stop test's
+/// window and the mean it asks for (`stop`); without one, the moving average over 20
+/// episodes. The greedy evaluation of the summary, if any, is said under the title.
+///
+/// # Errors
+/// As [`run_curves_svg`].
+pub fn run_curves_svg_with(log: &RunLog, title: &str, stop: Option<StopLine>) -> Result<String, PlotError> {
     let n = log.episodes.len();
     if n == 0 {
         return Err(PlotError::NoData("no episodes".into()));
@@ -116,11 +162,27 @@ pub fn run_curves_svg(log: &RunLog, title: &str) -> Result<String, PlotError> {
         Some(s) => format!("the stop test did not pass within {} episodes; {} rules at the end", s.episodes, s.rules),
         None => format!("no summary line: the log ends after episode {n} (an interrupted run)"),
     };
+    let mut notes = vec![summary];
+    if let Some(e) = log.summary.as_ref().and_then(|s| s.evaluation.as_ref()) {
+        notes.push(format!(
+            "greedy on {} fresh seeds after episode {}: reward {:.1} ± {:.1}, {} of {} succeed",
+            e.episodes, e.after_episode, e.mean_reward, e.sd_reward, e.successes, e.episodes
+        ));
+    }
+    let window = stop.map_or(MOVING_WINDOW, |s| s.window.max(1));
+    let rewards: Vec<f64> = log.episodes.iter().map(|e| e.reward).collect();
+    let average = moving_average(&rewards, window);
     let marked = n <= MARKED_EPISODES;
     let line = if marked { "per episode" } else { "per episode (too many episodes to mark each)" };
     render(SIZE, |canvas| {
-        let top = heading(canvas, title, &[summary])?;
+        let top = heading(canvas, title, &notes)?;
         let mut entries = vec![Entry::new(Swatch::Line(BLUE, 2), line)];
+        if !average.is_empty() {
+            entries.push(Entry::new(Swatch::Line(VERMILION, 2), format!("reward, mean of the last {window} episodes")));
+        }
+        if let Some(s) = stop {
+            entries.push(Entry::new(Swatch::Dashed(VERMILION), format!("stop test: that mean above {}", s.min_reward)));
+        }
         if marked {
             entries.push(Entry::new(
                 Swatch::Marker(Marker::Circle, Some(BLUE), BLUE),
@@ -143,14 +205,26 @@ pub fn run_curves_svg(log: &RunLog, title: &str) -> Result<String, PlotError> {
             ("rules", log.episodes.iter().map(|e| e.rules as f64).collect(), true),
         ];
         for (p, (label, values, counts)) in series.iter().enumerate() {
-            let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let reward = p == 1;
+            // The reward panel's range takes the stop test's line in.
+            let line = stop.filter(|_| reward).map(|s| s.min_reward);
+            let lo = values.iter().copied().chain(line).fold(f64::INFINITY, f64::min);
+            let hi = values.iter().copied().chain(line).fold(f64::NEG_INFINITY, f64::max);
             let (lo, hi) = if *counts { (0f64.min(lo), hi) } else { (lo, hi) };
             let (lo, hi) = padded(lo, hi, 0.06);
             let y = if *counts { Axis::integer(lo, hi, *label, 6) } else { Axis::continuous(lo, hi, *label, 6) };
             let y0 = top + p as f64 * (height + gap);
             let frame = Frame { x0: 100.0, y0, x1: canvas.width - 30.0, y1: y0 + height, x: x.clone(), y };
             panel(canvas, &frame, log, values, marked, p == 2)?;
+            if reward {
+                let points: Vec<(f64, f64)> = average.iter().map(|&(i, v)| frame.px(i as f64, v)).collect();
+                if points.len() > 1 {
+                    canvas.line(&points, VERMILION.into(), 2)?;
+                }
+                if let Some(y) = line {
+                    canvas.dashed(frame.px(x_lo, y), frame.px(x_hi, y), VERMILION.into(), 1)?;
+                }
+            }
         }
         Ok(())
     })
@@ -207,6 +281,21 @@ mod tests {
         let e = parse_run_log("not json\n", Path::new("a.jsonl")).unwrap_err().to_string();
         assert!(e.starts_with("a.jsonl:1: "), "{e}");
         assert!(matches!(parse_run_log("\n", Path::new("a.jsonl")), Err(PlotError::NoData(_))));
+    }
+
+    #[test]
+    fn the_reward_panel_shows_the_moving_average_and_the_stop_line() {
+        assert_eq!(moving_average(&[1.0, 2.0, 3.0, 4.0], 2), vec![(2, 1.5), (3, 2.5), (4, 3.5)]);
+        assert!(moving_average(&[1.0], 2).is_empty());
+        let text: Vec<String> = (1..=30).map(|n| episode(n, 1000 - 10 * n)).collect();
+        let log = parse_run_log(&text.join("\n"), Path::new("a.jsonl")).unwrap();
+        let stop = StopLine { window: 5, min_reward: -600.0 };
+        let svg = run_curves_svg_with(&log, "t", Some(stop)).unwrap();
+        assert!(
+            svg.contains("mean of the last 5 episodes") && svg.contains("stop test: that mean above -600"),
+            "{svg}"
+        );
+        assert!(run_curves_svg(&log, "t").unwrap().contains("mean of the last 20 episodes"));
     }
 
     #[test]

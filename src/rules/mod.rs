@@ -19,8 +19,8 @@ pub use expert_file::{
     render_expert_rules,
 };
 pub use format::{
-    ZIP_ENTRY,
-    FORMAT_NAME, FORMAT_VERSION, load_rule_base, parse_rule_base, read_rule_base, rule_base_to_json, save_rule_base,
+    FORMAT_NAME, FORMAT_VERSION, ZIP_ENTRY, load_rule_base, parse_rule_base, read_rule_base, rule_base_to_json,
+    save_rule_base,
 };
 pub use lineage::{MergeRecord, TaughtExpert};
 pub use rule::{Rule, RuleId, RuleKind};
