@@ -225,6 +225,23 @@ fn train_out_writes_the_runs_curves_and_its_policy_map() {
     }
 }
 
+/// Pendulum observes its angle as cos and sin: its run folder's map is drawn over the angle
+/// and the velocity, and its curves show the moving average and the stop test's line.
+#[test]
+fn a_pendulum_run_is_drawn_over_its_angle_with_the_stop_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    ok(&["train", "--env", "gym-pendulum", "--max-episodes", "25", "-q", "--out", out.to_str().unwrap()]);
+    let policy = read(&out.join("policy.svg"));
+    policy.assert_has(&["theta (rad, from its cos and sin)", "velocity (rad/s)"]);
+    // The angle and the velocity are the whole state: nothing is fixed, no cos or sin shown.
+    assert!(!policy.texts().iter().any(|t| t.contains("fixed at") || t.contains("cos_theta")), "{:?}", policy.texts());
+    policy.assert_no_overprint();
+    let curves = read(&out.join("curves.svg"));
+    curves.assert_has(&["reward, mean of the last 20 episodes", "stop test: that mean above -250"]);
+    curves.assert_no_overprint();
+}
+
 #[test]
 fn the_policy_map_shows_the_greedy_action_where_it_is() {
     use hfriq::env::{Environment, MountainCar};

@@ -34,7 +34,7 @@ mod value;
 pub use comparison_curves::{LearnerCurves, RewardCurve, TaskCurves, comparison_curves_svg};
 pub use errors::PlotError;
 pub use experiment_curves::{CaseCurves, RunCurve, experiment_curves_svg};
-pub use plane::{GreedyGrid, Plane, greedy_grid};
+pub use plane::{GreedyGrid, Plane, angle_pairs, greedy_grid};
 pub use policy::policy_map_svg;
 pub use run_curves::{RunLog, StopLine, parse_run_log, read_run_log, run_curves_svg, run_curves_svg_with};
 pub use style::{axis_label, format_number, nice_ticks, unit_of};

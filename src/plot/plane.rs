@@ -21,6 +21,9 @@ use crate::rules::Dimension;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plane {
     x: usize,
+    /// With an angle as x: the dimension of its sine (`x` is its cosine), the axis then the
+    /// angle itself over [−π, π].
+    x_sine: Option<usize>,
     y: usize,
     /// A whole state: the fixed values (the plane's own two coordinates are set per cell).
     state: Vec<f64>,
@@ -34,6 +37,20 @@ fn most_terms(states: &[Dimension]) -> (usize, usize) {
     // A stable sort keeps the earlier of equally many first.
     order.sort_by_key(|&k| std::cmp::Reverse(states[k].terms.len()));
     (order[0].min(order[1]), order[0].max(order[1]))
+}
+
+/// The angles among the state dimensions: pairs named `cos_X` and `sin_X` (Gymnasium's
+/// Pendulum and Acrobot observe an angle so), as (cosine, sine, `X`).
+pub fn angle_pairs(states: &[Dimension]) -> Vec<(usize, usize, String)> {
+    states
+        .iter()
+        .enumerate()
+        .filter_map(|(c, d)| {
+            let name = d.name.strip_prefix("cos_")?;
+            let s = states.iter().position(|e| e.name.strip_prefix("sin_") == Some(name))?;
+            Some((c, s, name.to_string()))
+        })
+        .collect()
 }
 
 /// The index of the state dimension `name` among `dimensions` (the last is the action).
@@ -72,21 +89,44 @@ impl Plane {
         if states < 2 {
             return Err(PlotError::TooFewDimensions { found: states });
         }
-        let x = x.map(|name| state_index(dimensions, name)).transpose()?;
-        let y = y.map(|name| state_index(dimensions, name)).transpose()?;
-        let (x, y) = match (x, y) {
-            (Some(x), Some(y)) => (x, y),
-            (Some(x), None) => (x, usize::from(x == 0)),
-            (None, Some(y)) => (usize::from(y == 0), y),
-            (None, None) => most_terms(&dimensions[..states]),
+        let angles = angle_pairs(&dimensions[..states]);
+        let angle_named = |name: &str| angles.iter().find(|(_, _, a)| a == name).map(|&(c, s, _)| (c, s));
+        // An angle's name (`theta` of cos_theta and sin_theta) as x draws the angle itself.
+        let (x, x_sine) = match x.map(|name| (name, angle_named(name))) {
+            Some((_, Some((c, s)))) => (Some(c), Some(s)),
+            Some((name, None)) => (Some(state_index(dimensions, name)?), None),
+            None => (None, None),
         };
-        if x == y {
-            return Err(PlotError::SameDimension { name: dimensions[x].name.clone() });
+        let y = y.map(|name| state_index(dimensions, name)).transpose()?;
+        let in_pair = |k: usize| angles.iter().any(|&(c, s, _)| k == c || k == s);
+        let (x, x_sine, y) = match (x, y) {
+            (Some(x), Some(y)) => (x, x_sine, y),
+            (Some(x), None) => (x, x_sine, (0..states).find(|&k| k != x && Some(k) != x_sine).unwrap_or(0)),
+            (None, Some(y)) => (usize::from(y == 0), None, y),
+            // By default an angle against the first dimension that is no angle (its velocity).
+            (None, None) => match (angles.first(), (0..states).find(|&k| !in_pair(k))) {
+                (Some(&(c, s, _)), Some(y)) => (c, Some(s), y),
+                _ => {
+                    let (x, y) = most_terms(&dimensions[..states]);
+                    (x, None, y)
+                }
+            },
+        };
+        if x == y || x_sine == Some(y) {
+            return Err(PlotError::SameDimension { name: dimensions[y].name.clone() });
         }
         let mut state: Vec<f64> = dimensions[..states].iter().map(|d| (d.lo + d.hi) / 2.0).collect();
+        // The other angles at 0 (cos 1, sin 0): the middle of the (cos, sin) square is no angle.
+        for &(c, s, _) in angles.iter().filter(|&&(c, _, _)| c != x) {
+            if (dimensions[c].lo..=dimensions[c].hi).contains(&1.0)
+                && (dimensions[s].lo..=dimensions[s].hi).contains(&0.0)
+            {
+                (state[c], state[s]) = (1.0, 0.0);
+            }
+        }
         for (name, value) in at {
             let k = state_index(dimensions, name)?;
-            if k == x || k == y {
+            if k == x || k == y || Some(k) == x_sine {
                 return Err(PlotError::AxisFixed { name: name.clone() });
             }
             let d = &dimensions[k];
@@ -95,7 +135,45 @@ impl Plane {
             }
             state[k] = *value;
         }
-        Ok(Self { x, y, state, cells: (200, 180) })
+        Ok(Self { x, x_sine, y, state, cells: (200, 180) })
+    }
+
+    /// The x axis's range: the angle's [−π, π], or the dimension's.
+    pub fn x_range(&self, dimensions: &[Dimension]) -> (f64, f64) {
+        match self.x_sine {
+            Some(_) => (-std::f64::consts::PI, std::f64::consts::PI),
+            None => (dimensions[self.x].lo, dimensions[self.x].hi),
+        }
+    }
+
+    /// The name of the x axis: the angle's (`theta`), or the dimension's.
+    pub fn x_name(&self, dimensions: &[Dimension]) -> String {
+        let name = &dimensions[self.x].name;
+        match self.x_sine {
+            Some(_) => name.strip_prefix("cos_").unwrap_or(name).to_string(),
+            None => name.clone(),
+        }
+    }
+
+    /// Whether the x axis is an angle drawn from its cosine and sine.
+    pub fn x_is_angle(&self) -> bool {
+        self.x_sine.is_some()
+    }
+
+    /// Where the state (or rule antecedent) `point` lies along x.
+    pub fn x_of(&self, point: &[f64]) -> f64 {
+        match self.x_sine {
+            Some(s) => point[s].atan2(point[self.x]),
+            None => point[self.x],
+        }
+    }
+
+    /// Set the x coordinate `value` into `state`.
+    fn set_x(&self, state: &mut [f64], value: f64) {
+        match self.x_sine {
+            Some(s) => (state[self.x], state[s]) = (value.cos(), value.sin()),
+            None => state[self.x] = value,
+        }
     }
 
     /// `NAME=VALUE` as a name and a number.
@@ -135,7 +213,7 @@ impl Plane {
 
     /// The other state dimensions and the values they are fixed at.
     pub fn fixed(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.state.iter().copied().enumerate().filter(|&(k, _)| k != self.x && k != self.y)
+        self.state.iter().copied().enumerate().filter(|&(k, _)| k != self.x && k != self.y && Some(k) != self.x_sine)
     }
 
     /// The number of state dimensions.
@@ -172,13 +250,13 @@ pub fn greedy_grid(q: &mut QFunction, actions: &[f64], plane: &Plane) -> Result<
         return Err(FriError::DimensionMismatch { expected: dims.len() - 1, found: plane.states() }.into());
     }
     let (nx, ny) = plane.cells;
-    let (dx, dy) = (&dims[plane.x], &dims[plane.y]);
+    let ((x_lo, x_hi), dy) = (plane.x_range(&dims), &dims[plane.y]);
     let mut state = plane.state.clone();
     let (mut best, mut value) = (Vec::with_capacity(nx * ny), Vec::with_capacity(nx * ny));
     for j in 0..ny {
         state[plane.y] = dy.lo + (j as f64 + 0.5) / ny as f64 * dy.length();
         for i in 0..nx {
-            state[plane.x] = dx.lo + (i as f64 + 0.5) / nx as f64 * dx.length();
+            plane.set_x(&mut state, x_lo + (i as f64 + 0.5) / nx as f64 * (x_hi - x_lo));
             let (a, v) = q.best_action(&state, actions)?;
             best.push(a);
             value.push(v);
@@ -228,6 +306,29 @@ mod tests {
         assert_eq!(row[19], 2, "far right: RIGHT");
         assert_eq!(row[1], 0, "near the left edge (beside the corners): LEFT");
         assert!(grid.value.iter().all(|v| *v > 0.0));
+    }
+
+    #[test]
+    fn an_angle_observed_as_cos_and_sin_is_drawn_as_the_angle() {
+        let spec = crate::env::by_name("gym-acrobot").unwrap().spec().clone();
+        let params = preset("friq-dense", &spec).unwrap();
+        let dims = &params.rules.dimensions;
+        assert_eq!(angle_pairs(&dims[..6]).iter().map(|p| p.2.as_str()).collect::<Vec<_>>(), ["theta1", "theta2"]);
+        let plane = Plane::new(dims, None, None, &[]).unwrap();
+        assert!(plane.x_is_angle());
+        assert_eq!((plane.x_name(dims), dims[plane.y()].name.as_str()), ("theta1".to_string(), "velocity1"));
+        // The other link straight (cos 1, sin 0), the other velocity at 0.
+        assert_eq!(plane.fixed().collect::<Vec<_>>(), [(2, 1.0), (3, 0.0), (5, 0.0)]);
+        assert!((plane.x_of(&[0.0, 1.0, 1.0, 0.0, 0.0, 0.0]) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        let named = Plane::new(dims, Some("theta2"), Some("velocity2"), &[]).unwrap();
+        assert_eq!((named.x(), named.y(), named.x_name(dims)), (2, 5, "theta2".to_string()));
+        // The raw plane stays: cos against sin.
+        let raw = Plane::new(dims, Some("cos_theta1"), Some("sin_theta1"), &[]).unwrap();
+        assert!(!raw.x_is_angle());
+        let cfg = params.check_for(&spec).unwrap();
+        let mut q = QFunction::new(cfg.corner_rule_base(), cfg.five().clone()).unwrap();
+        let grid = greedy_grid(&mut q, &spec.actions, &plane.with_cells(8, 4)).unwrap();
+        assert_eq!(grid.best.len(), 32);
     }
 
     #[test]

@@ -85,7 +85,7 @@ pub(crate) fn map_frame(
     title: &str,
 ) -> Result<Frame, PlotError> {
     let dims = base.dimensions();
-    let (dx, dy) = (&dims[plane.x()], &dims[plane.y()]);
+    let ((x_lo, x_hi), dy) = (plane.x_range(dims), &dims[plane.y()]);
     let mut lines = Vec::new();
     let fixed: Vec<String> =
         plane.fixed().map(|(k, v)| format!("{} = {}", dims[k].name, with_unit(env, &dims[k].name, v))).collect();
@@ -95,14 +95,19 @@ pub(crate) fn map_frame(
     let placed = if plane.states() > 2 { "drawn where they lie in this plane" } else { "drawn at their state" };
     lines.push(format!("{} × {} grid of states; {} rules, {placed}", grid.nx, grid.ny, base.len()));
     let top = heading(canvas, title, &lines)?;
-    let (xl, xh) = padded(dx.lo, dx.hi, 0.03);
+    let (xl, xh) = padded(x_lo, x_hi, 0.03);
     let (yl, yh) = padded(dy.lo, dy.hi, 0.03);
+    let x_label = if plane.x_is_angle() {
+        format!("{} (rad, from its cos and sin)", plane.x_name(dims))
+    } else {
+        axis_label(env, &dims[plane.x()].name)
+    };
     Ok(Frame {
         x0: FRAME_LEFT,
         y0: top + 8.0,
         x1: FRAME_RIGHT,
         y1: canvas.height - 64.0,
-        x: Axis::continuous(xl, xh, axis_label(env, &dx.name), 8),
+        x: Axis::continuous(xl, xh, x_label, 8),
         y: Axis::continuous(yl, yh, axis_label(env, &dy.name), 8),
     })
 }
@@ -120,8 +125,8 @@ pub(crate) fn cells(
     colours: &[RGBColor],
 ) -> Result<(), PlotError> {
     let dims = base.dimensions();
-    let (dx, dy) = (&dims[plane.x()], &dims[plane.y()]);
-    let x_edge = |i: usize| frame.px(dx.lo + i as f64 / grid.nx as f64 * dx.length(), 0.0).0;
+    let ((x_lo, x_hi), dy) = (plane.x_range(dims), &dims[plane.y()]);
+    let x_edge = |i: usize| frame.px(x_lo + i as f64 / grid.nx as f64 * (x_hi - x_lo), 0.0).0;
     let y_edge = |j: usize| frame.px(0.0, dy.lo + j as f64 / grid.ny as f64 * dy.length()).1;
     // Open boxes: (first cell, last cell, class) -> first row.
     let mut open: BTreeMap<(usize, usize, usize), usize> = BTreeMap::new();
@@ -180,7 +185,8 @@ pub(crate) fn rules(
         let mut count = 0;
         for i in (0..base.len()).filter(|&i| base.kind(i) == kind) {
             count += 1;
-            let at = frame.px(base.coordinate(i, plane.x()), base.coordinate(i, plane.y()));
+            let point = base.antecedent(i);
+            let at = frame.px(plane.x_of(&point), point[plane.y()]);
             if drawn.insert((at.0.round() as i64, at.1.round() as i64)) {
                 let fill = if kind == RuleKind::Corner { None } else { Some(WHITE_FILL) };
                 canvas.marker(shape, at, r, fill, INK)?;
