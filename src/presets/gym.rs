@@ -282,7 +282,7 @@ fn dense(mut base: FriqParams, dense: Dense) -> FriqParams {
 }
 
 /// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 150 (above the
-/// `friq` corners' 100), trace decay 0.7. Expert rules are taught: their push at 250 (the
+/// `friq` corners' 100), alpha 0.5 and trace decay 0.6 (docs/design.md §13). Expert rules are taught: their push at 250 (the
 /// environment's `expert_q`), the other push held at the grid's 150, so an expert raises the
 /// optimism of its action and lowers none.
 pub(super) fn cart_pole_dense() -> FriqParams {
@@ -290,8 +290,8 @@ pub(super) fn cart_pole_dense() -> FriqParams {
         cart_pole(),
         Dense {
             counts: &[3, 3, 5, 5],
-            alpha: 0.3,
-            trace_decay: 0.7,
+            alpha: 0.5,
+            trace_decay: 0.6,
             weight_threshold: 0.05,
             initial_q: 150.0,
             action_scaling: None,
