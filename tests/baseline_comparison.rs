@@ -78,6 +78,8 @@ fn compare_runs_every_learner_per_task_and_tables_their_steps() {
         hfriq(&["experiment", "compare", "--seeds", "2", "--env", "gym-pendulum", "--out", out_dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = std::fs::read_to_string(out_dir.join("comparison.md")).unwrap();
+    assert!(!out_dir.join("compare.md").exists(), "one table: comparison.md");
+    assert!(table.contains("greedy on fresh seeds"), "{table}");
     for learner in COMPARE_LEARNERS.map(|l| format!("| gym-pendulum | {l} |")) {
         assert!(table.contains(&learner), "{learner}: {table}");
     }

@@ -72,16 +72,29 @@ impl CaseRow {
 /// The table in Markdown.
 pub fn table_markdown(rows: &[CaseRow], title: &str) -> String {
     let mut out = format!("# {title}\n\n");
-    out.push_str("| case | runs | not converged | episodes mean | sd | 95% CI | rules mean | sd | 95% CI | stable from | paper episodes | paper rules |\n");
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    // The paper's columns only where the paper has numbers (Table 1), never empty.
+    let paper = rows.iter().any(|r| r.paper.is_some());
+    out.push_str(
+        "| case | runs | not converged | episodes mean | sd | 95% CI | rules mean | sd | 95% CI | stable from |",
+    );
+    out.push_str(if paper { " paper episodes | paper rules |\n" } else { "\n" });
+    out.push_str(if paper {
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+    } else {
+        "|---|---|---|---|---|---|---|---|---|---|\n"
+    });
     for r in rows {
-        let (pe, pr) = r.paper.map_or((String::new(), String::new()), |(e, q)| (format!("{e}"), format!("{q}")));
         let [em, esd, eci, rm, rsd, rci, stable] = r.numbers();
-        let _ = writeln!(
+        let _ = write!(
             out,
-            "| {} | {} | {} | {em:.1} | {esd:.1} | ±{eci:.1} | {rm:.1} | {rsd:.1} | ±{rci:.1} | {stable:.1} | {pe} | {pr} |",
+            "| {} | {} | {} | {em:.1} | {esd:.1} | ±{eci:.1} | {rm:.1} | {rsd:.1} | ±{rci:.1} | {stable:.1} |",
             r.case, r.runs, r.not_converged
         );
+        if paper {
+            let (pe, pr) = r.paper.map_or((String::new(), String::new()), |(e, q)| (format!("{e}"), format!("{q}")));
+            let _ = write!(out, " {pe} | {pr} |");
+        }
+        out.push('\n');
     }
     out.push_str(
         "\nStatistics over the converged runs; a run that never passed the stop test is counted, not averaged.\n",
@@ -434,9 +447,9 @@ pub fn write_finished(dir: &Path, results: &[RunResult]) -> Result<(), Experimen
 
 /// Write `runs.jsonl`, `<name>.md`, `<name>.csv`, `learning_curves.svg` and the manifest
 /// `config.json` into `dir` (created if needed), each atomically; the cases in the manifest's
-/// order. A comparison or a sweep adds `comparison.md` and `comparison.csv` (environment
-/// steps, rules and wall time per case), a comparison also its learners' curves,
-/// `comparison_curves.svg`. A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
+/// order. A sweep adds `comparison.md` and `comparison.csv` (environment steps, rules and
+/// wall time per case); a comparison writes those instead of `<name>.*`, and its learners'
+/// curves, `comparison_curves.svg`. A Table 1 experiment's tables are `table1.*`, beside the paper's figures.
 ///
 /// # Errors
 /// [`ExperimentError::File`] when a file cannot be written.
@@ -456,8 +469,11 @@ pub fn write_outputs(
     };
     write(RUNS_FILE, &runs_jsonl(results)?)?;
     let rows = case_rows(results, order, paper);
-    write(&format!("{name}.md"), &table_markdown(&rows, &title))?;
-    write(&format!("{name}.csv"), &table_csv(&rows))?;
+    // A comparison's own table is comparison.md (environment steps, the learners' measure).
+    if config.kind != "compare" {
+        write(&format!("{name}.md"), &table_markdown(&rows, &title))?;
+        write(&format!("{name}.csv"), &table_csv(&rows))?;
+    }
     let curves = learning_curves_svg(results, order, paper, &curves_title(&title))
         .map_err(|e| file_error(dir, e.to_string()))?;
     write(LEARNING_CURVES, &curves)?;
