@@ -219,6 +219,14 @@ impl RuleBase {
     /// # Errors
     /// As [`RuleBase::push`].
     pub fn record_taught(&mut self, antecedent: &[f64], q: f64) -> Result<RuleId, RuleError> {
+        let id = self.fresh_id(antecedent, q)?;
+        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q });
+        Ok(id)
+    }
+
+    /// A fresh id for a rule (or taught expert) at `antecedent` with value `q`, once both are
+    /// checked.
+    fn fresh_id(&mut self, antecedent: &[f64], q: f64) -> Result<RuleId, RuleError> {
         self.check_point("antecedent", antecedent)?;
         if !q.is_finite() {
             return Err(RuleError::invalid("q", format!("{q} is not finite")));
@@ -227,7 +235,6 @@ impl RuleBase {
         self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
             RuleError::invalid("next_id", format!("rule ids are exhausted: {} has no successor", self.next_id))
         })?;
-        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q });
         Ok(id)
     }
 
@@ -249,14 +256,7 @@ impl RuleBase {
         q: f64,
         injected: Option<Vec<f64>>,
     ) -> Result<RuleId, RuleError> {
-        self.check_point("antecedent", antecedent)?;
-        if !q.is_finite() {
-            return Err(RuleError::invalid("q", format!("{q} is not finite")));
-        }
-        let id = RuleId(self.next_id);
-        self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
-            RuleError::invalid("next_id", format!("rule ids are exhausted: {} has no successor", self.next_id))
-        })?;
+        let id = self.fresh_id(antecedent, q)?;
         self.append(id, kind, antecedent, q, injected);
         Ok(id)
     }
