@@ -28,8 +28,22 @@ pub fn read_bounded(path: &Path) -> std::io::Result<Vec<u8>> {
 
 /// The bytes of `path`, refused when there are more than `limit`.
 fn read_at_most(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    read_stream_at_most(std::fs::File::open(path)?, limit)
+}
+
+/// The bytes of `reader` (a file, an archive's entry as it inflates), at most
+/// [`MAX_INPUT_BYTES`] of them.
+///
+/// # Errors
+/// As [`read_bounded`].
+pub(crate) fn read_stream_bounded(reader: impl Read) -> std::io::Result<Vec<u8>> {
+    read_stream_at_most(reader, MAX_INPUT_BYTES)
+}
+
+/// The bytes of `reader`, refused when there are more than `limit`.
+fn read_stream_at_most(reader: impl Read, limit: u64) -> std::io::Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    reader.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
         return Err(std::io::Error::new(
             std::io::ErrorKind::FileTooLarge,

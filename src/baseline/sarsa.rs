@@ -72,18 +72,7 @@ impl TileSarsa {
 
     /// The greedy action (ties at random) and its value.
     pub fn greedy(&mut self, state: &[f64], actions: usize) -> (usize, f64) {
-        let mut best = f64::NEG_INFINITY;
-        self.ties.clear();
-        for a in 0..actions {
-            let q = self.value(state, a);
-            if q > best {
-                best = q;
-                self.ties.clear();
-            }
-            if q == best {
-                self.ties.push(a);
-            }
-        }
+        let best = self.best_actions(state, actions);
         let pick = if self.ties.len() > 1 {
             self.ties[self.exploration.random_range(0..self.ties.len())]
         } else {
@@ -95,11 +84,22 @@ impl TileSarsa {
     /// The greedy action and its value, ties to the first action: the policy with learning
     /// off, which draws nothing from the exploration stream.
     pub fn greedy_first(&mut self, state: &[f64], actions: usize) -> (usize, f64) {
-        let mut best = (0, f64::NEG_INFINITY);
+        let best = self.best_actions(state, actions);
+        (self.ties.first().copied().unwrap_or(0), best)
+    }
+
+    /// The largest `Q(state, a)` over the `actions`, with the actions that reach it in `ties`.
+    fn best_actions(&mut self, state: &[f64], actions: usize) -> f64 {
+        let mut best = f64::NEG_INFINITY;
+        self.ties.clear();
         for a in 0..actions {
             let q = self.value(state, a);
-            if q > best.1 {
-                best = (a, q);
+            if q > best {
+                best = q;
+                self.ties.clear();
+            }
+            if q == best {
+                self.ties.push(a);
             }
         }
         best

@@ -83,7 +83,7 @@ impl TileSarsaTrainer {
 
     /// Whether the run is over: converged, or the episode budget spent.
     pub fn is_done(&self) -> bool {
-        self.converged || self.episode >= self.learner.config().params().max_episodes
+        self.converged || self.is_last_episode()
     }
 
     /// Whether the episode just run is the budget's last.
@@ -129,8 +129,8 @@ impl TileSarsaTrainer {
         let features = self.learner.features_used();
         let (record, mut converged) =
             outcome.judge(episode, features, max_q_change, test, &mut self.previous, &mut self.recent_rewards);
-        let (n, min_reward) = (test.greedy_episodes(), test.min_reward());
-        if n > 0 && (converged || self.is_last_episode()) {
+        let min_reward = test.min_reward();
+        if let Some(n) = test.greedy_check_due(converged, self.is_last_episode()) {
             // On a copy: a tile first seen here would otherwise take an index of the table.
             let mut probe = self.learner.clone();
             let mut greedy = GreedyTiles(&mut probe);

@@ -253,6 +253,12 @@ impl Convergence {
         }
     }
 
+    /// The greedy episodes to run now, if the test asks for them: after an episode whose
+    /// window `passed`, or the budget's `last` (for the run's summary).
+    pub fn greedy_check_due(&self, passed: bool, last: bool) -> Option<usize> {
+        Some(self.greedy_episodes()).filter(|&n| n > 0 && (passed || last))
+    }
+
     /// The episodes whose mean reward the test takes (the reference's test: each episode's
     /// own).
     pub fn window(&self) -> usize {

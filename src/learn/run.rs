@@ -106,15 +106,14 @@ impl RunBuilder {
         // learned with a preset but continued with other parameters names none.
         initial.set_preset(self.preset.clone());
         let injection = config.params().injection.clone();
-        let taught = injection.placement == ExpertPlacement::Taught;
-        if let (Some((experts, q_init)), false) = (&self.experts, taught) {
-            let q = q_init.unwrap_or(self.expert_q);
+        let experts = self.experts.as_ref().map(|(experts, q_init)| (experts, q_init.unwrap_or(self.expert_q)));
+        // Added rules go in before the learner is made; taught ones are fitted by its Q-function.
+        if let (Some((experts, q)), ExpertPlacement::Rules) = (experts, injection.placement) {
             let reach = config.expert_reach();
             inject_with(&mut initial, experts, q, &injection, &self.actions, reach.as_deref())?;
         }
         let mut learner = FriqLearner::new(config, initial)?;
-        if let (Some((experts, q_init)), true) = (&self.experts, taught) {
-            let q = q_init.unwrap_or(self.expert_q);
+        if let (Some((experts, q)), ExpertPlacement::Taught) = (experts, injection.placement) {
             teach(learner.q_function_mut(), experts, q, &injection, &self.actions)?;
         }
         learner.merge_initial()?;

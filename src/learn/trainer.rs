@@ -242,7 +242,8 @@ impl Trainer {
         let (episode, reset_seed) = self.begin_episode();
         let protocol = self.protocol.clone();
         let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
-        self.finish_episode(outcome, Some(env))
+        let actions = env.spec().actions.clone();
+        self.finish_episode(outcome, &actions, Some(env))
     }
 
     /// Count a new episode and tell the learner; returns its number and the seed of its
@@ -324,22 +325,12 @@ impl Trainer {
         }
         // No environment of its own here: the window decides alone (the greedy check needs
         // episodes that hfriq drives).
-        self.finish_episode_in(run.outcome(), &spec.actions, None).map(Some)
+        self.finish_episode(run.outcome(), &spec.actions, None).map(Some)
     }
 
-    /// End the learner's episode and apply the stop test to what it gave, in `env`.
+    /// End the learner's episode over `actions` and apply the stop test to what it gave; its
+    /// greedy check runs only with an environment, `env`.
     fn finish_episode(
-        &mut self,
-        outcome: EpisodeOutcome,
-        env: Option<&mut dyn Environment>,
-    ) -> Result<EpisodeRecord, LearnError> {
-        let actions = env.as_ref().map(|e| e.spec().actions.clone()).unwrap_or_default();
-        self.finish_episode_in(outcome, &actions, env)
-    }
-
-    /// [`Trainer::finish_episode`] over `actions`; the greedy check of the stop test runs
-    /// only with an environment.
-    fn finish_episode_in(
         &mut self,
         outcome: EpisodeOutcome,
         actions: &[f64],
@@ -356,9 +347,7 @@ impl Trainer {
         let (mut record, mut converged) =
             outcome.judge(episode, rules, max_q_change, &test, &mut self.previous, &mut self.recent_rewards);
         let last = episode >= self.learner.config().params().episode.max_episodes;
-        if let (Some(env), n @ 1..) = (env, test.greedy_episodes())
-            && (converged || last)
-        {
+        if let (Some(env), Some(n)) = (env, test.greedy_check_due(converged, last)) {
             // On a copy: its state cache then stays the learner's own.
             let (protocol, mut probe) = (self.protocol.clone(), self.learner.q_function().clone());
             let mut greedy = Greedy(&mut probe);

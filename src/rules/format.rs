@@ -121,13 +121,8 @@ pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
     let content = |reason: String| RuleError::Content { path: path.to_path_buf(), field: ZIP_ENTRY.into(), reason };
     let mut archive = zip::ZipArchive::new(std::io::Cursor::new(bytes)).map_err(|e| content(e.to_string()))?;
     let entry = archive.by_name(ZIP_ENTRY).map_err(|e| content(format!("the archive has no {ZIP_ENTRY}: {e}")))?;
-    let mut json = Vec::new();
     // The entry is read within the bound of every input, however far it would inflate.
-    std::io::Read::read_to_end(&mut std::io::Read::take(entry, crate::input::MAX_INPUT_BYTES + 1), &mut json)
-        .map_err(|e| content(e.to_string()))?;
-    if json.len() as u64 > crate::input::MAX_INPUT_BYTES {
-        return Err(content(format!("inflates past {} bytes", crate::input::MAX_INPUT_BYTES)));
-    }
+    let json = crate::input::read_stream_bounded(entry).map_err(|e| content(e.to_string()))?;
     read_rule_base(&json, path)
 }
 
