@@ -11,7 +11,7 @@ use hfriq::experiment::{Table1Presets, plan_compare, plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
 use hfriq::learn::{FriqLearner, QFunction, RunBuilder, Trainer};
-use hfriq::presets::preset;
+use hfriq::registry::preset;
 use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
 use rand::RngExt;
 use std::hint::black_box;

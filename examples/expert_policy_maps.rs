@@ -12,7 +12,7 @@
 //! greedy one and `*` where another action has taken over; the other cells `l`/`o`/`r`.
 use hfriq::env::{Environment, MountainCar};
 use hfriq::learn::RunBuilder;
-use hfriq::presets::preset;
+use hfriq::registry::{self, preset};
 use hfriq::rules::{ExpertSchema, RuleKind, load_expert_rules};
 use std::error::Error;
 
@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let experts = load_expert_rules(std::path::Path::new(file), schema)?;
     let grid = params.episode.observation_grid.clone().ok_or("the preset has no observation grid")?;
     let spec = env.spec().clone();
-    let mut trainer = RunBuilder::new(params, &spec).experts(experts.clone(), None).build()?;
+    let mut trainer = RunBuilder::new(params, &spec).experts(experts.clone(), registry::expert_q(&spec)).build()?;
     for _ in 0..episodes {
         let record = trainer.run_episode(&mut env)?;
         let mut map = String::new();

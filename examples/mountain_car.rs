@@ -4,7 +4,7 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::learn::RunBuilder;
-use hfriq::presets::preset;
+use hfriq::registry::preset;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut env = MountainCar::new();

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sweeps behind the README's "HFRIQ on Mountain car": Table 1 over 30 seeds with one
+# The sweeps behind docs/results.md's "Mechanisms tried" on Mountain car: Table 1 over 30 seeds with one
 # setting changed at a time. Usage: experiments/hfriq-that-works.sh [OUT] (default runs/hfriq);
 # prints one Markdown row per setting (experiments/summarise.py).
 set -euo pipefail

@@ -11,21 +11,23 @@
 //!   Gymnasium-exact classic-control environments.
 //! - [`learn`]: parameters and presets, the Q-function, the learning step and its parts
 //!   (insertion test, consequent update), the episode protocol, the trainer, checkpoints.
-//! - [`presets`]: the named parameter sets of each environment (Mountain car's reference and
-//!   paper presets, the Gymnasium environments' `friq`).
+//! - [`registry`]: each environment hfriq ships, one file that owns all hfriq knows about it
+//!   (its presets, expert preset and expert q, built-in expert base, units, Gymnasium id,
+//!   baseline settings), and the `friq` preset of any other environment.
 //! - [`knowledge`]: expert rules (HFRIQ) and the knowledge-base optimisation: injection, the
 //!   expert bases of Table 1, gradient tuning, merging by eq. 28, the validation report.
 //! - [`reduce`]: offline reduction of a learned rule base and its distillation into expert
 //!   rules.
 //! - [`plot`]: figures as SVG: the policy and value maps of a rule base, a run's and an
 //!   experiment's learning curves, the validation plot of injected expert rules.
-//! - [`experiment`]: run specs, named seeds, the parallel executor, Table 1, sweeps,
-//!   statistics, tables and learning curves.
+//! - [`experiment`]: run specs, named seeds, the parallel executor, Table 1, sweeps, the
+//!   comparison, and an experiment's files: `runs.jsonl`, tables, figures.
 //! - [`baseline`]: tile-coding Sarsa(λ), the learner FRIQ is compared with on the
 //!   Gymnasium tasks, behind the same environments, protocol and stop test.
 //! - [`seeds`]: every random stream derived from a seed and a name.
+//! - [`stats`]: the mean, its confidence interval and quantiles, read by experiments and figures.
 //!
-//! Arrows run one way: `experiment` → `presets`, `plot`; `plot` → `learn`, `knowledge`;
+//! Arrows run one way: `experiment` → `plot` → `registry` → `baseline`, `learn`, `knowledge`;
 //! `learn` → `knowledge` → `rules`, `fri`. The `hfriq` binary (`src/main.rs`, `src/cli/`) is
 //! a thin layer of clap commands over it.
 
@@ -38,10 +40,11 @@ pub mod fri;
 pub mod knowledge;
 pub mod learn;
 pub mod plot;
-pub mod presets;
 pub mod reduce;
+pub mod registry;
 pub mod rules;
 pub mod seeds;
+pub mod stats;
 pub mod suggest;
 
 mod atomic;

@@ -12,7 +12,7 @@ fuzz_target!(|data: &[u8]| {
     let path = Path::new("checkpoint.json");
     let Ok(text) = std::str::from_utf8(data) else { return };
     let Ok(checkpoint) = Checkpoint::parse(text, path) else { return };
-    if let Ok(environment) = env::by_name(&checkpoint.env)
+    if let Ok(environment) = registry::make(&checkpoint.env)
         && checkpoint.check_environment(path, environment.as_ref()).is_ok()
     {
         let spec = environment.spec();

@@ -3,7 +3,7 @@
 #![no_main]
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::presets::preset;
+use hfriq::registry::preset;
 use hfriq::rules::{ExpertSchema, parse_expert_rules, read_expert_rules, render_expert_rules};
 use libfuzzer_sys::fuzz_target;
 use std::path::Path;

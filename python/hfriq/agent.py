@@ -11,15 +11,11 @@ import numpy as np
 
 from ._core import AgentCore
 from ._core import environments as _environments
+from ._core import gymnasium_twins as _gymnasium_twins
 
 #: Gymnasium environments hfriq has bit-exact twins of: an agent for one of them takes the
 #: twin's presets (``friq-dense`` by default), so it learns as ``hfriq train --env <twin>`` does.
-GYMNASIUM_TWINS = {
-    "CartPole-v1": "gym-cart-pole",
-    "MountainCar-v0": "gym-mountain-car",
-    "Acrobot-v1": "gym-acrobot",
-    "Pendulum-v1": "gym-pendulum",
-}
+GYMNASIUM_TWINS = dict(_gymnasium_twins())
 
 Experts = Union[str, "os.PathLike[str]", None]
 

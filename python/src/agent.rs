@@ -3,12 +3,12 @@
 
 use crate::env::{PyEnvironment, SpecTuple, custom_spec, read_observation, spec_tuple};
 use crate::errors::{expert_error, learn_error, parameter_error, parse_error, rule_error};
-use hfriq::env::{self, EnvSpec, StepOutcome};
-use hfriq::experiment::set_parameters;
+use hfriq::env::{EnvSpec, StepOutcome};
 use hfriq::knowledge::{report_csv, report_markdown, validation_report};
 use hfriq::learn::{EpisodeRecord, Flow, FriqParams, LearnError, Observer, RunBuilder, RunSummary, Trainer};
 use hfriq::plot::{most_moved_dimensions, validation_svg};
-use hfriq::presets::{default_preset, generic, preset};
+use hfriq::registry;
+use hfriq::registry::{default_preset, generic, preset};
 use hfriq::rules::{
     ExpertSchema, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
 };
@@ -117,7 +117,7 @@ fn parameters(
     for (key, value) in settings {
         let json: serde_json::Value = serde_json::from_str(value)
             .map_err(|e| parameter_error(key, format!("{key}: {value} is not a JSON value: {e}")))?;
-        params = set_parameters(&params, &[(key.clone(), json)]).map_err(|e| parameter_error(key, e.to_string()))?;
+        params.set(key, json).map_err(|e| parameter_error(key, e.to_string()))?;
     }
     Ok(params)
 }
@@ -162,7 +162,9 @@ impl AgentCore {
         start_from: Option<PathBuf>,
     ) -> PyResult<Self> {
         let spec = match &builtin {
-            Some(env_name) => env::by_name(env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone(),
+            Some(env_name) => {
+                registry::make(env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone()
+            }
             None => custom_spec(
                 name.unwrap_or_else(|| "python".into()),
                 observation.unwrap_or_default(),
@@ -171,7 +173,6 @@ impl AgentCore {
                 continuous,
                 time_limit,
                 terminal.as_deref().unwrap_or("goal"),
-                10.0,
             )?,
         };
         // A built-in environment's preset as it is: the saved rule base names it, so that
@@ -198,7 +199,7 @@ impl AgentCore {
             run = run.preset(preset.as_deref().unwrap_or(default_preset(&spec, with_experts)));
         }
         if let Some(base) = expert_base {
-            run = run.experts(base, q_init);
+            run = run.experts(base, q_init.unwrap_or_else(|| registry::expert_q(&spec)));
         }
         if let Some(path) = &start_from {
             let base = load_rule_base(path).map_err(rule_error)?;
@@ -326,7 +327,7 @@ impl AgentCore {
                 "train runs on a built-in environment; use fit for a Python one".into(),
             ));
         };
-        let mut environment = env::by_name(&name).map_err(|e| parameter_error("env", e.to_string()))?;
+        let mut environment = registry::make(&name).map_err(|e| parameter_error("env", e.to_string()))?;
         self.interrupt.store(false, Ordering::Relaxed);
         let budget = self.budget(max_episodes);
         if budget == 0 || self.trainer.is_done() {

@@ -2,7 +2,8 @@
 //! [`Environment`], so hfriq's own training loop runs on it; and hfriq's built-in
 //! environments as Python objects, which `hfriq.make` wraps as `gymnasium.Env`s.
 
-use hfriq::env::{self, ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
+use hfriq::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
+use hfriq::registry;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Arc;
@@ -139,8 +140,7 @@ pub fn spec_tuple(spec: &EnvSpec) -> SpecTuple {
 
 /// An environment Python describes: its name, observation dimensions `(name, lo, hi)`, the
 /// action dimension's name, the action values, whether the space is continuous (`(lo, hi)`),
-/// its time limit, what termination means (`goal`, `failure` or `never`) and the expert q.
-#[allow(clippy::too_many_arguments)]
+/// its time limit and what termination means (`goal`, `failure` or `never`).
 pub fn custom_spec(
     name: String,
     observation: Vec<(String, f64, f64)>,
@@ -149,7 +149,6 @@ pub fn custom_spec(
     continuous: Option<(f64, f64)>,
     time_limit: Option<usize>,
     terminal: &str,
-    expert_q: f64,
 ) -> PyResult<EnvSpec> {
     let terminal = match terminal {
         "goal" => Terminal::Goal,
@@ -169,11 +168,8 @@ pub fn custom_spec(
         action_name,
         actions,
         action_space: continuous.map_or(ActionSpace::Discrete, |(lo, hi)| ActionSpace::Continuous { lo, hi }),
-        expert_q,
         terminal,
         time_limit,
-        default_preset: "friq",
-        expert_preset: "friq",
         reward_scale,
     })
 }
@@ -189,7 +185,7 @@ pub struct BuiltinEnv {
 impl BuiltinEnv {
     #[new]
     fn new(name: &str) -> PyResult<Self> {
-        let env = env::by_name(name).map_err(|e| crate::errors::parameter_error("env", e.to_string()))?;
+        let env = registry::make(name).map_err(|e| crate::errors::parameter_error("env", e.to_string()))?;
         let spec = env.spec().clone();
         Ok(Self { env: Mutex::new(env), spec })
     }
@@ -239,5 +235,12 @@ impl BuiltinEnv {
 /// The names of the built-in environments and a line about each.
 #[pyfunction]
 pub fn environments() -> Vec<(String, String)> {
-    env::ENVIRONMENTS.iter().map(|n| (n.to_string(), env::describe(n).to_string())).collect()
+    registry::entries().map(|e| (e.id.to_string(), e.about.to_string())).collect()
+}
+
+/// The Gymnasium ids hfriq has bit-exact twins of, each with its twin's name
+/// (`("CartPole-v1", "gym-cart-pole")`).
+#[pyfunction]
+pub fn gymnasium_twins() -> Vec<(String, String)> {
+    registry::entries().filter_map(|e| e.gymnasium_id.map(|id| (id.to_string(), e.id.to_string()))).collect()
 }

@@ -2,13 +2,13 @@
 //! local thread pool, or Ray tasks over shards) can run them, and the tables of their results.
 
 use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
-use hfriq::env;
 use hfriq::experiment::{
-    self, COMPARE_ENVS, COMPARISON_TITLE, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec,
-    TABLE1_CORRECT_NAME, TABLE1_CORRECT_RULES, Table1Presets, case_order, case_rows, comparison_markdown,
-    comparison_rows, execute_until, table_markdown,
+    self, COMPARISON_TITLE, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, TABLE1_CORRECT_RULES,
+    TABLE1_ENV, Table1Presets, case_order, case_rows, comparison_markdown, comparison_rows, execute_until,
+    table_markdown, table1_correct_name,
 };
-use hfriq::presets::preset;
+use hfriq::registry;
+use hfriq::registry::preset;
 use hfriq::rules::{ExpertSchema, load_expert_rules, parse_expert_rules};
 use pyo3::prelude::*;
 use std::path::Path;
@@ -37,7 +37,7 @@ pub fn plan_table1(
     correct: Option<&str>,
     reference_preset: Option<String>,
 ) -> PyResult<Vec<String>> {
-    let environment = env::by_name("mountain-car").map_err(|e| parameter_error("env", e.to_string()))?;
+    let environment = registry::make(TABLE1_ENV).map_err(|e| parameter_error("env", e.to_string()))?;
     let own = Table1Presets::of(environment.spec());
     let presets = Table1Presets {
         reference: reference_preset.unwrap_or(own.reference),
@@ -46,10 +46,9 @@ pub fn plan_table1(
     preset(&presets.reference, environment.spec()).map_err(learn_error)?;
     let params = preset(&presets.experts, environment.spec()).map_err(learn_error)?;
     let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
-    let (text, name) = correct.map_or((TABLE1_CORRECT_RULES, TABLE1_CORRECT_NAME), |text| (text, "<correct>"));
-    let correct = parse_expert_rules(text, Path::new(name), schema).map_err(expert_error)?;
-    let specs =
-        experiment::plan_table1("mountain-car", &presets, &correct, seeds, base_seed).map_err(experiment_error)?;
+    let (text, name) = correct.map_or((TABLE1_CORRECT_RULES, table1_correct_name()), |text| (text, "<correct>".into()));
+    let correct = parse_expert_rules(text, Path::new(&name), schema).map_err(expert_error)?;
+    let specs = experiment::plan_table1(TABLE1_ENV, &presets, &correct, seeds, base_seed).map_err(experiment_error)?;
     specs.iter().map(to_json).collect()
 }
 
@@ -61,7 +60,7 @@ pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
     let experts = match &sweep.expert {
         None => None,
         Some(path) => {
-            let environment = env::by_name(&sweep.env).map_err(|e| parameter_error("env", e.to_string()))?;
+            let environment = registry::make(&sweep.env).map_err(|e| parameter_error("env", e.to_string()))?;
             let params = preset(sweep.preset_name(environment.spec()), environment.spec()).map_err(learn_error)?;
             let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
             Some(load_expert_rules(Path::new(path), schema).map_err(expert_error)?)
@@ -78,7 +77,7 @@ pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
 #[pyfunction]
 #[pyo3(signature = (seeds, base_seed=0, envs=None))]
 pub fn plan_compare(seeds: usize, base_seed: u64, envs: Option<Vec<String>>) -> PyResult<Vec<String>> {
-    let envs = envs.unwrap_or_else(|| COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect());
+    let envs = envs.unwrap_or_else(|| registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect());
     let specs = experiment::plan_compare(&envs, seeds, base_seed).map_err(experiment_error)?;
     specs.iter().map(to_json).collect()
 }

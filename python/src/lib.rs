@@ -14,6 +14,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<agent::AgentCore>()?;
     m.add_class::<env::BuiltinEnv>()?;
     m.add_function(wrap_pyfunction!(env::environments, m)?)?;
+    m.add_function(wrap_pyfunction!(env::gymnasium_twins, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::plan_table1, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::plan_compare, m)?)?;

@@ -1,4 +1,3 @@
-use crate::env::EnvSpec;
 use crate::learn::{Convergence, FriqParams, LearnError};
 use serde::{Deserialize, Serialize};
 
@@ -60,53 +59,20 @@ impl TileSarsaParams {
         }
     }
 
-    /// The baseline of an environment: the best tile-coding Sarsa(λ) settings known for the
-    /// Gymnasium tasks, and otherwise 8 tiles per dimension (Sutton and Barto's Mountain car
-    /// grid) where there are at most 3 dimensions and 6 beyond.
-    /// - gym-cart-pole: 8 tiles per dimension hashed into 4 096 features, γ = 1, ε = 0.1;
-    /// - gym-acrobot: 4 tiles on each cos and sin, 8 on each velocity over Acrobot-v1's
-    ///   bounds, hashed into 16 384, γ = 1;
-    /// - gym-mountain-car: 8 × 8 into 4 096, greedy (Sutton and Barto's).
-    ///
-    /// All use 8 tilings, α = 0.5 shared by them and λ = 0.9.
-    ///
-    /// # Errors
-    /// [`LearnError::InvalidParameter`] for an environment whose preset cannot be made.
-    pub fn for_env(spec: &EnvSpec) -> Result<Self, LearnError> {
-        // The tiling spans the `friq` preset's corners, the observation bounds, where the task
-        // has it (`friq-dense`, the Gymnasium default, narrows Acrobot's velocities).
-        let name = if crate::presets::presets_for(spec).any(|p| p == "friq") { "friq" } else { spec.default_preset };
-        let friq = crate::presets::preset(name, spec)
-            .map_err(|e| LearnError::param("baseline", format!("{}: {e}", spec.name)))?;
-        let dims = spec.observation.len();
-        match spec.name.as_str() {
-            "gym-cart-pole" => {
-                let mut params = Self::classic(&friq, 8, 4096);
-                (params.gamma, params.epsilon) = (1.0, 0.1);
-                Ok(params)
-            }
-            "gym-acrobot" => {
-                let mut params = Self::classic(&friq, 4, 16_384);
-                params.tiles = vec![4, 4, 4, 4, 8, 8];
-                // Over Acrobot-v1's own velocity bounds (4π, 9π), undiscounted: 4 of 4 seeds
-                // converge (median 67 280 steps) where the `friq` bounds and γ = 0.99 give 0.
-                params.gamma = 1.0;
-                let pi = std::f64::consts::PI;
-                params.bounds[4] = (-4.0 * pi, 4.0 * pi);
-                params.bounds[5] = (-9.0 * pi, 9.0 * pi);
-                Ok(params)
-            }
-            _ => {
-                let tiles = if dims <= 3 { 8 } else { 6 };
-                // Sutton and Barto's 4096 for Mountain car; room for every tile visited elsewhere.
-                let memory = match dims {
-                    0..=2 => 4096,
-                    3..=4 => 1 << 16,
-                    _ => 1 << 20,
-                };
-                Ok(Self::classic(&friq, tiles, memory))
-            }
-        }
+    /// The classic learner where an environment sets nothing else
+    /// ([`crate::registry::baseline`] gives each environment's): 8 tiles per dimension
+    /// (Sutton and Barto's Mountain car grid) where there are at most 3 dimensions and 6
+    /// beyond; 4 096 features (Sutton and Barto's) up to 2 dimensions, and room for every tile
+    /// visited beyond.
+    pub fn generic(friq: &FriqParams) -> Self {
+        let dims = friq.rules.corners.len() - 1;
+        let tiles = if dims <= 3 { 8 } else { 6 };
+        let memory = match dims {
+            0..=2 => 4096,
+            3..=4 => 1 << 16,
+            _ => 1 << 20,
+        };
+        Self::classic(friq, tiles, memory)
     }
 
     /// Validate against an environment with `state_dims` state dimensions.
@@ -118,7 +84,7 @@ impl TileSarsaParams {
     /// ```
     /// use hfriq::baseline::TileSarsaParams;
     /// use hfriq::env::{Environment, gym::GymMountainCar};
-    /// let mut params = TileSarsaParams::for_env(GymMountainCar::new().spec()).unwrap();
+    /// let mut params = hfriq::registry::baseline(GymMountainCar::new().spec()).unwrap();
     /// params.lambda = 1.5;
     /// let error = params.check(2).unwrap_err().to_string();
     /// assert!(error.contains("lambda"), "{error}");
@@ -189,27 +155,11 @@ impl TileSarsaConfig {
 mod tests {
     use super::*;
     use crate::env::Environment;
-    use crate::env::gym::{GymAcrobot, GymCartPole, GymMountainCar, GymPendulum};
-
-    #[test]
-    fn every_gymnasium_environment_has_a_valid_classic_baseline() {
-        let envs: [Box<dyn Environment>; 4] = [
-            Box::new(GymMountainCar::new()),
-            Box::new(GymCartPole::new()),
-            Box::new(GymAcrobot::new()),
-            Box::new(GymPendulum::new()),
-        ];
-        for env in envs {
-            let spec = env.spec();
-            let params = TileSarsaParams::for_env(spec).unwrap();
-            assert_eq!(params.bounds.len(), spec.observation.len());
-            params.check(spec.observation.len()).unwrap();
-        }
-    }
+    use crate::env::gym::GymMountainCar;
 
     #[test]
     fn out_of_range_fields_are_named() {
-        let base = TileSarsaParams::for_env(GymMountainCar::new().spec()).unwrap();
+        let base = crate::registry::baseline(GymMountainCar::new().spec()).unwrap();
         type Edit = fn(&mut TileSarsaParams);
         let cases: [(&str, Edit); 6] = [
             ("tilings", |p| p.tilings = 0),

@@ -3,7 +3,7 @@
 //! seeding and stop test as FRIQ so that a comparison differs only in the learner.
 //!
 //! - [`TileSarsaParams`] (unchecked, serialisable) turn into [`TileSarsaConfig`] by
-//!   [`TileSarsaParams::check`]; [`TileSarsaParams::for_env`] gives each environment's.
+//!   [`TileSarsaParams::check`]; [`crate::registry::baseline`] gives each environment's.
 //! - [`TileCoder`]: `tiles3`'s offset tilings and index table.
 //! - [`TileSarsa`]: the learner; [`TileSarsaTrainer`] runs its episodes.
 

@@ -176,12 +176,11 @@ impl Agent for GreedyTiles<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::baseline::TileSarsaParams;
     use crate::env::Environment;
     use crate::env::gym::GymMountainCar;
 
     fn learner() -> TileSarsa {
-        let params = TileSarsaParams::for_env(GymMountainCar::new().spec()).unwrap();
+        let params = crate::registry::baseline(GymMountainCar::new().spec()).unwrap();
         TileSarsa::new(params.check(2).unwrap(), crate::seeds::stream(0, "exploration"))
     }
 

@@ -21,7 +21,7 @@ use std::sync::atomic::AtomicBool;
 /// use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
 /// use hfriq::env::{Environment, gym::GymMountainCar};
 /// let mut env = GymMountainCar::new();
-/// let mut params = TileSarsaParams::for_env(env.spec()).unwrap();
+/// let mut params = hfriq::registry::baseline(env.spec()).unwrap();
 /// params.max_episodes = 5;
 /// let mut trainer = TileSarsaTrainer::new(params, env.spec(), 0).unwrap();
 /// let summary = trainer.run(&mut env, &mut []).unwrap();

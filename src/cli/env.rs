@@ -3,7 +3,8 @@
 
 use super::CliError;
 use clap::{Args, Subcommand};
-use hfriq::env::{self, ActionSpace, Environment, StepOutcome};
+use hfriq::env::{ActionSpace, Environment, StepOutcome};
+use hfriq::registry;
 use serde::Serialize;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
@@ -48,8 +49,8 @@ pub fn run(args: EnvArgs) -> Result<(), CliError> {
 }
 
 fn list() -> Result<(), CliError> {
-    for name in env::ENVIRONMENTS {
-        let Ok(environment) = env::by_name(name) else { continue };
+    for entry in registry::entries() {
+        let (name, environment) = (entry.id, (entry.make)());
         let spec = environment.spec();
         let observation: Vec<&str> = spec.observation.iter().map(|d| d.name.as_str()).collect();
         let actions = match spec.action_space {
@@ -59,7 +60,7 @@ fn list() -> Result<(), CliError> {
             }
         };
         let limit = spec.time_limit.map_or("none".to_string(), |l| l.to_string());
-        outln!("{name:<18} {}", env::describe(name));
+        outln!("{name:<18} {}", entry.about);
         outln!("{:<18} observation ({}), action {actions}, time limit {limit}", "", observation.join(", "));
     }
     Ok(())
@@ -126,7 +127,7 @@ struct ResetLine<'a> {
 }
 
 fn rollout(args: &RolloutArgs) -> Result<(), CliError> {
-    let mut environment = env::by_name(&args.env)?;
+    let mut environment = registry::make(&args.env)?;
     let actions = read_actions(&args.actions, environment.as_ref())?;
     let mut observation = vec![0.0; environment.spec().observation.len()];
     environment.reset(Some(args.seed), &mut observation);

@@ -3,6 +3,7 @@ use super::setup::{Setup, load_experts, load_with_rule_base};
 use clap::Args;
 use hfriq::env::Terminal;
 use hfriq::learn::{RunBuilder, evaluate_greedy};
+use hfriq::registry;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
@@ -33,6 +34,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
         }
         None => {
             let (environment, params) = args.setup.load()?;
+            let params = args.setup.settled(params, environment.as_ref())?;
             (environment, params, None)
         }
     };
@@ -43,7 +45,10 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
         run = run.starting_from(base);
     }
     if let Some(path) = &args.expert {
-        run = run.experts(load_experts(path, config.params(), environment.as_ref())?, args.q_init);
+        run = run.experts(
+            load_experts(path, config.params(), environment.as_ref())?,
+            args.q_init.unwrap_or_else(|| registry::expert_q(&spec)),
+        );
     }
     let mut learner = run.learner()?;
     let rules = learner.rule_base().len();

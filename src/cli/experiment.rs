@@ -1,14 +1,14 @@
 use super::CliError;
 use super::setup::load_experts;
 use clap::{Args, Subcommand};
-use hfriq::env;
 use hfriq::experiment::{
-    COMPARE_ENVS, CaseRow, ComparisonRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
-    TABLE1_CORRECT_NAME, TABLE1_CORRECT_RULES, TABLE1_SEED_DERIVATION, Table1Presets, Table1Settings, collect_results,
-    comparison_rows, execute_until, plan_compare, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs,
-    set_parameters, utc_timestamp, write_finished, write_outputs,
+    CaseRow, ComparisonRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec, TABLE1_CORRECT_RULES,
+    TABLE1_ENV, TABLE1_SEED_DERIVATION, Table1Presets, Table1Settings, collect_results, comparison_rows, execute_until,
+    plan_compare, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs, table1_correct_name, utc_timestamp,
+    write_finished, write_outputs,
 };
-use hfriq::presets::preset;
+use hfriq::registry;
+use hfriq::registry::preset;
 use hfriq::rules::{ExpertSchema, parse_expert_rules};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -74,7 +74,7 @@ enum ExperimentCommand {
     },
     /// A grid of parameter values over seeds, from a TOML spec.
     Sweep {
-        /// The sweep spec (see the README).
+        /// The sweep spec (docs/cli.md, *Experiments*).
         spec: PathBuf,
         #[command(flatten)]
         run: RunOptions,
@@ -125,15 +125,7 @@ struct Table1Plan {
 
 /// `KEY=JSON` settings.
 fn settings(items: &[String]) -> Result<Vec<(String, serde_json::Value)>, CliError> {
-    items
-        .iter()
-        .map(|item| {
-            let (key, value) =
-                item.split_once('=').ok_or_else(|| CliError::Input(format!("--set '{item}': expected KEY=JSON")))?;
-            let value = serde_json::from_str(value).map_err(|e| CliError::Input(format!("--set '{item}': {e}")))?;
-            Ok((key.trim().to_string(), value))
-        })
-        .collect()
+    items.iter().map(|item| hfriq::learn::parse_setting(item).map_err(|e| CliError::Input(e.to_string()))).collect()
 }
 
 #[derive(Debug, Clone, Args)]
@@ -184,7 +176,11 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
         }
         ExperimentCommand::Collect { dirs, out } => collect(&dirs, &out),
         ExperimentCommand::Compare { seeds, base_seed, envs, run } => {
-            let envs = if envs.is_empty() { COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect() } else { envs };
+            let envs = if envs.is_empty() {
+                registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect()
+            } else {
+                envs
+            };
             let specs = plan_compare(&envs, seeds, base_seed).map_err(experiment_error)?;
             let manifest = Manifest::of("compare", &specs, None);
             run_and_write(&specs, &run, "compare", &manifest)
@@ -197,7 +193,7 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             let experts = match &sweep.expert {
                 None => None,
                 Some(path) => {
-                    let environment = env::by_name(&sweep.env)?;
+                    let environment = registry::make(&sweep.env)?;
                     let params = preset(sweep.preset_name(environment.spec()), environment.spec())?;
                     Some(load_experts(Path::new(path), &params, environment.as_ref())?)
                 }
@@ -214,7 +210,7 @@ impl Table1Plan {
     fn settings(&self, presets: &Table1Presets) -> Table1Settings {
         Table1Settings {
             base_seed: self.base_seed,
-            correct: self.correct.clone().unwrap_or_else(|| PathBuf::from(TABLE1_CORRECT_NAME)),
+            correct: self.correct.clone().unwrap_or_else(|| PathBuf::from(table1_correct_name())),
             preset: presets.experts.clone(),
             reference_preset: presets.reference.clone(),
             seed_derivation: TABLE1_SEED_DERIVATION.into(),
@@ -236,7 +232,7 @@ fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets), CliE
     if plan.seeds == 0 {
         return Err(CliError::Input("--seeds must be at least 1".into()));
     }
-    let environment = env::by_name("mountain-car")?;
+    let environment = registry::make(TABLE1_ENV)?;
     let presets = plan.presets(environment.spec());
     preset(&presets.reference, environment.spec()).map_err(|e| CliError::Input(format!("--reference-preset: {e}")))?;
     let params = preset(&presets.experts, environment.spec())?;
@@ -244,11 +240,11 @@ fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets), CliE
         Some(path) => load_experts(path, &params, environment.as_ref())?,
         None => {
             let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
-            parse_expert_rules(TABLE1_CORRECT_RULES, Path::new(TABLE1_CORRECT_NAME), schema)
+            parse_expert_rules(TABLE1_CORRECT_RULES, Path::new(&table1_correct_name()), schema)
                 .map_err(|e| CliError::Input(e.to_string()))?
         }
     };
-    let mut specs = plan_table1("mountain-car", &presets, &correct, plan.seeds, plan.base_seed)
+    let mut specs = plan_table1(TABLE1_ENV, &presets, &correct, plan.seeds, plan.base_seed)
         .map_err(|e| CliError::Input(e.to_string()))?;
     let (all, optimised) = (settings(&plan.set)?, settings(&plan.set_optimised)?);
     if let Some(q) = plan.q_init {
@@ -264,7 +260,7 @@ fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets), CliE
         }
         if !changes.is_empty() {
             spec.params =
-                set_parameters(&spec.params, &changes).map_err(|e| CliError::Input(format!("{}: {e}", spec.case)))?;
+                spec.params.with_settings(&changes).map_err(|e| CliError::Input(format!("{}: {e}", spec.case)))?;
         }
     }
     // Checked before any run: a value out of range is bad input, not a failed run.

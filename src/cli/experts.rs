@@ -4,6 +4,7 @@ use clap::{Args, Subcommand};
 use hfriq::knowledge::{fragment, partial, random_base};
 use hfriq::learn::QFunction;
 use hfriq::reduce::{DistillBy, distill};
+use hfriq::registry;
 use hfriq::rules::render_expert_rules;
 use hfriq::seeds::stream;
 use std::path::PathBuf;
@@ -135,6 +136,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         )));
     }
     let (environment, params) = draw.setup.load()?;
+    let params = draw.setup.settled(params, environment.as_ref())?;
     let from = load_experts(&draw.from, &params, environment.as_ref())?;
     let actions = &environment.spec().actions;
     let mut rng = stream(draw.seed, &format!("experts-{name}"));
@@ -163,20 +165,23 @@ pub const DEFAULT_TOLERANCE: usize = 2;
 
 fn check_run(args: &CheckArgs) -> Result<(), CliError> {
     let (environment, params) = args.setup.load()?;
+    let params = args.setup.settled(params, environment.as_ref())?;
     let spec = environment.spec();
-    if spec.name != "mountain-car" {
+    let Some(oracle) = registry::entry_of(spec).and_then(|e| e.oracle) else {
+        let known: Vec<&str> = registry::entries().filter(|e| e.oracle.is_some()).map(|e| e.id).collect();
         return Err(CliError::Input(format!(
-            "experts check: the oracle knows mountain-car's dynamics only, not {}",
+            "experts check: the oracle knows {}'s dynamics only, not {}",
+            known.join(" and "),
             spec.name
         )));
-    }
+    };
     if let Some(out) = args.fix.as_ref().or(args.keep.as_ref()) {
         super::check_output(out)?;
     }
     let experts = load_experts(&args.rules, &params, environment.as_ref())?;
     let half_widths =
         params.episode.observation_grid.as_ref().map_or([0.0, 0.0], |grid| [grid[0].step / 2.0, grid[1].step / 2.0]);
-    let judged = hfriq::knowledge::judge_mountain_car(&experts, &spec.actions, half_widths, args.tolerance);
+    let judged = oracle(&experts, &spec.actions, half_widths, args.tolerance);
     let force = &params.rules.dimensions[2];
     let names: Vec<&str> =
         spec.actions.iter().map(|&a| force.term_of(a).map_or("?", |(term, _)| term.name.as_str())).collect();

@@ -13,10 +13,11 @@ pub struct ParamsArgs {
 
 /// Print a preset's parameters as JSON, to edit and pass back with `--params`.
 pub fn run(args: ParamsArgs) -> Result<(), CliError> {
-    let (_, mut params) = args.setup.load()?;
+    let (environment, mut params) = args.setup.load()?;
     if args.optimize {
         params.optimize();
     }
+    let params = args.setup.settled(params, environment.as_ref())?;
     let text = serde_json::to_string_pretty(&params).map_err(|e| CliError::Run(e.to_string()))?;
     outln!("{text}");
     Ok(())

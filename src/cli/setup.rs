@@ -2,14 +2,12 @@
 
 use super::CliError;
 use clap::Args;
-use hfriq::env::{self, Environment};
+use hfriq::env::Environment;
 use hfriq::learn::FriqParams;
-use hfriq::presets::{default_preset, preset};
+use hfriq::registry;
+use hfriq::registry::{default_preset, preset};
 use hfriq::rules::{ExpertBase, ExpertSchema, RuleBase, load_expert_rules, load_rule_base};
 use std::path::Path;
-
-/// The environment when neither `--env` nor a rule base names one.
-const DEFAULT_ENV: &str = "mountain-car";
 
 /// `--env` and `--preset`.
 #[derive(Debug, Clone, Args)]
@@ -25,6 +23,11 @@ pub struct Setup {
     /// Parameters from a JSON file (as `hfriq params` prints them) instead of a preset.
     #[arg(long, value_name = "FILE.json", conflicts_with = "preset")]
     pub params: Option<std::path::PathBuf>,
+    /// Set one parameter by its dotted path as `hfriq params` prints it, to a JSON value
+    /// (`--set update.alpha=0.2`); repeatable, applied in order after the preset (and after
+    /// `--optimize`). A rule base learned so records no preset: read it with the same flags.
+    #[arg(long = "set", value_name = "KEY=JSON")]
+    pub set: Vec<String>,
 }
 
 impl Setup {
@@ -48,7 +51,29 @@ impl Setup {
         learned_with: Option<&'a str>,
         experts: bool,
     ) -> Option<&'a str> {
-        self.params.is_none().then(|| self.named_preset(environment, learned_with, experts))
+        (self.params.is_none() && self.set.is_empty()).then(|| self.named_preset(environment, learned_with, experts))
+    }
+
+    /// `params` with the `--set` settings applied, checked for `environment`.
+    ///
+    /// # Errors
+    /// [`CliError::Input`] naming the setting that is not a parameter or whose value does not
+    /// fit.
+    pub fn settled(&self, params: FriqParams, environment: &dyn Environment) -> Result<FriqParams, CliError> {
+        if self.set.is_empty() {
+            return Ok(params);
+        }
+        let settings: Vec<(String, serde_json::Value)> = self
+            .set
+            .iter()
+            .map(|item| hfriq::learn::parse_setting(item).map_err(|e| CliError::Input(e.to_string())))
+            .collect::<Result<_, _>>()?;
+        let params = params.with_settings(&settings).map_err(|e| CliError::Input(format!("--set: {e}")))?;
+        params
+            .clone()
+            .check_for(environment.spec())
+            .map_err(|e| CliError::Input(format!("--set: {e} (for {})", environment.spec().name)))?;
+        Ok(params)
     }
 
     /// `--preset`, else `learned_with`, else the environment's default (or expert) preset.
@@ -78,7 +103,7 @@ impl Setup {
         learned_with: Option<&str>,
         experts: bool,
     ) -> Result<(Box<dyn Environment>, FriqParams), CliError> {
-        let environment = env::by_name(self.env.as_deref().or(made_for).unwrap_or(DEFAULT_ENV))?;
+        let environment = registry::make(self.env.as_deref().or(made_for).unwrap_or(registry::DEFAULT_ENVIRONMENT))?;
         let params = match &self.params {
             None => preset(self.named_preset(environment.as_ref(), learned_with, experts), environment.spec())?,
             Some(path) => {
@@ -117,7 +142,7 @@ pub fn load_with_rule_base(
 ) -> Result<(Box<dyn Environment>, FriqParams, RuleBase), CliError> {
     let base = load_rule_base(path)?;
     if let (None, Some(name)) = (&setup.env, base.env()) {
-        env::by_name(name).map_err(|e| CliError::Input(format!("{}: env: {e}", path.display())))?;
+        registry::make(name).map_err(|e| CliError::Input(format!("{}: env: {e}", path.display())))?;
     }
     // Read on another environment, a rule base takes that environment's default preset.
     let learned_with = if setup.env.is_none() || setup.env.as_deref() == base.env() { base.preset() } else { None };
@@ -126,6 +151,7 @@ pub fn load_with_rule_base(
         CliError::Input(e) if from_file => CliError::Input(format!("{}: preset: {e}", path.display())),
         e => e,
     })?;
+    let params = setup.settled(params, environment.as_ref())?;
     base.check_dimensions(&params.rules.dimensions).map_err(|e| {
         let name = &environment.spec().name;
         let hint = match base.env() {

@@ -2,11 +2,11 @@ use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
-use hfriq::baseline::{TileSarsaParams, TileSarsaTrainer};
-use hfriq::env;
+use hfriq::baseline::TileSarsaTrainer;
 use hfriq::learn::{
     CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RUN_FILES, RunBuilder, RunFolder, Trainer,
 };
+use hfriq::registry;
 use hfriq::rules::save_rule_base;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -121,7 +121,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 }
                 checkpoint.params.episode.max_episodes = n;
             }
-            let mut environment = env::by_name(&checkpoint.env)?;
+            let mut environment = registry::make(&checkpoint.env)?;
             // The rule base and parameters first: they say which environment the run is on.
             let spec = environment.spec();
             let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
@@ -273,6 +273,7 @@ fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
         ("--save", args.save.is_some()),
         ("--preset", args.setup.preset.is_some()),
         ("--params", args.setup.params.is_some()),
+        ("--set", !args.setup.set.is_empty()),
     ];
     if let Some((flag, _)) = friq_only.iter().find(|(_, given)| *given) {
         return Err(CliError::Input(format!(
@@ -282,9 +283,9 @@ fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
     if let Some(path) = args.jsonl.as_deref().filter(|p| p.as_os_str() != "-") {
         super::check_output(path)?;
     }
-    let mut environment = env::by_name(args.setup.env.as_deref().unwrap_or("mountain-car"))?;
+    let mut environment = registry::make(args.setup.env.as_deref().unwrap_or(registry::DEFAULT_ENVIRONMENT))?;
     let spec = environment.spec().clone();
-    let mut params = TileSarsaParams::for_env(&spec)?;
+    let mut params = registry::baseline(&spec)?;
     if let Some(n) = args.max_episodes {
         params.max_episodes = n;
     }
@@ -407,6 +408,7 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer)
     if args.optimize {
         params.optimize();
     }
+    let params = args.setup.settled(params, environment.as_ref())?;
     let mut run = RunBuilder::new(params, &spec).seed(args.seed);
     if let Some(name) = args.setup.preset_name(environment.as_ref(), None, args.expert.is_some()) {
         run = run.preset(name);
@@ -418,7 +420,7 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer)
         if let Some(q) = args.q_init.filter(|q| !q.is_finite()) {
             return Err(CliError::Input(format!("--q-init {q} must be a finite number")));
         }
-        run = run.experts(experts, args.q_init);
+        run = run.experts(experts, args.q_init.unwrap_or_else(|| registry::expert_q(&spec)));
     }
     Ok((environment, run.build()?))
 }

@@ -52,11 +52,8 @@ impl Acrobot {
             action_name: "torque".into(),
             actions: vec![-1.0, 0.0, 1.0],
             action_space: ActionSpace::Discrete,
-            expert_q: 1000.0,
             terminal: Terminal::Goal,
             time_limit: None,
-            default_preset: "friq-reference",
-            expert_preset: "friq-reference",
             // 1000 steps at -10
             reward_scale: 10000.0,
         };

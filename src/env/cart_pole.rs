@@ -85,11 +85,8 @@ impl CartPole {
             actions: CART_POLE_ACTIONS.to_vec(),
             action_space: ActionSpace::Discrete,
             // The largest return: 1000 steps at 10.
-            expert_q: 10000.0,
             terminal: Terminal::Failure,
             time_limit: None,
-            default_preset: "friq-reference",
-            expert_preset: "friq-reference",
             // A failed episode totals about -14 000, a good one about +5 000.
             reward_scale: 20000.0,
         };

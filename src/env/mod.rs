@@ -89,22 +89,10 @@ pub struct EnvSpec {
     pub actions: Vec<f64>,
     /// The environment's own action space.
     pub action_space: ActionSpace,
-    /// The Q value an expert rule starts with unless the user sets one, for the
-    /// environment's expert preset (Mountain car: `g_max`, above the returns the learner can
-    /// see, so the expert action wins until learning corrects it, docs/design.md §5.2). On the
-    /// gym tasks whose expert rules are taught (§5.7), the value their action is taught:
-    /// `friq-dense`'s optimistic start (Mountain car −40, Acrobot 100), or above it (cart-pole
-    /// 250 against 150); Pendulum: 10.
-    pub expert_q: f64,
     /// What a terminal state means.
     pub terminal: Terminal,
     /// Steps after which the environment itself truncates an episode, if it does.
     pub time_limit: Option<usize>,
-    /// The preset it trains with when none is named.
-    pub default_preset: &'static str,
-    /// The preset it trains with from expert rules when none is named (Mountain car: `hfriq`,
-    /// under which a fragment of a correct base pays; docs/results.md).
-    pub expert_preset: &'static str,
     /// How far apart the total rewards of a bad and a good episode lie (Mountain car: 1000
     /// steps at -10). Tolerances on rewards are fractions of it,
     /// so they follow the environment.
@@ -152,76 +140,4 @@ pub enum EnvError {
     /// No environment has that name.
     #[error("unknown environment '{name}'{suggestion} (available: {available})")]
     Unknown { name: String, suggestion: String, available: String },
-}
-
-/// One registered environment: its name, a line about it, and how to make it.
-struct Registered {
-    name: &'static str,
-    about: &'static str,
-    make: fn() -> Box<dyn Environment>,
-}
-
-/// The environments, in the order `hfriq env list` shows them: the one table the names, the
-/// descriptions and the constructors come from.
-const REGISTRY: [Registered; 7] = [
-    Registered {
-        name: "mountain-car",
-        about: "Mountain car of the FRIQ-learning framework (the paper's benchmark)",
-        make: || Box::new(MountainCar::new()),
-    },
-    Registered {
-        name: "cart-pole",
-        about: "Cart-pole of the FRIQ-learning framework (21 forces, start at x = 1)",
-        make: || Box::new(CartPole::new()),
-    },
-    Registered {
-        name: "acrobot",
-        about: "Acrobot of the FRIQ-learning framework (torque -1, 0, 1, start hanging still)",
-        make: || Box::new(Acrobot::new()),
-    },
-    Registered {
-        name: "gym-mountain-car",
-        about: "Gymnasium MountainCar-v0",
-        make: || Box::new(gym::GymMountainCar::new()),
-    },
-    Registered { name: "gym-cart-pole", about: "Gymnasium CartPole-v1", make: || Box::new(gym::GymCartPole::new()) },
-    Registered { name: "gym-acrobot", about: "Gymnasium Acrobot-v1", make: || Box::new(gym::GymAcrobot::new()) },
-    Registered {
-        name: "gym-pendulum",
-        about: "Gymnasium Pendulum-v1, torque discretised to -2, 0, 2",
-        make: || Box::new(gym::GymPendulum::new()),
-    },
-];
-
-const NAMES: [&str; REGISTRY.len()] = {
-    let mut names = [""; REGISTRY.len()];
-    let mut i = 0;
-    while i < names.len() {
-        names[i] = REGISTRY[i].name;
-        i += 1;
-    }
-    names
-};
-
-/// Names of the available environments.
-pub const ENVIRONMENTS: &[&str] = &NAMES;
-
-/// One line about each environment, for `hfriq env list` (empty for an unknown name).
-pub fn describe(name: &str) -> &'static str {
-    REGISTRY.iter().find(|r| r.name == name).map_or("", |r| r.about)
-}
-
-/// The environment registered as `name`.
-///
-/// # Errors
-/// [`EnvError::Unknown`] listing the available names.
-pub fn by_name(name: &str) -> Result<Box<dyn Environment>, EnvError> {
-    match REGISTRY.iter().find(|r| r.name == name) {
-        Some(r) => Ok((r.make)()),
-        None => Err(EnvError::Unknown {
-            name: name.to_string(),
-            suggestion: crate::suggest::did_you_mean(name, ENVIRONMENTS.iter().copied()),
-            available: ENVIRONMENTS.join(", "),
-        }),
-    }
 }

@@ -56,11 +56,8 @@ impl MountainCar {
             action_name: "force".into(),
             actions: vec![-1.0, 0.0, 1.0],
             action_space: ActionSpace::Discrete,
-            expert_q: 1000.0,
             terminal: Terminal::Goal,
             time_limit: None,
-            default_preset: "friq-reference",
-            expert_preset: "hfriq",
             // 1000 steps at -10
             reward_scale: 10000.0,
         };

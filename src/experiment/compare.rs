@@ -1,24 +1,13 @@
-use super::{ExperimentError, PlannedExpert, RunResult, RunSpec, Summary};
-use crate::baseline::TileSarsaParams;
+use super::{ExperimentError, PlannedExpert, RunResult, RunSpec};
 use crate::csv_table::CsvTable;
-use crate::env;
-use crate::presets::preset;
+use crate::registry;
+use crate::registry::preset;
 use crate::rules::{ExpertBase, ExpertSchema, parse_expert_rules};
 use crate::seeds::derive_seed;
+use crate::stats::Summary;
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
-
-/// The Gymnasium tasks of the comparison, in its order.
-pub const COMPARE_ENVS: [&str; 4] = ["gym-cart-pole", "gym-mountain-car", "gym-pendulum", "gym-acrobot"];
-
-/// The expert rules of `experts/gym/` for the comparison's HFRIQ runs, built in.
-const GYM_EXPERTS: [(&str, &str); 4] = [
-    ("gym-cart-pole", include_str!("../../experts/gym/cart-pole.rules")),
-    ("gym-mountain-car", include_str!("../../experts/gym/mountain-car.rules")),
-    ("gym-pendulum", include_str!("../../experts/gym/pendulum.rules")),
-    ("gym-acrobot", include_str!("../../experts/gym/acrobot.rules")),
-];
 
 /// The learners of the comparison: FRIQ with the preset `friq` (from the corner rules) and
 /// `friq-dense` (from a grid of rules, with traces; the Gymnasium tasks' default), HFRIQ (the
@@ -32,7 +21,8 @@ pub const COMPARE_LEARNERS: [&str; 4] = ["friq", "friq-dense", "hfriq", "tile-sa
 /// the same start states, paired.
 ///
 /// # Errors
-/// [`ExperimentError::Invalid`] for an environment that is not one of [`COMPARE_ENVS`], or a
+/// [`ExperimentError::Invalid`] for an environment that is not a Gymnasium task with a
+/// built-in expert base ([`registry::gymnasium_tasks`]), or a
 /// plan beyond [`super::MAX_RUNS`].
 pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec<RunSpec>, ExperimentError> {
     if seeds == 0 {
@@ -47,25 +37,26 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
     }
     let mut specs = Vec::with_capacity(runs);
     for name in envs {
-        let Some(&(_, rules)) = GYM_EXPERTS.iter().find(|(e, _)| e == name) else {
+        let entry = registry::entry(name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let (Some(_), Some(builtin)) = (entry.gymnasium_id, entry.experts) else {
             return Err(ExperimentError::Invalid(format!(
                 "env '{name}': the comparison's tasks are {}",
-                COMPARE_ENVS.join(", ")
+                registry::gymnasium_tasks().join(", ")
             )));
         };
-        let environment = env::by_name(name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let environment = (entry.make)();
         let spec = environment.spec();
         let invalid = |e: crate::learn::LearnError| ExperimentError::Invalid(e.to_string());
         let params = preset("friq", spec).map_err(invalid)?;
         // HFRIQ learns with the environment's expert preset, the learner `train --expert` uses.
-        let with_experts = preset(crate::presets::default_preset(spec, true), spec).map_err(invalid)?;
-        let file = format!("experts/gym/{}.rules (built in)", name.trim_start_matches("gym-"));
+        let with_experts = preset(crate::registry::default_preset(spec, true), spec).map_err(invalid)?;
+        let file = format!("{} (built in)", builtin.file);
         let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
-        let experts: ExpertBase =
-            parse_expert_rules(rules, Path::new(&file), schema).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let experts: ExpertBase = parse_expert_rules(builtin.text, Path::new(&file), schema)
+            .map_err(|e| ExperimentError::Invalid(e.to_string()))?;
         let planned: Vec<PlannedExpert> =
             experts.rules.iter().map(|r| PlannedExpert { state: r.state.clone(), action: r.action }).collect();
-        let baseline = TileSarsaParams::for_env(spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let baseline = registry::baseline(spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
         let dense = preset("friq-dense", spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
         for learner in COMPARE_LEARNERS {
             for index in 0..seeds {
@@ -81,7 +72,7 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
                         _ => params.clone(),
                     },
                     experts: (learner == "hfriq").then(|| planned.clone()),
-                    q_init: spec.expert_q,
+                    q_init: registry::expert_q(spec),
                     baseline: (learner == "tile-sarsa").then(|| baseline.clone()),
                 });
             }
@@ -122,7 +113,7 @@ pub struct ComparisonRow {
 
 /// The comparison's rows, in `order`.
 pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<ComparisonRow> {
-    super::outputs::runs_by_case(results, order)
+    super::tables::runs_by_case(results, order)
         .map(|(case, runs)| {
             let of = |pick: &dyn Fn(&RunResult) -> f64, converged_only: bool| {
                 let values: Vec<f64> =
@@ -157,7 +148,7 @@ pub fn comparison_rows(results: &[RunResult], order: &[String]) -> Vec<Compariso
 fn median(values: impl Iterator<Item = usize>) -> f64 {
     let mut sorted: Vec<f64> = values.map(|v| v as f64).collect();
     sorted.sort_by(f64::total_cmp);
-    super::quantile(&sorted, 0.5)
+    crate::stats::quantile(&sorted, 0.5)
 }
 
 /// The comparison in Markdown; "—" where no run passed the stop test.
@@ -290,7 +281,7 @@ mod tests {
 
     #[test]
     fn every_task_gets_three_learners_paired_by_seed() {
-        let envs: Vec<String> = COMPARE_ENVS.iter().map(|e| (*e).to_string()).collect();
+        let envs: Vec<String> = registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect();
         let specs = plan_compare(&envs, 2, 0).unwrap();
         assert_eq!(specs.len(), 4 * 4 * 2);
         for spec in &specs {

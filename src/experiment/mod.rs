@@ -7,31 +7,32 @@
 //! gives the same [`RunResult`] on any machine, thread count or shard.
 
 mod compare;
+mod curves;
 mod errors;
 mod executor;
 mod manifest;
 mod outputs;
+mod runs_file;
 mod spec;
-mod stats;
 mod sweep;
 mod table1;
+mod tables;
 
 pub use compare::{
-    COMPARE_ENVS, COMPARE_LEARNERS, ComparisonRow, comparison_csv, comparison_markdown, comparison_rows, plan_compare,
+    COMPARE_LEARNERS, ComparisonRow, comparison_csv, comparison_markdown, comparison_rows, plan_compare,
 };
+pub use curves::{COMPARISON_CURVES, COMPARISON_TITLE, comparison_curves_of, learning_curves_of, learning_curves_svg};
 pub use errors::ExperimentError;
 pub use executor::{Execution, MAX_RUNS, execute, execute_until, useful_jobs};
 pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };
-pub use outputs::{
-    COMPARISON_CURVES, COMPARISON_TITLE, CaseRow, RUNS_FILE, RunsAppender, case_rows, comparison_curves_of,
-    learning_curves_of, learning_curves_svg, prepare_folder, read_jsonl, read_runs, table_csv, table_markdown,
-    write_finished, write_outputs,
-};
+pub use outputs::write_outputs;
+pub use runs_file::{RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_runs, write_finished};
 pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
-pub use stats::{Summary, quantile};
-pub use sweep::{SweepSpec, plan_sweep, set_parameters};
+pub use sweep::{SweepSpec, plan_sweep};
 pub use table1::{
-    PAPER_TABLE1, TABLE1_CASES, TABLE1_CORRECT_NAME, TABLE1_CORRECT_RULES, Table1Presets, plan_table1, run_seed,
+    PAPER_TABLE1, TABLE1_CASES, TABLE1_CORRECT_RULES, TABLE1_ENV, Table1Presets, plan_table1, run_seed,
+    table1_correct_name,
 };
+pub use tables::{CaseRow, case_rows, table_csv, table_markdown};

@@ -1,7 +1,7 @@
 use super::ExperimentError;
 use crate::baseline::{TileSarsaParams, TileSarsaTrainer};
-use crate::env;
 use crate::learn::{EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
+use crate::registry;
 use crate::rules::{ExpertBase, ExpertRule};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -49,7 +49,7 @@ impl RunSpec {
     /// # Errors
     /// [`ExperimentError::Invalid`] naming the field.
     pub fn check(&self) -> Result<(), ExperimentError> {
-        let environment = env::by_name(&self.env).map_err(|e| ExperimentError::Invalid(format!("env: {e}")))?;
+        let environment = registry::make(&self.env).map_err(|e| ExperimentError::Invalid(format!("env: {e}")))?;
         self.params
             .clone()
             .check_for(environment.spec())
@@ -131,7 +131,7 @@ pub fn run_spec_until(
     let started = std::time::Instant::now();
     let run_error =
         |source| ExperimentError::Run { case: spec.case.clone(), index: spec.index, seed: spec.seed, source };
-    let mut environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let mut environment = registry::make(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let env_spec = environment.spec().clone();
     let mut steps = Episodes(Vec::new());
     let finished = |summary: RunSummary, steps: Episodes| RunResult {
@@ -161,7 +161,7 @@ pub fn run_spec_until(
             rules: experts.iter().map(|e| ExpertRule { state: e.state.clone(), action: e.action, line: 0 }).collect(),
             allow_conflicts: true,
         };
-        run = run.experts(base, Some(spec.q_init));
+        run = run.experts(base, spec.q_init);
     }
     let mut trainer = run.build().map_err(|e| match e {
         LearnError::Rules(source) => ExperimentError::Setup { case: spec.case.clone(), index: spec.index, source },

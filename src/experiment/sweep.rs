@@ -1,7 +1,8 @@
 use super::{ExperimentError, PlannedExpert, RunSpec};
-use crate::env::{self, EnvSpec};
-use crate::learn::FriqParams;
-use crate::presets::preset;
+use crate::env::EnvSpec;
+use crate::learn::LearnError;
+use crate::registry;
+use crate::registry::preset;
 use crate::rules::ExpertBase;
 use crate::seeds::derive_seed;
 use serde::Deserialize;
@@ -52,13 +53,13 @@ pub struct SweepSpec {
 }
 
 fn default_env() -> String {
-    "mountain-car".into()
+    registry::DEFAULT_ENVIRONMENT.into()
 }
 impl SweepSpec {
     /// The preset's name: the one given, or the default of `env` (the sweep's environment),
     /// its expert preset when the sweep injects expert rules.
     pub fn preset_name<'a>(&'a self, env: &EnvSpec) -> &'a str {
-        self.preset.as_deref().unwrap_or_else(|| crate::presets::default_preset(env, self.expert.is_some()))
+        self.preset.as_deref().unwrap_or_else(|| crate::registry::default_preset(env, self.expert.is_some()))
     }
 }
 
@@ -76,76 +77,6 @@ fn finite(value: &toml::Value) -> bool {
     }
 }
 
-/// The value at the dotted path `key` of parameters as JSON; a number in the path indexes a
-/// list (`interpolation.universes.2.scaling`). `None` when there is none: the caller names the
-/// key with [`not_a_parameter`].
-fn slot_of<'a>(params: &'a mut serde_json::Value, key: &str) -> Option<&'a mut serde_json::Value> {
-    key.split('.').try_fold(params, |v, part| match (v, part.parse::<usize>()) {
-        (serde_json::Value::Array(items), Ok(i)) => items.get_mut(i),
-        (v, _) => v.get_mut(part),
-    })
-}
-
-/// The error for `key`, no parameter of `params`: with the closest parameter it has, or else
-/// the closest that `--optimize` turns on (`pruning.q_tolerance` of a run without pruning).
-fn not_a_parameter(params: &FriqParams, key: &str) -> ExperimentError {
-    let paths_of = |p: &FriqParams| {
-        let mut paths = Vec::new();
-        if let Ok(json) = serde_json::to_value(p) {
-            dotted_paths(&json, "", &mut paths);
-        }
-        paths
-    };
-    let mine = paths_of(params);
-    if let Some(near) = crate::suggest::closest(key, mine.iter().map(String::as_str)) {
-        return ExperimentError::Invalid(format!(
-            "'{key}' is not a parameter here; did you mean '{near}'? (see `hfriq params`)"
-        ));
-    }
-    let mut optimised = params.clone();
-    optimised.optimize();
-    let theirs = paths_of(&optimised);
-    match crate::suggest::closest(key, theirs.iter().map(String::as_str)) {
-        Some(near) => ExperimentError::Invalid(format!(
-            "'{key}' is not a parameter here; '{near}' is one of the optimised parameters (`--optimize`; \
-             in `hfriq experiment table1`, `--set-optimised`)"
-        )),
-        None => ExperimentError::Invalid(format!("'{key}' is not a parameter here (see `hfriq params`)")),
-    }
-}
-
-/// Every dotted path of `value` (groups and their fields, list items by index), below `prefix`.
-fn dotted_paths(value: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
-    let mut visit = |name: String, child: &serde_json::Value| {
-        let path = if prefix.is_empty() { name } else { format!("{prefix}.{name}") };
-        dotted_paths(child, &path, out);
-        out.push(path);
-    };
-    match value {
-        serde_json::Value::Object(fields) => fields.iter().for_each(|(k, v)| visit(k.clone(), v)),
-        serde_json::Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| visit(i.to_string(), v)),
-        _ => {}
-    }
-}
-
-/// `params` with the parameter at each dotted path `key` (as `hfriq params` prints them) set
-/// to its JSON value.
-///
-/// # Errors
-/// [`ExperimentError::Invalid`] naming a key that is not a parameter of `params` (a field of a
-/// group that is off, such as `pruning.q_tolerance` without pruning, is not), or a value the
-/// parameter does not take.
-pub fn set_parameters(
-    params: &FriqParams,
-    settings: &[(String, serde_json::Value)],
-) -> Result<FriqParams, ExperimentError> {
-    let mut json = serde_json::to_value(params).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
-    for (key, value) in settings {
-        *slot_of(&mut json, key).ok_or_else(|| not_a_parameter(params, key))? = value.clone();
-    }
-    serde_json::from_value(json).map_err(|e| ExperimentError::Invalid(format!("parameters: {e}")))
-}
-
 /// Plan a sweep: the cartesian product of the grid (keys in sorted order), each point a case
 /// labelled `key=value,…`, each run seeded by `derive_seed(base_seed, "sweep/<case>/<index>")`.
 ///
@@ -153,7 +84,7 @@ pub fn set_parameters(
 /// [`ExperimentError::Invalid`] naming a grid key that is not a parameter, or a value the
 /// parameter does not take.
 pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<RunSpec>, ExperimentError> {
-    let environment = env::by_name(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let environment = registry::make(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let env_spec = environment.spec();
     let mut base = preset(spec.preset_name(env_spec), env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     if spec.optimize {
@@ -195,8 +126,8 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
         experts.map(|b| b.rules.iter().map(|r| PlannedExpert { state: r.state.clone(), action: r.action }).collect());
     let mut specs = Vec::new();
     for point in points {
-        let mut params = serde_json::to_value(&base).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
-        let mut q_init = env_spec.expert_q;
+        let mut settings = Vec::new();
+        let mut q_init = registry::expert_q(env_spec);
         let mut label = Vec::new();
         for (key, value) in keys.iter().zip(&point) {
             let json = serde_json::to_value(value).map_err(|e| ExperimentError::Invalid(format!("{key}: {e}")))?;
@@ -206,10 +137,14 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
                     json.as_f64().ok_or_else(|| ExperimentError::Invalid(format!("q_init: {json} is not a number")))?;
                 continue;
             }
-            *slot_of(&mut params, key).ok_or_else(|| not_a_parameter(&base, key))? = json;
+            settings.push((key.to_string(), json));
         }
-        let params: FriqParams = serde_json::from_value(params)
-            .map_err(|e| ExperimentError::Invalid(format!("sweep point {}: {e}", label.join(","))))?;
+        let params = base.with_settings(&settings).map_err(|e| match e {
+            LearnError::InvalidParameter { reason, .. } => {
+                ExperimentError::Invalid(format!("sweep point {}: {reason}", label.join(",")))
+            }
+            other => ExperimentError::Invalid(other.to_string()),
+        })?;
         // Every point is checked before any runs, so a value out of range is bad input.
         params
             .clone()
@@ -234,24 +169,4 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
         }
     }
     Ok(specs)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::env::{Environment, gym::GymAcrobot};
-
-    #[test]
-    fn a_number_in_a_path_indexes_a_list() {
-        let spec = GymAcrobot::new().spec().clone();
-        let params = crate::presets::preset("friq-dense", &spec).unwrap();
-        let settings = [("interpolation.universes.6.scaling".to_string(), serde_json::json!([[-1.0, 0.5]]))];
-        let changed = set_parameters(&params, &settings).unwrap();
-        assert_eq!(changed.interpolation.universes[6].scaling, vec![(-1.0, 0.5)]);
-        assert_eq!(changed.interpolation.universes[5], params.interpolation.universes[5]);
-        for key in ["interpolation.universes.7.scaling", "interpolation.universes.x.scaling", "update.0"] {
-            let error = set_parameters(&params, &[(key.to_string(), serde_json::json!(1.0))]).unwrap_err();
-            assert!(error.to_string().contains(key), "{error}");
-        }
-    }
 }

@@ -1,7 +1,7 @@
 use super::{ExperimentError, PlannedExpert, RunSpec};
-use crate::env;
 use crate::knowledge::{fragment, partial, random_base};
-use crate::presets::preset;
+use crate::registry;
+use crate::registry::preset;
 use crate::rules::ExpertBase;
 use crate::seeds::{derive_seed, stream};
 
@@ -21,12 +21,17 @@ pub const PAPER_TABLE1: [(&str, f64, f64); 9] = [
     ("III.d", 37.0, 86.0),
 ];
 
-/// Table 1's correct base as the repository ships it (`experts/mountain_car/correct.rules`),
-/// built in so that the experiment runs from any folder.
-pub const TABLE1_CORRECT_RULES: &str = include_str!("../../experts/mountain_car/correct.rules");
+/// Table 1's environment: Mountain car, the paper's benchmark.
+pub const TABLE1_ENV: &str = registry::mountain_car::ID;
+
+/// Table 1's correct base as the repository ships it, built in so that the experiment runs
+/// from any folder.
+pub const TABLE1_CORRECT_RULES: &str = registry::mountain_car::TABLE1_CORRECT.text;
 
 /// The name the built-in correct base goes by in errors and in the manifest.
-pub const TABLE1_CORRECT_NAME: &str = "experts/mountain_car/correct.rules (built in)";
+pub fn table1_correct_name() -> String {
+    format!("{} (built in)", registry::mountain_car::TABLE1_CORRECT.file)
+}
 
 /// The learners of Table 1: case I's, and that of the cases with expert rules (II.x, III.x
 /// and the neutral control II.0).
@@ -43,8 +48,8 @@ impl Table1Presets {
     /// (Mountain car: `friq-reference` and `hfriq`).
     pub fn of(spec: &crate::env::EnvSpec) -> Self {
         Self {
-            reference: crate::presets::default_preset(spec, false).into(),
-            experts: crate::presets::default_preset(spec, true).into(),
+            reference: crate::registry::default_preset(spec, false).into(),
+            experts: crate::registry::default_preset(spec, true).into(),
         }
     }
 }
@@ -82,7 +87,7 @@ pub fn plan_table1(
             super::MAX_RUNS / TABLE1_CASES.len()
         )));
     }
-    let environment = env::by_name(env_name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let environment = registry::make(env_name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let spec = environment.spec();
     let invalid = |e: crate::learn::LearnError| ExperimentError::Invalid(e.to_string());
     let reference = preset(&presets.reference, spec).map_err(invalid)?;
@@ -122,7 +127,7 @@ pub fn plan_table1(
                 env: env_name.into(),
                 params,
                 experts,
-                q_init: if case == "II.0" { neutral.rules.initial_q } else { spec.expert_q },
+                q_init: if case == "II.0" { neutral.rules.initial_q } else { registry::expert_q(spec) },
                 baseline: None,
             });
         }

@@ -281,8 +281,8 @@ mod tests {
     /// The learner of gym-mountain-car's `friq-dense` (a rule at every grid point) and the
     /// environment's actions.
     fn dense_mountain_car() -> (QFunction, Vec<f64>) {
-        let spec = crate::env::by_name("gym-mountain-car").unwrap().spec().clone();
-        let config = crate::presets::preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
+        let spec = crate::registry::make("gym-mountain-car").unwrap().spec().clone();
+        let config = crate::registry::preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
         (QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap(), spec.actions)
     }
 

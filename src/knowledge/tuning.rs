@@ -26,7 +26,7 @@ const MAX_HALVINGS: u32 = 8;
 /// use hfriq::env::{Environment, MountainCar};
 /// use hfriq::knowledge::{tune, TunedConsequents, TuningParams};
 /// use hfriq::learn::QFunction;
-/// use hfriq::presets::preset;
+/// use hfriq::registry::preset;
 /// use hfriq::rules::RuleKind;
 /// let env = MountainCar::new();
 /// let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();

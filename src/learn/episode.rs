@@ -264,7 +264,7 @@ impl Agent for Greedy<'_> {
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
 /// use hfriq::learn::{evaluate_greedy, QFunction};
-/// use hfriq::presets::preset;
+/// use hfriq::registry::preset;
 /// let mut env = MountainCar::new();
 /// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();

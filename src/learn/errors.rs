@@ -16,6 +16,9 @@ pub enum LearnError {
     /// The preset is not defined for the environment.
     #[error("preset '{preset}' is not defined for environment '{env}' (its presets: {available})")]
     PresetNotForEnv { preset: String, env: String, available: String },
+    /// A setting's key names no parameter here.
+    #[error("'{key}' is not a parameter here{hint}")]
+    UnknownSetting { key: String, hint: String },
     /// A value became NaN or infinite during learning.
     #[error("numerical failure at episode {episode}, step {step}: {what}")]
     NotFinite { episode: usize, step: usize, what: String },

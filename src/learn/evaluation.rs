@@ -81,7 +81,7 @@ mod tests {
     fn an_evaluation_leaves_the_environments_stream_where_it_was() {
         let mut env = GymMountainCar::new();
         let spec = env.spec().clone();
-        let config = crate::presets::preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
+        let config = crate::registry::preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
         let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
         let mut observation = [0.0; 2];
         env.reset(Some(3), &mut observation);

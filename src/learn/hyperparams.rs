@@ -727,7 +727,7 @@ impl FriqConfig {
 #[cfg(test)]
 mod tests {
     use crate::env::{Environment, MountainCar};
-    use crate::presets::preset;
+    use crate::registry::preset;
 
     fn error_of(change: impl FnOnce(&mut super::FriqParams)) -> String {
         let env = MountainCar::new();
@@ -739,7 +739,7 @@ mod tests {
     /// A grid of 10^8 states is refused when it is checked, before any state is made.
     #[test]
     fn a_grid_too_large_to_start_from_or_prune_on_is_refused_at_once() {
-        let env = crate::env::by_name("gym-cart-pole").unwrap_or_else(|_| unreachable!());
+        let env = crate::registry::make("gym-cart-pole").unwrap_or_else(|_| unreachable!());
         let mut params = preset("friq-dense", env.spec()).unwrap_or_else(|_| unreachable!());
         let fine = |lo: f64, hi: f64| {
             let step = (hi - lo) / 99.0;

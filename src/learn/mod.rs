@@ -21,6 +21,7 @@ mod observer;
 mod qfunction;
 mod run;
 mod run_folder;
+mod settings;
 mod step;
 mod trainer;
 mod training_loop;
@@ -40,6 +41,7 @@ pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run::RunBuilder;
 pub use run_folder::{CHECKPOINT_FILE, RUN_FILES, RunFolder};
+pub use settings::parse_setting;
 pub use step::{
     ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,
     StepReport, TermsInsertion, UpdateLimit, snap_to_terms,

@@ -9,7 +9,7 @@ use crate::rules::{MergeRecord, Rule, RuleBase, RuleError, RuleId, RuleKind};
 /// # Examples
 /// ```
 /// use hfriq::learn::QFunction;
-/// use hfriq::presets::preset;
+/// use hfriq::registry::preset;
 /// use hfriq::env::{Environment, MountainCar};
 /// let env = MountainCar::new();
 /// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
@@ -439,7 +439,7 @@ impl QFunction {
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
 /// use hfriq::learn::{QFunction, Shift};
-/// use hfriq::presets::preset;
+/// use hfriq::registry::preset;
 /// let env = MountainCar::new();
 /// let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
@@ -453,7 +453,7 @@ impl QFunction {
 /// ```compile_fail
 /// # use hfriq::env::{Environment, MountainCar};
 /// # use hfriq::learn::{QFunction, Shift};
-/// # use hfriq::presets::preset;
+/// # use hfriq::registry::preset;
 /// # use hfriq::rules::RuleKind;
 /// # let env = MountainCar::new();
 /// # let config = preset("paper", env.spec()).unwrap().check_for(env.spec()).unwrap();

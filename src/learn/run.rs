@@ -10,7 +10,7 @@ use crate::rules::{ExpertBase, RuleBase};
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
 /// use hfriq::learn::RunBuilder;
-/// use hfriq::presets::preset;
+/// use hfriq::registry::preset;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
 /// params.episode.max_episodes = 3;
@@ -23,8 +23,7 @@ pub struct RunBuilder {
     env: String,
     state_dims: usize,
     actions: Vec<f64>,
-    expert_q: f64,
-    experts: Option<(ExpertBase, Option<f64>)>,
+    experts: Option<(ExpertBase, f64)>,
     initial: Option<RuleBase>,
     seed: u64,
     preset: Option<String>,
@@ -38,7 +37,6 @@ impl RunBuilder {
             env: spec.name.clone(),
             state_dims: spec.observation.len(),
             actions: spec.actions.clone(),
-            expert_q: spec.expert_q,
             experts: None,
             initial: None,
             seed: 0,
@@ -53,9 +51,9 @@ impl RunBuilder {
         self
     }
 
-    /// Inject `experts` before learning, with consequent `q_init` (`None`: the environment's
-    /// expert q).
-    pub fn experts(mut self, experts: ExpertBase, q_init: Option<f64>) -> Self {
+    /// Inject `experts` before learning, with consequent `q_init` (the environment's own is
+    /// `hfriq::registry::expert_q`).
+    pub fn experts(mut self, experts: ExpertBase, q_init: f64) -> Self {
         self.experts = Some((experts, q_init));
         self
     }
@@ -106,7 +104,7 @@ impl RunBuilder {
         // learned with a preset but continued with other parameters names none.
         initial.set_preset(self.preset.clone());
         let injection = config.params().injection.clone();
-        let experts = self.experts.as_ref().map(|(experts, q_init)| (experts, q_init.unwrap_or(self.expert_q)));
+        let experts = self.experts.as_ref().map(|(experts, q_init)| (experts, *q_init));
         // Added rules go in before the learner is made; taught ones are fitted by its Q-function.
         if let (Some((experts, q)), ExpertPlacement::Rules) = (experts, injection.placement) {
             let reach = config.expert_reach();

@@ -24,7 +24,7 @@ use std::sync::atomic::AtomicBool;
 /// ```
 /// use hfriq::env::{Environment, MountainCar};
 /// use hfriq::learn::{FriqLearner, Trainer};
-/// use hfriq::presets::preset;
+/// use hfriq::registry::preset;
 /// let mut env = MountainCar::new();
 /// let mut params = preset("friq-reference", env.spec()).unwrap();
 /// params.episode.max_episodes = 3;
@@ -200,7 +200,7 @@ impl Trainer {
     /// ```
     /// use hfriq::env::{Environment, MountainCar};
     /// use hfriq::learn::{EndReason, Flow, FriqLearner, LearnError, Trainer};
-    /// use hfriq::presets::preset;
+    /// use hfriq::registry::preset;
     /// let mut env = MountainCar::new();
     /// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
     /// let base = config.corner_rule_base();
@@ -267,7 +267,7 @@ impl Trainer {
     /// ```
     /// use hfriq::env::{Environment, MountainCar, StepOutcome};
     /// use hfriq::learn::RunBuilder;
-    /// use hfriq::presets::preset;
+    /// use hfriq::registry::preset;
     /// let mut env = MountainCar::new();
     /// let params = preset("friq-reference", env.spec()).unwrap();
     /// let (mut driven, mut own) = (RunBuilder::new(params.clone(), env.spec()).build().unwrap(),

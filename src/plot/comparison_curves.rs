@@ -7,7 +7,7 @@ use super::style::{
     Axis, BLUE, BOLD, Entry, Frame, GREEN, GREY, INK, LABEL, MUTED, ORANGE, PURPLE, SKY, SMALL, Show, Swatch,
     VERMILION, fit, heading, heading_height, padded, render,
 };
-use crate::experiment::quantile;
+use crate::stats::quantile;
 use plotters::style::text_anchor::HPos;
 use plotters::style::{Color, RGBColor};
 

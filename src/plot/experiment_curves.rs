@@ -6,7 +6,7 @@ use super::style::{
     Axis, BLUE, BOLD, Canvas, Entry, Frame, INK, LABEL, MUTED, SMALL, Show, Swatch, VERMILION, fit, heading,
     heading_height, render, text_height, text_width,
 };
-use crate::experiment::quantile;
+use crate::stats::quantile;
 use plotters::style::Color;
 use plotters::style::text_anchor::HPos;
 

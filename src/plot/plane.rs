@@ -269,7 +269,7 @@ pub fn greedy_grid(q: &mut QFunction, actions: &[f64], plane: &Plane) -> Result<
 mod tests {
     use super::*;
     use crate::env::{Environment, MountainCar};
-    use crate::presets::preset;
+    use crate::registry::preset;
     use crate::rules::RuleKind;
 
     fn mountain_car() -> (QFunction, Vec<f64>) {
@@ -310,7 +310,7 @@ mod tests {
 
     #[test]
     fn an_angle_observed_as_cos_and_sin_is_drawn_as_the_angle() {
-        let spec = crate::env::by_name("gym-acrobot").unwrap().spec().clone();
+        let spec = crate::registry::make("gym-acrobot").unwrap().spec().clone();
         let params = preset("friq-dense", &spec).unwrap();
         let dims = &params.rules.dimensions;
         assert_eq!(angle_pairs(&dims[..6]).iter().map(|p| p.2.as_str()).collect::<Vec<_>>(), ["theta1", "theta2"]);

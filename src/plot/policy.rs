@@ -38,7 +38,7 @@ const REGION_TINT: f64 = 0.5;
 /// use hfriq::learn::QFunction;
 /// use hfriq::plot::{Plane, policy_map_svg};
 /// let env = MountainCar::new();
-/// let config = hfriq::presets::preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
+/// let config = hfriq::registry::preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
 /// let plane = Plane::new(q.base().dimensions(), None, None, &[]).unwrap().with_cells(40, 36);
 /// let svg = policy_map_svg(&mut q, &env.spec().actions, &plane, "mountain-car", "Corner rules").unwrap();

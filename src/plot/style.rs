@@ -94,39 +94,6 @@ pub(crate) fn viridis(t: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// The unit of dimension `dimension` of environment `env`, where it has one that is known
-/// (`"dimensionless"` for cosines, sines and push directions).
-///
-/// # Examples
-/// ```
-/// assert_eq!(hfriq::plot::unit_of("gym-pendulum", "velocity"), Some("rad/s"));
-/// assert_eq!(hfriq::plot::unit_of("mountain-car", "velocity"), Some("m/step"));
-/// assert_eq!(hfriq::plot::unit_of("mountain-car", "colour"), None);
-/// ```
-pub fn unit_of(env: &str, dimension: &str) -> Option<&'static str> {
-    const NONE: &str = "dimensionless";
-    match (env, dimension) {
-        ("mountain-car" | "gym-mountain-car", "position") => Some("m"),
-        ("mountain-car" | "gym-mountain-car", "velocity") => Some("m/step"),
-        ("mountain-car" | "gym-mountain-car", "force") => Some(NONE),
-        ("gym-cart-pole" | "cart-pole", "cart_position") => Some("m"),
-        ("gym-cart-pole" | "cart-pole", "cart_velocity") => Some("m/s"),
-        ("gym-cart-pole" | "cart-pole", "pole_angle") => Some("rad"),
-        ("gym-cart-pole" | "cart-pole", "pole_velocity") => Some("rad/s"),
-        ("cart-pole", "force") => Some("× 10 N"),
-        ("acrobot", "angle_1" | "angle_2") => Some("rad"),
-        ("acrobot", "velocity_1" | "velocity_2") => Some("rad/s"),
-        ("acrobot", "torque") => Some("N·m"),
-        ("gym-cart-pole", "push") => Some(NONE),
-        ("gym-acrobot", "velocity1" | "velocity2") => Some("rad/s"),
-        ("gym-acrobot" | "gym-pendulum", "torque") => Some("N·m"),
-        ("gym-acrobot", "cos_theta1" | "sin_theta1" | "cos_theta2" | "sin_theta2") => Some(NONE),
-        ("gym-pendulum", "cos_theta" | "sin_theta") => Some(NONE),
-        ("gym-pendulum", "velocity") => Some("rad/s"),
-        _ => None,
-    }
-}
-
 /// An axis label: the dimension's name and, where it is known, its unit in parentheses.
 ///
 /// # Examples
@@ -135,7 +102,7 @@ pub fn unit_of(env: &str, dimension: &str) -> Option<&'static str> {
 /// assert_eq!(hfriq::plot::axis_label("custom", "x"), "x");
 /// ```
 pub fn axis_label(env: &str, dimension: &str) -> String {
-    match unit_of(env, dimension) {
+    match crate::registry::unit_of(env, dimension) {
         Some(unit) => format!("{dimension} ({unit})"),
         None => dimension.to_string(),
     }
@@ -144,8 +111,8 @@ pub fn axis_label(env: &str, dimension: &str) -> String {
 /// `value` of `dimension` with its unit: `0 rad/s`, `0.5` where the unit is not known.
 pub(crate) fn with_unit(env: &str, dimension: &str, value: f64) -> String {
     let number = format_number(value, decimals_for(value));
-    match unit_of(env, dimension) {
-        Some("dimensionless") | None => number,
+    match crate::registry::unit_of(env, dimension) {
+        Some(crate::registry::DIMENSIONLESS) | None => number,
         Some(unit) => format!("{number} {unit}"),
     }
 }

@@ -22,7 +22,7 @@ const BANDS: usize = 20;
 /// use hfriq::learn::QFunction;
 /// use hfriq::plot::{Plane, value_map_svg};
 /// let env = MountainCar::new();
-/// let config = hfriq::presets::preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
+/// let config = hfriq::registry::preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
 /// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
 /// let plane = Plane::new(q.base().dimensions(), None, None, &[]).unwrap().with_cells(40, 36);
 /// let svg = value_map_svg(&mut q, &env.spec().actions, &plane, "mountain-car", "Corner rules").unwrap();

@@ -53,11 +53,8 @@ impl GymAcrobot {
             action_name: "torque".into(),
             actions: TORQUES.to_vec(),
             action_space: ActionSpace::Discrete,
-            expert_q: 100.0,
             terminal: Terminal::Goal,
             time_limit: Some(500),
-            default_preset: "friq-dense",
-            expert_preset: "friq-dense",
             // 500 steps at -1
             reward_scale: 500.0,
         };

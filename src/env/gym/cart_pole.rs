@@ -51,11 +51,8 @@ impl GymCartPole {
             action_name: "push".into(),
             actions: vec![-1.0, 1.0],
             action_space: ActionSpace::Discrete,
-            expert_q: 250.0,
             terminal: Terminal::Failure,
             time_limit: Some(500),
-            default_preset: "friq-dense",
-            expert_preset: "friq-dense",
             // 0 to 500 steps at +1
             reward_scale: 500.0,
         };

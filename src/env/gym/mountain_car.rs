@@ -42,11 +42,8 @@ impl GymMountainCar {
             action_name: "force".into(),
             actions: vec![-1.0, 0.0, 1.0],
             action_space: ActionSpace::Discrete,
-            expert_q: -40.0,
             terminal: Terminal::Goal,
             time_limit: Some(200),
-            default_preset: "friq-dense",
-            expert_preset: "friq-dense",
             // 200 steps at -1
             reward_scale: 200.0,
         };

@@ -56,11 +56,8 @@ impl GymPendulum {
             action_name: "torque".into(),
             actions: vec![-2.0, 0.0, 2.0],
             action_space: ActionSpace::Continuous { lo: -MAX_TORQUE, hi: MAX_TORQUE },
-            expert_q: 10.0,
             terminal: Terminal::Never,
             time_limit: Some(200),
-            default_preset: "friq-dense",
-            expert_preset: "friq-dense",
             // 200 steps between about -16.3 and 0
             reward_scale: 3300.0,
         };

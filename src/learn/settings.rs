@@ -1,0 +1,133 @@
+//! One way to change a parameter by name: its dotted path as `hfriq params` prints it
+//! (`update.alpha`, `interpolation.universes.2.scaling`) and a JSON value, the same for every
+//! command that learns (`--set KEY=JSON`), a sweep's grid and the Python `params` mapping.
+
+use super::{FriqParams, LearnError};
+use serde_json::Value;
+
+impl FriqParams {
+    /// Set the parameter at the dotted path `key` to `value`; a number in the path indexes a
+    /// list.
+    ///
+    /// # Errors
+    /// [`LearnError::UnknownSetting`] naming a key that is not a parameter here (a field of a
+    /// group that is off, such as `pruning.q_tolerance` without pruning, is not), with the
+    /// closest that is; [`LearnError::InvalidParameter`] for a value the parameter does not
+    /// take. `self` is unchanged on error.
+    ///
+    /// # Examples
+    /// ```
+    /// use hfriq::env::{Environment, MountainCar};
+    /// let mut p = hfriq::registry::preset("paper", MountainCar::new().spec()).unwrap();
+    /// p.set("update.alpha", serde_json::json!(0.2)).unwrap();
+    /// assert_eq!(p.update.alpha, 0.2);
+    /// let e = p.set("update.alhpa", serde_json::json!(0.2)).unwrap_err().to_string();
+    /// assert!(e.contains("did you mean 'update.alpha'?"), "{e}");
+    /// ```
+    pub fn set(&mut self, key: &str, value: Value) -> Result<(), LearnError> {
+        *self = self.with_settings(&[(key.to_string(), value)])?;
+        Ok(())
+    }
+
+    /// These parameters with each `(key, value)` of `settings` set, in order (see
+    /// [`FriqParams::set`]).
+    ///
+    /// # Errors
+    /// As [`FriqParams::set`], for the first setting that fails.
+    pub fn with_settings(&self, settings: &[(String, Value)]) -> Result<FriqParams, LearnError> {
+        let mut json = serde_json::to_value(self).map_err(|e| LearnError::param("parameters", e.to_string()))?;
+        for (key, value) in settings {
+            *slot_of(&mut json, key).ok_or_else(|| not_a_parameter(self, key))? = value.clone();
+        }
+        serde_json::from_value(json).map_err(|e| LearnError::param("parameters", e.to_string()))
+    }
+}
+
+/// A setting as the command line takes it, `KEY=JSON` (`update.alpha=0.2`).
+///
+/// # Errors
+/// [`LearnError::InvalidParameter`] for an item without `=` or whose value is not JSON.
+///
+/// # Examples
+/// ```
+/// let (key, value) = hfriq::learn::parse_setting("update.alpha=0.2").unwrap();
+/// assert_eq!((key.as_str(), value), ("update.alpha", serde_json::json!(0.2)));
+/// assert!(hfriq::learn::parse_setting("update.alpha").is_err());
+/// ```
+pub fn parse_setting(item: &str) -> Result<(String, Value), LearnError> {
+    let (key, value) =
+        item.split_once('=').ok_or_else(|| LearnError::param(format!("--set '{item}'"), "expected KEY=JSON"))?;
+    let value = serde_json::from_str(value).map_err(|e| LearnError::param(format!("--set '{item}'"), e.to_string()))?;
+    Ok((key.trim().to_string(), value))
+}
+
+/// The value at the dotted path `key` of parameters as JSON; a number in the path indexes a
+/// list. `None` when there is none: the caller names the key with [`not_a_parameter`].
+fn slot_of<'a>(params: &'a mut Value, key: &str) -> Option<&'a mut Value> {
+    key.split('.').try_fold(params, |v, part| match (v, part.parse::<usize>()) {
+        (Value::Array(items), Ok(i)) => items.get_mut(i),
+        (v, _) => v.get_mut(part),
+    })
+}
+
+/// The error for `key`, no parameter of `params`: with the closest parameter it has, or else
+/// the closest that `--optimize` turns on (`pruning.q_tolerance` of a run without pruning).
+fn not_a_parameter(params: &FriqParams, key: &str) -> LearnError {
+    let paths_of = |p: &FriqParams| {
+        let mut paths = Vec::new();
+        if let Ok(json) = serde_json::to_value(p) {
+            dotted_paths(&json, "", &mut paths);
+        }
+        paths
+    };
+    let mine = paths_of(params);
+    let hint = if let Some(near) = crate::suggest::closest(key, mine.iter().map(String::as_str)) {
+        format!("; did you mean '{near}'? (see `hfriq params`)")
+    } else {
+        let mut optimised = params.clone();
+        optimised.optimize();
+        let theirs = paths_of(&optimised);
+        match crate::suggest::closest(key, theirs.iter().map(String::as_str)) {
+            Some(near) => format!(
+                "; '{near}' is one of the optimised parameters (`--optimize`; in `hfriq experiment table1`, \
+                 `--set-optimised`)"
+            ),
+            None => " (see `hfriq params`)".into(),
+        }
+    };
+    LearnError::UnknownSetting { key: key.into(), hint }
+}
+
+/// Every dotted path of `value` (groups and their fields, list items by index), below `prefix`.
+fn dotted_paths(value: &Value, prefix: &str, out: &mut Vec<String>) {
+    let mut visit = |name: String, child: &Value| {
+        let path = if prefix.is_empty() { name } else { format!("{prefix}.{name}") };
+        dotted_paths(child, &path, out);
+        out.push(path);
+    };
+    match value {
+        Value::Object(fields) => fields.iter().for_each(|(k, v)| visit(k.clone(), v)),
+        Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| visit(i.to_string(), v)),
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::env::{Environment, gym::GymAcrobot};
+    use serde_json::json;
+
+    #[test]
+    fn a_number_in_a_path_indexes_a_list() {
+        let spec = GymAcrobot::new().spec().clone();
+        let params = crate::registry::preset("friq-dense", &spec).unwrap();
+        let settings = [("interpolation.universes.6.scaling".to_string(), json!([[-1.0, 0.5]]))];
+        let changed = params.with_settings(&settings).unwrap();
+        assert_eq!(changed.interpolation.universes[6].scaling, vec![(-1.0, 0.5)]);
+        assert_eq!(changed.interpolation.universes[5], params.interpolation.universes[5]);
+        for key in ["interpolation.universes.7.scaling", "interpolation.universes.x.scaling", "update.0"] {
+            let error = params.with_settings(&[(key.to_string(), json!(1.0))]).unwrap_err();
+            assert!(error.to_string().contains(key), "{error}");
+        }
+    }
+}

@@ -1,0 +1,66 @@
+//! Gymnasium's Pendulum-v1 (torque −2, 0, 2): its presets, its shipped expert base and units.
+
+use super::gym_shapes::{Dense, SIGNED, Shape, axis, build, dense};
+use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
+use crate::env::gym::GymPendulum;
+use crate::knowledge::InjectionParams;
+use crate::learn::FriqParams;
+
+pub(super) const ENTRY: Entry = Entry {
+    id: "gym-pendulum",
+    about: "Gymnasium Pendulum-v1, torque discretised to -2, 0, 2",
+    gymnasium_id: Some("Pendulum-v1"),
+    make: || Box::new(GymPendulum::new()),
+    presets: &[Preset { name: "friq", make: pendulum }, Preset { name: "friq-dense", make: pendulum_dense }],
+    default_preset: "friq-dense",
+    expert_preset: "friq-dense",
+    // The expert's action is added as rules at 10 (teaching gains nothing here).
+    expert_q: 10.0,
+    experts: Some(BuiltinExperts {
+        file: "experts/gym/pendulum.rules",
+        text: include_str!("../../experts/gym/pendulum.rules"),
+    }),
+    units: &[("cos_theta", DIMENSIONLESS), ("sin_theta", DIMENSIONLESS), ("velocity", "rad/s"), ("torque", "N·m")],
+    baseline: None,
+    oracle: None,
+};
+
+/// `gym-pendulum`: torque −2, 0, 2.
+fn pendulum() -> FriqParams {
+    build(Shape {
+        axes: vec![
+            axis("cos_theta", -1.0, 1.0, &[("DOWN", -1.0), ("LEVEL", 0.0), ("UP", 1.0)]),
+            axis("sin_theta", -1.0, 1.0, SIGNED),
+            axis("velocity", -8.0, 8.0, SIGNED),
+            axis("torque", -2.0, 2.0, &[("LEFT", -2.0), ("NONE", 0.0), ("RIGHT", 2.0)]),
+        ],
+        grid: Some(vec![13, 13, 13]),
+        alpha: 0.3,
+        gamma: 0.98,
+        max_steps: 200,
+        max_episodes: 1000,
+        epsilon: 0.0,
+        initial_q: 0.0,
+        dq: (-4.0, 1.0),
+        insertion_rate: 20.0,
+        min_reward: -250.0,
+        window: 20,
+    })
+}
+
+/// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque.
+fn pendulum_dense() -> FriqParams {
+    dense(
+        pendulum(),
+        Dense {
+            counts: &[5, 5, 9],
+            alpha: 0.8,
+            trace_decay: 0.9,
+            weight_threshold: 0.0,
+            initial_q: 0.0,
+            action_scaling: None,
+            lambda: None,
+            injection: InjectionParams::default(),
+        },
+    )
+}

@@ -1,0 +1,174 @@
+//! Inputs that are well-formed but wrong for what they are used with: rule bases of other
+//! dimensions, parameters out of range, checkpoints holding a bad rule base, outputs that
+//! would overwrite a run; each refused before any work with exit 2 and the file and field
+//! named, never a panic.
+
+use crate::common::{hfriq, stderr};
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Exit 2 with one line that holds each of `parts`.
+fn refused(o: &Output, parts: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    for part in parts {
+        assert!(err.contains(part), "expected '{part}' in: {err}");
+    }
+}
+
+fn base() -> serde_json::Value {
+    let path = format!("{}/experts/mountain_car/correct-reduced.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn write_json(dir: &Path, name: &str, value: &serde_json::Value) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, serde_json::to_string_pretty(value).unwrap()).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn a_rule_base_of_other_dimensions_is_refused_with_the_field_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let variant = |name: &str, change: &dyn Fn(&mut serde_json::Value)| {
+        let mut b = base();
+        change(&mut b);
+        write_json(dir.path(), name, &b)
+    };
+    let empty_name = variant("empty_name.json", &|b| b["dimensions"][0]["name"] = "".into());
+    refused(&hfriq(&["show", &empty_name]), &["empty_name.json: dimensions[0].name: '' must be a word"]);
+    let renamed = variant("renamed.json", &|b| b["dimensions"][1]["name"] = "speed".into());
+    let wide = variant("wide.json", &|b| {
+        b["dimensions"][0]["lo"] = (-5.0).into();
+        b["rules"][0]["antecedent"][0] = (-4.5).into(); // outside the universe [-2, 2]
+    });
+    let no_terms = variant("no_terms.json", &|b| b["dimensions"][1]["terms"] = serde_json::json!([]));
+    for (path, field) in
+        [(&renamed, "dimensions[1]"), (&wide, "dimensions[0].lo"), (&no_terms, "dimensions[1].terms[0]")]
+    {
+        for command in [
+            vec!["evaluate", "--rules", path],
+            vec!["distill", path, "--out", "/dev/null"],
+            vec!["reduce", path, "--out", "/dev/null"],
+            vec!["report", path, "--out", "/dev/null"],
+        ] {
+            refused(&hfriq(&command), &[&format!("{path}: {field}"), "mountain-car"]);
+        }
+    }
+}
+
+#[test]
+fn a_rule_base_says_its_environment_which_is_taken_when_env_is_not_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("pendulum.json");
+    let s = saved.to_str().unwrap();
+    assert!(hfriq(&["train", "-q", "--env", "gym-pendulum", "--max-episodes", "1", "--save", s]).status.success());
+    let o = hfriq(&["evaluate", "--rules", s]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("lasted to the end"), "{}", stderr(&o));
+    refused(
+        &hfriq(&["evaluate", "--rules", s, "--env", "mountain-car"]),
+        &["pendulum.json: dimensions[0]", "made for gym-pendulum, not mountain-car"],
+    );
+    let moon = dir.path().join("moon.json");
+    std::fs::write(&moon, std::fs::read_to_string(&saved).unwrap().replace("\"gym-pendulum\"", "\"moon\"")).unwrap();
+    refused(&hfriq(&["evaluate", "--rules", moon.to_str().unwrap()]), &["moon.json: env: ", "moon"]);
+}
+
+#[test]
+fn parameter_errors_name_their_file_and_sweep_values_are_checked_before_any_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut params: serde_json::Value = serde_json::from_slice(&hfriq(&["params"]).stdout).unwrap();
+    params["update"]["alpha"] = 1.5.into();
+    let p = write_json(dir.path(), "alpha.json", &params);
+    refused(&hfriq(&["train", "--params", &p]), &["alpha.json: update.alpha: 1.5 must lie in [0, 1]"]);
+    refused(&hfriq(&["params", "--params", &p]), &["alpha.json: update.alpha"]);
+
+    let out = dir.path().join("out");
+    for (value, message) in
+        [("1.5", "update.alpha: 1.5 must lie in [0, 1]"), ("inf", "grid.\"update.alpha\": inf is not a finite number")]
+    {
+        let spec = dir.path().join("sweep.toml");
+        std::fs::write(&spec, format!("name = \"a\"\nseeds = 1\n[grid]\n\"update.alpha\" = [0.5, {value}]\n")).unwrap();
+        let o = hfriq(&["experiment", "sweep", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        refused(&o, &["sweep.toml", message]);
+        assert!(!stderr(&o).contains("null") && !out.exists(), "nothing ran: {}", stderr(&o));
+    }
+    let o =
+        hfriq(&["experiment", "table1", "--seeds", "1", "--set", "update.alpha=1.5", "--out", out.to_str().unwrap()]);
+    refused(&o, &["case I: params.update.alpha"]);
+    assert!(!out.exists());
+}
+
+#[test]
+fn allow_conflicts_with_a_word_after_it_names_that_word() {
+    let dir = tempfile::tempdir().unwrap();
+    let rules = dir.path().join("x.rules");
+    std::fs::write(&rules, "allow conflicts please\nif position is -0.475 and velocity is 0.014 then force is 1\n")
+        .unwrap();
+    refused(&hfriq(&["train", "--expert", rules.to_str().unwrap()]), &["x.rules:1:17:", "found 'please'"]);
+}
+
+#[test]
+fn a_bad_rule_base_inside_a_checkpoint_is_placed_in_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let r = run.to_str().unwrap();
+    assert!(hfriq(&["train", "-q", "--max-episodes", "1", "--out", r]).status.success());
+    let path = run.join("checkpoint.json");
+    // Edited as text: the random streams' 128-bit states do not survive a JSON value.
+    let good = std::fs::read_to_string(&path).unwrap();
+    for (from, to, message) in [
+        (r#"\"next_id\""#, r#"\"next_idx\""#, "checkpoint.json: rule_base: line "),
+        (r#"\"hi\": 0.5"#, r#"\"hi\": 0.6"#, "checkpoint.json: rule_base: dimensions[0].hi"),
+    ] {
+        assert!(good.contains(from), "{from}");
+        std::fs::write(&path, good.replacen(from, to, 1)).unwrap();
+        let o = hfriq(&["train", "--resume", r]);
+        refused(&o, &[message]);
+        assert!(!stderr(&o).contains("checkpoint.json:1:"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn outputs_are_checked_before_the_work_and_a_full_disk_is_exit_1() {
+    let b = format!("{}/experts/mountain_car/correct-reduced.json", env!("CARGO_MANIFEST_DIR"));
+    for command in [["reduce", &b], ["distill", &b], ["report", &b]] {
+        let o = hfriq(&[command[0], command[1], "--out", "no/such/folder/x"]);
+        refused(&o, &["no/such/folder/x: the folder no/such/folder does not exist"]);
+    }
+    let o = hfriq(&["train", "-q", "--max-episodes", "2", "--save", "/dev/full"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/dev/full") && stderr(&o).lines().count() == 1, "{}", stderr(&o));
+}
+
+#[test]
+fn train_does_not_overwrite_a_run_folder_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let r = run.to_str().unwrap();
+    assert!(hfriq(&["train", "-q", "--max-episodes", "2", "--out", r]).status.success());
+    let before = std::fs::read(run.join("rules.json")).unwrap();
+    refused(
+        &hfriq(&["train", "-q", "--max-episodes", "3", "--seed", "4", "--out", r]),
+        &["holds a run", "--resume", "--force"],
+    );
+    assert_eq!(std::fs::read(run.join("rules.json")).unwrap(), before);
+    let o = hfriq(&["train", "-q", "--max-episodes", "3", "--seed", "4", "--out", r, "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let log = std::fs::read_to_string(run.join("episodes.jsonl")).unwrap();
+    assert_eq!(log.lines().count(), 4, "the new run's three episodes and its summary");
+}
+
+#[test]
+fn table1_runs_from_any_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
+        .current_dir(dir.path())
+        .args(["experiment", "table1", "--seeds", "1", "--set", "episode.max_episodes=2", "--out", "t"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(dir.path().join("t/runs.jsonl")).unwrap().lines().count(), 10);
+}

@@ -1,0 +1,183 @@
+//! FRIQ and HFRIQ learning on the Gymnasium environments with their `friq` presets.
+
+use hfriq::knowledge::inject;
+use hfriq::learn::{Checkpoint, FriqLearner, RunBuilder, Trainer};
+use hfriq::registry::{self, preset};
+use hfriq::rules::{ExpertSchema, load_expert_rules};
+use std::path::Path;
+
+fn train(name: &str, expert: Option<&str>, optimize: bool, seed: u64) -> (hfriq::learn::RunSummary, Vec<f64>) {
+    let mut environment = registry::make(name).unwrap();
+    let spec = environment.spec().clone();
+    let mut params = preset("friq", &spec).unwrap();
+    if optimize {
+        params.optimize();
+    }
+    let mut run = RunBuilder::new(params, &spec).seed(seed);
+    if let Some(file) = expert {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
+        let dimensions = run.params().rules.dimensions.clone();
+        let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+        run = run.experts(load_expert_rules(&path, schema).unwrap(), registry::expert_q(&spec));
+    }
+    let mut trainer = run.build().unwrap();
+    let mut rewards = Vec::new();
+    while !trainer.is_done() {
+        rewards.push(trainer.run_episode(environment.as_mut()).unwrap().reward);
+    }
+    (trainer.summary(), rewards)
+}
+
+fn mean_of_first(rewards: &[f64], n: usize) -> f64 {
+    rewards[..n].iter().sum::<f64>() / n as f64
+}
+
+fn mean_of_last(rewards: &[f64], n: usize) -> f64 {
+    rewards[rewards.len() - n..].iter().sum::<f64>() / n as f64
+}
+
+#[test]
+fn cart_pole_learns_to_balance() {
+    // Seed 1: 8 of seeds 0-9 converge within 1 000 episodes (`hfriq train --env gym-cart-pole
+    // --seed S`); 0 and 7 do not.
+    let (summary, rewards) = train("gym-cart-pole", None, false, 1);
+    assert!(summary.converged, "{summary:?}");
+    assert!(summary.episodes < 1000);
+    assert!(mean_of_last(&rewards, 20) > 475.0, "the stop test is Gymnasium's solved threshold");
+    assert!(mean_of_first(&rewards, 20) < 100.0, "it starts out falling: {:?}", &rewards[..20]);
+}
+
+#[test]
+fn mountain_car_v0_learns_to_reach_the_goal_in_time() {
+    let (summary, rewards) = train("gym-mountain-car", None, false, 0);
+    assert!(summary.converged, "{summary:?}");
+    assert!(mean_of_last(&rewards, 20) > -150.0);
+    assert_eq!(rewards[0], -200.0, "the first episode is truncated at 200 steps");
+}
+
+#[test]
+fn pendulum_learns_to_swing_up() {
+    let (summary, rewards) = train("gym-pendulum", None, false, 0);
+    assert!(summary.converged, "{summary:?}");
+    assert!(mean_of_last(&rewards, 20) > -250.0);
+    assert!(mean_of_first(&rewards, 20) < -700.0, "it starts out far worse");
+}
+
+#[test]
+fn hfriq_runs_with_experts_and_optimisation_on_every_gym_environment() {
+    for (name, file) in [
+        ("gym-cart-pole", "cart-pole.rules"),
+        ("gym-mountain-car", "mountain-car.rules"),
+        ("gym-acrobot", "acrobot.rules"),
+        ("gym-pendulum", "pendulum.rules"),
+    ] {
+        let mut environment = registry::make(name).unwrap();
+        let spec = environment.spec().clone();
+        let mut params = preset("friq", &spec).unwrap();
+        params.optimize();
+        params.episode.max_episodes = 3;
+        let config = params.check_for(&spec).unwrap();
+        let mut base = config.corner_rule_base();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
+        let schema = ExpertSchema { dimensions: &config.params().rules.dimensions, actions: &spec.actions };
+        let ids =
+            inject(&mut base, &load_expert_rules(&path, schema).unwrap(), hfriq::registry::expert_q(&spec)).unwrap();
+        assert!(!ids.is_empty(), "{name}");
+        let mut trainer = Trainer::new(FriqLearner::new(config, base).unwrap(), 1);
+        for _ in 0..3 {
+            let record = trainer.run_episode(environment.as_mut()).unwrap();
+            assert!(record.reward.is_finite() && record.steps > 0, "{name}: {record:?}");
+        }
+        let base = trainer.learner().rule_base();
+        assert!(ids.iter().all(|id| base.index_of(*id).is_some() || !base.merges().is_empty()), "{name}");
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run_and_another_seed_another() {
+    let (a, ra) = train("gym-mountain-car", None, false, 7);
+    let (b, rb) = train("gym-mountain-car", None, false, 7);
+    assert_eq!((a.episodes, a.rules, &ra), (b.episodes, b.rules, &rb));
+    let (_, rc) = train("gym-mountain-car", None, false, 8);
+    assert_ne!(ra, rc, "the reset states differ");
+}
+
+/// A checkpoint keeps the windowed stop test's rewards and the environment's own random
+/// stream: a run resumed from one in a new environment (as a new process would) ends as the
+/// whole run does.
+#[test]
+fn a_resumed_gym_run_ends_as_the_whole_run() {
+    let spec = registry::make("gym-cart-pole").unwrap().spec().clone();
+    let run = RunBuilder::new(preset("friq", &spec).unwrap(), &spec).seed(3);
+    let whole = {
+        let mut environment = registry::make("gym-cart-pole").unwrap();
+        let mut trainer = run.build().unwrap();
+        trainer.run(environment.as_mut(), &mut []).unwrap()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("checkpoint.json");
+    {
+        let mut environment = registry::make("gym-cart-pole").unwrap();
+        let mut first = run.build().unwrap();
+        let mut episodes = Vec::new();
+        for _ in 0..150 {
+            episodes.push(first.run_episode(environment.as_mut()).unwrap());
+        }
+        Checkpoint::of(&first, environment.as_ref(), &episodes).save(&path).unwrap();
+    }
+    let checkpoint = Checkpoint::read(&path).unwrap();
+    assert_eq!(checkpoint.trainer.recent_rewards.len(), 20);
+    let mut environment = registry::make(&checkpoint.env).unwrap();
+    environment.set_random_state(checkpoint.env_random.clone().expect("a gym environment keeps its stream"));
+    let mut resumed = checkpoint.trainer(&path, spec.observation.len(), &spec.actions).unwrap();
+    let rest = resumed.run(environment.as_mut(), &mut []).unwrap();
+    assert_eq!((rest.episodes, rest.rules, rest.converged), (whole.episodes, whole.rules, whole.converged));
+    assert_eq!(rest.total_steps, whole.total_steps);
+}
+
+/// gym-mountain-car's expert preset teaches its expert rules to the grid (`friq-dense`,
+/// `injection.placement = "taught"`): the shipped base cuts the steps to the stop test, the
+/// same rules reversed still converge, and the validation report flags them.
+#[test]
+fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
+    use hfriq::knowledge::{Fate, validation_report};
+    use hfriq::registry::default_preset;
+    let run = |experts: Option<&str>| {
+        let mut environment = registry::make("gym-mountain-car").unwrap();
+        let spec = environment.spec().clone();
+        let params = preset(default_preset(&spec, experts.is_some()), &spec).unwrap();
+        assert_eq!(params.injection.placement, hfriq::knowledge::ExpertPlacement::Taught);
+        let mut run = RunBuilder::new(params, &spec).seed(31);
+        if let Some(text) = experts {
+            let dimensions = run.params().rules.dimensions.clone();
+            let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+            run = run.experts(
+                hfriq::rules::parse_expert_rules(text, Path::new("e.rules"), schema).unwrap(),
+                registry::expert_q(&spec),
+            );
+        }
+        let mut trainer = run.build().unwrap();
+        let rules_before = trainer.learner().rule_base().len();
+        while !trainer.is_done() {
+            trainer.run_episode(environment.as_mut()).unwrap();
+        }
+        let base = trainer.learner().rule_base();
+        assert_eq!(base.len(), rules_before, "taught rules add none");
+        let rows = validation_report(base, trainer.learner().config().five(), &spec.actions).unwrap();
+        (trainer.summary(), rows)
+    };
+    let shipped =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/mountain-car.rules")).unwrap();
+    let reversed =
+        shipped.replace("is LEFT\n", "is X\n").replace("is RIGHT\n", "is LEFT\n").replace("is X\n", "is RIGHT\n");
+    assert_ne!(reversed, shipped);
+    let (alone, _) = run(None);
+    let (with, rows) = run(Some(&shipped));
+    let (against, flagged) = run(Some(&reversed));
+    assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
+    // Seed 31: 10 354, 2 929 and 7 576 steps.
+    assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
+    assert!(rows.len() == 4 && rows.iter().all(|r| r.fate == Fate::Confirmed), "{rows:?}");
+    let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
+    assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
+}
