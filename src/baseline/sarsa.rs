@@ -1,6 +1,10 @@
 use super::{TileCoder, TileSarsaConfig};
+use crate::env::Environment;
 use crate::fri::FriError;
-use crate::learn::{Agent, EligibilityTraces, LearnError};
+use crate::learn::{
+    Agent, Convergence, EligibilityTraces, EpisodeProtocol, GreedyEvaluation, LearnError, Learner,
+    evaluate_on_fresh_seeds,
+};
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
@@ -20,11 +24,15 @@ pub struct TileSarsa {
     /// Features of one `(s, a)`, and the actions tied for the best (scratch).
     features: Vec<usize>,
     ties: Vec<usize>,
+    /// Episode and step of the current update, for its errors.
+    episode: usize,
+    step: usize,
 }
 
 impl TileSarsa {
-    /// A learner of `config` whose exploration stream is `exploration`.
-    pub fn new(config: TileSarsaConfig, exploration: Pcg64) -> Self {
+    /// A learner of `config`; its `exploration` stream is seeded by [`Learner::start`] (with
+    /// seed 0 until then).
+    pub fn new(config: TileSarsaConfig) -> Self {
         let p = config.params();
         let coder = TileCoder::new(p.tilings, p.bounds.clone(), p.tiles.clone(), p.memory);
         let w0 = p.initial_q / p.tilings as f64;
@@ -33,9 +41,11 @@ impl TileSarsa {
             traces: EligibilityTraces::new(p.gamma, p.lambda, p.memory),
             coder,
             config,
-            exploration,
+            exploration: crate::seeds::stream(0, "exploration"),
             features: Vec::new(),
             ties: Vec::new(),
+            episode: 0,
+            step: 0,
         }
     }
 
@@ -127,48 +137,89 @@ impl TileSarsa {
     }
 }
 
-/// The baseline as an episode agent, with the episode number for its errors.
-pub(crate) struct Acting<'a> {
-    pub(crate) learner: &'a mut TileSarsa,
-    pub(crate) actions: &'a [f64],
-    pub(crate) episode: usize,
-    pub(crate) step: usize,
-    pub(crate) interrupt: Option<&'a std::sync::atomic::AtomicBool>,
-}
+/// The baseline under the [`crate::learn::Trainer`], in FRIQ's protocol: ε-greedy actions
+/// from its `exploration` stream, its size the features in use, its values the weights.
+impl Learner for TileSarsa {
+    type Snapshot = Vec<f64>;
 
-impl Agent for Acting<'_> {
-    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
-        let learner = &mut *self.learner;
-        let epsilon = learner.config.params().epsilon;
-        if epsilon > 0.0 && learner.exploration.random::<f64>() < epsilon {
-            let a = learner.exploration.random_range(0..actions.len());
-            return Ok((a, learner.value(state, a)));
-        }
-        Ok(learner.greedy(state, actions.len()))
+    fn start(&mut self, seed: u64) {
+        self.exploration = crate::seeds::stream(seed, "exploration");
     }
 
-    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
+    fn protocol(&self) -> EpisodeProtocol {
+        EpisodeProtocol::plain(self.config.params().max_steps)
+    }
+
+    fn max_episodes(&self) -> usize {
+        self.config.params().max_episodes
+    }
+
+    fn convergence(&self) -> &Convergence {
+        &self.config.params().convergence
+    }
+
+    fn begin_episode(&mut self, episode: usize) {
+        (self.episode, self.step) = (episode, 0);
+        TileSarsa::begin_episode(self);
+    }
+
+    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        let epsilon = self.config.params().epsilon;
+        if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
+            let a = self.exploration.random_range(0..actions.len());
+            return Ok((a, self.value(state, a)));
+        }
+        Ok(self.greedy(state, actions.len()))
+    }
+
+    fn learn(&mut self, state: &[f64], action: usize, _: &[f64], reward: f64, q_next: f64) -> Result<(), LearnError> {
         self.step += 1;
-        crate::learn::check_interrupt(self.interrupt, self.episode)?;
-        let index = self.actions.iter().position(|&a| a == action).unwrap_or(0);
-        self.learner.update(state, index, reward, q_next).map(|_| ()).map_err(|e| match e {
-            LearnError::NotFinite { what, .. } => {
-                LearnError::NotFinite { episode: self.episode, step: self.step, what }
-            }
+        let (episode, step) = (self.episode, self.step);
+        self.update(state, action, reward, q_next).map(|_| ()).map_err(|e| match e {
+            LearnError::NotFinite { what, .. } => LearnError::NotFinite { episode, step, what },
             other => other,
         })
+    }
+
+    fn end_episode(&mut self, _: &[f64]) -> Result<(), LearnError> {
+        Ok(())
+    }
+
+    fn size(&self) -> usize {
+        self.features_used()
+    }
+
+    fn snapshot(&self) -> Vec<f64> {
+        self.weights.clone()
+    }
+
+    fn max_change(before: &Vec<f64>, after: &Vec<f64>) -> f64 {
+        after.iter().zip(before).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+    }
+
+    fn evaluate_on_fresh_seeds(
+        &self,
+        env: &mut dyn Environment,
+        protocol: &EpisodeProtocol,
+        seed: u64,
+        episode: usize,
+        episodes: usize,
+    ) -> Result<GreedyEvaluation, LearnError> {
+        // On a copy: a tile first seen here would otherwise take an index of the table.
+        let mut probe = self.clone();
+        evaluate_on_fresh_seeds(env, protocol, seed, episode, episodes, &mut GreedyTiles(&mut probe))
     }
 }
 
 /// The baseline's greedy policy as an episode agent, learning off.
-pub(crate) struct GreedyTiles<'a>(pub(crate) &'a mut TileSarsa);
+struct GreedyTiles<'a>(&'a mut TileSarsa);
 
 impl Agent for GreedyTiles<'_> {
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
         Ok(self.0.greedy_first(state, actions.len()))
     }
 
-    fn learn(&mut self, _: &[f64], _: f64, _: f64, _: f64) -> Result<(), LearnError> {
+    fn learn(&mut self, _: &[f64], _: usize, _: &[f64], _: f64, _: f64) -> Result<(), LearnError> {
         Ok(())
     }
 }
@@ -181,7 +232,7 @@ mod tests {
 
     fn learner() -> TileSarsa {
         let params = crate::registry::baseline(GymMountainCar::new().spec()).unwrap();
-        TileSarsa::new(params.check(2).unwrap(), crate::seeds::stream(0, "exploration"))
+        TileSarsa::new(params.check(2).unwrap())
     }
 
     #[test]

@@ -259,8 +259,10 @@ fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets), CliE
             changes.extend(optimised.iter().cloned());
         }
         if !changes.is_empty() {
-            spec.params =
-                spec.params.with_settings(&changes).map_err(|e| CliError::Input(format!("{}: {e}", spec.case)))?;
+            let case = spec.case.clone();
+            if let Some(params) = spec.friq_params_mut() {
+                *params = params.with_settings(&changes).map_err(|e| CliError::Input(format!("{case}: {e}")))?;
+            }
         }
     }
     // Checked before any run: a value out of range is bad input, not a failed run.
@@ -403,7 +405,7 @@ fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
     let manifest = Manifest::read(&dirs[0].join("config.json")).map_err(experiment_error)?;
     for dir in &dirs[1..] {
         let other = Manifest::read(&dir.join("config.json")).map_err(experiment_error)?;
-        if other.runs != manifest.runs || other.params != manifest.params {
+        if other.runs != manifest.runs || other.learners != manifest.learners {
             return Err(CliError::Input(format!(
                 "{}: another plan than {}'s (its config.json lists other runs or parameters)",
                 dir.display(),

@@ -2,7 +2,7 @@ use super::progress::ProgressObserver;
 use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
-use hfriq::baseline::TileSarsaTrainer;
+use hfriq::baseline::TileSarsa;
 use hfriq::learn::{
     CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RUN_FILES, RunBuilder, RunFolder, Trainer,
 };
@@ -292,7 +292,7 @@ fn run_baseline(args: &TrainArgs) -> Result<(), CliError> {
     if let Some(n) = args.max_steps {
         params.max_steps = n;
     }
-    let mut trainer = TileSarsaTrainer::new(params, &spec, args.seed)?;
+    let mut trainer = TileSarsa::trainer(params, &spec, args.seed)?;
     trainer.set_interrupt(super::interrupt_flag());
     let max_episodes = trainer.learner().config().params().max_episodes;
     let mut progress = ProgressObserver::new(max_episodes, jsonl_to_stdout(args), args.quiet, spec.terminal);

@@ -1,4 +1,4 @@
-use super::{ExperimentError, PlannedExpert, RunResult, RunSpec};
+use super::{ExperimentError, LearnerParams, PlannedExpert, RunResult, RunSpec};
 use crate::csv_table::CsvTable;
 use crate::registry;
 use crate::registry::preset;
@@ -66,14 +66,14 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
                     index,
                     seed: derive_seed(base_seed, &format!("compare/{name}/{index}")),
                     env: name.clone(),
-                    params: match learner {
-                        "friq-dense" => dense.clone(),
-                        "hfriq" => with_experts.clone(),
-                        _ => params.clone(),
+                    learner: match learner {
+                        "tile-sarsa" => LearnerParams::TileSarsa(baseline.clone()),
+                        "friq-dense" => LearnerParams::Friq(Box::new(dense.clone())),
+                        "hfriq" => LearnerParams::Friq(Box::new(with_experts.clone())),
+                        _ => LearnerParams::Friq(Box::new(params.clone())),
                     },
                     experts: (learner == "hfriq").then(|| planned.clone()),
                     q_init: registry::expert_q(spec),
-                    baseline: (learner == "tile-sarsa").then(|| baseline.clone()),
                 });
             }
         }
@@ -288,7 +288,7 @@ mod tests {
             spec.check().unwrap();
             let learner = spec.case.split_once('/').unwrap().1;
             assert_eq!(spec.experts.is_some(), learner == "hfriq", "{}", spec.case);
-            assert_eq!(spec.baseline.is_some(), learner == "tile-sarsa", "{}", spec.case);
+            assert_eq!(matches!(spec.learner, LearnerParams::TileSarsa(_)), learner == "tile-sarsa", "{}", spec.case);
         }
         let seeds = |case: &str| specs.iter().filter(|s| s.case == case).map(|s| s.seed).collect::<Vec<_>>();
         assert_eq!(seeds("gym-acrobot/friq"), seeds("gym-acrobot/tile-sarsa"));

@@ -3,7 +3,7 @@
 
 use super::runs_file::read_runs;
 use super::tables::runs_by_case;
-use super::{ExperimentError, Manifest, PAPER_TABLE1, RunResult};
+use super::{ExperimentError, LearnerParams, Manifest, PAPER_TABLE1, RunResult};
 use crate::learn::Convergence;
 use crate::plot::{
     CaseCurves, LearnerCurves, PlotError, RewardCurve, RunCurve, TaskCurves, comparison_curves_svg,
@@ -54,7 +54,7 @@ pub(super) fn comparison_curves(results: &[RunResult], manifest: &Manifest, titl
             None => {
                 // A task's learners share its stop test (the baseline takes FRIQ's): its
                 // first case's speaks for it.
-                let stop = manifest.params.get(case).map(|p| &p.convergence);
+                let stop = manifest.learners.get(case).map(LearnerParams::convergence);
                 tasks.push(TaskCurves {
                     task,
                     learners: vec![learner],

@@ -1,9 +1,7 @@
 //! The manifest of an experiment (`config.json`): what was planned, with which parameters and
 //! seeds; and what a plan becomes on a cluster: shards and the collection of their results.
 
-use super::{ExperimentError, RunResult, RunSpec, TABLE1_CASES};
-use crate::baseline::TileSarsaParams;
-use crate::learn::FriqParams;
+use super::{ExperimentError, LearnerParams, RunResult, RunSpec, TABLE1_CASES};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -57,11 +55,8 @@ pub struct Manifest {
     pub hfriq_version: String,
     /// `table1`, `run` or `sweep`.
     pub kind: String,
-    /// The parameters of each case.
-    pub params: BTreeMap<String, FriqParams>,
-    /// The baseline's parameters of each case that runs it.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub baselines: BTreeMap<String, TileSarsaParams>,
+    /// The learner of each case, with its parameters.
+    pub learners: BTreeMap<String, LearnerParams>,
     /// Every planned run.
     pub runs: Vec<PlannedRun>,
     /// How a Table 1 plan was made, when it is one.
@@ -80,14 +75,12 @@ impl Manifest {
         let cases = case_order(specs);
         // Each case's first run speaks for the case.
         let firsts: Vec<&RunSpec> = cases.iter().filter_map(|c| specs.iter().find(|s| &s.case == c)).collect();
-        let params = firsts.iter().map(|s| (s.case.clone(), s.params.clone())).collect();
-        let baselines = firsts.iter().filter_map(|s| Some((s.case.clone(), s.baseline.clone()?))).collect();
+        let learners = firsts.iter().map(|s| (s.case.clone(), s.learner.clone())).collect();
         Self {
-            baselines,
+            learners,
             cases,
             hfriq_version: env!("CARGO_PKG_VERSION").into(),
             kind: kind.into(),
-            params,
             runs: specs
                 .iter()
                 .map(|s| PlannedRun { case: s.case.clone(), index: s.index, seed: s.seed, spec_hash: spec_hash(s) })

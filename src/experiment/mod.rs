@@ -29,7 +29,7 @@ pub use manifest::{
 };
 pub use outputs::write_outputs;
 pub use runs_file::{RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_runs, write_finished};
-pub use spec::{PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
+pub use spec::{LearnerParams, PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
 pub use sweep::{SweepSpec, plan_sweep};
 pub use table1::{
     PAPER_TABLE1, TABLE1_CASES, TABLE1_CORRECT_RULES, TABLE1_ENV, Table1Presets, plan_table1, run_seed,

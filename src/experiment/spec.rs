@@ -1,6 +1,6 @@
 use super::ExperimentError;
-use crate::baseline::{TileSarsaParams, TileSarsaTrainer};
-use crate::learn::{EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
+use crate::baseline::{TileSarsa, TileSarsaParams};
+use crate::learn::{Convergence, EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
 use crate::registry;
 use crate::rules::{ExpertBase, ExpertRule};
 use serde::{Deserialize, Serialize};
@@ -31,37 +31,76 @@ pub struct RunSpec {
     pub seed: u64,
     /// Environment name.
     pub env: String,
-    /// The full learner parameters.
-    pub params: FriqParams,
-    /// Expert rules injected before learning, if any.
+    /// The learner, with its own parameters.
+    pub learner: LearnerParams,
+    /// Expert rules injected before learning, if any (FRIQ only).
     pub experts: Option<Vec<PlannedExpert>>,
     /// Their initial consequent.
     pub q_init: f64,
-    /// The tile-coding Sarsa(λ) baseline instead of FRIQ, when set (`params` then only gives
-    /// nothing; the baseline's own parameters carry the budget and stop test).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub baseline: Option<TileSarsaParams>,
+}
+
+/// The learner of a run and its own parameters, each with its budget and stop test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LearnerParams {
+    /// FRIQ (HFRIQ with expert rules).
+    Friq(Box<FriqParams>),
+    /// The tile-coding Sarsa(λ) baseline.
+    TileSarsa(TileSarsaParams),
+}
+
+impl LearnerParams {
+    /// The stop test its run takes.
+    pub fn convergence(&self) -> &Convergence {
+        match self {
+            LearnerParams::Friq(params) => &params.convergence,
+            LearnerParams::TileSarsa(params) => &params.convergence,
+        }
+    }
 }
 
 impl RunSpec {
+    /// FRIQ's parameters, where the run learns with FRIQ.
+    pub fn friq_params(&self) -> Option<&FriqParams> {
+        match &self.learner {
+            LearnerParams::Friq(params) => Some(params),
+            LearnerParams::TileSarsa(_) => None,
+        }
+    }
+
+    /// As [`RunSpec::friq_params`], to change them.
+    pub fn friq_params_mut(&mut self) -> Option<&mut FriqParams> {
+        match &mut self.learner {
+            LearnerParams::Friq(params) => Some(params),
+            LearnerParams::TileSarsa(_) => None,
+        }
+    }
+
     /// Check the run's environment, parameters and `q_init` before it runs.
     ///
     /// # Errors
     /// [`ExperimentError::Invalid`] naming the field.
     pub fn check(&self) -> Result<(), ExperimentError> {
         let environment = registry::make(&self.env).map_err(|e| ExperimentError::Invalid(format!("env: {e}")))?;
-        self.params
-            .clone()
-            .check_for(environment.spec())
-            .map_err(|e| ExperimentError::Invalid(format!("params.{e}")))?;
         if !self.q_init.is_finite() {
             return Err(ExperimentError::Invalid(format!("q_init: {} is not a finite number", self.q_init)));
         }
-        if let Some(baseline) = &self.baseline {
-            baseline
-                .clone()
-                .check(environment.spec().observation.len())
-                .map_err(|e| ExperimentError::Invalid(format!("baseline.{e}")))?;
+        match &self.learner {
+            LearnerParams::Friq(params) => {
+                params
+                    .clone()
+                    .check_for(environment.spec())
+                    .map_err(|e| ExperimentError::Invalid(format!("learner.friq.{e}")))?;
+            }
+            LearnerParams::TileSarsa(params) => {
+                params
+                    .clone()
+                    .check(environment.spec().observation.len())
+                    .map_err(|e| ExperimentError::Invalid(format!("learner.tile_sarsa.{e}")))?;
+                if self.experts.is_some() {
+                    return Err(ExperimentError::Invalid("experts: the tile-coding baseline takes none".into()));
+                }
+            }
         }
         Ok(())
     }
@@ -144,18 +183,21 @@ pub fn run_spec_until(
         steps: steps.0.iter().map(|e| e.0).collect(),
         rewards: steps.0.iter().map(|e| e.1).collect(),
     };
-    if let Some(baseline) = &spec.baseline {
-        let mut trainer = TileSarsaTrainer::new(baseline.clone(), &env_spec, spec.seed).map_err(run_error)?;
-        if let Some(flag) = interrupt {
-            trainer.set_interrupt(Arc::clone(flag));
+    let params = match &spec.learner {
+        LearnerParams::Friq(params) => params,
+        LearnerParams::TileSarsa(params) => {
+            let mut trainer = TileSarsa::trainer(params.clone(), &env_spec, spec.seed).map_err(run_error)?;
+            if let Some(flag) = interrupt {
+                trainer.set_interrupt(Arc::clone(flag));
+            }
+            return match trainer.run(environment.as_mut(), &mut [&mut steps]) {
+                Ok(summary) => Ok(Some(finished(summary, steps))),
+                Err(LearnError::Interrupted { .. }) => Ok(None),
+                Err(e) => Err(run_error(e)),
+            };
         }
-        return match trainer.run(environment.as_mut(), &mut [&mut steps]) {
-            Ok(summary) => Ok(Some(finished(summary, steps))),
-            Err(LearnError::Interrupted { .. }) => Ok(None),
-            Err(e) => Err(run_error(e)),
-        };
-    }
-    let mut run = RunBuilder::new(spec.params.clone(), &env_spec).seed(spec.seed);
+    };
+    let mut run = RunBuilder::new(FriqParams::clone(params), &env_spec).seed(spec.seed);
     if let Some(experts) = &spec.experts {
         let base = ExpertBase {
             rules: experts.iter().map(|e| ExpertRule { state: e.state.clone(), action: e.action, line: 0 }).collect(),

@@ -1,4 +1,4 @@
-use super::{ExperimentError, PlannedExpert, RunSpec};
+use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec};
 use crate::env::EnvSpec;
 use crate::learn::LearnError;
 use crate::registry;
@@ -161,10 +161,9 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
                 index,
                 seed: derive_seed(spec.base_seed, &format!("sweep/{case}/{index}")),
                 env: spec.env.clone(),
-                params: params.clone(),
+                learner: LearnerParams::Friq(Box::new(params.clone())),
                 experts: planned.clone(),
                 q_init,
-                baseline: None,
             });
         }
     }

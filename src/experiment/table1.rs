@@ -1,4 +1,4 @@
-use super::{ExperimentError, PlannedExpert, RunSpec};
+use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec};
 use crate::knowledge::{fragment, partial, random_base};
 use crate::registry;
 use crate::registry::preset;
@@ -125,10 +125,9 @@ pub fn plan_table1(
                 index,
                 seed: run_seed(base_seed, case, index),
                 env: env_name.into(),
-                params,
+                learner: LearnerParams::Friq(Box::new(params)),
                 experts,
                 q_init: if case == "II.0" { neutral.rules.initial_q } else { registry::expert_q(spec) },
-                baseline: None,
             });
         }
     }

@@ -113,8 +113,15 @@ impl EpisodeOutcome {
 pub(crate) trait Agent {
     /// The action index to take in `state` and its Q value.
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError>;
-    /// Learn from `(s, a) -> r` with greedy value `q_next` at `s'`.
-    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError>;
+    /// Learn from `(s, a) -> r` with greedy value `q_next` at `s'`; `a` is `actions[action]`.
+    fn learn(
+        &mut self,
+        state: &[f64],
+        action: usize,
+        actions: &[f64],
+        reward: f64,
+        q_next: f64,
+    ) -> Result<(), LearnError>;
 }
 
 /// One episode as it unfolds: the state the learner sees, the action chosen for it, and what
@@ -193,7 +200,7 @@ impl EpisodeRun {
             q_next = 0.0;
         }
         // The learner names a TD update that is not finite itself.
-        agent.learn(&self.state, actions[self.action], result.reward, q_next).map_err(|e| match e {
+        agent.learn(&self.state, self.action, actions, result.reward, q_next).map_err(|e| match e {
             LearnError::Five(source) => LearnError::Interpolation { episode, step, source },
             other => other,
         })?;
@@ -250,7 +257,7 @@ impl Agent for Greedy<'_> {
         self.0.best_action(state, actions)
     }
 
-    fn learn(&mut self, _: &[f64], _: f64, _: f64, _: f64) -> Result<(), LearnError> {
+    fn learn(&mut self, _: &[f64], _: usize, _: &[f64], _: f64, _: f64) -> Result<(), LearnError> {
         Ok(())
     }
 }

@@ -1,24 +1,25 @@
-use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol, EpisodeRun, Greedy, play_episode};
-use super::evaluation::{GreedyEvaluation, evaluate_on_fresh_seeds};
-use super::training_loop::{EpisodeRunner, Flow, RunOutcome, run_episodes};
+use super::episode::{EpisodeOutcome, EpisodeProtocol, EpisodeRun, play_episode};
+use super::evaluation::GreedyEvaluation;
+use super::learner::{Learner, Learning};
+use super::training_loop::{EndReason, Flow, RunOutcome};
 use super::{EpisodeRecord, FriqLearner, LearnError, Observer, RunSummary};
 use crate::env::{EnvSpec, Environment, StepOutcome};
-use crate::fri::FriError;
 use crate::rules::RuleId;
-use rand::RngExt;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-/// Runs episodes of a [`FriqLearner`] in an [`Environment`] until the stop test passes or the
-/// episode budget is spent (docs/design.md §3).
+/// Runs episodes of a [`Learner`] in an [`Environment`] until the stop test passes or the
+/// episode budget is spent (docs/design.md §3): the training loop of every learner, FRIQ's
+/// ([`FriqLearner`]) and the baseline's ([`crate::baseline::TileSarsa`]).
 ///
 /// Episode: `a = select(s)`; each step `s' = step(a)`, `a' = select(s')`,
 /// `update(s, a, r, s', a')`, `s = s'`, `a = a'`; it ends at a terminal state, a truncation or
 /// after `max_steps`. Observations are quantised by the observation grid before the learner
-/// sees them (the start state only if `quantise_start`).
+/// sees them (the start state only if `quantise_start`). After each episode the stop test
+/// judges it, with greedy episodes on fresh seeds where the test asks for them.
 ///
 /// # Examples
 /// ```
@@ -36,15 +37,14 @@ use std::sync::atomic::AtomicBool;
 /// assert_eq!(summary.rules, 29);
 /// ```
 #[derive(Debug, Clone)]
-pub struct Trainer {
-    learner: FriqLearner,
+pub struct Trainer<L: Learner = FriqLearner> {
+    learner: L,
     protocol: EpisodeProtocol,
     seed: u64,
-    exploration: Pcg64,
     episode: usize,
     total_steps: usize,
     previous: Option<EpisodeRecord>,
-    snapshot: Vec<(RuleId, f64)>,
+    snapshot: L::Snapshot,
     converged: bool,
     recent_rewards: VecDeque<f64>,
     /// The last greedy evaluation of the stop test.
@@ -55,20 +55,19 @@ pub struct Trainer {
     online: Option<EpisodeRun>,
 }
 
-impl Trainer {
-    /// A trainer for `learner`; `seed` seeds the environment's first reset and the
-    /// exploration stream.
-    pub fn new(learner: FriqLearner, seed: u64) -> Self {
-        let snapshot = snapshot(&learner);
+impl<L: Learner> Trainer<L> {
+    /// A trainer for `learner`; `seed` seeds the environment's first reset and the learner's
+    /// streams ([`Learner::start`]).
+    pub fn new(mut learner: L, seed: u64) -> Self {
+        learner.start(seed);
         Self {
-            protocol: EpisodeProtocol::of(learner.config()),
+            protocol: learner.protocol(),
+            snapshot: learner.snapshot(),
             learner,
             seed,
-            exploration: crate::seeds::stream(seed, "exploration"),
             episode: 0,
             total_steps: 0,
             previous: None,
-            snapshot,
             converged: false,
             recent_rewards: VecDeque::new(),
             evaluation: None,
@@ -86,86 +85,16 @@ impl Trainer {
 
     /// Whether the run is over: converged, or the episode budget spent.
     pub fn is_done(&self) -> bool {
-        self.converged || self.episode >= self.learner.config().params().episode.max_episodes
-    }
-
-    /// Everything of the trainer's own state a checkpoint needs (the learner's rule base is
-    /// saved beside it).
-    pub fn state(&self) -> TrainerState {
-        TrainerState {
-            seed: self.seed,
-            episode: self.episode,
-            total_steps: self.total_steps,
-            converged: self.converged,
-            previous: self.previous.clone(),
-            snapshot: self.snapshot.clone(),
-            exploration: self.exploration.clone(),
-            update_limit: self.learner.update_limit(),
-            recent_rewards: self.recent_rewards.iter().copied().collect(),
-            evaluation: self.evaluation.clone(),
-        }
-    }
-
-    /// A trainer that continues from `state` with `learner` (rebuilt from the checkpoint's
-    /// rule base): the rest of the run is the same as if it had never stopped.
-    pub fn resume(mut learner: FriqLearner, state: TrainerState) -> Self {
-        learner.set_update_limit(state.update_limit);
-        Self {
-            protocol: EpisodeProtocol::of(learner.config()),
-            learner,
-            seed: state.seed,
-            exploration: state.exploration,
-            episode: state.episode,
-            total_steps: state.total_steps,
-            previous: state.previous,
-            snapshot: state.snapshot,
-            converged: state.converged,
-            recent_rewards: state.recent_rewards.into(),
-            evaluation: state.evaluation,
-            interrupt: None,
-            online: None,
-        }
-    }
-
-    /// The Q values of every action in `spec`'s environment at `observation`, as the learner
-    /// sees it mid-episode (clipped and quantised as the parameters say).
-    ///
-    /// # Errors
-    /// [`LearnError::Five`] for an observation outside the universes (with clipping off) or
-    /// of the wrong length.
-    pub fn action_values(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<Vec<f64>, LearnError> {
-        let mut point = observation.to_vec();
-        self.protocol.prepare(&mut point);
-        point.push(0.0);
-        let n = point.len();
-        let q = self.learner.q_function_mut();
-        spec.actions
-            .iter()
-            .map(|&a| {
-                point[n - 1] = a;
-                q.value(&point).map_err(LearnError::from)
-            })
-            .collect()
-    }
-
-    /// The greedy action index at `observation`, as the learner sees it mid-episode, and its
-    /// Q value (the first of equal ones).
-    ///
-    /// # Errors
-    /// As [`Trainer::action_values`].
-    pub fn greedy_action(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<(usize, f64), LearnError> {
-        let mut state = observation.to_vec();
-        self.protocol.prepare(&mut state);
-        Ok(self.learner.greedy(&state, &spec.actions)?)
+        self.converged || self.episode >= self.learner.max_episodes()
     }
 
     /// The learner.
-    pub fn learner(&self) -> &FriqLearner {
+    pub fn learner(&self) -> &L {
         &self.learner
     }
 
     /// Give up the learner.
-    pub fn into_learner(self) -> FriqLearner {
+    pub fn into_learner(self) -> L {
         self.learner
     }
 
@@ -186,10 +115,9 @@ impl Trainer {
         Ok(self.run_until(env, observers, |_, _, _| Ok::<_, LearnError>(Flow::Continue))?.summary)
     }
 
-    /// The training loop ([`run_episodes`]) over this trainer: run episodes until the stop
-    /// test passes or `max_episodes` have run, telling `observers` of each, and after each
-    /// call `after_episode` with the trainer and the environment as they stand (to checkpoint
-    /// them, or to stop early).
+    /// The training loop: run episodes until the stop test passes or `max_episodes` have
+    /// run, telling `observers` of each, and after each call `after_episode` with the trainer
+    /// and the environment as they stand (to checkpoint them, or to stop early).
     /// Returns why the run ended, with its summary; when `after_episode` stopped it, the
     /// observers hear no end.
     ///
@@ -215,9 +143,23 @@ impl Trainer {
         &mut self,
         env: &mut dyn Environment,
         observers: &mut [&mut dyn Observer],
-        after_episode: impl FnMut(&Trainer, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
+        mut after_episode: impl FnMut(&Self, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
     ) -> Result<RunOutcome, E> {
-        run_episodes(self, env, observers, after_episode)
+        while !self.is_done() {
+            let record = self.run_episode(env)?;
+            for o in observers.iter_mut() {
+                o.on_episode(&record);
+            }
+            if after_episode(self, env, &record)? == Flow::Stop {
+                return Ok(RunOutcome { reason: EndReason::Stopped, summary: self.summary() });
+            }
+        }
+        let summary = self.summary();
+        for o in observers.iter_mut() {
+            o.on_end(&summary);
+        }
+        let reason = if summary.converged { EndReason::Converged } else { EndReason::EpisodeLimit };
+        Ok(RunOutcome { reason, summary })
     }
 
     /// The summary of the episodes run so far.
@@ -225,7 +167,7 @@ impl Trainer {
         let last = self.previous.as_ref();
         RunSummary {
             episodes: self.episode,
-            rules: self.learner.rule_base().len(),
+            rules: self.learner.size(),
             converged: self.converged,
             final_steps: last.map_or(0, |r| r.steps),
             final_reward: last.map_or(0.0, |r| r.reward),
@@ -241,7 +183,8 @@ impl Trainer {
     pub fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
         let (episode, reset_seed) = self.begin_episode();
         let protocol = self.protocol.clone();
-        let outcome = play_episode(env, &protocol, reset_seed, episode, &mut Learning(self))?;
+        let mut agent = Learning { learner: &mut self.learner, interrupt: self.interrupt.as_deref(), episode };
+        let outcome = play_episode(env, &protocol, reset_seed, episode, &mut agent)?;
         let actions = env.spec().actions.clone();
         self.finish_episode(outcome, &actions, Some(env))
     }
@@ -289,8 +232,8 @@ impl Trainer {
     pub fn start_online_episode(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<usize, LearnError> {
         let (episode, _) = self.begin_episode();
         let protocol = self.protocol.clone();
-        let run =
-            EpisodeRun::start(&protocol, episode, observation, &spec.actions, spec.terminal, &mut Learning(self))?;
+        let mut agent = Learning { learner: &mut self.learner, interrupt: self.interrupt.as_deref(), episode };
+        let run = EpisodeRun::start(&protocol, episode, observation, &spec.actions, spec.terminal, &mut agent)?;
         let action = run.action();
         self.online = Some(run);
         Ok(action)
@@ -319,7 +262,9 @@ impl Trainer {
             return Err(LearnError::param("online", "no episode under way: start one first"));
         };
         let protocol = self.protocol.clone();
-        if !run.advance(&protocol, result, observation, &spec.actions, spec.terminal, &mut Learning(self))? {
+        let episode = self.episode;
+        let mut agent = Learning { learner: &mut self.learner, interrupt: self.interrupt.as_deref(), episode };
+        if !run.advance(&protocol, result, observation, &spec.actions, spec.terminal, &mut agent)? {
             self.online = Some(run);
             return Ok(None);
         }
@@ -339,27 +284,97 @@ impl Trainer {
         let episode = self.episode;
         self.learner.end_episode(actions)?;
         self.total_steps += outcome.steps;
-        let now = snapshot(&self.learner);
-        let max_q_change = max_change(&self.snapshot, &now);
+        let now = self.learner.snapshot();
+        let max_q_change = L::max_change(&self.snapshot, &now);
         self.snapshot = now;
-        let test = self.learner.config().params().convergence.clone();
-        let rules = self.learner.rule_base().len();
+        let test = self.learner.convergence().clone();
+        let size = self.learner.size();
         let (mut record, mut converged) =
-            outcome.judge(episode, rules, max_q_change, &test, &mut self.previous, &mut self.recent_rewards);
-        let last = episode >= self.learner.config().params().episode.max_episodes;
+            outcome.judge(episode, size, max_q_change, &test, &mut self.previous, &mut self.recent_rewards);
+        let last = episode >= self.learner.max_episodes();
         if let (Some(env), Some(n)) = (env, test.greedy_check_due(converged, last)) {
-            // On a copy: its state cache then stays the learner's own.
-            let (protocol, mut probe) = (self.protocol.clone(), self.learner.q_function().clone());
-            let mut greedy = Greedy(&mut probe);
-            let evaluation = evaluate_on_fresh_seeds(env, &protocol, self.seed, episode, n, &mut greedy)?;
+            let evaluation = self.learner.evaluate_on_fresh_seeds(env, &self.protocol, self.seed, episode, n)?;
             converged &= evaluation.solves(test.min_reward());
             self.evaluation = Some(evaluation);
         }
         self.converged = converged;
-        if converged && self.learner.prune_converged(actions)? > 0 {
-            record.rules = self.learner.rule_base().len();
+        if converged && self.learner.after_convergence(actions)? {
+            record.rules = self.learner.size();
         }
         Ok(record)
+    }
+}
+
+/// What only FRIQ's trainer does: its checkpoints, and the Q values a caller reads.
+impl Trainer<FriqLearner> {
+    /// Everything of the trainer's own state a checkpoint needs (the learner's rule base is
+    /// saved beside it).
+    pub fn state(&self) -> TrainerState {
+        TrainerState {
+            seed: self.seed,
+            episode: self.episode,
+            total_steps: self.total_steps,
+            converged: self.converged,
+            previous: self.previous.clone(),
+            snapshot: self.snapshot.clone(),
+            exploration: self.learner.exploration().clone(),
+            update_limit: self.learner.update_limit(),
+            recent_rewards: self.recent_rewards.iter().copied().collect(),
+            evaluation: self.evaluation.clone(),
+        }
+    }
+
+    /// A trainer that continues from `state` with `learner` (rebuilt from the checkpoint's
+    /// rule base): the rest of the run is the same as if it had never stopped.
+    pub fn resume(mut learner: FriqLearner, state: TrainerState) -> Self {
+        learner.set_update_limit(state.update_limit);
+        learner.set_exploration(state.exploration);
+        Self {
+            protocol: learner.protocol(),
+            learner,
+            seed: state.seed,
+            episode: state.episode,
+            total_steps: state.total_steps,
+            previous: state.previous,
+            snapshot: state.snapshot,
+            converged: state.converged,
+            recent_rewards: state.recent_rewards.into(),
+            evaluation: state.evaluation,
+            interrupt: None,
+            online: None,
+        }
+    }
+
+    /// The Q values of every action in `spec`'s environment at `observation`, as the learner
+    /// sees it mid-episode (clipped and quantised as the parameters say).
+    ///
+    /// # Errors
+    /// [`LearnError::Five`] for an observation outside the universes (with clipping off) or
+    /// of the wrong length.
+    pub fn action_values(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<Vec<f64>, LearnError> {
+        let mut point = observation.to_vec();
+        self.protocol.prepare(&mut point);
+        point.push(0.0);
+        let n = point.len();
+        let q = self.learner.q_function_mut();
+        spec.actions
+            .iter()
+            .map(|&a| {
+                point[n - 1] = a;
+                q.value(&point).map_err(LearnError::from)
+            })
+            .collect()
+    }
+
+    /// The greedy action index at `observation`, as the learner sees it mid-episode, and its
+    /// Q value (the first of equal ones).
+    ///
+    /// # Errors
+    /// As [`Trainer::action_values`].
+    pub fn greedy_action(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<(usize, f64), LearnError> {
+        let mut state = observation.to_vec();
+        self.protocol.prepare(&mut state);
+        Ok(self.learner.greedy(&state, &spec.actions)?)
     }
 }
 
@@ -391,30 +406,7 @@ pub struct TrainerState {
     pub evaluation: Option<GreedyEvaluation>,
 }
 
-/// The trainer as an episode agent: epsilon-greedy selection, learner updates.
-struct Learning<'a>(&'a mut Trainer);
-
-impl Agent for Learning<'_> {
-    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
-        let t = &mut *self.0;
-        let epsilon = t.learner.config().params().episode.epsilon;
-        let (greedy, value) = t.learner.greedy(state, actions)?;
-        if epsilon > 0.0 && t.exploration.random::<f64>() < epsilon {
-            let a = t.exploration.random_range(0..actions.len());
-            let mut point = state.to_vec();
-            point.push(actions[a]);
-            return Ok((a, t.learner.q_function_mut().value(&point)?));
-        }
-        Ok((greedy, value))
-    }
-
-    fn learn(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<(), LearnError> {
-        super::check_interrupt(self.0.interrupt.as_deref(), self.0.episode)?;
-        self.0.learner.update(state, action, reward, q_next).map(|_| ())
-    }
-}
-
-fn snapshot(learner: &FriqLearner) -> Vec<(RuleId, f64)> {
+pub(crate) fn snapshot(learner: &FriqLearner) -> Vec<(RuleId, f64)> {
     let base = learner.rule_base();
     let mut v: Vec<(RuleId, f64)> = base.ids().iter().copied().zip(base.consequents().iter().copied()).collect();
     v.sort_by_key(|&(id, _)| id);
@@ -422,7 +414,7 @@ fn snapshot(learner: &FriqLearner) -> Vec<(RuleId, f64)> {
 }
 
 /// Largest |q change| over rules present in both snapshots (both sorted by id).
-fn max_change(before: &[(RuleId, f64)], after: &[(RuleId, f64)]) -> f64 {
+pub(crate) fn max_change(before: &[(RuleId, f64)], after: &[(RuleId, f64)]) -> f64 {
     let (mut i, mut j, mut max) = (0, 0, 0.0f64);
     while i < before.len() && j < after.len() {
         match before[i].0.cmp(&after[j].0) {
@@ -436,18 +428,4 @@ fn max_change(before: &[(RuleId, f64)], after: &[(RuleId, f64)]) -> f64 {
         }
     }
     max
-}
-
-impl EpisodeRunner for Trainer {
-    fn is_done(&self) -> bool {
-        Trainer::is_done(self)
-    }
-
-    fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
-        Trainer::run_episode(self, env)
-    }
-
-    fn summary(&self) -> RunSummary {
-        Trainer::summary(self)
-    }
 }

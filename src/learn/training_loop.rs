@@ -1,24 +1,8 @@
-//! The training loop, written once for every learner that runs episode by episode: FRIQ's
-//! [`crate::learn::Trainer`] and the tile-coding baseline's
-//! [`crate::baseline::TileSarsaTrainer`] both implement [`EpisodeRunner`] and run by
-//! [`run_episodes`], with the same observers, hook and end.
+//! How the training loop of [`crate::learn::Trainer::run_until`] ends: why ([`EndReason`]),
+//! with its summary ([`RunOutcome`]), and what its hook tells it after an episode ([`Flow`]).
 
-use super::{EpisodeRecord, LearnError, Observer, RunSummary};
-use crate::env::Environment;
+use super::RunSummary;
 use serde::Serialize;
-
-/// A learner's run, episode by episode: what the training loop drives.
-pub trait EpisodeRunner {
-    /// Whether the run is over: converged, or the episode budget spent.
-    fn is_done(&self) -> bool;
-    /// Run one learning episode and apply the stop test to it.
-    ///
-    /// # Errors
-    /// The learner's errors, such as [`LearnError::NotFinite`] or [`LearnError::Interrupted`].
-    fn run_episode(&mut self, env: &mut dyn Environment) -> Result<EpisodeRecord, LearnError>;
-    /// The summary of the episodes run so far.
-    fn summary(&self) -> RunSummary;
-}
 
 /// Why a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -41,7 +25,7 @@ pub struct RunOutcome {
     pub summary: RunSummary,
 }
 
-/// What the hook of [`run_episodes`] tells the loop after an episode.
+/// What the hook of [`crate::learn::Trainer::run_until`] tells the loop after an episode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flow {
     /// Go on.
@@ -50,75 +34,57 @@ pub enum Flow {
     Stop,
 }
 
-/// Run episodes of `runner` in `env` until it is done, telling `observers` of each, and after
-/// each call `after_episode` with the runner and the environment as they stand (to checkpoint
-/// them, or to stop early). Returns why the run ended, with its summary; when `after_episode`
-/// stopped it, the observers hear no end.
-///
-/// # Errors
-/// What `after_episode` returns, and the errors of [`EpisodeRunner::run_episode`].
-pub fn run_episodes<R: EpisodeRunner, E: From<LearnError>>(
-    runner: &mut R,
-    env: &mut dyn Environment,
-    observers: &mut [&mut dyn Observer],
-    mut after_episode: impl FnMut(&R, &dyn Environment, &EpisodeRecord) -> Result<Flow, E>,
-) -> Result<RunOutcome, E> {
-    while !runner.is_done() {
-        let record = runner.run_episode(env)?;
-        for o in observers.iter_mut() {
-            o.on_episode(&record);
-        }
-        if after_episode(runner, env, &record)? == Flow::Stop {
-            return Ok(RunOutcome { reason: EndReason::Stopped, summary: runner.summary() });
-        }
-    }
-    let summary = runner.summary();
-    for o in observers.iter_mut() {
-        o.on_end(&summary);
-    }
-    let reason = if summary.converged { EndReason::Converged } else { EndReason::EpisodeLimit };
-    Ok(RunOutcome { reason, summary })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::MountainCar;
+    use crate::env::{Environment, MountainCar};
+    use crate::fri::FriError;
+    use crate::learn::episode::EpisodeProtocol;
+    use crate::learn::{Convergence, EpisodeRecord, GreedyEvaluation, LearnError, Learner, Observer, Trainer};
 
-    /// Episodes of one step; converged at `converge_at`, out of budget at `budget`.
-    struct Counting {
-        episodes: usize,
-        converge_at: usize,
-        budget: usize,
-    }
+    /// Episodes of one step (Mountain car: reward −10); the stop test is the mean of the last 3 above
+    /// `min_reward`, and the budget 5.
+    #[derive(Clone)]
+    struct OneStep(Convergence);
 
-    impl EpisodeRunner for Counting {
-        fn is_done(&self) -> bool {
-            self.episodes >= self.converge_at || self.episodes >= self.budget
+    impl Learner for OneStep {
+        type Snapshot = ();
+        fn start(&mut self, _: u64) {}
+        fn protocol(&self) -> EpisodeProtocol {
+            EpisodeProtocol::plain(1)
         }
-        fn run_episode(&mut self, _: &mut dyn Environment) -> Result<EpisodeRecord, LearnError> {
-            self.episodes += 1;
-            Ok(EpisodeRecord {
-                episode: self.episodes,
-                steps: 1,
-                reward: -1.0,
-                rules: 0,
-                max_q_change: 0.0,
-                reached_goal: false,
-                terminated: false,
-                truncated: true,
-            })
+        fn max_episodes(&self) -> usize {
+            5
         }
-        fn summary(&self) -> RunSummary {
-            RunSummary {
-                evaluation: None,
-                episodes: self.episodes,
-                rules: 0,
-                converged: self.episodes >= self.converge_at,
-                final_steps: 1,
-                final_reward: -1.0,
-                total_steps: self.episodes,
-            }
+        fn convergence(&self) -> &Convergence {
+            &self.0
+        }
+        fn begin_episode(&mut self, _: usize) {}
+        fn act(&mut self, _: &[f64], _: &[f64]) -> Result<(usize, f64), FriError> {
+            Ok((1, 0.0))
+        }
+        fn learn(&mut self, _: &[f64], _: usize, _: &[f64], _: f64, _: f64) -> Result<(), LearnError> {
+            Ok(())
+        }
+        fn end_episode(&mut self, _: &[f64]) -> Result<(), LearnError> {
+            Ok(())
+        }
+        fn size(&self) -> usize {
+            0
+        }
+        fn snapshot(&self) {}
+        fn max_change(_: &(), _: &()) -> f64 {
+            0.0
+        }
+        fn evaluate_on_fresh_seeds(
+            &self,
+            _: &mut dyn Environment,
+            _: &EpisodeProtocol,
+            _: u64,
+            _: usize,
+            _: usize,
+        ) -> Result<GreedyEvaluation, LearnError> {
+            Err(LearnError::param("greedy_episodes", "none here"))
         }
     }
 
@@ -137,26 +103,28 @@ mod tests {
         }
     }
 
-    fn run(converge_at: usize, stop_after: usize) -> (RunOutcome, Heard) {
-        let mut runner = Counting { episodes: 0, converge_at, budget: 5 };
+    fn run(min_reward: f64, stop_after: usize) -> (RunOutcome, Heard) {
+        let test = Convergence::MeanReward { window: 3, min_reward, greedy_episodes: 0 };
+        let mut trainer = Trainer::new(OneStep(test), 0);
         let mut heard = Heard::default();
-        let outcome = run_episodes(&mut runner, &mut MountainCar::new(), &mut [&mut heard], |r, _, _| {
-            Ok::<_, LearnError>(if r.episodes == stop_after { Flow::Stop } else { Flow::Continue })
-        })
-        .unwrap();
+        let outcome = trainer
+            .run_until(&mut MountainCar::new(), &mut [&mut heard], |t, _, _| {
+                Ok::<_, LearnError>(if t.episodes() == stop_after { Flow::Stop } else { Flow::Continue })
+            })
+            .unwrap();
         (outcome, heard)
     }
 
     #[test]
     fn the_loop_ends_on_the_stop_test_the_budget_or_the_hook() {
-        let (outcome, heard) = run(3, 99);
+        let (outcome, heard) = run(-20.0, 99);
         assert_eq!(
             (outcome.reason, outcome.summary.episodes, heard.episodes, heard.ends),
             (EndReason::Converged, 3, vec![1, 2, 3], 1)
         );
-        let (outcome, heard) = run(99, 99);
+        let (outcome, heard) = run(0.0, 99);
         assert_eq!((outcome.reason, outcome.summary.episodes, heard.ends), (EndReason::EpisodeLimit, 5, 1));
-        let (outcome, heard) = run(99, 2);
+        let (outcome, heard) = run(0.0, 2);
         assert_eq!(
             (outcome.reason, outcome.summary.episodes, heard.episodes, heard.ends),
             (EndReason::Stopped, 2, vec![1, 2], 0)

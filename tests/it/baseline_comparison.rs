@@ -2,7 +2,7 @@
 //! `train --learner tile-sarsa` and of `experiment compare`, and FRIQ(λ)'s traces.
 
 use crate::common::hfriq;
-use hfriq::baseline::TileSarsaTrainer;
+use hfriq::baseline::TileSarsa;
 use hfriq::env::{
     Environment,
     gym::{GymAcrobot, GymMountainCar},
@@ -24,7 +24,7 @@ impl Observer for Records {
 fn mountain_car_run(seed: u64) -> (RunSummary, Vec<EpisodeRecord>) {
     let mut env = GymMountainCar::new();
     let params = registry::baseline(env.spec()).unwrap();
-    let mut trainer = TileSarsaTrainer::new(params, env.spec(), seed).unwrap();
+    let mut trainer = TileSarsa::trainer(params, env.spec(), seed).unwrap();
     let mut records = Records(Vec::new());
     let summary = trainer.run(&mut env, &mut [&mut records]).unwrap();
     (summary, records.0)

@@ -97,7 +97,7 @@ fn parameter_errors_name_their_file_and_sweep_values_are_checked_before_any_run(
     }
     let o =
         hfriq(&["experiment", "table1", "--seeds", "1", "--set", "update.alpha=1.5", "--out", out.to_str().unwrap()]);
-    refused(&o, &["case I: params.update.alpha"]);
+    refused(&o, &["case I: learner.friq.update.alpha"]);
     assert!(!out.exists());
 }
 

@@ -23,7 +23,7 @@ fn presets() -> Table1Presets {
 fn short_plan(episodes: usize) -> Vec<RunSpec> {
     let mut specs = plan_table1("mountain-car", &presets(), &correct(), 2, 7).unwrap();
     for s in &mut specs {
-        s.params.episode.max_episodes = episodes;
+        s.friq_params_mut().unwrap().episode.max_episodes = episodes;
     }
     specs
 }
@@ -81,19 +81,19 @@ fn table1_runs_case_one_as_the_reference_and_the_rest_under_the_expert_preset() 
     let spec = MountainCar::new().spec().clone();
     let specs = plan_table1("mountain-car", &presets(), &correct(), 1, 0).unwrap();
     let case = |name: &str| specs.iter().find(|s| s.case == name).unwrap();
-    assert_eq!(case("I").params, preset("friq-reference", &spec).unwrap());
+    assert_eq!(case("I").friq_params().unwrap(), &preset("friq-reference", &spec).unwrap());
     assert!(case("I").experts.is_none());
     let hfriq = preset("hfriq", &spec).unwrap();
     for name in ["II.a", "II.b", "II.c", "II.d"] {
-        assert_eq!(case(name).params, hfriq, "{name}");
+        assert_eq!(case(name).friq_params().unwrap(), &hfriq, "{name}");
         assert_eq!(case(name).q_init, 1000.0);
     }
     let mut optimised = hfriq.clone();
     optimised.optimize();
-    assert_eq!(case("III.b").params, optimised);
+    assert_eq!(case("III.b").friq_params().unwrap(), &optimised);
     let neutral = case("II.0");
     assert_eq!((neutral.experts.as_ref().unwrap().len(), neutral.q_init), (1, hfriq.rules.initial_q));
-    assert_eq!(neutral.params.injection.alternatives_q, None);
+    assert_eq!(neutral.friq_params().unwrap().injection.alternatives_q, None);
     assert_eq!(case("II.a").experts.as_ref().unwrap().len(), 16, "the checked correct base");
 }
 

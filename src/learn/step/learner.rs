@@ -1,8 +1,14 @@
 use super::{ConsequentStep, EligibilityTraces, InsertionTest};
+use crate::env::Environment;
 use crate::fri::FriError;
 use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant, prune_to_policy};
-use crate::learn::{FriqConfig, LearnError, QFunction, Weights};
+use crate::learn::episode::{EpisodeProtocol, Greedy};
+use crate::learn::evaluation::evaluate_on_fresh_seeds;
+use crate::learn::trainer::{max_change, snapshot};
+use crate::learn::{Convergence, FriqConfig, GreedyEvaluation, LearnError, Learner, QFunction, Weights};
 use crate::rules::{RuleBase, RuleId, RuleKind};
+use rand::RngExt;
+use rand_pcg::Pcg64;
 
 /// What one learner update did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,6 +46,8 @@ pub struct FriqLearner {
     /// Episode and step of the current update, for the merge log.
     episode: usize,
     step: usize,
+    /// The run's `exploration` stream (ε-greedy actions), seeded by `Learner::start`.
+    exploration: Pcg64,
 }
 
 impl FriqLearner {
@@ -70,7 +78,18 @@ impl FriqLearner {
             point: vec![0.0; n],
             episode: 0,
             step: 0,
+            exploration: crate::seeds::stream(0, "exploration"),
         })
+    }
+
+    /// The exploration stream, where it stands (a checkpoint keeps it).
+    pub fn exploration(&self) -> &Pcg64 {
+        &self.exploration
+    }
+
+    /// Continue with the exploration stream `exploration` (from a checkpoint).
+    pub fn set_exploration(&mut self, exploration: Pcg64) {
+        self.exploration = exploration;
     }
 
     /// The configuration.
@@ -258,5 +277,88 @@ impl FriqLearner {
     /// A consequent update that would make rule `index`'s consequent `value`, not finite.
     fn overflow(&self, index: usize, value: f64) -> LearnError {
         self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))
+    }
+}
+
+/// FRIQ under the [`crate::learn::Trainer`]: ε-greedy actions from its `exploration` stream,
+/// its size the rules, its values the consequents by rule id, and once the stop test passes,
+/// pruning to what the policy needs (where the parameters ask for it).
+impl Learner for FriqLearner {
+    type Snapshot = Vec<(RuleId, f64)>;
+
+    fn start(&mut self, seed: u64) {
+        self.exploration = crate::seeds::stream(seed, "exploration");
+    }
+
+    fn protocol(&self) -> EpisodeProtocol {
+        EpisodeProtocol::of(&self.config)
+    }
+
+    fn max_episodes(&self) -> usize {
+        self.config.params.episode.max_episodes
+    }
+
+    fn convergence(&self) -> &Convergence {
+        &self.config.params.convergence
+    }
+
+    fn begin_episode(&mut self, episode: usize) {
+        FriqLearner::begin_episode(self, episode);
+    }
+
+    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
+        let epsilon = self.config.params.episode.epsilon;
+        let (greedy, value) = self.greedy(state, actions)?;
+        if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
+            let a = self.exploration.random_range(0..actions.len());
+            let mut point = state.to_vec();
+            point.push(actions[a]);
+            return self.q.value(&point).map(|q| (a, q));
+        }
+        Ok((greedy, value))
+    }
+
+    fn learn(
+        &mut self,
+        state: &[f64],
+        action: usize,
+        actions: &[f64],
+        reward: f64,
+        q_next: f64,
+    ) -> Result<(), LearnError> {
+        self.update(state, actions[action], reward, q_next).map(|_| ())
+    }
+
+    fn end_episode(&mut self, actions: &[f64]) -> Result<(), LearnError> {
+        FriqLearner::end_episode(self, actions)
+    }
+
+    fn size(&self) -> usize {
+        self.q.base().len()
+    }
+
+    fn snapshot(&self) -> Self::Snapshot {
+        snapshot(self)
+    }
+
+    fn max_change(before: &Self::Snapshot, after: &Self::Snapshot) -> f64 {
+        max_change(before, after)
+    }
+
+    fn evaluate_on_fresh_seeds(
+        &self,
+        env: &mut dyn Environment,
+        protocol: &EpisodeProtocol,
+        seed: u64,
+        episode: usize,
+        episodes: usize,
+    ) -> Result<GreedyEvaluation, LearnError> {
+        // On a copy: its state cache then stays the learner's own.
+        let mut probe = self.q.clone();
+        evaluate_on_fresh_seeds(env, protocol, seed, episode, episodes, &mut Greedy(&mut probe))
+    }
+
+    fn after_convergence(&mut self, actions: &[f64]) -> Result<bool, LearnError> {
+        Ok(self.prune_converged(actions)? > 0)
     }
 }
