@@ -9,7 +9,7 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use hfriq::env::{Acrobot, CartPole, Environment, MountainCar};
 use hfriq::experiment::{Table1Presets, plan_compare, plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
-use hfriq::knowledge::{MergingParams, TuningParams, merge_close, tune};
+use hfriq::knowledge::{DistanceMerging, GradientTuning, MergingParams, TuningParams};
 use hfriq::learn::{FriqLearner, QFunction, RunBuilder, Trainer};
 use hfriq::registry::preset;
 use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
@@ -133,8 +133,8 @@ fn tuning_and_merging(c: &mut Criterion) {
         b.iter(|| {
             x = if x > 0.3 { -1.2 } else { x + 0.001 };
             let point = [x, 0.01, 1.0];
-            let moved = tune(&mut q, &point, -50.0, &TuningParams::default()).unwrap_or_default();
-            black_box(merge_close(&mut q, &moved, &MergingParams::paper(3), 1, 1).ok())
+            let moved = GradientTuning::new(TuningParams::default()).step(&mut q, &point, -50.0).unwrap_or_default();
+            black_box(DistanceMerging::new(MergingParams::paper(3)).merge(&mut q, &moved, 1, 1).ok())
         })
     });
 }

@@ -9,19 +9,19 @@ use crate::rules::{MergeRecord, Rule, RuleBase, RuleKind};
 /// every edit.
 pub trait RuleEditor {
     /// The rules as they are.
-    fn rules(&self) -> &RuleBase;
+    fn base(&self) -> &RuleBase;
 
     /// `Q(point)`.
     ///
     /// # Errors
     /// The point outside a universe, or an empty rule base.
-    fn value_at(&mut self, point: &[f64]) -> Result<f64, FriError>;
+    fn value(&mut self, point: &[f64]) -> Result<f64, FriError>;
 
     /// `Q(point)` and its derivatives with respect to every rule's consequent and antecedent.
     ///
     /// # Errors
-    /// As [`RuleEditor::value_at`].
-    fn gradient_at(&mut self, point: &[f64]) -> Result<Gradient, FriError>;
+    /// As [`RuleEditor::value`].
+    fn gradient(&mut self, point: &[f64]) -> Result<Gradient, FriError>;
 
     /// Move coordinate `k` of rule `index` to `x` (clamped into its range).
     ///
@@ -30,26 +30,26 @@ pub trait RuleEditor {
     ///
     /// # Panics
     /// When `index` or `k` is out of bounds.
-    fn move_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError>;
+    fn set_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError>;
 
     /// Set the consequent of rule `index`.
     ///
     /// # Panics
     /// When `index` is out of bounds.
-    fn set_consequent(&mut self, index: usize, q: f64);
+    fn set_q(&mut self, index: usize, q: f64);
 
     /// Change the kind of rule `index`.
     ///
     /// # Panics
     /// When `index` is out of bounds.
-    fn set_rule_kind(&mut self, index: usize, kind: RuleKind);
+    fn set_kind(&mut self, index: usize, kind: RuleKind);
 
     /// Remove rule `index` and return it (the indices above it shift down by one).
     ///
     /// # Panics
     /// When `index` is out of bounds.
-    fn remove_rule(&mut self, index: usize) -> Rule;
+    fn remove(&mut self, index: usize) -> Rule;
 
     /// Append `record` to the rule base's merge log.
-    fn log_merge(&mut self, record: MergeRecord);
+    fn record_merge(&mut self, record: MergeRecord);
 }

@@ -1,4 +1,5 @@
 use super::InjectionParams;
+use crate::knowledge::RuleEditor;
 use crate::learn::{QFunction, Shift};
 use crate::rules::{ExpertBase, RuleBase, RuleError, RuleId, RuleKind};
 

@@ -46,29 +46,23 @@ pub fn merge_type(first: RuleKind, second: RuleKind, first_older: bool) -> Optio
     }
 }
 
-/// Merge every rule of `candidates` (indices) with the rules close to it (paper eq. 24): close
-/// in every antecedent dimension (`|Δx_k| < length_k / rate_k`) and in q
-/// (`|Δq| < (max q − min q) / q_rate`). Each merge is recorded in the rule base's merge log
-/// with `episode` and `step`. Returns the indices removed, each as it was at its removal.
-///
-/// # Errors
-/// [`FriError`] when a merged antecedent cannot be scaled (cannot happen inside the ranges).
-pub fn merge_close<E: RuleEditor + ?Sized>(
+// The merge of `DistanceMerging::merge`, documented there.
+fn merge_close<E: RuleEditor + ?Sized>(
     q: &mut E,
     candidates: &[usize],
     params: &MergingParams,
     episode: usize,
     step: usize,
 ) -> Result<Vec<usize>, FriError> {
-    let thresholds: Vec<f64> = q.rules().dimensions().iter().zip(&params.rates).map(|(d, r)| d.length() / r).collect();
-    let mut pending: Vec<_> = candidates.iter().map(|&i| q.rules().id(i)).collect();
+    let thresholds: Vec<f64> = q.base().dimensions().iter().zip(&params.rates).map(|(d, r)| d.length() / r).collect();
+    let mut pending: Vec<_> = candidates.iter().map(|&i| q.base().id(i)).collect();
     let mut removed = Vec::new();
     while let Some(id) = pending.pop() {
-        let Some(c) = q.rules().index_of(id) else { continue };
-        let consequents = q.rules().consequents();
+        let Some(c) = q.base().index_of(id) else { continue };
+        let consequents = q.base().consequents();
         let (lo, hi) = consequents.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
         let q_threshold = (hi - lo) / params.q_rate;
-        let base = q.rules();
+        let base = q.base();
         let close = (0..base.len()).find(|&p| {
             p != c
                 && (base.q(p) - base.q(c)).abs() < q_threshold
@@ -94,14 +88,14 @@ pub fn merge_close<E: RuleEditor + ?Sized>(
             let mean: Vec<f64> = (0..n).map(|k| (base.coordinate(c, k) + base.coordinate(p, k)) / 2.0).collect();
             let q_mean = (base.q(c) + base.q(p)) / 2.0;
             for (k, x) in mean.into_iter().enumerate() {
-                q.move_coordinate(survivor, k, x)?;
+                q.set_coordinate(survivor, k, x)?;
             }
-            q.set_consequent(survivor, q_mean);
-            q.set_rule_kind(survivor, kind);
+            q.set_q(survivor, q_mean);
+            q.set_kind(survivor, kind);
         }
-        let survivor_id = q.rules().id(survivor);
-        let absorbed = q.remove_rule(gone);
-        q.log_merge(MergeRecord { episode, step, survivor: survivor_id, absorbed });
+        let survivor_id = q.base().id(survivor);
+        let absorbed = q.remove(gone);
+        q.record_merge(MergeRecord { episode, step, survivor: survivor_id, absorbed });
         removed.push(gone);
         // The merged rule may now be close to another.
         pending.push(survivor_id);
@@ -127,10 +121,13 @@ impl DistanceMerging {
         &self.params
     }
 
-    /// Merge the rules at `candidates` with close ones; see [`merge_close`].
+    /// Merge every rule of `candidates` (indices) with the rules close to it (paper eq. 24): close
+    /// in every antecedent dimension (`|Δx_k| < length_k / rate_k`) and in q
+    /// (`|Δq| < (max q − min q) / q_rate`). Each merge is recorded in the rule base's merge log
+    /// with `episode` and `step`. Returns the indices removed, each as it was at its removal.
     ///
     /// # Errors
-    /// As [`merge_close`].
+    /// [`FriError`] when a merged antecedent cannot be scaled (cannot happen inside the ranges).
     pub fn merge<E: RuleEditor + ?Sized>(
         &self,
         q: &mut E,

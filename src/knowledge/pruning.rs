@@ -182,7 +182,7 @@ fn prune_learned<E: RuleEditor + ?Sized>(
     if states.is_empty() || actions.is_empty() {
         return Ok(Vec::new());
     }
-    let base = editor.rules();
+    let base = editor.base();
     let d2 = distances(base, five, states, actions)?;
     let mut table =
         Table { five, d2: &d2, q: base.consequents(), actions: actions.len(), row: Vec::new(), qs: Vec::new() };
@@ -200,7 +200,7 @@ fn prune_learned<E: RuleEditor + ?Sized>(
     }
     // Descending indices: each is still where it was when it was judged.
     for &i in &gone {
-        editor.remove_rule(i);
+        editor.remove(i);
     }
     Ok(gone)
 }

@@ -57,6 +57,36 @@ impl Fate {
             Fate::Merged { .. } => "merged",
         }
     }
+
+    /// The fate in words, for the report and the validation plot: the word, and what
+    /// changed or what the evidence lacks, actions named by `action_name`.
+    pub fn describe(&self, action_name: &dyn Fn(f64) -> String) -> String {
+        match self {
+            Fate::Confirmed => "confirmed".into(),
+            Fate::Unverified { untouched, without_it } => {
+                let mut what = Vec::new();
+                if *untouched {
+                    what.push("never updated".to_string());
+                }
+                if let Some(a) = without_it {
+                    what.push(format!("without it its state prefers {}", action_name(*a)));
+                }
+                format!("unverified ({})", what.join("; "))
+            }
+            Fate::Corrected { moved, prefers } => {
+                let mut what = Vec::new();
+                if *moved {
+                    what.push("moved".to_string());
+                }
+                if let Some(a) = prefers {
+                    what.push(format!("its state prefers {}", action_name(*a)));
+                }
+                format!("corrected ({})", what.join("; "))
+            }
+            Fate::Merged { into, into_number: Some(k) } => format!("merged into R#{k} (id {})", into.0),
+            Fate::Merged { into, into_number: None } => format!("merged into rule id {}", into.0),
+        }
+    }
 }
 
 /// One row of the report.
@@ -311,35 +341,6 @@ fn final_survivor(base: &RuleBase, id: RuleId) -> RuleId {
     current
 }
 
-/// The fate column: the word, and for a correction what changed.
-fn fate_text(f: &Fate, action_name: &dyn Fn(f64) -> String) -> String {
-    match f {
-        Fate::Confirmed => "confirmed".into(),
-        Fate::Unverified { untouched, without_it } => {
-            let mut what = Vec::new();
-            if *untouched {
-                what.push("never updated".to_string());
-            }
-            if let Some(a) = without_it {
-                what.push(format!("without it its state prefers {}", action_name(*a)));
-            }
-            format!("unverified ({})", what.join("; "))
-        }
-        Fate::Corrected { moved, prefers } => {
-            let mut what = Vec::new();
-            if *moved {
-                what.push("moved".to_string());
-            }
-            if let Some(a) = prefers {
-                what.push(format!("its state prefers {}", action_name(*a)));
-            }
-            format!("corrected ({})", what.join("; "))
-        }
-        Fate::Merged { into, into_number: Some(k) } => format!("merged into R#{k} (id {})", into.0),
-        Fate::Merged { into, into_number: None } => format!("merged into rule id {}", into.0),
-    }
-}
-
 fn number(x: f64) -> String {
     let s = format!("{x:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -395,7 +396,7 @@ pub fn report_markdown(rows: &[ExpertFate], dimensions: &[Dimension], title: &st
             number(r.moved),
             r.final_q,
             number(r.greedy_action),
-            fate_text(&r.fate, &|a| number(a))
+            r.fate.describe(&|a| number(a))
         );
     }
     let _ = writeln!(out, "\n{}", report_summary(rows));

@@ -362,36 +362,6 @@ impl QFunction {
         Ok(id)
     }
 
-    /// Set the consequent of rule `index`.
-    ///
-    /// # Panics
-    /// When `index` is out of bounds.
-    pub fn set_q(&mut self, index: usize, q: f64) {
-        self.base.set_q(index, q);
-    }
-
-    /// Set coordinate `k` of rule `index` (clamped into its range).
-    ///
-    /// # Errors
-    /// The clamped value outside the universe (cannot happen for a checked configuration).
-    ///
-    /// # Panics
-    /// When `index` or `k` is out of bounds.
-    pub fn set_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
-        self.rules_change();
-        self.base.set_coordinate(index, k, x);
-        self.scaled[k][index] = self.five.dims()[k].scaled(self.base.coordinate(index, k))?;
-        Ok(())
-    }
-
-    /// Change the kind of rule `index`.
-    ///
-    /// # Panics
-    /// When `index` is out of bounds.
-    pub fn set_kind(&mut self, index: usize, kind: RuleKind) {
-        self.base.set_kind(index, kind);
-    }
-
     /// Set the injected antecedent of rule `index`.
     ///
     /// # Panics
@@ -411,23 +381,6 @@ impl QFunction {
         q: f64,
     ) -> Result<crate::rules::RuleId, crate::rules::RuleError> {
         self.base.record_taught(antecedent, q)
-    }
-
-    /// Record a merge in the rule base's log.
-    pub fn record_merge(&mut self, record: MergeRecord) {
-        self.base.record_merge(record);
-    }
-
-    /// Remove rule `index`.
-    ///
-    /// # Panics
-    /// When `index` is out of bounds.
-    pub fn remove(&mut self, index: usize) -> Rule {
-        self.rules_change();
-        for column in &mut self.scaled {
-            column.remove(index);
-        }
-        self.base.remove(index)
     }
 }
 
@@ -544,37 +497,46 @@ impl QFunction {
     }
 }
 
+/// The rule edits of the knowledge-base optimisation, each keeping the scaled coordinates and
+/// the state cache in step with the rules.
 impl RuleEditor for QFunction {
-    fn rules(&self) -> &RuleBase {
+    fn base(&self) -> &RuleBase {
         &self.base
     }
 
-    fn value_at(&mut self, point: &[f64]) -> Result<f64, FriError> {
-        self.value(point)
+    fn value(&mut self, point: &[f64]) -> Result<f64, FriError> {
+        QFunction::value(self, point)
     }
 
-    fn gradient_at(&mut self, point: &[f64]) -> Result<Gradient, FriError> {
-        self.gradient(point)
+    fn gradient(&mut self, point: &[f64]) -> Result<Gradient, FriError> {
+        QFunction::gradient(self, point)
     }
 
-    fn move_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
-        self.set_coordinate(index, k, x)
+    fn set_coordinate(&mut self, index: usize, k: usize, x: f64) -> Result<(), FriError> {
+        self.rules_change();
+        self.base.set_coordinate(index, k, x);
+        self.scaled[k][index] = self.five.dims()[k].scaled(self.base.coordinate(index, k))?;
+        Ok(())
     }
 
-    fn set_consequent(&mut self, index: usize, q: f64) {
-        self.set_q(index, q);
+    fn set_q(&mut self, index: usize, q: f64) {
+        self.base.set_q(index, q);
     }
 
-    fn set_rule_kind(&mut self, index: usize, kind: RuleKind) {
-        self.set_kind(index, kind);
+    fn set_kind(&mut self, index: usize, kind: RuleKind) {
+        self.base.set_kind(index, kind);
     }
 
-    fn remove_rule(&mut self, index: usize) -> Rule {
-        self.remove(index)
+    fn remove(&mut self, index: usize) -> Rule {
+        self.rules_change();
+        for column in &mut self.scaled {
+            column.remove(index);
+        }
+        self.base.remove(index)
     }
 
-    fn log_merge(&mut self, record: MergeRecord) {
-        self.record_merge(record);
+    fn record_merge(&mut self, record: MergeRecord) {
+        self.base.record_merge(record);
     }
 }
 

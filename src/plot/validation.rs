@@ -60,35 +60,6 @@ fn fate_marker(fate: &Fate) -> (Marker, bool) {
     }
 }
 
-/// The fate in a few words, actions named by their terms.
-fn fate_words(fate: &Fate, action: &dyn Fn(f64) -> String) -> String {
-    match fate {
-        Fate::Confirmed => "confirmed".into(),
-        Fate::Unverified { untouched, without_it } => {
-            let mut what = Vec::new();
-            if *untouched {
-                what.push("never updated".to_string());
-            }
-            if let Some(a) = without_it {
-                what.push(format!("without it {}", action(*a)));
-            }
-            format!("unverified: {}", what.join(", "))
-        }
-        Fate::Corrected { moved, prefers } => {
-            let mut what = Vec::new();
-            if *moved {
-                what.push("moved".to_string());
-            }
-            if let Some(a) = prefers {
-                what.push(format!("prefers {}", action(*a)));
-            }
-            format!("corrected: {}", what.join(", "))
-        }
-        Fate::Merged { into_number: Some(k), .. } => format!("merged into R#{k}"),
-        Fate::Merged { into, into_number: None } => format!("merged into rule id {}", into.0),
-    }
-}
-
 const WIDTH: f64 = 1000.0;
 const FRAME_LEFT: f64 = 92.0;
 const FRAME_RIGHT: f64 = 600.0;
@@ -309,7 +280,7 @@ fn side_panel(
         let (k, share) = r.largest_move(dims);
         let moved = if share < 0.005 { "0".to_string() } else { format!("{share:.2} % {}", dims[k].name) };
         canvas.text(&r.number.to_string(), (c1, y), SMALL, HPos::Left, INK)?;
-        canvas.text(&fit(&fate_words(&r.fate, term), SMALL, c3 - c2 - 6.0), (c2, y), SMALL, HPos::Left, INK)?;
+        canvas.text(&fit(&r.fate.describe(term), SMALL, c3 - c2 - 6.0), (c2, y), SMALL, HPos::Left, INK)?;
         canvas.text(&fit(&moved, SMALL, SIDE_X + SIDE_WIDTH - c3), (c3, y), SMALL, HPos::Left, INK)?;
         y += line;
     }

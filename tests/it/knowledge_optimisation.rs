@@ -2,7 +2,10 @@
 //! move, tuning steps that shrink the TD error, and the validation report.
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::knowledge::{Fate, MergingParams, TunedConsequents, TuningParams, merge_close, tune, validation_report};
+use hfriq::knowledge::RuleEditor;
+use hfriq::knowledge::{
+    DistanceMerging, Fate, GradientTuning, MergingParams, TunedConsequents, TuningParams, validation_report,
+};
 use hfriq::learn::{FriqConfig, QFunction, RunBuilder};
 use hfriq::registry::preset;
 use hfriq::rules::{ExpertSchema, RuleKind, load_expert_rules};
@@ -37,7 +40,7 @@ fn merge_pair(first: RuleKind, second: RuleKind) -> (QFunction, Vec<usize>) {
     let b = q.base().len() - 1;
     // Spread the consequents so the q threshold (range / 100) admits the pair.
     q.set_q(7, 1000.0);
-    let removed = merge_close(&mut q, &[b, a], &MergingParams::paper(3), 1, 1).unwrap();
+    let removed = DistanceMerging::new(MergingParams::paper(3)).merge(&mut q, &[b, a], 1, 1).unwrap();
     (q, removed)
 }
 
@@ -116,7 +119,7 @@ fn build(name: &str, rules: &[(f64, f64, f64, f64)]) -> QFunction {
 }
 
 /// Found by CI: a TD error of 0.003 beside a rule whose velocity slope is 1 900. The clamped
-/// full step changed Q by about 7, 2 600 times too far for 8 halvings, and tune gave up.
+/// full step changed Q by about 7, 2 600 times too far for 8 halvings, and the step gave up.
 #[test]
 fn a_small_td_error_beside_a_steep_rule_is_still_reduced() {
     let rules = [
@@ -134,7 +137,7 @@ fn a_small_td_error_beside_a_steep_rule_is_still_reduced() {
     let target = -87.57255895719398;
     let before = q.value(&point).unwrap();
     let params = TuningParams { consequents: TunedConsequents::Gradient, ..TuningParams::default() };
-    let moved = tune(&mut q, &point, target - before, &params).unwrap();
+    let moved = GradientTuning::new(params.clone()).step(&mut q, &point, target - before).unwrap();
     let after = q.value(&point).unwrap();
     assert!(!moved.is_empty());
     assert!((target - after).abs() < (target - before).abs() / 100.0, "{before} -> {after} for {target}");
@@ -153,7 +156,7 @@ proptest! {
         prop_assume!((target - before).abs() > 1e-6);
         let params = TuningParams { consequents: TunedConsequents::Gradient, ..TuningParams::default() };
         let near = q.gradient(&point).unwrap().d_consequent.iter().any(|&w| w > params.weight_threshold);
-        let moved = tune(&mut q, &point, target - before, &params).unwrap();
+        let moved = GradientTuning::new(params.clone()).step(&mut q, &point, target - before).unwrap();
         let after = q.value(&point).unwrap();
         prop_assert!((target - after).abs() <= (target - before).abs(), "{} -> {} for target {}", before, after, target);
         if near {
@@ -169,7 +172,7 @@ proptest! {
         let point = [x, v, a];
         for _ in 0..20 {
             let td = target - q.value(&point).unwrap();
-            tune(&mut q, &point, td, &TuningParams::default()).unwrap();
+            GradientTuning::new(TuningParams::default()).step(&mut q, &point, td).unwrap();
         }
         for (i, c) in corners.iter().enumerate() {
             prop_assert_eq!(&q.base().antecedent(i), c);

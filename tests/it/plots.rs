@@ -359,7 +359,8 @@ fn the_validation_plot_has_a_legend_the_fates_and_units() {
     f.assert_has(&["injected force", "LEFT (-1)", "STOPPED (0)", "RIGHT (1)", "fate"]);
     f.assert_has(&["where it was injected", "confirmed", "unverified (on its own word)", "corrected"]);
     f.assert_has(&["merged (where it was merged)"]);
-    f.assert_has(&["position (m)", "velocity (m/step)", "R#", "largest move", "merged into R#1"]);
+    f.assert_has(&["position (m)", "velocity (m/step)", "R#", "largest move"]);
+    f.starting("merged into R#1 (id ");
     f.starting("position × velocity, the dimensions in which the rules moved most; 4 of 17 expert rules confirmed");
     // Every one of the 17 rules has its row in the table, and a label on the plot.
     let table_x = f.labels.iter().find(|l| l.text == "R#").unwrap().x;

@@ -135,7 +135,7 @@ impl FriqLearner {
     /// rule given twice, are one rule, merged at episode 0 if merging is on.
     ///
     /// # Errors
-    /// As [`crate::knowledge::merge_close`].
+    /// As [`DistanceMerging::merge`].
     pub fn merge_initial(&mut self) -> Result<(), LearnError> {
         if let Some(merging) = &self.merging {
             let all: Vec<usize> = (0..self.q.base().len()).collect();

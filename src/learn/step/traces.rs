@@ -1,3 +1,4 @@
+use crate::knowledge::RuleEditor;
 use crate::learn::QFunction;
 
 /// Traces below this are dropped: with γλ = 0.9 after about 90 steps.
