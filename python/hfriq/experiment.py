@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Optional, Union
+from typing import Any, Mapping, Optional, Union
 
 from . import _core
 
@@ -62,6 +62,11 @@ def _results(specs: "list[str]", results: "list[str]", title: Optional[str], tab
     return Results(runs=[json.loads(r) for r in results], table=table, rows=json.loads(rows))
 
 
+def _pairs(settings: Optional[Mapping[str, Any]]) -> "list[tuple[str, str]]":
+    """Settings by dotted path, each value as JSON."""
+    return [(key, json.dumps(value)) for key, value in (settings or {}).items()]
+
+
 def table1(
     seeds: int = 30,
     *,
@@ -72,16 +77,23 @@ def table1(
     preset: Optional[str] = None,
     reference_preset: Optional[str] = None,
     correct: Union[str, "os.PathLike[str]", None] = None,
+    q_init: Optional[float] = None,
+    set: Optional[Mapping[str, Any]] = None,
+    set_optimised: Optional[Mapping[str, Any]] = None,
 ) -> Results:
     """The run cases of the paper's Table 1 on Mountain car, with the neutral control II.0,
     ``seeds`` runs each, as ``hfriq experiment table1 --seeds N`` runs them (the same runs,
     the same table). ``preset`` is the learner of the cases with expert rules (``hfriq`` by
     default), ``reference_preset`` case I's (``friq-reference``); ``correct`` is the correct
-    expert base (a path or the text of a ``.rules`` file; the repository's by default)."""
+    expert base (a path or the text of a ``.rules`` file; the repository's by default);
+    ``q_init``, ``set`` and ``set_optimised`` (``{"pruning.q_tolerance": 20}``) are the CLI's
+    ``--q-init``, ``--set`` and ``--set-optimised``."""
     text = None
     if correct is not None:
         text = open(correct).read() if os.path.exists(os.fspath(correct)) else str(correct)
-    specs = _core.plan_table1(seeds, base_seed, preset, text, reference_preset)
+    specs = _core.plan_table1(
+        seeds, base_seed, preset, text, reference_preset, q_init, _pairs(set), _pairs(set_optimised)
+    )
     title = f"Table 1: {seeds} runs per case (base seed {base_seed})"
     return _results(specs, _run(specs, jobs, executor, shards), title)
 

@@ -3,13 +3,12 @@
 
 use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
 use hfriq::experiment::{
-    self, COMPARISON_TITLE, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, TABLE1_CORRECT_RULES,
-    TABLE1_ENV, Table1Presets, case_order, case_rows, comparison_markdown, comparison_rows, execute_until,
-    table_markdown, table1_correct_name,
+    self, COMPARISON_TITLE, CorrectBase, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, Table1Request,
+    case_order, case_rows, comparison_markdown, comparison_rows, execute_until, table_markdown,
 };
 use hfriq::registry;
 use hfriq::registry::preset;
-use hfriq::rules::{ExpertSchema, load_expert_rules, parse_expert_rules};
+use hfriq::rules::{ExpertSchema, load_expert_rules};
 use pyo3::prelude::*;
 use std::path::Path;
 use std::sync::Arc;
@@ -27,28 +26,44 @@ fn from_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> PyResult
 /// The runs of Table 1 as JSON run specs: `seeds` runs of each of its ten cases on Mountain
 /// car, case I with `reference_preset` and the others with `preset_name` (Mountain car's
 /// `friq-reference` and `hfriq` without them), the correct base from `correct` (the text of a
-/// `.rules` file; the repository's `experts/mountain_car/correct.rules` without one).
+/// `.rules` file; the repository's `experts/mountain_car/correct.rules` without one), the
+/// expert rules at `q_init`, and `settings` (`(key, JSON)`) in every case and
+/// `optimised_settings` in III.x, as `hfriq experiment table1` plans them.
 #[pyfunction]
-#[pyo3(signature = (seeds, base_seed=0, preset_name=None, correct=None, reference_preset=None))]
+#[pyo3(signature = (seeds, base_seed=0, preset_name=None, correct=None, reference_preset=None, q_init=None,
+    settings=Vec::new(), optimised_settings=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
 pub fn plan_table1(
     seeds: usize,
     base_seed: u64,
     preset_name: Option<String>,
-    correct: Option<&str>,
+    correct: Option<String>,
     reference_preset: Option<String>,
+    q_init: Option<f64>,
+    settings: Vec<(String, String)>,
+    optimised_settings: Vec<(String, String)>,
 ) -> PyResult<Vec<String>> {
-    let environment = registry::make(TABLE1_ENV).map_err(|e| parameter_error("env", e.to_string()))?;
-    let own = Table1Presets::of(environment.spec());
-    let presets = Table1Presets {
-        reference: reference_preset.unwrap_or(own.reference),
-        experts: preset_name.unwrap_or(own.experts),
+    let parse = |pairs: Vec<(String, String)>| -> PyResult<Vec<(String, serde_json::Value)>> {
+        pairs
+            .into_iter()
+            .map(|(key, value)| {
+                let json = serde_json::from_str(&value)
+                    .map_err(|e| parameter_error(&key, format!("{key}: {value} is not a JSON value: {e}")))?;
+                Ok((key, json))
+            })
+            .collect()
     };
-    preset(&presets.reference, environment.spec()).map_err(learn_error)?;
-    let params = preset(&presets.experts, environment.spec()).map_err(learn_error)?;
-    let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
-    let (text, name) = correct.map_or((TABLE1_CORRECT_RULES, table1_correct_name()), |text| (text, "<correct>".into()));
-    let correct = parse_expert_rules(text, Path::new(&name), schema).map_err(expert_error)?;
-    let specs = experiment::plan_table1(TABLE1_ENV, &presets, &correct, seeds, base_seed).map_err(experiment_error)?;
+    let request = Table1Request {
+        seeds,
+        base_seed,
+        correct: correct.map_or(CorrectBase::BuiltIn, |text| CorrectBase::Text { text, name: "<correct>".into() }),
+        preset: preset_name,
+        reference_preset,
+        q_init,
+        set: parse(settings)?,
+        set_optimised: parse(optimised_settings)?,
+    };
+    let (specs, _) = request.plan().map_err(experiment_error)?;
     specs.iter().map(to_json).collect()
 }
 

@@ -79,3 +79,19 @@ def test_the_comparison_gives_the_clis_runs_and_table(hfriq_binary, tmp_path):
     # The table is comparison.md's but for the wall times.
     strip = lambda table: [line.rsplit("|", 2)[0] for line in table.splitlines()]  # noqa: E731
     assert strip(results.table) == strip((out / "comparison.md").read_text())
+
+
+def test_table1_plan_takes_the_cli_settings(hfriq_binary):
+    """``set``, ``set_optimised`` and ``q_init`` plan what the CLI's flags plan, run for run."""
+    out = subprocess.run(
+        [hfriq_binary, "experiment", "plan", "table1", "--seeds", "2", "--q-init", "900",
+         "--set", "update.alpha=0.4", "--set-optimised", "pruning.q_tolerance=20"],
+        check=True, capture_output=True, text=True,
+    )
+    cli = [json.loads(line) for line in out.stdout.splitlines()]
+    ours = [json.loads(s) for s in hfriq._core.plan_table1(
+        2, q_init=900.0, settings=[("update.alpha", "0.4")], optimised_settings=[("pruning.q_tolerance", "20")])]
+    assert ours == cli
+    optimised = [s for s in ours if s["case"].startswith("III")]
+    assert optimised and all(s["learner"]["friq"]["pruning"]["q_tolerance"] == 20 for s in optimised)
+    assert all(s["learner"]["friq"]["update"]["alpha"] == 0.4 for s in ours)

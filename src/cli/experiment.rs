@@ -2,14 +2,12 @@ use super::CliError;
 use super::setup::load_experts;
 use clap::{Args, Subcommand};
 use hfriq::experiment::{
-    CaseRow, ComparisonRow, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec, TABLE1_CORRECT_RULES,
-    TABLE1_ENV, TABLE1_SEED_DERIVATION, Table1Presets, Table1Settings, collect_results, comparison_rows, execute_until,
-    plan_compare, plan_sweep, plan_table1, prepare_folder, read_jsonl, read_runs, table1_correct_name, utc_timestamp,
-    write_finished, write_outputs,
+    CaseRow, ComparisonRow, CorrectBase, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
+    Table1Presets, Table1Request, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare,
+    plan_sweep, prepare_folder, read_jsonl, read_runs, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::registry;
 use hfriq::registry::preset;
-use hfriq::rules::{ExpertSchema, parse_expert_rules};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::{HashMap, HashSet};
@@ -145,12 +143,12 @@ struct RunOptions {
 pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
     match args.command {
         ExperimentCommand::Table1 { plan, run } => {
-            let (specs, presets) = table1_specs(&plan)?;
-            let manifest = Manifest::of("table1", &specs, Some(plan.settings(&presets)));
+            let (specs, _, settings) = table1_specs(&plan)?;
+            let manifest = Manifest::of("table1", &specs, Some(settings));
             run_and_write(&specs, &run, "table1", &manifest)
         }
         ExperimentCommand::Plan { what: PlanWhat::Table1 { plan } } => {
-            let (specs, _) = table1_specs(&plan)?;
+            let (specs, _, _) = table1_specs(&plan)?;
             let mut out = String::new();
             for s in &specs {
                 out.push_str(&serde_json::to_string(s).map_err(|e| CliError::Run(e.to_string()))?);
@@ -207,71 +205,27 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
 }
 
 impl Table1Plan {
-    fn settings(&self, presets: &Table1Presets) -> Table1Settings {
-        Table1Settings {
-            base_seed: self.base_seed,
-            correct: self.correct.clone().unwrap_or_else(|| PathBuf::from(table1_correct_name())),
-            preset: presets.experts.clone(),
-            reference_preset: presets.reference.clone(),
-            seed_derivation: TABLE1_SEED_DERIVATION.into(),
+    /// The request the flags make.
+    fn request(&self) -> Result<Table1Request, CliError> {
+        Ok(Table1Request {
             seeds: self.seeds,
-        }
-    }
-
-    /// The presets: the flags, else Mountain car's own.
-    fn presets(&self, spec: &hfriq::env::EnvSpec) -> Table1Presets {
-        let own = Table1Presets::of(spec);
-        Table1Presets {
-            reference: self.reference_preset.clone().unwrap_or(own.reference),
-            experts: self.preset.clone().unwrap_or(own.experts),
-        }
+            base_seed: self.base_seed,
+            correct: self.correct.clone().map_or(CorrectBase::BuiltIn, CorrectBase::File),
+            preset: self.preset.clone(),
+            reference_preset: self.reference_preset.clone(),
+            q_init: self.q_init,
+            set: settings(&self.set)?,
+            set_optimised: settings(&self.set_optimised)?,
+        })
     }
 }
 
-fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets), CliError> {
-    if plan.seeds == 0 {
-        return Err(CliError::Input("--seeds must be at least 1".into()));
-    }
-    let environment = registry::make(TABLE1_ENV)?;
-    let presets = plan.presets(environment.spec());
-    preset(&presets.reference, environment.spec()).map_err(|e| CliError::Input(format!("--reference-preset: {e}")))?;
-    let params = preset(&presets.experts, environment.spec())?;
-    let correct = match &plan.correct {
-        Some(path) => load_experts(path, &params, environment.as_ref())?,
-        None => {
-            let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &environment.spec().actions };
-            parse_expert_rules(TABLE1_CORRECT_RULES, Path::new(&table1_correct_name()), schema)
-                .map_err(|e| CliError::Input(e.to_string()))?
-        }
-    };
-    let mut specs = plan_table1(TABLE1_ENV, &presets, &correct, plan.seeds, plan.base_seed)
-        .map_err(|e| CliError::Input(e.to_string()))?;
-    let (all, optimised) = (settings(&plan.set)?, settings(&plan.set_optimised)?);
-    if let Some(q) = plan.q_init {
-        if !q.is_finite() {
-            return Err(CliError::Input(format!("--q-init {q} must be a finite number")));
-        }
-        specs.iter_mut().filter(|s| s.experts.is_some() && s.case != "II.0").for_each(|s| s.q_init = q);
-    }
-    for spec in &mut specs {
-        let mut changes = all.clone();
-        if spec.case.starts_with("III") {
-            changes.extend(optimised.iter().cloned());
-        }
-        if !changes.is_empty() {
-            let case = spec.case.clone();
-            if let Some(params) = spec.friq_params_mut() {
-                *params = params.with_settings(&changes).map_err(|e| CliError::Input(format!("{case}: {e}")))?;
-            }
-        }
-    }
-    // Checked before any run: a value out of range is bad input, not a failed run.
-    for case in hfriq::experiment::case_order(&specs) {
-        if let Some(spec) = specs.iter().find(|s| s.case == case) {
-            spec.check().map_err(|e| CliError::Input(format!("case {case}: {e}")))?;
-        }
-    }
-    Ok((specs, presets))
+/// The run specs, presets and manifest settings of `plan`.
+fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets, Table1Settings), CliError> {
+    let request = plan.request()?;
+    let (specs, presets) = request.plan().map_err(|e| CliError::Input(e.to_string()))?;
+    let settings = request.settings(&presets);
+    Ok((specs, presets, settings))
 }
 
 fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {

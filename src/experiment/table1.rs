@@ -1,9 +1,10 @@
-use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec};
+use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec, TABLE1_SEED_DERIVATION, Table1Settings};
 use crate::knowledge::{fragment, partial, random_base};
 use crate::registry;
 use crate::registry::preset;
-use crate::rules::ExpertBase;
+use crate::rules::{ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules};
 use crate::seeds::{derive_seed, stream};
+use std::path::{Path, PathBuf};
 
 /// The run cases of Table 1, in the paper's order, with the neutral control II.0 after case I.
 pub const TABLE1_CASES: [&str; 10] = ["I", "II.0", "II.a", "II.b", "II.c", "II.d", "III.a", "III.b", "III.c", "III.d"];
@@ -132,4 +133,123 @@ pub fn plan_table1(
         }
     }
     Ok(specs)
+}
+
+/// Where Table 1's correct base comes from.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum CorrectBase {
+    /// The base built into hfriq ([`TABLE1_CORRECT_RULES`]).
+    #[default]
+    BuiltIn,
+    /// The text of a `.rules` file, and the name it goes by in errors and the manifest.
+    Text {
+        /// The rules.
+        text: String,
+        /// Their name.
+        name: String,
+    },
+    /// A `.rules` file.
+    File(PathBuf),
+}
+
+/// What a Table 1 experiment is asked for, as `hfriq experiment table1` and Python's
+/// `plan_table1` take it; [`Table1Request::plan`] turns it into the checked run specs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table1Request {
+    /// Runs of each case.
+    pub seeds: usize,
+    /// The base seed every run's seed and draw derives from.
+    pub base_seed: u64,
+    /// The correct expert base (a).
+    pub correct: CorrectBase,
+    /// The preset of the cases with expert rules (Mountain car's expert preset without one).
+    pub preset: Option<String>,
+    /// Case I's preset (Mountain car's default without one).
+    pub reference_preset: Option<String>,
+    /// The expert rules' initial consequent, II.a to III.d (the environment's expert q
+    /// without one).
+    pub q_init: Option<f64>,
+    /// Parameters set in every case, by dotted path.
+    pub set: Vec<(String, serde_json::Value)>,
+    /// Parameters set in the optimised cases III.x only.
+    pub set_optimised: Vec<(String, serde_json::Value)>,
+}
+
+impl Table1Request {
+    /// The presets the plan takes: the requested ones, else Mountain car's own.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Invalid`] for an environment that cannot be made.
+    pub fn presets(&self) -> Result<Table1Presets, ExperimentError> {
+        let environment = registry::make(TABLE1_ENV).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+        let own = Table1Presets::of(environment.spec());
+        Ok(Table1Presets {
+            reference: self.reference_preset.clone().unwrap_or(own.reference),
+            experts: self.preset.clone().unwrap_or(own.experts),
+        })
+    }
+
+    /// How the plan was made, as the manifest records it.
+    pub fn settings(&self, presets: &Table1Presets) -> Table1Settings {
+        Table1Settings {
+            base_seed: self.base_seed,
+            correct: PathBuf::from(match &self.correct {
+                CorrectBase::BuiltIn => table1_correct_name(),
+                CorrectBase::Text { name, .. } => name.clone(),
+                CorrectBase::File(path) => path.display().to_string(),
+            }),
+            preset: presets.experts.clone(),
+            reference_preset: presets.reference.clone(),
+            seed_derivation: TABLE1_SEED_DERIVATION.into(),
+            seeds: self.seeds,
+        }
+    }
+
+    /// The run specs of the request, every case checked before any runs, and the presets.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Invalid`] naming what is wrong: no seeds, a preset, the correct
+    /// base (file, line, field), `q_init`, a setting, or a case's parameters.
+    pub fn plan(&self) -> Result<(Vec<RunSpec>, Table1Presets), ExperimentError> {
+        let invalid = |what: String| ExperimentError::Invalid(what);
+        if self.seeds == 0 {
+            return Err(invalid("seeds: must be at least 1".into()));
+        }
+        let environment = registry::make(TABLE1_ENV).map_err(|e| invalid(e.to_string()))?;
+        let spec = environment.spec();
+        let presets = self.presets()?;
+        preset(&presets.reference, spec).map_err(|e| invalid(format!("reference preset: {e}")))?;
+        let params = preset(&presets.experts, spec).map_err(|e| invalid(e.to_string()))?;
+        let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
+        let correct = match &self.correct {
+            CorrectBase::BuiltIn => parse_expert_rules(TABLE1_CORRECT_RULES, Path::new(&table1_correct_name()), schema),
+            CorrectBase::Text { text, name } => parse_expert_rules(text, Path::new(name), schema),
+            CorrectBase::File(path) => load_expert_rules(path, schema),
+        }
+        .map_err(|e| invalid(e.to_string()))?;
+        let mut specs = plan_table1(TABLE1_ENV, &presets, &correct, self.seeds, self.base_seed)?;
+        if let Some(q) = self.q_init {
+            if !q.is_finite() {
+                return Err(invalid(format!("q_init: {q} must be a finite number")));
+            }
+            specs.iter_mut().filter(|s| s.experts.is_some() && s.case != "II.0").for_each(|s| s.q_init = q);
+        }
+        for run in &mut specs {
+            let mut changes = self.set.clone();
+            if run.case.starts_with("III") {
+                changes.extend(self.set_optimised.iter().cloned());
+            }
+            let case = run.case.clone();
+            if let (false, Some(params)) = (changes.is_empty(), run.friq_params_mut()) {
+                *params = params.with_settings(&changes).map_err(|e| invalid(format!("{case}: {e}")))?;
+            }
+        }
+        // Checked before any run: a value out of range is bad input, not a failed run.
+        for case in super::case_order(&specs) {
+            if let Some(run) = specs.iter().find(|s| s.case == case) {
+                run.check().map_err(|e| invalid(format!("case {case}: {e}")))?;
+            }
+        }
+        Ok((specs, presets))
+    }
 }
