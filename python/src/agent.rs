@@ -4,9 +4,9 @@
 use crate::env::{PyEnvironment, SpecTuple, custom_spec, read_observation, spec_tuple};
 use crate::errors::{expert_error, learn_error, parameter_error, parse_error, rule_error};
 use hfriq::env::{EnvSpec, StepOutcome};
-use hfriq::knowledge::{report_csv, report_markdown, validation_report};
+use hfriq::knowledge::validation_report;
 use hfriq::learn::{EpisodeRecord, Flow, FriqParams, LearnError, Observer, RunBuilder, RunSummary, Trainer};
-use hfriq::plot::{most_moved_dimensions, validation_svg};
+use hfriq::plot::{PlotError, ValidationReport};
 use hfriq::registry;
 use hfriq::registry::{default_preset, generic, preset};
 use hfriq::rules::{
@@ -444,23 +444,20 @@ impl AgentCore {
     /// Write the validation report: Markdown at `path`, CSV and SVG beside it.
     #[pyo3(signature = (path, title=None))]
     fn write_report(&self, path: PathBuf, title: Option<String>) -> PyResult<()> {
-        let rows = self.validation_rows()?;
-        if rows.is_empty() {
-            return Err(crate::errors::value_error("the rule base has no injected expert rules to report on".into()));
-        }
-        let base = self.trainer.learner().rule_base();
+        let learner = self.trainer.learner();
         let title = title.unwrap_or_else(|| format!("Expert validation report ({})", self.spec.name));
-        let names: Vec<String> = base.dimensions().iter().map(|d| d.name.clone()).collect();
-        let axes = most_moved_dimensions(&rows, base.dimensions());
-        let svg = validation_svg(&rows, base, &self.spec.actions, axes, &self.spec.name, &title)
-            .map_err(|e| crate::errors::RunError::new_err(e.to_string()))?;
-        let write = |p: &Path, text: String| {
-            hfriq::write_atomic(p, text.as_bytes())
-                .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", p.display())))
-        };
-        write(&path, report_markdown(&rows, base.dimensions(), &title))?;
-        write(&path.with_extension("csv"), report_csv(&rows, &names))?;
-        write(&path.with_extension("svg"), svg)
+        let report = ValidationReport::of(
+            learner.rule_base(),
+            learner.config().five(),
+            &self.spec.actions,
+            &self.spec.name,
+            &title,
+        )
+        .map_err(|e| match e {
+            PlotError::NoData(message) => crate::errors::value_error(message),
+            other => crate::errors::RunError::new_err(other.to_string()),
+        })?;
+        report.write(&path).map_err(|(p, e)| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", p.display())))
     }
 }
 

@@ -7,10 +7,9 @@ use hfriq::fri::Five;
 use hfriq::knowledge::validation_report;
 use hfriq::learn::QFunction;
 use hfriq::learn::{Convergence, EpisodeRecord, RunSummary};
-use hfriq::plot::RunLog;
 use hfriq::plot::{
-    Plane, PlotError, StopLine, most_moved_dimensions, policy_map_svg, read_run_log, run_curves_svg,
-    run_curves_svg_with, validation_svg, value_map_svg,
+    Plane, PlotError, most_moved_dimensions, policy_map_svg, read_run_log, run_curves_svg, validation_svg,
+    value_map_svg,
 };
 use hfriq::rules::RuleBase;
 use std::path::{Path, PathBuf};
@@ -121,9 +120,7 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
     }
 }
 
-/// A run folder's figures: `curves.svg` (steps, reward and rules per episode) and
-/// `policy.svg` (the greedy policy of `base` over the two state dimensions with the most terms, the others
-/// at the middle of their ranges).
+/// The figures of a run's folder, `curves.svg` and `policy.svg` ([`hfriq::plot::write_run_figures`]).
 pub fn write_run_figures(
     dir: &Path,
     episodes: &[EpisodeRecord],
@@ -133,19 +130,10 @@ pub fn write_run_figures(
     spec: &EnvSpec,
     test: &Convergence,
 ) -> Result<(), CliError> {
-    let run = RunLog { episodes: episodes.to_vec(), summary: Some(summary.clone()) };
-    let curves = dir.join("curves.svg");
-    let stop = StopLine::of(test);
-    let svg = run_curves_svg_with(&run, &format!("Training run ({})", spec.name), stop)
-        .map_err(|e| plot_error(&curves, e))?;
-    write_file(&curves, svg.as_bytes())?;
-    let policy = dir.join("policy.svg");
-    let plane =
-        Plane::new(base.dimensions(), None, None, &[]).map_err(|e| plot_error(&policy, e))?.with_cells(200, 180);
-    let mut q = QFunction::new(base.clone(), five.clone()).map_err(|e| plot_error(&policy, e.into()))?;
-    let title = format!("Greedy policy after {} episodes ({} rules, {})", summary.episodes, base.len(), spec.name);
-    let svg = policy_map_svg(&mut q, &spec.actions, &plane, &spec.name, &title).map_err(|e| plot_error(&policy, e))?;
-    write_file(&policy, svg.as_bytes())
+    hfriq::plot::write_run_figures(dir, episodes, summary, base, five, spec, test).map_err(|(path, e)| match e {
+        PlotError::Write { source, .. } => super::io_error(&source, format!("{}: {source}", path.display())),
+        other => plot_error(&path, other),
+    })
 }
 
 /// The file name of `path` (the whole path if it has none).

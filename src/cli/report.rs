@@ -1,9 +1,8 @@
+use super::CliError;
 use super::setup::{Setup, load_with_rule_base};
-use super::{CliError, write_file};
 use clap::Args;
 use hfriq::fri::Five;
-use hfriq::knowledge::{report_csv, report_markdown, validation_report};
-use hfriq::plot::{most_moved_dimensions, validation_svg};
+use hfriq::plot::{PlotError, ValidationReport};
 use hfriq::rules::RuleBase;
 use std::path::{Path, PathBuf};
 
@@ -28,7 +27,7 @@ pub fn run(args: ReportArgs) -> Result<(), CliError> {
 }
 
 /// Write the validation report of `base` to `out` (Markdown), with `.csv` and `.svg` beside
-/// it; the plot is in the plane of the two state dimensions in which the rules moved most.
+/// it ([`ValidationReport`]).
 pub fn write_report(
     base: &RuleBase,
     five: &Five,
@@ -37,15 +36,9 @@ pub fn write_report(
     out: &Path,
     title: &str,
 ) -> Result<(), CliError> {
-    let rows = validation_report(base, five, actions).map_err(|e| CliError::Input(e.to_string()))?;
-    if rows.is_empty() {
-        return Err(CliError::Input("the rule base has no injected expert rules to report on".into()));
-    }
-    let names: Vec<String> = base.dimensions().iter().map(|d| d.name.clone()).collect();
-    let axes = most_moved_dimensions(&rows, base.dimensions());
-    let svg = validation_svg(&rows, base, actions, axes, env, title).map_err(|e| CliError::Run(e.to_string()))?;
-    write_file(out, report_markdown(&rows, base.dimensions(), title).as_bytes())?;
-    write_file(&out.with_extension("csv"), report_csv(&rows, &names).as_bytes())?;
-    write_file(&out.with_extension("svg"), svg.as_bytes())?;
-    Ok(())
+    let report = ValidationReport::of(base, five, actions, env, title).map_err(|e| match e {
+        PlotError::Draw(_) => CliError::Run(e.to_string()),
+        other => CliError::Input(other.to_string()),
+    })?;
+    report.write(out).map_err(|(path, e)| super::io_error(&e, format!("{}: {e}", path.display())))
 }

@@ -3,9 +3,7 @@ use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
 use hfriq::baseline::TileSarsa;
-use hfriq::learn::{
-    CHECKPOINT_FILE, Checkpoint, EndReason, Flow, JsonlObserver, Observer, RUN_FILES, RunBuilder, RunFolder, Trainer,
-};
+use hfriq::learn::{EndReason, Flow, JsonlObserver, Observer, RUN_FILES, ResumedRun, RunBuilder, RunFolder, Trainer};
 use hfriq::registry;
 use hfriq::rules::save_rule_base;
 use std::path::PathBuf;
@@ -109,26 +107,15 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
             _lock = Some(lock_run_folder(dir, "--resume", false)?);
-            let path = dir.join(CHECKPOINT_FILE);
-            let mut checkpoint = Checkpoint::read(&path)?;
-            if let Some(n) = args.max_episodes {
-                if n < checkpoint.episodes.len() {
-                    return Err(CliError::Input(format!(
-                        "--max-episodes {n}: the run in {} has already run {} episodes",
-                        dir.display(),
-                        checkpoint.episodes.len()
-                    )));
-                }
-                checkpoint.params.episode.max_episodes = n;
-            }
-            let mut environment = registry::make(&checkpoint.env)?;
-            // The rule base and parameters first: they say which environment the run is on.
-            let spec = environment.spec();
-            let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
-            checkpoint.check_environment(&path, environment.as_ref())?;
-            if let Some(random) = &checkpoint.env_random {
-                environment.set_random_state(random.clone());
-            }
+            let resumed =
+                RunFolder::resume(dir, args.max_episodes, |name| registry::make(name).map_err(CliError::from))
+                    .map_err(|e| match e {
+                        CliError::Input(message) if message.starts_with("max_episodes ") => {
+                            CliError::Input(format!("--{}", message.replacen("max_episodes", "max-episodes", 1)))
+                        }
+                        other => other,
+                    })?;
+            let ResumedRun { environment, trainer, episodes, checkpoint_every } = resumed;
             let base = trainer.learner().rule_base();
             let injected = (0..base.len()).any(|i| base.injected(i).is_some())
                 || !base.merges().is_empty()
@@ -139,8 +126,8 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                     dir.display()
                 )));
             }
-            let every = args.checkpoint_every.or(checkpoint.checkpoint_every);
-            (environment, trainer, checkpoint.episodes, Some(dir.clone()), every)
+            let every = args.checkpoint_every.or(checkpoint_every);
+            (environment, trainer, episodes, Some(dir.clone()), every)
         }
         None => {
             let (environment, trainer) = fresh(&args)?;

@@ -42,7 +42,7 @@ pub use learner::Learner;
 pub use observer::{EpisodeRecord, JsonlObserver, Observer, RunSummary};
 pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run::RunBuilder;
-pub use run_folder::{CHECKPOINT_FILE, RUN_FILES, RunFolder};
+pub use run_folder::{CHECKPOINT_FILE, RUN_FILES, ResumedRun, RunFolder};
 pub use settings::parse_setting;
 pub use step::{
     ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,

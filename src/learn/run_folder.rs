@@ -21,7 +21,60 @@ pub struct RunFolder {
     last: Option<RunState>,
 }
 
+/// A run read back from its folder's checkpoint, ready to go on.
+pub struct ResumedRun {
+    /// The environment, its random stream where the checkpoint left it.
+    pub environment: Box<dyn Environment>,
+    /// The trainer, as it stood after the last episode the checkpoint holds.
+    pub trainer: Trainer,
+    /// The episodes run so far.
+    pub episodes: Vec<EpisodeRecord>,
+    /// The checkpoint interval the run was started with.
+    pub checkpoint_every: Option<u64>,
+}
+
 impl RunFolder {
+    /// The run in the folder `dir`, from its checkpoint: with `max_episodes`, its episode
+    /// budget raised (or lowered) to that; `make` makes the environment the checkpoint names
+    /// (`hfriq::registry::make`).
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] naming `max_episodes` below the episodes already run;
+    /// the checkpoint's errors ([`Checkpoint::read`], [`Checkpoint::trainer`],
+    /// [`Checkpoint::check_environment`]), and `make`'s.
+    pub fn resume<E: From<LearnError>>(
+        dir: &Path,
+        max_episodes: Option<usize>,
+        make: impl FnOnce(&str) -> Result<Box<dyn Environment>, E>,
+    ) -> Result<ResumedRun, E> {
+        let path = dir.join(CHECKPOINT_FILE);
+        let mut checkpoint = Checkpoint::read(&path)?;
+        if let Some(n) = max_episodes {
+            if n < checkpoint.episodes.len() {
+                return Err(LearnError::param(
+                    format!("max_episodes {n}"),
+                    format!("the run in {} has already run {} episodes", dir.display(), checkpoint.episodes.len()),
+                )
+                .into());
+            }
+            checkpoint.params.episode.max_episodes = n;
+        }
+        let mut environment = make(&checkpoint.env)?;
+        // The rule base and parameters first: they say which environment the run is on.
+        let spec = environment.spec();
+        let trainer = checkpoint.trainer(&path, spec.observation.len(), &spec.actions)?;
+        checkpoint.check_environment(&path, environment.as_ref())?;
+        if let Some(random) = &checkpoint.env_random {
+            environment.set_random_state(random.clone());
+        }
+        Ok(ResumedRun {
+            environment,
+            trainer,
+            episodes: checkpoint.episodes,
+            checkpoint_every: checkpoint.checkpoint_every,
+        })
+    }
+
     /// The folder `dir` (created if needed) of a run whose `episodes` have already run (none
     /// for a new run; a checkpoint's for a resumed one), checkpointing every `every` episodes.
     /// Temporary files that a killed run left there (of its checkpoint, log, rule base and

@@ -39,6 +39,9 @@ pub enum PlotError {
     /// The Q-function cannot be evaluated on the plane (a rule base of another environment).
     #[error("{0}")]
     Interpolation(#[from] FriError),
+    /// A figure that cannot be written.
+    #[error("{}: {source}", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
     /// The SVG backend failed (it writes into memory, so this does not happen for finite data).
     #[error("drawing: {0}")]
     Draw(String),

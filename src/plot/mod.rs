@@ -36,7 +36,9 @@ pub use errors::PlotError;
 pub use experiment_curves::{CaseCurves, RunCurve, experiment_curves_svg};
 pub use plane::{GreedyGrid, Plane, angle_pairs, greedy_grid};
 pub use policy::policy_map_svg;
-pub use run_curves::{RunLog, StopLine, parse_run_log, read_run_log, run_curves_svg, run_curves_svg_with};
+pub use run_curves::{
+    RunLog, StopLine, parse_run_log, read_run_log, run_curves_svg, run_curves_svg_with, write_run_figures,
+};
 pub use style::{axis_label, format_number, nice_ticks};
-pub use validation::{most_moved_dimensions, validation_svg};
+pub use validation::{ValidationReport, most_moved_dimensions, validation_svg};
 pub use value::value_map_svg;

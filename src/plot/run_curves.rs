@@ -252,6 +252,40 @@ fn panel(
     frame.axes(canvas, Show { x_ticks: last, y_ticks: true, x_label: last, y_label: true })
 }
 
+/// A run folder's figures, written into `dir` atomically: `curves.svg` (steps, reward and
+/// rules per episode of `episodes`, with the stop test's line) and `policy.svg` (the greedy
+/// policy of `base`, interpolated by `five`, over the state plane a person reads).
+///
+/// # Errors
+/// The figure that failed and why: [`PlotError::Write`] for a file that cannot be written,
+/// otherwise a drawing error.
+pub fn write_run_figures(
+    dir: &Path,
+    episodes: &[EpisodeRecord],
+    summary: &RunSummary,
+    base: &crate::rules::RuleBase,
+    five: &crate::fri::Five,
+    spec: &crate::env::EnvSpec,
+    test: &crate::learn::Convergence,
+) -> Result<(), (std::path::PathBuf, PlotError)> {
+    let write = |path: &Path, svg: String| {
+        crate::write_atomic(path, svg.as_bytes())
+            .map_err(|source| (path.to_path_buf(), PlotError::Write { path: path.to_path_buf(), source }))
+    };
+    let run = RunLog { episodes: episodes.to_vec(), summary: Some(summary.clone()) };
+    let curves = dir.join("curves.svg");
+    let svg = run_curves_svg_with(&run, &format!("Training run ({})", spec.name), StopLine::of(test))
+        .map_err(|e| (curves.clone(), e))?;
+    write(&curves, svg)?;
+    let policy = dir.join("policy.svg");
+    let in_policy = |e: PlotError| (policy.clone(), e);
+    let plane = super::Plane::new(base.dimensions(), None, None, &[]).map_err(in_policy)?.with_cells(200, 180);
+    let mut q = crate::learn::QFunction::new(base.clone(), five.clone()).map_err(|e| in_policy(PlotError::from(e)))?;
+    let title = format!("Greedy policy after {} episodes ({} rules, {})", summary.episodes, base.len(), spec.name);
+    let svg = super::policy_map_svg(&mut q, &spec.actions, &plane, &spec.name, &title).map_err(in_policy)?;
+    write(&policy, svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

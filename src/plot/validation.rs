@@ -296,3 +296,62 @@ fn side_panel(
     }
     Ok(())
 }
+
+/// The validation report of a rule base's injected expert rules, in its three files: the
+/// Markdown table, its CSV, and the plot in the plane of the two state dimensions in which
+/// the rules moved most. `hfriq train --report`, `hfriq report` and Python's
+/// `Agent.write_report` all write this.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationReport {
+    /// One row per injected expert rule.
+    pub rows: Vec<ExpertFate>,
+    /// The report as Markdown.
+    pub markdown: String,
+    /// Its rows as CSV.
+    pub csv: String,
+    /// The validation plot.
+    pub svg: String,
+}
+
+impl ValidationReport {
+    /// The report of `base` (interpolated by `five`, with the action set `actions`) of the
+    /// environment `env`, titled `title`.
+    ///
+    /// # Errors
+    /// [`PlotError::NoData`] for a rule base with no injected expert rules;
+    /// [`PlotError::Interpolation`] when the rule base cannot be evaluated.
+    pub fn of(
+        base: &RuleBase,
+        five: &crate::fri::Five,
+        actions: &[f64],
+        env: &str,
+        title: &str,
+    ) -> Result<Self, PlotError> {
+        let rows = crate::knowledge::validation_report(base, five, actions)?;
+        if rows.is_empty() {
+            return Err(PlotError::NoData("the rule base has no injected expert rules to report on".into()));
+        }
+        let names: Vec<String> = base.dimensions().iter().map(|d| d.name.clone()).collect();
+        let axes = most_moved_dimensions(&rows, base.dimensions());
+        let svg = validation_svg(&rows, base, actions, axes, env, title)?;
+        let markdown = crate::knowledge::report_markdown(&rows, base.dimensions(), title);
+        let csv = crate::knowledge::report_csv(&rows, &names);
+        Ok(Self { rows, markdown, csv, svg })
+    }
+
+    /// Write the Markdown to `out` and the CSV and SVG beside it (`.csv`, `.svg`), each
+    /// atomically.
+    ///
+    /// # Errors
+    /// The first write that fails, naming its file.
+    pub fn write(&self, out: &std::path::Path) -> Result<(), (std::path::PathBuf, std::io::Error)> {
+        for (path, text) in [
+            (out.to_path_buf(), &self.markdown),
+            (out.with_extension("csv"), &self.csv),
+            (out.with_extension("svg"), &self.svg),
+        ] {
+            crate::write_atomic(&path, text.as_bytes()).map_err(|e| (path, e))?;
+        }
+        Ok(())
+    }
+}
