@@ -1,6 +1,6 @@
 """Type stubs of hfriq's Rust core (``hfriq._core``)."""
 
-from typing import Any, Callable, Optional, Sequence
+from typing import Any, Callable, Optional, Sequence, Union
 
 __version__: str
 
@@ -14,27 +14,39 @@ class ParameterError(ValueError):
 
 class RunError(RuntimeError): ...
 
-SpecTuple = tuple[str, list[tuple[str, float, float]], str, list[float], Optional[tuple[float, float]], Optional[int], str]
-
-class BuiltinEnv:
-    def __init__(self, name: str) -> None: ...
-    def spec(self) -> SpecTuple: ...
-    def reset(self, seed: Optional[int] = None) -> list[float]: ...
-    def step(self, action: int) -> tuple[list[float], float, bool, bool]: ...
-    def step_continuous(self, value: float) -> tuple[list[float], float, bool, bool]: ...
-
-class AgentCore:
-    @staticmethod
-    def create(
+class EnvSpec:
+    name: str
+    observation: list[tuple[str, float, float]]
+    action_name: str
+    actions: list[float]
+    continuous: Optional[tuple[float, float]]
+    time_limit: Optional[int]
+    terminal: str
+    def __init__(
+        self,
         *,
-        builtin: Optional[str] = None,
-        name: Optional[str] = None,
-        observation: Optional[Sequence[tuple[str, float, float]]] = None,
-        action_name: Optional[str] = None,
-        actions: Optional[Sequence[float]] = None,
+        name: str,
+        observation: Sequence[tuple[str, float, float]],
+        actions: Sequence[float],
+        action_name: str = "action",
         continuous: Optional[tuple[float, float]] = None,
         time_limit: Optional[int] = None,
-        terminal: Optional[str] = None,
+        terminal: str = "goal",
+    ) -> None: ...
+
+class LearnerConfig:
+    preset: Optional[str]
+    params: Optional[str]
+    settings: list[tuple[str, str]]
+    experts: Optional[str]
+    experts_path: Optional[str]
+    q_init: Optional[float]
+    seed: int
+    optimize: bool
+    start_from: Optional[str]
+    def __init__(
+        self,
+        *,
         preset: Optional[str] = None,
         params: Optional[str] = None,
         settings: Sequence[tuple[str, str]] = ...,
@@ -44,12 +56,31 @@ class AgentCore:
         seed: int = 0,
         optimize: bool = False,
         start_from: Optional[str] = None,
-    ) -> "AgentCore": ...
-    def spec(self) -> SpecTuple: ...
+    ) -> None: ...
+
+class Summary:
+    episodes: int
+    rules: int
+    converged: bool
+    final_steps: int
+    final_reward: float
+    total_steps: int
+
+class BuiltinEnv:
+    def __init__(self, name: str) -> None: ...
+    def spec(self) -> EnvSpec: ...
+    def reset(self, seed: Optional[int] = None) -> list[float]: ...
+    def step(self, action: int) -> tuple[list[float], float, bool, bool]: ...
+    def step_continuous(self, value: float) -> tuple[list[float], float, bool, bool]: ...
+
+class AgentCore:
+    @staticmethod
+    def create(env: Union[str, EnvSpec], learner: LearnerConfig) -> "AgentCore": ...
+    def spec(self) -> EnvSpec: ...
     def params_json(self) -> str: ...
     def episodes(self) -> int: ...
     def is_done(self) -> bool: ...
-    def summary(self) -> tuple[int, int, bool, int, float, int]: ...
+    def summary(self) -> Summary: ...
     def evaluation_json(self) -> Optional[str]: ...
     @staticmethod
     def environment_of(path: str) -> Optional[str]: ...

@@ -9,7 +9,7 @@ from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import AgentCore
+from ._core import AgentCore, EnvSpec, LearnerConfig
 from ._core import environments as _environments
 from ._core import gymnasium_twins as _gymnasium_twins
 
@@ -47,11 +47,11 @@ def _learner_args(
     seed: int,
     optimize: bool,
     start_from: Union[str, "os.PathLike[str]", None],
-) -> "dict[str, Any]":
-    """The keyword arguments of ``AgentCore.create`` that say how the agent learns."""
+) -> LearnerConfig:
+    """How the agent learns, as ``AgentCore.create`` takes it."""
     params_json, settings = _settings(params)
     text, path = _experts(experts)
-    return dict(
+    return LearnerConfig(
         preset=preset,
         params=params_json,
         settings=settings,
@@ -123,13 +123,13 @@ class Agent:
         twin = GYMNASIUM_TWINS.get(_env_id(env) or "")
         common = _learner_args(preset, params, experts, q_init, seed, optimize, start_from)
         if twin is not None and bounds is None and action_values is None:
-            core = AgentCore.create(builtin=twin, **common)
-            n = len(core.spec()[3])
+            core = AgentCore.create(twin, common)
+            n = len(core.spec().actions)
             space = env.action_space
             if isinstance(space, spaces.Discrete):
                 gym_actions = [int(space.start) + i for i in range(n)]
             else:
-                gym_actions = [np.array([v], dtype=space.dtype) for v in core.spec()[3]]
+                gym_actions = [np.array([v], dtype=space.dtype) for v in core.spec().actions]
             return cls(core, gym_actions, env)
         observation_space = env.observation_space
         if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
@@ -167,16 +167,14 @@ class Agent:
         else:
             raise ValueError(f"action space {space}: hfriq needs Discrete, or a one-value Box with action_values")
         limit = getattr(getattr(env, "spec", None), "max_episode_steps", None)
-        core = AgentCore.create(
+        spec = EnvSpec(
             name=_env_id(env) or type(getattr(env, "unwrapped", env)).__name__,
             observation=observation,
-            action_name="action",
             actions=values,
             continuous=continuous,
             time_limit=limit,
-            terminal="goal",
-            **common,
         )
+        core = AgentCore.create(spec, common)
         return cls(core, gym_actions, env)
 
     @classmethod
@@ -194,10 +192,8 @@ class Agent:
     ) -> "Agent":
         """An agent for hfriq's built-in environment ``name`` (see :func:`hfriq.environments`);
         the arguments as for :meth:`for_env`. Its :meth:`train` runs wholly in Rust."""
-        core = AgentCore.create(
-            builtin=name, **_learner_args(preset, params, experts, q_init, seed, optimize, start_from)
-        )
-        return cls(core, list(range(len(core.spec()[3]))))
+        core = AgentCore.create(name, _learner_args(preset, params, experts, q_init, seed, optimize, start_from))
+        return cls(core, list(range(len(core.spec().actions))))
 
     @classmethod
     def load(cls, path: Union[str, "os.PathLike[str]"], env: Any = None, **kwargs: Any) -> "Agent":
@@ -341,22 +337,22 @@ class Agent:
     @property
     def converged(self) -> bool:
         """Whether the stop test has passed."""
-        return self._core.summary()[2]
+        return self._core.summary().converged
 
     def summary(self) -> dict:
         """The run so far; ``evaluation`` is the stop test's last greedy evaluation on fresh
         seeds (mean and sd of the reward, successes), or None where it made none (episodes
         stepped by your own loop with :meth:`act` and :meth:`observe`: the window of rewards
         decides alone)."""
-        episodes, rules, converged, final_steps, final_reward, total_steps = self._core.summary()
+        s = self._core.summary()
         evaluation = self._core.evaluation_json()
         return dict(
-            episodes=episodes,
-            rules=rules,
-            converged=converged,
-            final_steps=final_steps,
-            final_reward=final_reward,
-            total_steps=total_steps,
+            episodes=s.episodes,
+            rules=s.rules,
+            converged=s.converged,
+            final_steps=s.final_steps,
+            final_reward=s.final_reward,
+            total_steps=s.total_steps,
             evaluation=None if evaluation is None else json.loads(evaluation),
         )
 

@@ -30,12 +30,13 @@ class HfriqEnv(gymnasium.Env):
     def __init__(self, name: str):
         super().__init__()
         self._env = BuiltinEnv(name)
-        env_name, observation, action_name, actions, continuous, time_limit, _terminal = self._env.spec()
-        self.name = env_name
+        spec = self._env.spec()
+        observation, actions, continuous = spec.observation, spec.actions, spec.continuous
+        self.name = spec.name
         self.observation_names = [o[0] for o in observation]
-        self.action_name = action_name
+        self.action_name = spec.action_name
         self.action_values = list(actions)
-        self.time_limit = time_limit
+        self.time_limit = spec.time_limit
         self.observation_space = spaces.Box(
             low=np.array([o[1] for o in observation], dtype=np.float64),
             high=np.array([o[2] for o in observation], dtype=np.float64),

@@ -1,7 +1,7 @@
 //! The agent: hfriq's trainer with its parameters, rule base and episode protocol, driven
 //! from Python by a Gymnasium environment, a built-in one, or the caller's own loop.
 
-use crate::env::{PyEnvironment, SpecTuple, custom_spec, read_observation, spec_tuple};
+use crate::env::{PyEnvSpec, PyEnvironment, read_observation};
 use crate::errors::{expert_error, learn_error, parameter_error, parse_error, rule_error};
 use hfriq::env::{EnvSpec, StepOutcome};
 use hfriq::knowledge::validation_report;
@@ -122,6 +122,71 @@ fn parameters(
     Ok(params)
 }
 
+/// How an agent learns: a preset or full parameters, settings by dotted path, expert rules
+/// (their text or a path) and their q, the seed, the knowledge-base optimisation, and a rule
+/// base to start from.
+#[pyclass(module = "hfriq._core", frozen, get_all)]
+#[derive(Debug, Clone, Default)]
+pub struct LearnerConfig {
+    /// A preset's name (the environment's default without one).
+    pub preset: Option<String>,
+    /// Full parameters as JSON, as `hfriq params` prints them.
+    pub params: Option<String>,
+    /// `(dotted path, JSON value)` settings, applied in order.
+    pub settings: Vec<(String, String)>,
+    /// The text of a `.rules` file.
+    pub experts: Option<String>,
+    /// A `.rules` file.
+    pub experts_path: Option<PathBuf>,
+    /// The expert rules' q (the environment's expert q without one).
+    pub q_init: Option<f64>,
+    /// The run's seed.
+    pub seed: u64,
+    /// The knowledge-base optimisation.
+    pub optimize: bool,
+    /// A rule base to start from instead of the corner rules.
+    pub start_from: Option<PathBuf>,
+}
+
+#[pymethods]
+impl LearnerConfig {
+    #[new]
+    #[pyo3(signature = (*, preset=None, params=None, settings=Vec::new(), experts=None, experts_path=None,
+        q_init=None, seed=0, optimize=false, start_from=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        preset: Option<String>,
+        params: Option<String>,
+        settings: Vec<(String, String)>,
+        experts: Option<String>,
+        experts_path: Option<PathBuf>,
+        q_init: Option<f64>,
+        seed: u64,
+        optimize: bool,
+        start_from: Option<PathBuf>,
+    ) -> Self {
+        Self { preset, params, settings, experts, experts_path, q_init, seed, optimize, start_from }
+    }
+}
+
+/// A run's summary so far, read by field.
+#[pyclass(module = "hfriq._core", frozen, get_all)]
+#[derive(Debug, Clone)]
+pub struct Summary {
+    /// Episodes run.
+    pub episodes: usize,
+    /// Rules in the base.
+    pub rules: usize,
+    /// Whether the stop test has passed.
+    pub converged: bool,
+    /// Steps of the last episode.
+    pub final_steps: usize,
+    /// Total reward of the last episode.
+    pub final_reward: f64,
+    /// Environment steps in all.
+    pub total_steps: usize,
+}
+
 /// hfriq's learner for one environment, with the state of its run.
 #[pyclass(module = "hfriq._core")]
 pub struct AgentCore {
@@ -134,47 +199,19 @@ pub struct AgentCore {
 
 #[pymethods]
 impl AgentCore {
-    /// An agent for the built-in environment `builtin`, or for the environment the other
-    /// description fields give (`name`, `observation` as `(name, lo, hi)`, `action_name`,
-    /// `actions`, `continuous` as `(lo, hi)`, `time_limit`, `terminal`).
+    /// An agent for `env`, a built-in environment's name or the `EnvSpec` of one Python
+    /// drives, learning as `learner` says.
     #[staticmethod]
-    #[pyo3(signature = (*, builtin=None, name=None, observation=None, action_name=None, actions=None, continuous=None,
-        time_limit=None, terminal=None, preset=None, params=None, settings=Vec::new(), experts=None,
-        experts_path=None, q_init=None, seed=0, optimize=false, start_from=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn create(
-        builtin: Option<String>,
-        name: Option<String>,
-        observation: Option<Vec<(String, f64, f64)>>,
-        action_name: Option<String>,
-        actions: Option<Vec<f64>>,
-        continuous: Option<(f64, f64)>,
-        time_limit: Option<usize>,
-        terminal: Option<String>,
-        preset: Option<String>,
-        params: Option<String>,
-        settings: Vec<(String, String)>,
-        experts: Option<String>,
-        experts_path: Option<PathBuf>,
-        q_init: Option<f64>,
-        seed: u64,
-        optimize: bool,
-        start_from: Option<PathBuf>,
-    ) -> PyResult<Self> {
-        let spec = match &builtin {
-            Some(env_name) => {
-                registry::make(env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone()
+    fn create(env: &Bound<'_, PyAny>, learner: &LearnerConfig) -> PyResult<Self> {
+        let (builtin, spec) = match env.extract::<String>() {
+            Ok(env_name) => {
+                let spec = registry::make(&env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone();
+                (Some(env_name), spec)
             }
-            None => custom_spec(
-                name.unwrap_or_else(|| "python".into()),
-                observation.unwrap_or_default(),
-                action_name.unwrap_or_else(|| "action".into()),
-                actions.unwrap_or_default(),
-                continuous,
-                time_limit,
-                terminal.as_deref().unwrap_or("goal"),
-            )?,
+            Err(_) => (None, env.extract::<PyRef<'_, PyEnvSpec>>()?.to_spec()?),
         };
+        let LearnerConfig { preset, params, settings, experts, experts_path, q_init, seed, optimize, start_from } =
+            learner.clone();
         // A built-in environment's preset as it is: the saved rule base names it, so that
         // `hfriq evaluate` and `distill` read it with the same interpolation.
         let preset_as_is = builtin.is_some() && params.is_none() && settings.is_empty();
@@ -227,8 +264,8 @@ impl AgentCore {
     }
 
     /// The environment's description.
-    fn spec(&self) -> SpecTuple {
-        spec_tuple(&self.spec)
+    fn spec(&self) -> PyEnvSpec {
+        PyEnvSpec::of(&self.spec)
     }
 
     /// The parameters, as `hfriq params` prints them.
@@ -248,9 +285,16 @@ impl AgentCore {
     }
 
     /// The run so far: (episodes, rules, converged, final steps, final reward, total steps).
-    fn summary(&self) -> (usize, usize, bool, usize, f64, usize) {
+    fn summary(&self) -> Summary {
         let s = self.trainer.summary();
-        (s.episodes, s.rules, s.converged, s.final_steps, s.final_reward, s.total_steps)
+        Summary {
+            episodes: s.episodes,
+            rules: s.rules,
+            converged: s.converged,
+            final_steps: s.final_steps,
+            final_reward: s.final_reward,
+            total_steps: s.total_steps,
+        }
     }
 
     /// The environment the rule base saved at `path` names, if any.

@@ -112,36 +112,97 @@ impl Environment for PyEnvironment {
     }
 }
 
-/// The description of an environment for Python: name, observation dimensions
-/// (`(name, lo, hi)`), action name, actions, action space (`None` for discrete, `(lo, hi)`
-/// for continuous), time limit, terminal kind.
-pub type SpecTuple = (String, Vec<(String, f64, f64)>, String, Vec<f64>, Option<(f64, f64)>, Option<usize>, String);
+/// What an environment looks like from Python, read by field: its name, observation
+/// dimensions, action dimension and values, action space, time limit and what a terminal
+/// state means. Python builds one for a Gymnasium environment of its own; a built-in
+/// environment gives its own.
+#[pyclass(module = "hfriq._core", name = "EnvSpec", frozen, get_all)]
+#[derive(Debug, Clone)]
+pub struct PyEnvSpec {
+    /// The environment's name (a Gymnasium id, or a built-in name).
+    pub name: String,
+    /// Each observation dimension as `(name, lo, hi)`.
+    pub observation: Vec<(String, f64, f64)>,
+    /// The action dimension's name.
+    pub action_name: String,
+    /// The action values FRIQ chooses among.
+    pub actions: Vec<f64>,
+    /// `(lo, hi)` of a continuous action space, `None` for a discrete one.
+    pub continuous: Option<(f64, f64)>,
+    /// Steps after which the environment truncates an episode, if it does.
+    pub time_limit: Option<usize>,
+    /// What a terminal state means: `goal`, `failure` or `never`.
+    pub terminal: String,
+}
 
-pub fn spec_tuple(spec: &EnvSpec) -> SpecTuple {
-    let continuous = match spec.action_space {
-        ActionSpace::Discrete => None,
-        ActionSpace::Continuous { lo, hi } => Some((lo, hi)),
-    };
-    let terminal = match spec.terminal {
-        Terminal::Goal => "goal",
-        Terminal::Failure => "failure",
-        Terminal::Never => "never",
-    };
-    (
-        spec.name.clone(),
-        spec.observation.iter().map(|o| (o.name.clone(), o.lo, o.hi)).collect(),
-        spec.action_name.clone(),
-        spec.actions.clone(),
-        continuous,
-        spec.time_limit,
-        terminal.into(),
-    )
+#[pymethods]
+impl PyEnvSpec {
+    #[new]
+    #[pyo3(signature = (*, name, observation, actions, action_name="action".to_string(), continuous=None,
+        time_limit=None, terminal="goal".to_string()))]
+    fn new(
+        name: String,
+        observation: Vec<(String, f64, f64)>,
+        actions: Vec<f64>,
+        action_name: String,
+        continuous: Option<(f64, f64)>,
+        time_limit: Option<usize>,
+        terminal: String,
+    ) -> PyResult<Self> {
+        let spec = Self { name, observation, action_name, actions, continuous, time_limit, terminal };
+        spec.to_spec()?;
+        Ok(spec)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("EnvSpec(name={:?}, actions={:?}, time_limit={:?})", self.name, self.actions, self.time_limit)
+    }
+}
+
+impl PyEnvSpec {
+    /// The Python view of `spec`.
+    pub fn of(spec: &EnvSpec) -> Self {
+        let continuous = match spec.action_space {
+            ActionSpace::Discrete => None,
+            ActionSpace::Continuous { lo, hi } => Some((lo, hi)),
+        };
+        let terminal = match spec.terminal {
+            Terminal::Goal => "goal",
+            Terminal::Failure => "failure",
+            Terminal::Never => "never",
+        };
+        Self {
+            name: spec.name.clone(),
+            observation: spec.observation.iter().map(|o| (o.name.clone(), o.lo, o.hi)).collect(),
+            action_name: spec.action_name.clone(),
+            actions: spec.actions.clone(),
+            continuous,
+            time_limit: spec.time_limit,
+            terminal: terminal.into(),
+        }
+    }
+
+    /// The library's spec of this description.
+    ///
+    /// # Errors
+    /// A `ParameterError` naming `terminal` when it is none of `goal`, `failure`, `never`.
+    pub fn to_spec(&self) -> PyResult<EnvSpec> {
+        custom_spec(
+            self.name.clone(),
+            self.observation.clone(),
+            self.action_name.clone(),
+            self.actions.clone(),
+            self.continuous,
+            self.time_limit,
+            &self.terminal,
+        )
+    }
 }
 
 /// An environment Python describes: its name, observation dimensions `(name, lo, hi)`, the
 /// action dimension's name, the action values, whether the space is continuous (`(lo, hi)`),
 /// its time limit and what termination means (`goal`, `failure` or `never`).
-pub fn custom_spec(
+fn custom_spec(
     name: String,
     observation: Vec<(String, f64, f64)>,
     action_name: String,
@@ -190,9 +251,9 @@ impl BuiltinEnv {
         Ok(Self { env: Mutex::new(env), spec })
     }
 
-    /// The environment's description (see `SpecTuple`).
-    fn spec(&self) -> SpecTuple {
-        spec_tuple(&self.spec)
+    /// The environment's description.
+    fn spec(&self) -> PyEnvSpec {
+        PyEnvSpec::of(&self.spec)
     }
 
     /// Start an episode; returns the observation.

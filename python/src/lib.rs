@@ -13,6 +13,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<agent::AgentCore>()?;
     m.add_class::<env::BuiltinEnv>()?;
+    m.add_class::<env::PyEnvSpec>()?;
+    m.add_class::<agent::LearnerConfig>()?;
+    m.add_class::<agent::Summary>()?;
     m.add_function(wrap_pyfunction!(env::environments, m)?)?;
     m.add_function(wrap_pyfunction!(env::gymnasium_twins, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::plan_table1, m)?)?;

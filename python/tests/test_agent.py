@@ -170,3 +170,18 @@ def test_stable_baselines3_names(tmp_path):
     builtin = hfriq.Agent.for_builtin("gym-mountain-car", seed=1)
     builtin.learn(total_timesteps=1000)
     assert builtin.summary()["total_steps"] >= 1000
+
+
+def test_the_core_speaks_by_field():
+    """An environment's description and a run's summary are read by name, and a description
+    Python gives is checked where it is made."""
+    spec = hfriq._core.BuiltinEnv("gym-cart-pole").spec()
+    assert (spec.name, spec.action_name, spec.actions, spec.time_limit, spec.terminal) == (
+        "gym-cart-pole", "push", [-1.0, 1.0], 500, "failure")
+    assert [o[0] for o in spec.observation][:2] == ["cart_position", "cart_velocity"]
+    with pytest.raises(hfriq.ParameterError) as e:
+        hfriq._core.EnvSpec(name="x", observation=[("a", 0.0, 1.0)], actions=[0.0, 1.0], terminal="sometimes")
+    assert e.value.field == "terminal"
+    agent = hfriq.Agent.for_builtin("mountain-car")
+    agent.train(max_episodes=2)
+    assert agent.summary()["episodes"] == 2 and agent.converged is False
