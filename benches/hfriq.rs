@@ -10,9 +10,10 @@ use hfriq::env::{Acrobot, CartPole, Environment, MountainCar};
 use hfriq::experiment::{Table1Presets, plan_compare, plan_table1, run_spec};
 use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use hfriq::knowledge::{DistanceMerging, GradientTuning, MergingParams, TuningParams};
-use hfriq::learn::{FriqLearner, QFunction, RunBuilder, Trainer};
+use hfriq::learn::{FriqLearner, QFunction, RunBuilder};
 use hfriq::registry::preset;
 use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase, RuleKind};
+use hfriq::run::Trainer;
 use rand::RngExt;
 use std::hint::black_box;
 use std::time::Duration;
@@ -72,7 +73,7 @@ fn best_action(c: &mut Criterion) {
 }
 
 /// A fresh trainer for `params` on Mountain car (corner rules, seed 0), and its environment.
-fn trainer_for(params: &hfriq::learn::FriqParams) -> (Trainer, MountainCar) {
+fn trainer_for(params: &hfriq::learn::FriqParams) -> (Trainer<FriqLearner>, MountainCar) {
     let env = MountainCar::new();
     (RunBuilder::new(params.clone(), env.spec()).build().unwrap_or_else(|_| unreachable!()), env)
 }
@@ -85,7 +86,7 @@ fn learned_base(params: &hfriq::learn::FriqParams) -> (FriqLearner, MountainCar)
 }
 
 /// A trainer after `episodes` episodes of `params`, and its environment.
-fn trained(params: &hfriq::learn::FriqParams, episodes: usize) -> (Trainer, MountainCar) {
+fn trained(params: &hfriq::learn::FriqParams, episodes: usize) -> (Trainer<FriqLearner>, MountainCar) {
     let (mut trainer, mut env) = trainer_for(params);
     for _ in 0..episodes {
         trainer.run_episode(&mut env).unwrap_or_else(|_| unreachable!());

@@ -9,8 +9,10 @@
 //! - [`rules`]: rules with unique ids, the rule base, corner rules, file formats.
 //! - [`env`](mod@env): the [`env::Environment`] trait, the reference Mountain car and the
 //!   Gymnasium-exact classic-control environments.
-//! - [`learn`]: parameters and presets, the Q-function, the learning step and its parts
-//!   (insertion test, consequent update), the episode protocol, the trainer, checkpoints.
+//! - [`run`]: what every learner shares: the [`run::Learner`] trait, the [`run::Trainer`]
+//!   (episode protocol, stop test, greedy check, interrupts), episode records and observers.
+//! - [`learn`]: FRIQ: its parameters, the Q-function, the learning step and its parts
+//!   (insertion test, consequent update), the run builder, checkpoints and run folders.
 //! - [`registry`]: each environment hfriq ships, one file that owns all hfriq knows about it
 //!   (its presets, expert preset and expert q, built-in expert base, units, Gymnasium id,
 //!   baseline settings), and the `friq` preset of any other environment.
@@ -27,8 +29,8 @@
 //! - [`seeds`]: every random stream derived from a seed and a name.
 //! - [`stats`]: the mean, its confidence interval and quantiles, read by experiments and figures.
 //!
-//! Arrows run one way: `experiment` → `plot` → `registry` → `baseline`, `learn`, `knowledge`;
-//! `learn` → `knowledge` → `rules`, `fri`. The `hfriq` binary (`src/main.rs`, `src/cli/`) is
+//! Arrows run one way: `experiment` → `plot` → `registry` → `baseline`, `learn` → `run`;
+//! `learn` → `knowledge` → `rules`, `fri`; `stats` is a leaf. The `hfriq` binary (`src/main.rs`, `src/cli/`) is
 //! a thin layer of clap commands over it.
 
 #![warn(missing_docs)]
@@ -43,6 +45,7 @@ pub mod plot;
 pub mod reduce;
 pub mod registry;
 pub mod rules;
+pub mod run;
 pub mod seeds;
 pub mod stats;
 pub mod suggest;

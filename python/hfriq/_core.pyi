@@ -3,6 +3,7 @@
 from typing import Any, Callable, Optional, Sequence, Union
 
 __version__: str
+DEFAULT_ENVIRONMENT: str
 
 class ParseError(ValueError):
     file: str

@@ -5,11 +5,12 @@ from __future__ import annotations
 import os
 from typing import Any, Mapping, Optional, Union
 
+from ._core import DEFAULT_ENVIRONMENT
 from .agent import Agent, Experts
 
 
 def train(
-    env: str = "mountain-car",
+    env: str = DEFAULT_ENVIRONMENT,
     *,
     preset: Optional[str] = None,
     params: Optional[Mapping[str, Any]] = None,

@@ -5,13 +5,14 @@ use crate::env::{PyEnvSpec, PyEnvironment, read_observation};
 use crate::errors::{expert_error, learn_error, parameter_error, parse_error, rule_error};
 use hfriq::env::{EnvSpec, StepOutcome};
 use hfriq::knowledge::validation_report;
-use hfriq::learn::{EpisodeRecord, Flow, FriqParams, LearnError, Observer, RunBuilder, RunSummary, Trainer};
+use hfriq::learn::{FriqLearner, FriqParams, RunBuilder};
 use hfriq::plot::{PlotError, ValidationReport};
 use hfriq::registry;
-use hfriq::registry::{default_preset, generic, preset};
+use hfriq::registry::{default_preset, preset};
 use hfriq::rules::{
     ExpertSchema, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
 };
+use hfriq::run::{EpisodeRecord, Flow, LearnError, Observer, RunSummary, Trainer};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
@@ -90,7 +91,6 @@ impl Observer for Records {
 /// `optimize`, then dotted settings.
 fn parameters(
     spec: &EnvSpec,
-    builtin: bool,
     experts: bool,
     preset_name: Option<&str>,
     params_json: Option<&str>,
@@ -106,10 +106,8 @@ fn parameters(
                 Some(e.column()),
             )
         })?,
-        (None, Some(name)) if !builtin && name == "friq" => generic(spec).map_err(learn_error)?,
-        (None, Some(name)) => preset(name, spec).map_err(learn_error)?,
-        (None, None) if builtin => preset(default_preset(spec, experts), spec).map_err(learn_error)?,
-        (None, None) => generic(spec).map_err(learn_error)?,
+        // The registry's: an environment hfriq does not ship has `friq`, its generic preset.
+        (None, name) => preset(name.unwrap_or(default_preset(spec, experts)), spec).map_err(learn_error)?,
     };
     if optimize {
         params.optimize();
@@ -190,7 +188,7 @@ pub struct Summary {
 /// hfriq's learner for one environment, with the state of its run.
 #[pyclass(module = "hfriq._core")]
 pub struct AgentCore {
-    trainer: Trainer,
+    trainer: Trainer<FriqLearner>,
     spec: EnvSpec,
     /// The built-in environment it was made for, if it was.
     builtin: Option<String>,
@@ -216,15 +214,7 @@ impl AgentCore {
         // `hfriq evaluate` and `distill` read it with the same interpolation.
         let preset_as_is = builtin.is_some() && params.is_none() && settings.is_empty();
         let with_experts = experts.is_some() || experts_path.is_some();
-        let params = parameters(
-            &spec,
-            builtin.is_some(),
-            with_experts,
-            preset.as_deref(),
-            params.as_deref(),
-            optimize,
-            &settings,
-        )?;
+        let params = parameters(&spec, with_experts, preset.as_deref(), params.as_deref(), optimize, &settings)?;
         let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
         let expert_base = match (&experts, &experts_path) {
             (Some(text), _) => Some(parse_expert_rules(text, Path::new("<experts>"), schema).map_err(expert_error)?),
@@ -507,7 +497,7 @@ impl AgentCore {
 
 /// Whether a call that began at episode `start` and step `start_steps` has spent its
 /// `budget` of episodes, or its `max_steps` of environment steps.
-fn spent(t: &Trainer, start: usize, budget: usize, start_steps: usize, max_steps: Option<usize>) -> Flow {
+fn spent(t: &Trainer<FriqLearner>, start: usize, budget: usize, start_steps: usize, max_steps: Option<usize>) -> Flow {
     let steps = t.summary().total_steps - start_steps;
     if t.episodes() - start >= budget || max_steps.is_some_and(|m| steps >= m) { Flow::Stop } else { Flow::Continue }
 }

@@ -3,8 +3,8 @@
 //! `RunError` (a run that failed); files that cannot be opened are `OSError`s.
 
 use hfriq::experiment::ExperimentError;
-use hfriq::learn::LearnError;
 use hfriq::rules::{ExpertFileError, RuleError};
+use hfriq::run::LearnError;
 use pyo3::exceptions::{PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 

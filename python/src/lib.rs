@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("DEFAULT_ENVIRONMENT", hfriq::registry::DEFAULT_ENVIRONMENT)?;
     m.add_class::<agent::AgentCore>()?;
     m.add_class::<env::BuiltinEnv>()?;
     m.add_class::<env::PyEnvSpec>()?;

@@ -1,4 +1,5 @@
-use crate::learn::{Convergence, FriqParams, LearnError};
+use crate::learn::FriqParams;
+use crate::run::{Convergence, LearnError};
 use serde::{Deserialize, Serialize};
 
 /// The parameters of the tile-coding Sarsa(λ) baseline, unchecked.

@@ -5,7 +5,7 @@
 //! - [`TileSarsaParams`] (unchecked, serialisable) turn into [`TileSarsaConfig`] by
 //!   [`TileSarsaParams::check`]; [`crate::registry::baseline`] gives each environment's.
 //! - [`TileCoder`]: `tiles3`'s offset tilings and index table.
-//! - [`TileSarsa`]: the learner; it plugs into [`crate::learn::Trainer`], which runs FRIQ's
+//! - [`TileSarsa`]: the learner; it plugs into [`crate::run::Trainer`], which runs FRIQ's
 //!   episodes too ([`TileSarsaTrainer`]).
 
 mod hyperparams;
@@ -16,15 +16,15 @@ pub use hyperparams::{TileSarsaConfig, TileSarsaParams};
 pub use sarsa::TileSarsa;
 pub use tile_coder::TileCoder;
 
-/// The trainer of the baseline: [`crate::learn::Trainer`] over [`TileSarsa`].
-pub type TileSarsaTrainer = crate::learn::Trainer<TileSarsa>;
+/// The trainer of the baseline: [`crate::run::Trainer`] over [`TileSarsa`].
+pub type TileSarsaTrainer = crate::run::Trainer<TileSarsa>;
 
 impl TileSarsa {
     /// A trainer of `params` for the environment `spec`; `seed` seeds the environment's
     /// first reset and the exploration stream.
     ///
     /// # Errors
-    /// [`crate::learn::LearnError::InvalidParameter`] naming a field out of range or not
+    /// [`crate::run::LearnError::InvalidParameter`] naming a field out of range or not
     /// matching `spec`.
     ///
     /// # Examples
@@ -43,7 +43,7 @@ impl TileSarsa {
         params: TileSarsaParams,
         spec: &crate::env::EnvSpec,
         seed: u64,
-    ) -> Result<TileSarsaTrainer, crate::learn::LearnError> {
-        Ok(crate::learn::Trainer::new(TileSarsa::new(params.check(spec.observation.len())?), seed))
+    ) -> Result<TileSarsaTrainer, crate::run::LearnError> {
+        Ok(crate::run::Trainer::new(TileSarsa::new(params.check(spec.observation.len())?), seed))
     }
 }

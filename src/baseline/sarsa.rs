@@ -1,10 +1,8 @@
 use super::{TileCoder, TileSarsaConfig};
 use crate::env::Environment;
 use crate::fri::FriError;
-use crate::learn::{
-    Agent, Convergence, EligibilityTraces, EpisodeProtocol, GreedyEvaluation, LearnError, Learner,
-    evaluate_on_fresh_seeds,
-};
+use crate::learn::EligibilityTraces;
+use crate::run::{Agent, Convergence, EpisodeProtocol, GreedyEvaluation, LearnError, Learner, evaluate_on_fresh_seeds};
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
@@ -137,7 +135,7 @@ impl TileSarsa {
     }
 }
 
-/// The baseline under the [`crate::learn::Trainer`], in FRIQ's protocol: ε-greedy actions
+/// The baseline under the [`crate::run::Trainer`], in FRIQ's protocol: ε-greedy actions
 /// from its `exploration` stream, its size the features in use, its values the weights.
 impl Learner for TileSarsa {
     type Snapshot = Vec<f64>;

@@ -1,6 +1,6 @@
 use hfriq::env::EnvError;
-use hfriq::learn::LearnError;
 use hfriq::rules::RuleError;
+use hfriq::run::LearnError;
 use thiserror::Error;
 
 /// What a command can fail with, and the exit code each gets.

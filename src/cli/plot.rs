@@ -6,12 +6,12 @@ use hfriq::experiment::{comparison_curves_of, learning_curves_of};
 use hfriq::fri::Five;
 use hfriq::knowledge::validation_report;
 use hfriq::learn::QFunction;
-use hfriq::learn::{Convergence, EpisodeRecord, RunSummary};
 use hfriq::plot::{
     Plane, PlotError, most_moved_dimensions, policy_map_svg, read_run_log, run_curves_svg, validation_svg,
     value_map_svg,
 };
 use hfriq::rules::RuleBase;
+use hfriq::run::{Convergence, EpisodeRecord, RunSummary};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]

@@ -1,5 +1,5 @@
 use hfriq::env::Terminal;
-use hfriq::learn::{EpisodeRecord, Observer, RunSummary};
+use hfriq::run::{EpisodeRecord, Observer, RunSummary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// A progress bar on stderr and a short line per episode (on stdout, or stderr when stdout

@@ -3,9 +3,10 @@ use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
 use hfriq::baseline::TileSarsa;
-use hfriq::learn::{EndReason, Flow, JsonlObserver, Observer, RUN_FILES, ResumedRun, RunBuilder, RunFolder, Trainer};
+use hfriq::learn::{FriqLearner, RUN_FILES, ResumedRun, RunBuilder, RunFolder};
 use hfriq::registry;
 use hfriq::rules::save_rule_base;
+use hfriq::run::{EndReason, Flow, JsonlObserver, Observer, Trainer};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -231,7 +232,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
 /// The expert validation report of `--report`, if asked for, of the rule base as it stands.
 fn write_report(
     args: &TrainArgs,
-    trainer: &Trainer,
+    trainer: &Trainer<FriqLearner>,
     spec: &hfriq::env::EnvSpec,
     episodes: usize,
     rules: usize,
@@ -383,7 +384,7 @@ fn claim_run_folder(dir: &std::path::Path, force: bool) -> Result<(), CliError> 
 }
 
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.
-fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer), CliError> {
+fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer<FriqLearner>), CliError> {
     let (environment, mut params) = args.setup.load_learning(args.expert.is_some())?;
     let spec = environment.spec().clone();
     if let Some(n) = args.max_episodes {

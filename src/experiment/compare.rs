@@ -46,7 +46,7 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
         };
         let environment = (entry.make)();
         let spec = environment.spec();
-        let invalid = |e: crate::learn::LearnError| ExperimentError::Invalid(e.to_string());
+        let invalid = |e: crate::run::LearnError| ExperimentError::Invalid(e.to_string());
         let params = preset("friq", spec).map_err(invalid)?;
         // HFRIQ learns with the environment's expert preset, the learner `train --expert` uses.
         let with_experts = preset(crate::registry::default_preset(spec, true), spec).map_err(invalid)?;

@@ -4,11 +4,11 @@
 use super::runs_file::read_runs;
 use super::tables::runs_by_case;
 use super::{ExperimentError, LearnerParams, Manifest, PAPER_TABLE1, RunResult};
-use crate::learn::Convergence;
 use crate::plot::{
     CaseCurves, LearnerCurves, PlotError, RewardCurve, RunCurve, TaskCurves, comparison_curves_svg,
     experiment_curves_svg,
 };
+use crate::run::Convergence;
 use std::path::Path;
 
 /// The learning curves of `results` (steps per episode), a panel per case in `order`, with
@@ -68,7 +68,7 @@ pub(super) fn comparison_curves(results: &[RunResult], manifest: &Manifest, titl
 }
 
 /// The learners' curves of the comparison folder `dir` (its `runs.jsonl` and `config.json`),
-/// as [`write_outputs`] writes them into `comparison_curves.svg`.
+/// as [`super::write_outputs`] writes them into `comparison_curves.svg`.
 ///
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] for a file that cannot be read;
@@ -91,7 +91,7 @@ pub fn comparison_curves_of(dir: &Path) -> Result<String, ExperimentError> {
 }
 
 /// The learning curves of the experiment folder `dir` (its `runs.jsonl` and `config.json`),
-/// as [`write_outputs`] writes them into `learning_curves.svg`.
+/// as [`super::write_outputs`] writes them into `learning_curves.svg`.
 ///
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] for a file that cannot be read;

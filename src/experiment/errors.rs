@@ -1,5 +1,5 @@
-use crate::learn::LearnError;
 use crate::rules::RuleError;
+use crate::run::LearnError;
 use std::path::PathBuf;
 use thiserror::Error;
 

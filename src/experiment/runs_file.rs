@@ -45,7 +45,7 @@ pub const RUNS_FILE: &str = "runs.jsonl";
 /// `runs.jsonl` (a last line cut short by a kill is dropped), and they are not run again.
 /// A new or empty folder is created; `config.json` is written into it first, so the folder
 /// names its plan from the start. With `force`, the outputs of whatever experiment `dir`
-/// holds are removed (those [`write_outputs`] writes for `name`), and it starts afresh.
+/// holds are removed (those [`super::write_outputs`] writes for `name`), and it starts afresh.
 ///
 /// # Errors
 /// [`ExperimentError::Refused`] for a folder of another experiment (its `config.json` plans

@@ -1,8 +1,9 @@
 use super::ExperimentError;
 use crate::baseline::{TileSarsa, TileSarsaParams};
-use crate::learn::{Convergence, EpisodeRecord, FriqParams, LearnError, Observer, RunBuilder, RunSummary};
+use crate::learn::{FriqParams, RunBuilder};
 use crate::registry;
 use crate::rules::{ExpertBase, ExpertRule};
+use crate::run::{Convergence, EpisodeRecord, LearnError, Observer, RunSummary};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;

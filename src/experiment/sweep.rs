@@ -1,9 +1,9 @@
 use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec};
 use crate::env::EnvSpec;
-use crate::learn::LearnError;
 use crate::registry;
 use crate::registry::preset;
 use crate::rules::ExpertBase;
+use crate::run::LearnError;
 use crate::seeds::derive_seed;
 use serde::Deserialize;
 use std::collections::BTreeMap;

@@ -90,7 +90,7 @@ pub fn plan_table1(
     }
     let environment = registry::make(env_name).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     let spec = environment.spec();
-    let invalid = |e: crate::learn::LearnError| ExperimentError::Invalid(e.to_string());
+    let invalid = |e: crate::run::LearnError| ExperimentError::Invalid(e.to_string());
     let reference = preset(&presets.reference, spec).map_err(invalid)?;
     let params = preset(&presets.experts, spec).map_err(invalid)?;
     let mut optimised = params.clone();

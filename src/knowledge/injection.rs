@@ -119,7 +119,7 @@ const TEACHING_SWEEPS: usize = 200;
 /// projection: rule `i` moves by `w_i (target - Q) / Σ w_j²`, the learner's own update with
 /// the step that lands on the target), and no consequent leaves the range of the targets
 /// and of the consequents before. The sweeps over the targets stop when none is off by more
-/// than a millionth of its size, or after [`TEACHING_SWEEPS`]. Targets that the rules can
+/// than a millionth of its size, or after `TEACHING_SWEEPS` (200). Targets that the rules can
 /// meet within that range are then all met, with the rules far from every expert state left
 /// almost as they were; targets that ask for more (two experts close by with different
 /// actions, where an unbounded fit would push neighbouring rules thousands apart) end in

@@ -58,8 +58,9 @@ impl Fate {
         }
     }
 
-    /// The fate in words, for the report and the validation plot: the word, and what
-    /// changed or what the evidence lacks, actions named by `action_name`.
+    /// The fate in a few words, for the report and the validation plot: the word, and what
+    /// changed or what the evidence lacks, actions named by `action_name`
+    /// (`corrected: moved, prefers LEFT`; `unverified: never updated`).
     pub fn describe(&self, action_name: &dyn Fn(f64) -> String) -> String {
         match self {
             Fate::Confirmed => "confirmed".into(),
@@ -69,9 +70,9 @@ impl Fate {
                     what.push("never updated".to_string());
                 }
                 if let Some(a) = without_it {
-                    what.push(format!("without it its state prefers {}", action_name(*a)));
+                    what.push(format!("without it {}", action_name(*a)));
                 }
-                format!("unverified ({})", what.join("; "))
+                format!("unverified: {}", what.join(", "))
             }
             Fate::Corrected { moved, prefers } => {
                 let mut what = Vec::new();
@@ -79,9 +80,9 @@ impl Fate {
                     what.push("moved".to_string());
                 }
                 if let Some(a) = prefers {
-                    what.push(format!("its state prefers {}", action_name(*a)));
+                    what.push(format!("prefers {}", action_name(*a)));
                 }
-                format!("corrected ({})", what.join("; "))
+                format!("corrected: {}", what.join(", "))
             }
             Fate::Merged { into, into_number: Some(k) } => format!("merged into R#{k} (id {})", into.0),
             Fate::Merged { into, into_number: None } => format!("merged into rule id {}", into.0),

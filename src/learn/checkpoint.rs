@@ -1,9 +1,10 @@
 //! Checkpoints: the full state of a run between two episodes, written atomically, from which
 //! a run continues to the same end as if it had never stopped.
 
-use super::{EpisodeRecord, FriqLearner, FriqParams, LearnError, Trainer, TrainerState};
+use super::{FriqLearner, FriqParams, TrainerState};
 use crate::env::Environment;
 use crate::rules::{RuleBase, RuleError, parse_rule_base, rule_base_to_json};
+use crate::run::{EpisodeRecord, LearnError, Trainer};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -26,7 +27,7 @@ pub struct RunState {
 
 impl RunState {
     /// The state of `trainer` on `env`, between two episodes.
-    pub fn of(trainer: &Trainer, env: &dyn Environment) -> Self {
+    pub fn of(trainer: &Trainer<FriqLearner>, env: &dyn Environment) -> Self {
         Self {
             env: env.spec().name.clone(),
             env_random: env.random_state(),
@@ -66,7 +67,7 @@ pub struct Checkpoint {
 
 impl Checkpoint {
     /// The checkpoint of `trainer` on `env` after `episodes`.
-    pub fn of(trainer: &Trainer, env: &dyn Environment, episodes: &[EpisodeRecord]) -> Self {
+    pub fn of(trainer: &Trainer<FriqLearner>, env: &dyn Environment, episodes: &[EpisodeRecord]) -> Self {
         Self::of_state(&RunState::of(trainer, env), episodes)
     }
 
@@ -157,7 +158,7 @@ impl Checkpoint {
                 format!("{n} is past episode.max_episodes {}", self.params.episode.max_episodes),
             ));
         }
-        if let super::Convergence::MeanReward { window, .. } = self.params.convergence {
+        if let crate::run::Convergence::MeanReward { window, .. } = self.params.convergence {
             let expected: Vec<f64> = self.episodes.iter().rev().take(window).rev().map(|e| e.reward).collect();
             if t.recent_rewards != expected {
                 return Err(("trainer.recent_rewards", "are not the rewards of the last episodes recorded".into()));
@@ -193,7 +194,7 @@ impl Checkpoint {
     /// [`LearnError::Rules`] naming `rule_base` in `path` for a rule base that does not load
     /// or whose dimensions are not the parameters'; [`LearnError::InvalidParameter`] for
     /// parameters that no longer check.
-    pub fn trainer(&self, path: &Path, state_dims: usize, actions: &[f64]) -> Result<Trainer, LearnError> {
+    pub fn trainer(&self, path: &Path, state_dims: usize, actions: &[f64]) -> Result<Trainer<FriqLearner>, LearnError> {
         let content = |field: String, reason: String| RuleError::Content { path: path.into(), field, reason };
         // The rule base is a JSON text inside the checkpoint: its errors are placed in it.
         let base: RuleBase = parse_rule_base(&self.rule_base, path).map_err(|e| match e {

@@ -1,6 +1,7 @@
-use super::{Checkpoint, EpisodeRecord, JsonlObserver, LearnError, Observer, RunState, RunSummary, Trainer};
+use super::{Checkpoint, FriqLearner, RunState};
 use crate::env::Environment;
 use crate::rules::{RuleError, save_rule_base};
+use crate::run::{EpisodeRecord, JsonlObserver, LearnError, Observer, RunSummary, Trainer};
 use std::path::{Path, PathBuf};
 
 /// The checkpoint file in a run's folder.
@@ -26,7 +27,7 @@ pub struct ResumedRun {
     /// The environment, its random stream where the checkpoint left it.
     pub environment: Box<dyn Environment>,
     /// The trainer, as it stood after the last episode the checkpoint holds.
-    pub trainer: Trainer,
+    pub trainer: Trainer<FriqLearner>,
     /// The episodes run so far.
     pub episodes: Vec<EpisodeRecord>,
     /// The checkpoint interval the run was started with.
@@ -97,7 +98,7 @@ impl RunFolder {
 
     /// Remember the run as it stands, between two episodes (at its start; after each episode
     /// [`RunFolder::after_episode`] does it).
-    pub fn remember(&mut self, trainer: &Trainer, env: &dyn Environment) {
+    pub fn remember(&mut self, trainer: &Trainer<FriqLearner>, env: &dyn Environment) {
         self.last = Some(RunState::of(trainer, env));
     }
 
@@ -126,7 +127,7 @@ impl RunFolder {
     /// As [`Checkpoint::save`].
     pub fn after_episode(
         &mut self,
-        trainer: &Trainer,
+        trainer: &Trainer<FriqLearner>,
         env: &dyn Environment,
         record: &EpisodeRecord,
         stopping: bool,
@@ -142,7 +143,12 @@ impl RunFolder {
     ///
     /// # Errors
     /// [`LearnError::Rules`] when a file cannot be written.
-    pub fn finish(&mut self, trainer: &Trainer, env: &dyn Environment, summary: &RunSummary) -> Result<(), LearnError> {
+    pub fn finish(
+        &mut self,
+        trainer: &Trainer<FriqLearner>,
+        env: &dyn Environment,
+        summary: &RunSummary,
+    ) -> Result<(), LearnError> {
         let mut log = JsonlObserver::new(Vec::new());
         for record in &self.episodes {
             log.on_episode(record);

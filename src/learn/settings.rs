@@ -2,7 +2,8 @@
 //! (`update.alpha`, `interpolation.universes.2.scaling`) and a JSON value, the same for every
 //! command that learns (`--set KEY=JSON`), a sweep's grid and the Python `params` mapping.
 
-use super::{FriqParams, LearnError};
+use super::FriqParams;
+use crate::run::LearnError;
 use serde_json::Value;
 
 impl FriqParams {

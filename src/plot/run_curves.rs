@@ -5,7 +5,7 @@ use super::PlotError;
 use super::style::{
     Axis, BLUE, Canvas, Entry, Frame, Marker, Show, Swatch, VERMILION, WHITE_FILL, heading, padded, render, text_height,
 };
-use crate::learn::{EpisodeRecord, RunSummary};
+use crate::run::{EpisodeRecord, RunSummary};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -99,10 +99,10 @@ pub struct StopLine {
 
 impl StopLine {
     /// The line of a mean-reward stop test; `None` for the reference's, which asks no mean.
-    pub fn of(test: &crate::learn::Convergence) -> Option<Self> {
+    pub fn of(test: &crate::run::Convergence) -> Option<Self> {
         match *test {
-            crate::learn::Convergence::MeanReward { window, min_reward, .. } => Some(Self { window, min_reward }),
-            crate::learn::Convergence::Reference { .. } => None,
+            crate::run::Convergence::MeanReward { window, min_reward, .. } => Some(Self { window, min_reward }),
+            crate::run::Convergence::Reference { .. } => None,
         }
     }
 }
@@ -266,7 +266,7 @@ pub fn write_run_figures(
     base: &crate::rules::RuleBase,
     five: &crate::fri::Five,
     spec: &crate::env::EnvSpec,
-    test: &crate::learn::Convergence,
+    test: &crate::run::Convergence,
 ) -> Result<(), (std::path::PathBuf, PlotError)> {
     let write = |path: &Path, svg: String| {
         crate::write_atomic(path, svg.as_bytes())

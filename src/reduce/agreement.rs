@@ -1,5 +1,6 @@
-use crate::learn::{FriqConfig, LearnError, QFunction};
+use crate::learn::{FriqConfig, QFunction};
 use crate::rules::RuleBase;
+use crate::run::LearnError;
 
 /// The share of probe states where two rule bases choose the same greedy action: the
 /// observation grid's points when the configuration has one, otherwise 11 evenly spaced points

@@ -1,6 +1,7 @@
 use crate::env::Environment;
-use crate::learn::{EpisodeOutcome, FriqConfig, LearnError, QFunction, evaluate_greedy};
+use crate::learn::{FriqConfig, QFunction, evaluate_greedy};
 use crate::rules::{RuleBase, RuleId, RuleKind};
+use crate::run::{EpisodeOutcome, LearnError};
 use serde::{Deserialize, Serialize};
 
 /// The order in which rules are tried for removal.

@@ -5,7 +5,8 @@
 use super::reference_shapes::{dimension, reference, symmetric_universe};
 use super::{Entry, Preset};
 use crate::env::Acrobot;
-use crate::learn::{FriqParams, GridParams};
+use crate::learn::FriqParams;
+use crate::run::GridParams;
 
 pub(super) const ENTRY: Entry = Entry {
     id: "acrobot",

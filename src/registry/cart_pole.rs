@@ -6,7 +6,8 @@ use super::reference_shapes::{SIGNS, dimension, reference, symmetric_universe};
 use super::{Entry, Preset};
 use crate::env::CART_POLE_ACTIONS;
 use crate::env::CartPole;
-use crate::learn::{FriqParams, GridParams, Quantisation};
+use crate::learn::FriqParams;
+use crate::run::{GridParams, Quantisation};
 use std::f64::consts::PI;
 
 pub(super) const ENTRY: Entry = Entry {

@@ -4,10 +4,11 @@
 use crate::env::EnvSpec;
 use crate::knowledge::InjectionParams;
 use crate::learn::{
-    ConsequentUpdate, Convergence, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams,
-    LearnError, RuleBaseParams, UniverseParams, UpdateParams,
+    ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, RuleBaseParams,
+    UniverseParams, UpdateParams,
 };
 use crate::rules::Dimension;
+use crate::run::{Convergence, LearnError};
 
 /// Episode length when the environment sets no time limit.
 const DEFAULT_MAX_STEPS: usize = 1000;

@@ -7,10 +7,11 @@
 
 use crate::knowledge::{ExpertPlacement, InjectionParams};
 use crate::learn::{
-    ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
-    InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
+    ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, RuleBaseParams,
+    UniverseParams, UpdateParams,
 };
 use crate::rules::Dimension;
+use crate::run::{Convergence, GridParams};
 
 /// One dimension of a preset: its name, bounds and linguistic terms for expert files.
 pub(super) struct Axis {

@@ -9,7 +9,7 @@
 //! (a Gymnasium environment driven from Python) has no entry; it trains with [`generic`].
 //!
 //! Adding an environment is one file here (its dynamics in [`crate::env`]) and one line in
-//! [`ENTRIES`].
+//! `ENTRIES`.
 
 mod acrobot;
 mod cart_pole;
@@ -27,8 +27,9 @@ pub use generic::generic;
 use crate::baseline::TileSarsaParams;
 use crate::env::{EnvError, EnvSpec, Environment};
 use crate::knowledge::Judgement;
-use crate::learn::{FriqParams, LearnError};
+use crate::learn::FriqParams;
 use crate::rules::ExpertBase;
+use crate::run::LearnError;
 
 /// Every environment hfriq ships, in the order `hfriq env list` shows them.
 const ENTRIES: [&Entry; 7] = [

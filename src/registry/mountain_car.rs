@@ -18,10 +18,11 @@ use super::{BuiltinExperts, Entry, Preset};
 use crate::env::MountainCar;
 use crate::knowledge::{ExpertReach, InjectionParams, PruningParams};
 use crate::learn::{
-    ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
-    InterpolationParams, OptimisedGroups, RuleBaseParams, UniverseParams, UpdateParams,
+    ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, OptimisedGroups,
+    RuleBaseParams, UniverseParams, UpdateParams,
 };
 use crate::rules::Dimension;
+use crate::run::{Convergence, GridParams};
 
 /// The registry's name of Mountain car, the paper's benchmark (Table 1 runs on it).
 pub const ID: &str = "mountain-car";

@@ -4,10 +4,11 @@
 
 use crate::knowledge::InjectionParams;
 use crate::learn::{
-    ConsequentUpdate, Convergence, EpisodeParams, FriqParams, GridParams, Insertion, InsertionParams,
-    InterpolationParams, RuleBaseParams, UniverseParams, UpdateParams,
+    ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, RuleBaseParams,
+    UniverseParams, UpdateParams,
 };
 use crate::rules::Dimension;
+use crate::run::{Convergence, GridParams};
 
 /// A universe as the C port generates it: `n` points `step` apart, symmetric about zero
 /// (`lo = -((n - 1) step) / 2`), sampled, with the constant scaling `steepness`.

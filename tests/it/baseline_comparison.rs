@@ -8,9 +8,10 @@ use hfriq::env::{
     gym::{GymAcrobot, GymMountainCar},
 };
 use hfriq::experiment::COMPARE_LEARNERS;
-use hfriq::learn::{EpisodeRecord, FriqLearner, Observer, RunSummary};
+use hfriq::learn::FriqLearner;
 use hfriq::registry;
 use hfriq::registry::preset;
+use hfriq::run::{EpisodeRecord, Observer, RunSummary};
 
 struct Records(Vec<EpisodeRecord>);
 
@@ -136,16 +137,16 @@ fn friq_lambda_carries_a_td_error_back_to_the_rules_of_the_step_before() {
 #[test]
 fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
     use hfriq::env::gym::GymPendulum;
-    use hfriq::learn::{EpisodeProtocol, RunBuilder};
+    use hfriq::learn::RunBuilder;
     let spec = GymMountainCar::new().spec().clone();
     let config = preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
     let base = config.corner_rule_base();
     assert_eq!(base.len(), 10 * 9 * 3, "a rule at every grid point and action, the corners among them");
     let mut observation = [-0.5123, 0.00456];
-    EpisodeProtocol::of(&config).prepare(&mut observation);
+    config.protocol().prepare(&mut observation);
     assert_eq!(observation, [-0.5123, 0.00456], "not quantised");
     let friq = preset("friq", &spec).unwrap().check_for(&spec).unwrap();
-    EpisodeProtocol::of(&friq).prepare(&mut observation);
+    friq.protocol().prepare(&mut observation);
     assert_ne!(observation, [-0.5123, 0.00456], "the friq preset quantises");
     let mut without_grid = preset("friq-dense", &spec).unwrap();
     without_grid.episode.observation_grid = None;

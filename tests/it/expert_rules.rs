@@ -3,9 +3,10 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::knowledge::inject;
-use hfriq::learn::{FriqLearner, FriqParams, QFunction, Trainer, evaluate_greedy};
+use hfriq::learn::{FriqLearner, FriqParams, QFunction, evaluate_greedy};
 use hfriq::registry::preset;
 use hfriq::rules::{ExpertBase, ExpertSchema, load_expert_rules, parse_expert_rules, render_expert_rules};
+use hfriq::run::Trainer;
 use proptest::prelude::*;
 
 use crate::common;

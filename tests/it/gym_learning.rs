@@ -1,12 +1,13 @@
 //! FRIQ and HFRIQ learning on the Gymnasium environments with their `friq` presets.
 
 use hfriq::knowledge::inject;
-use hfriq::learn::{Checkpoint, FriqLearner, RunBuilder, Trainer};
+use hfriq::learn::{Checkpoint, FriqLearner, RunBuilder};
 use hfriq::registry::{self, preset};
 use hfriq::rules::{ExpertSchema, load_expert_rules};
+use hfriq::run::Trainer;
 use std::path::Path;
 
-fn train(name: &str, expert: Option<&str>, optimize: bool, seed: u64) -> (hfriq::learn::RunSummary, Vec<f64>) {
+fn train(name: &str, expert: Option<&str>, optimize: bool, seed: u64) -> (hfriq::run::RunSummary, Vec<f64>) {
     let mut environment = registry::make(name).unwrap();
     let spec = environment.spec().clone();
     let mut params = preset("friq", &spec).unwrap();

@@ -5,9 +5,10 @@
 
 use hfriq::env::{Environment, MountainCar};
 use hfriq::knowledge::{Fate, fate_counts, validation_report};
-use hfriq::learn::{RunBuilder, RunSummary};
+use hfriq::learn::RunBuilder;
 use hfriq::registry::preset;
 use hfriq::rules::{ExpertSchema, RuleBase, load_expert_rules};
+use hfriq::run::RunSummary;
 use std::path::Path;
 
 /// Case I's episodes and rules (`tests/it/reference_parity.rs` pins them episode for episode).

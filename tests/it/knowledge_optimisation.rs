@@ -188,7 +188,7 @@ proptest! {
     }
 }
 
-fn run_case(expert: Option<&str>, optimize: bool) -> (hfriq::learn::RunSummary, hfriq::rules::RuleBase, FriqConfig) {
+fn run_case(expert: Option<&str>, optimize: bool) -> (hfriq::run::RunSummary, hfriq::rules::RuleBase, FriqConfig) {
     let mut env = MountainCar::new();
     let mut params = preset("friq-reference", env.spec()).unwrap();
     if optimize {

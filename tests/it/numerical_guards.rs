@@ -1,8 +1,9 @@
 //! A value that turns NaN or infinite stops learning with an error that says where.
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{FriqLearner, LearnError};
+use hfriq::learn::FriqLearner;
 use hfriq::registry::preset;
+use hfriq::run::LearnError;
 
 #[test]
 fn an_infinite_td_update_names_episode_step_and_values() {

@@ -4,8 +4,9 @@
 
 use crate::common::hfriq;
 use hfriq::env::{Acrobot, CartPole, Environment};
-use hfriq::learn::{EpisodeRecord, FriqLearner, Observer, RunBuilder, RunSummary};
+use hfriq::learn::{FriqLearner, RunBuilder};
 use hfriq::registry::preset;
+use hfriq::run::{EpisodeRecord, Observer, RunSummary};
 
 #[derive(Default)]
 struct Log(Vec<EpisodeRecord>);

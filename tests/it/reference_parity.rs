@@ -2,8 +2,9 @@
 //! the paper's Table 1 row I).
 
 use hfriq::env::{Environment, MountainCar};
-use hfriq::learn::{EpisodeRecord, Observer, RunBuilder, RunSummary};
+use hfriq::learn::RunBuilder;
 use hfriq::registry::preset;
+use hfriq::run::{EpisodeRecord, Observer, RunSummary};
 
 #[derive(Default)]
 struct Log(Vec<EpisodeRecord>);

@@ -1,6 +1,7 @@
 use crate::fri::within_box;
-use crate::learn::{Evaluation, LearnError, ObservationGrid};
+use crate::learn::Evaluation;
 use crate::rules::Dimension;
+use crate::run::{LearnError, ObservationGrid};
 
 /// The insertion test of a learning step: where a large TD update puts a new rule, if
 /// anywhere. Built once from a validated configuration.

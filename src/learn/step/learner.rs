@@ -2,11 +2,11 @@ use super::{ConsequentStep, EligibilityTraces, InsertionTest};
 use crate::env::Environment;
 use crate::fri::FriError;
 use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant, prune_to_policy};
-use crate::learn::episode::{EpisodeProtocol, Greedy};
-use crate::learn::evaluation::evaluate_on_fresh_seeds;
+use crate::learn::Greedy;
 use crate::learn::trainer::{max_change, snapshot};
-use crate::learn::{Convergence, FriqConfig, GreedyEvaluation, LearnError, Learner, QFunction, Weights};
+use crate::learn::{FriqConfig, QFunction, Weights};
 use crate::rules::{RuleBase, RuleId, RuleKind};
+use crate::run::{Convergence, EpisodeProtocol, GreedyEvaluation, LearnError, Learner, evaluate_on_fresh_seeds};
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
@@ -280,7 +280,7 @@ impl FriqLearner {
     }
 }
 
-/// FRIQ under the [`crate::learn::Trainer`]: ε-greedy actions from its `exploration` stream,
+/// FRIQ under the [`crate::run::Trainer`]: ε-greedy actions from its `exploration` stream,
 /// its size the rules, its values the consequents by rule id, and once the stop test passes,
 /// pruning to what the policy needs (where the parameters ask for it).
 impl Learner for FriqLearner {
@@ -291,7 +291,7 @@ impl Learner for FriqLearner {
     }
 
     fn protocol(&self) -> EpisodeProtocol {
-        EpisodeProtocol::of(&self.config)
+        self.config.protocol()
     }
 
     fn max_episodes(&self) -> usize {

@@ -74,8 +74,8 @@ pub(crate) fn evaluate_on_fresh_seeds(
 mod tests {
     use super::*;
     use crate::env::gym::GymMountainCar;
+    use crate::learn::Greedy;
     use crate::learn::QFunction;
-    use crate::learn::episode::Greedy;
 
     #[test]
     fn an_evaluation_leaves_the_environments_stream_where_it_was() {
@@ -86,7 +86,7 @@ mod tests {
         let mut observation = [0.0; 2];
         env.reset(Some(3), &mut observation);
         let before = env.random_state();
-        let protocol = EpisodeProtocol::of(&config);
+        let protocol = config.protocol();
         let e = evaluate_on_fresh_seeds(&mut env, &protocol, 3, 1, 4, &mut Greedy(&mut q)).unwrap();
         assert_eq!(env.random_state(), before);
         assert_eq!((e.episodes, e.after_episode), (4, 1));

@@ -1,4 +1,52 @@
-use super::{GridParams, LearnError, Quantisation};
+use super::LearnError;
+use serde::{Deserialize, Serialize};
+
+/// A grid of points with its step (decimal literals; see [`GridQuantiser`]) and the
+/// rule that maps an observation onto it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridParams {
+    /// The points, increasing.
+    pub points: Vec<f64>,
+    /// The spacing of the points.
+    pub step: f64,
+    /// How an observation is mapped onto the points (the nearest point unless said).
+    #[serde(default, skip_serializing_if = "Quantisation::is_nearest")]
+    pub quantisation: Quantisation,
+}
+
+impl GridParams {
+    /// A grid whose observations go to the nearest point.
+    pub fn nearest(points: Vec<f64>, step: f64) -> Self {
+        Self { points, step, quantisation: Quantisation::Nearest }
+    }
+}
+
+/// How an observation is mapped onto its grid. The reference's Mountain car and acrobot take
+/// the nearest point; its cart-pole quantises each state dimension by a rule of its own, whose
+/// results need not be the rule positions (they are measured in the universes like any point).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantisation {
+    /// The point of index `round((x - first) / step)`, half away from zero, clamped.
+    #[default]
+    Nearest,
+    /// −1 below zero, 1 above, zero as it is; the points must be −1, 0, 1.
+    Sign,
+    /// `round(x)`, half away from zero, clamped to the first and last point; the points must
+    /// be whole numbers a step of 1 apart.
+    Round,
+    /// `floor(x / step) * step`, clamped to the first and last point; the points must be
+    /// whole multiples of the step.
+    Floor,
+}
+
+impl Quantisation {
+    /// Whether this is [`Quantisation::Nearest`] (which parameter files need not name).
+    pub fn is_nearest(&self) -> bool {
+        *self == Quantisation::Nearest
+    }
+}
 
 /// Snaps values to a grid given by its points (decimal literals, never accumulated sums) and
 /// its step, by the grid's [`Quantisation`]: by default the index `round((x - first) / step)`,
@@ -7,7 +55,7 @@ use super::{GridParams, LearnError, Quantisation};
 ///
 /// # Examples
 /// ```
-/// use hfriq::learn::{GridParams, GridQuantiser, Quantisation};
+/// use hfriq::run::{GridParams, GridQuantiser, Quantisation};
 /// let g = GridQuantiser::new(&GridParams::nearest(vec![-0.07, -0.042, -0.014, 0.014, 0.042, 0.07], 0.028), "velocity").unwrap();
 /// assert_eq!(g.snap(0.0), 0.014);   // exactly between: the upper neighbour
 /// assert_eq!(g.snap(-0.03), -0.042);

@@ -1,6 +1,6 @@
 //! One episode of the protocol of docs/design.md §3.1, written once for learning and for greedy evaluation.
 
-use super::{FriqConfig, LearnError, ObservationGrid, QFunction};
+use super::{LearnError, ObservationGrid};
 use crate::env::{Environment, StepOutcome};
 use crate::fri::FriError;
 use serde::Serialize;
@@ -8,30 +8,15 @@ use serde::Serialize;
 /// How an episode is played: its length and how observations are quantised.
 #[derive(Debug, Clone)]
 pub struct EpisodeProtocol {
-    max_steps: usize,
-    quantise_start: bool,
-    grid: Option<ObservationGrid>,
+    pub(crate) max_steps: usize,
+    pub(crate) quantise_start: bool,
+    pub(crate) grid: Option<ObservationGrid>,
     /// `(lo, hi)` per state dimension when observations are clipped into the universes.
-    clip: Option<Vec<(f64, f64)>>,
-    zero_terminal_value: bool,
+    pub(crate) clip: Option<Vec<(f64, f64)>>,
+    pub(crate) zero_terminal_value: bool,
 }
 
 impl EpisodeProtocol {
-    /// The protocol of a checked configuration.
-    pub fn of(config: &FriqConfig) -> Self {
-        Self {
-            max_steps: config.params.episode.max_steps,
-            quantise_start: config.params.episode.quantise_start,
-            grid: config.observation_grid.clone().filter(|_| config.params.episode.quantise_observations),
-            clip: config
-                .params
-                .episode
-                .clip_observations
-                .then(|| config.params.interpolation.universes.iter().map(|u| (u.lo, u.hi)).collect()),
-            zero_terminal_value: config.params.update.zero_terminal_value,
-        }
-    }
-
     /// The protocol of a learner that sees observations as they come (no clipping, no
     /// grid): `max_steps` per episode, a terminal state worth 0.
     pub(crate) fn plain(max_steps: usize) -> Self {
@@ -248,42 +233,4 @@ fn check_observation(obs: &[f64], episode: usize, step: usize) -> Result<(), Lea
         None => Ok(()),
         Some(k) => Err(LearnError::NotFinite { episode, step, what: format!("observation[{k}] = {}", obs[k]) }),
     }
-}
-
-pub(crate) struct Greedy<'a>(pub(crate) &'a mut QFunction);
-
-impl Agent for Greedy<'_> {
-    fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
-        self.0.best_action(state, actions)
-    }
-
-    fn learn(&mut self, _: &[f64], _: usize, _: &[f64], _: f64, _: f64) -> Result<(), LearnError> {
-        Ok(())
-    }
-}
-
-/// One greedy episode with learning off: how the rule base performs as it is.
-///
-/// # Errors
-/// As a learning episode: an observation outside a universe or not finite.
-///
-/// # Examples
-/// ```
-/// use hfriq::env::{Environment, MountainCar};
-/// use hfriq::learn::{evaluate_greedy, QFunction};
-/// use hfriq::registry::preset;
-/// let mut env = MountainCar::new();
-/// let config = preset("friq-reference", env.spec()).unwrap().check_for(env.spec()).unwrap();
-/// let mut q = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
-/// let outcome = evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
-/// assert!(!outcome.succeeded, "the corner rules alone know nothing");
-/// assert_eq!(outcome.steps, 1000);
-/// ```
-pub fn evaluate_greedy(
-    env: &mut dyn Environment,
-    config: &FriqConfig,
-    q: &mut QFunction,
-    seed: u64,
-) -> Result<EpisodeOutcome, LearnError> {
-    play_episode(env, &EpisodeProtocol::of(config), Some(seed), 1, &mut Greedy(q))
 }

@@ -1,7 +1,8 @@
-use super::{FriqConfig, FriqLearner, FriqParams, LearnError, Trainer};
+use super::{FriqConfig, FriqLearner, FriqParams};
 use crate::env::EnvSpec;
 use crate::knowledge::{ExpertPlacement, inject_with, teach};
 use crate::rules::{ExpertBase, RuleBase};
+use crate::run::{LearnError, Trainer};
 
 /// One place where a run is assembled: parameters checked against the environment, the
 /// corner rules of eq. 3, expert rules injected (HFRIQ), the learner and its trainer.
@@ -122,7 +123,7 @@ impl RunBuilder {
     ///
     /// # Errors
     /// As [`RunBuilder::learner`].
-    pub fn build(&self) -> Result<Trainer, LearnError> {
+    pub fn build(&self) -> Result<Trainer<FriqLearner>, LearnError> {
         Ok(Trainer::new(self.learner()?, self.seed))
     }
 }

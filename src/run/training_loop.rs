@@ -1,4 +1,4 @@
-//! How the training loop of [`crate::learn::Trainer::run_until`] ends: why ([`EndReason`]),
+//! How the training loop of [`crate::run::Trainer::run_until`] ends: why ([`EndReason`]),
 //! with its summary ([`RunOutcome`]), and what its hook tells it after an episode ([`Flow`]).
 
 use super::RunSummary;
@@ -25,7 +25,7 @@ pub struct RunOutcome {
     pub summary: RunSummary,
 }
 
-/// What the hook of [`crate::learn::Trainer::run_until`] tells the loop after an episode.
+/// What the hook of [`crate::run::Trainer::run_until`] tells the loop after an episode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flow {
     /// Go on.
@@ -39,8 +39,8 @@ mod tests {
     use super::*;
     use crate::env::{Environment, MountainCar};
     use crate::fri::FriError;
-    use crate::learn::episode::EpisodeProtocol;
-    use crate::learn::{Convergence, EpisodeRecord, GreedyEvaluation, LearnError, Learner, Observer, Trainer};
+    use crate::run::EpisodeProtocol;
+    use crate::run::{Convergence, EpisodeRecord, GreedyEvaluation, LearnError, Learner, Observer, Trainer};
 
     /// Episodes of one step (Mountain car: reward −10); the stop test is the mean of the last 3 above
     /// `min_reward`, and the budget 5.

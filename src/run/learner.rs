@@ -1,4 +1,4 @@
-//! What a learner gives the [`crate::learn::Trainer`]: the training loop, the stop test, the
+//! What a learner gives the [`crate::run::Trainer`]: the training loop, the stop test, the
 //! greedy check, interrupts and the run's bookkeeping are written once, and FRIQ
 //! ([`crate::learn::FriqLearner`]) and the tile-coding baseline
 //! ([`crate::baseline::TileSarsa`]) plug into it.
@@ -9,7 +9,7 @@ use crate::env::Environment;
 use crate::fri::FriError;
 use std::sync::atomic::AtomicBool;
 
-/// A learner that runs episode by episode under the [`crate::learn::Trainer`].
+/// A learner that runs episode by episode under the [`crate::run::Trainer`].
 pub trait Learner: Clone {
     /// What [`Learner::max_change`] compares: the learner's values at the end of an episode.
     type Snapshot: Clone;
