@@ -326,16 +326,24 @@ fn print_comparison(rows: &[ComparisonRow]) -> Result<(), CliError> {
         "wall ms"
     );
     for r in rows {
+        // Over the converged runs only: none converged, nothing to tell.
+        let (episodes, steps, median) = if r.converged == 0 {
+            ("—".to_string(), "—".to_string(), "—".to_string())
+        } else {
+            (
+                format!("{:>7.0} ± {:<6.0}", r.episodes.mean, r.episodes.sd),
+                format!("{:>9.0} ± {:<8.0}", r.steps.mean, r.steps.sd),
+                format!("{:.0}", r.steps_median),
+            )
+        };
         outln!(
-            "{:<28} {:>4} of {:<2} {:>7.0} ± {:<6.0} {:>9.0} ± {:<8.0} {:>8.0} {:>7.0} ± {:<6.0} {:>9.0}",
+            "{:<28} {:>4} of {:<2} {:>16} {:>20} {:>8} {:>7.0} ± {:<6.0} {:>9.0}",
             r.case,
             r.converged,
             r.runs,
-            r.episodes.mean,
-            r.episodes.sd,
-            r.steps.mean,
-            r.steps.sd,
-            r.steps_median,
+            episodes,
+            steps,
+            median,
             r.size.mean,
             r.size.sd,
             r.wall_ms.mean
