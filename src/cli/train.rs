@@ -104,42 +104,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         ("--jsonl", args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")),
     ])?;
     // A folder holds one run at a time: its lock is held until this command ends.
-    let mut _lock = None;
-    let (mut environment, mut trainer, episodes, out, every) = match &args.resume {
-        Some(dir) => {
-            _lock = Some(lock_run_folder(dir, "--resume", false)?);
-            let resumed =
-                RunFolder::resume(dir, args.max_episodes, |name| registry::make(name).map_err(CliError::from))
-                    .map_err(|e| match e {
-                        CliError::Input(message) if message.starts_with("max_episodes ") => {
-                            CliError::Input(format!("--{}", message.replacen("max_episodes", "max-episodes", 1)))
-                        }
-                        other => other,
-                    })?;
-            let ResumedRun { environment, trainer, episodes, checkpoint_every } = resumed;
-            let base = trainer.learner().rule_base();
-            let injected = (0..base.len()).any(|i| base.injected(i).is_some())
-                || !base.merges().is_empty()
-                || !base.taught().is_empty();
-            if args.report.is_some() && !injected {
-                return Err(CliError::Input(format!(
-                    "--report: the run in {} has no expert rules to report on",
-                    dir.display()
-                )));
-            }
-            let every = args.checkpoint_every.or(checkpoint_every);
-            (environment, trainer, episodes, Some(dir.clone()), every)
-        }
-        None => {
-            let (environment, trainer) = fresh(&args)?;
-            // Checked once the flags and inputs are known good, before the run.
-            if let Some(dir) = &args.out {
-                _lock = Some(lock_run_folder(dir, "--out", true)?);
-                claim_run_folder(dir, args.force)?;
-            }
-            (environment, trainer, Vec::new(), args.out.clone(), args.checkpoint_every)
-        }
-    };
+    let OpenRun { mut environment, mut trainer, episodes, out, every, lock: _lock } = open_run(&args)?;
     let spec = environment.spec().clone();
     let max_episodes = trainer.learner().config().params().episode.max_episodes;
     // The JSONL log covers the whole run, the episodes before a resume too.
@@ -381,6 +346,57 @@ fn claim_run_folder(dir: &std::path::Path, force: bool) -> Result<(), CliError> 
         std::fs::remove_file(&path).map_err(|e| super::io_error(&e, format!("{}: {e}", path.display())))?;
     }
     Ok(())
+}
+
+/// A run to learn: resumed from `--resume`'s folder, or new from the flags (its `--out`
+/// folder claimed), with the folder's lock.
+struct OpenRun {
+    environment: Box<dyn hfriq::env::Environment>,
+    trainer: Trainer<FriqLearner>,
+    episodes: Vec<hfriq::run::EpisodeRecord>,
+    out: Option<PathBuf>,
+    every: Option<u64>,
+    lock: Option<std::fs::File>,
+}
+
+fn open_run(args: &TrainArgs) -> Result<OpenRun, CliError> {
+    let mut lock = None;
+    let (environment, trainer, episodes, out, every) = match &args.resume {
+        Some(dir) => {
+            lock = Some(lock_run_folder(dir, "--resume", false)?);
+            let resumed =
+                RunFolder::resume(dir, args.max_episodes, |name| registry::make(name).map_err(CliError::from))
+                    .map_err(|e| match e {
+                        CliError::Input(message) if message.starts_with("max_episodes ") => {
+                            CliError::Input(format!("--{}", message.replacen("max_episodes", "max-episodes", 1)))
+                        }
+                        other => other,
+                    })?;
+            let ResumedRun { environment, trainer, episodes, checkpoint_every } = resumed;
+            let base = trainer.learner().rule_base();
+            let injected = (0..base.len()).any(|i| base.injected(i).is_some())
+                || !base.merges().is_empty()
+                || !base.taught().is_empty();
+            if args.report.is_some() && !injected {
+                return Err(CliError::Input(format!(
+                    "--report: the run in {} has no expert rules to report on",
+                    dir.display()
+                )));
+            }
+            let every = args.checkpoint_every.or(checkpoint_every);
+            (environment, trainer, episodes, Some(dir.clone()), every)
+        }
+        None => {
+            let (environment, trainer) = fresh(args)?;
+            // Checked once the flags and inputs are known good, before the run.
+            if let Some(dir) = &args.out {
+                lock = Some(lock_run_folder(dir, "--out", true)?);
+                claim_run_folder(dir, args.force)?;
+            }
+            (environment, trainer, Vec::new(), args.out.clone(), args.checkpoint_every)
+        }
+    };
+    Ok(OpenRun { environment, trainer, episodes, out, every, lock })
 }
 
 /// A new trainer from the flags: preset (or parameters), overrides, expert rules.

@@ -159,17 +159,18 @@ pub fn format_number(x: f64, decimals: usize) -> String {
 /// assert_eq!((ticks.len(), decimals), (7, 2));
 /// ```
 pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> (Vec<f64>, usize) {
+    use plotters::coord::ranged1d::Ranged;
     let span = hi - lo;
     if !(span.is_finite() && span > 0.0) {
         return (vec![lo], decimals_for(lo));
     }
-    let raw = span / max_ticks.max(1) as f64;
-    let magnitude = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|&s| s >= raw * (1.0 - 1e-9)).unwrap_or(raw);
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
-    let first = (lo / step - 1e-9).ceil() as i64;
-    let last = (hi / step + 1e-9).floor() as i64;
-    let ticks = (first..=last).map(|k| k as f64 * step).collect();
+    // plotters' key points: 1, 2 or 5 times a power of ten apart, at most the points asked for.
+    let ticks = plotters::coord::types::RangedCoordf64::from(lo..hi).key_points(max_ticks.max(1) + 1);
+    let step = match ticks.as_slice() {
+        [a, b, ..] => b - a,
+        _ => span,
+    };
+    let decimals = (-(step * (1.0 + 1e-9)).log10().floor()).max(0.0) as usize;
     (ticks, decimals)
 }
 
