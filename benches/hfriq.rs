@@ -198,7 +198,7 @@ fn reference_examples(c: &mut Criterion) {
 /// each learner costs a step, measured in one run.
 fn gym_learners(c: &mut Criterion) {
     let envs = ["gym-mountain-car".to_string(), "gym-acrobot".to_string()];
-    let plan = plan_compare(&envs, 1, 0).unwrap_or_default();
+    let plan = plan_compare(&envs, 1, 0, &[]).unwrap_or_default();
     let mut group = c.benchmark_group("gym_learners");
     group.sample_size(10);
     for spec in plan.iter().filter(|s| s.case.ends_with("/friq-dense") || s.case.ends_with("/tile-sarsa")) {

@@ -120,10 +120,12 @@ def compare(
     executor: str = "local",
     shards: Optional[int] = None,
     base_seed: int = 0,
+    set: Optional[Mapping[str, Any]] = None,
 ) -> Results:
     """FRIQ (presets ``friq`` and ``friq-dense``), HFRIQ with the expert rules of
     ``experts/gym/`` and the tile-coding Sarsa(λ) baseline on the Gymnasium tasks of ``envs``
     (all four by default), ``seeds`` paired runs each, as ``hfriq experiment compare`` runs
-    them (the same runs, the table of its ``comparison.md``)."""
-    specs = _core.plan_compare(seeds, base_seed, envs)
+    them (the same runs, the table of its ``comparison.md``); ``set`` is its ``--set``, in
+    every FRIQ learner."""
+    specs = _core.plan_compare(seeds, base_seed, envs, _pairs(set))
     return _results(specs, _run(specs, jobs, executor, shards), None, _core.comparison_table)

@@ -15,6 +15,18 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
+/// `(key, JSON text)` settings as the library takes them; a value that is not JSON is named.
+fn parse_settings(pairs: Vec<(String, String)>) -> PyResult<Vec<(String, serde_json::Value)>> {
+    pairs
+        .into_iter()
+        .map(|(key, value)| {
+            let json = serde_json::from_str(&value)
+                .map_err(|e| parameter_error(&key, format!("{key}: {value} is not a JSON value: {e}")))?;
+            Ok((key, json))
+        })
+        .collect()
+}
+
 fn to_json<T: serde::Serialize>(value: &T) -> PyResult<String> {
     serde_json::to_string(value).map_err(|e| crate::errors::RunError::new_err(e.to_string()))
 }
@@ -43,16 +55,6 @@ pub fn plan_table1(
     settings: Vec<(String, String)>,
     optimised_settings: Vec<(String, String)>,
 ) -> PyResult<Vec<String>> {
-    let parse = |pairs: Vec<(String, String)>| -> PyResult<Vec<(String, serde_json::Value)>> {
-        pairs
-            .into_iter()
-            .map(|(key, value)| {
-                let json = serde_json::from_str(&value)
-                    .map_err(|e| parameter_error(&key, format!("{key}: {value} is not a JSON value: {e}")))?;
-                Ok((key, json))
-            })
-            .collect()
-    };
     let request = Table1Request {
         seeds,
         base_seed,
@@ -60,8 +62,8 @@ pub fn plan_table1(
         preset: preset_name,
         reference_preset,
         q_init,
-        set: parse(settings)?,
-        set_optimised: parse(optimised_settings)?,
+        set: parse_settings(settings)?,
+        set_optimised: parse_settings(optimised_settings)?,
     };
     let (specs, _) = request.plan().map_err(experiment_error)?;
     specs.iter().map(to_json).collect()
@@ -88,12 +90,18 @@ pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
 /// The runs of the comparison as JSON run specs, as `hfriq experiment compare` plans them:
 /// `seeds` runs of each learner (`friq`, `friq-dense`, HFRIQ with the expert rules of
 /// `experts/gym/`, the tile-coding baseline) on each task of `envs` (the four Gymnasium tasks
-/// without it), paired by seed.
+/// without it), paired by seed, `settings` (`(key, JSON)`) in every FRIQ learner.
 #[pyfunction]
-#[pyo3(signature = (seeds, base_seed=0, envs=None))]
-pub fn plan_compare(seeds: usize, base_seed: u64, envs: Option<Vec<String>>) -> PyResult<Vec<String>> {
+#[pyo3(signature = (seeds, base_seed=0, envs=None, settings=Vec::new()))]
+pub fn plan_compare(
+    seeds: usize,
+    base_seed: u64,
+    envs: Option<Vec<String>>,
+    settings: Vec<(String, String)>,
+) -> PyResult<Vec<String>> {
     let envs = envs.unwrap_or_else(|| registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect());
-    let specs = experiment::plan_compare(&envs, seeds, base_seed).map_err(experiment_error)?;
+    let specs =
+        experiment::plan_compare(&envs, seeds, base_seed, &parse_settings(settings)?).map_err(experiment_error)?;
     specs.iter().map(to_json).collect()
 }
 

@@ -67,6 +67,10 @@ enum ExperimentCommand {
         /// A task (repeatable; default: gym-cart-pole, gym-mountain-car, gym-pendulum, gym-acrobot).
         #[arg(long = "env", value_name = "ENV")]
         envs: Vec<String>,
+        /// Set a parameter of every FRIQ learner (friq, friq-dense, HFRIQ; the baseline keeps
+        /// its own), a dotted path as `hfriq params` prints it and a JSON value; repeatable.
+        #[arg(long = "set", value_name = "KEY=JSON")]
+        set: Vec<String>,
         #[command(flatten)]
         run: RunOptions,
     },
@@ -173,13 +177,13 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             run_and_write(&specs, &run, "results", &manifest)
         }
         ExperimentCommand::Collect { dirs, out } => collect(&dirs, &out),
-        ExperimentCommand::Compare { seeds, base_seed, envs, run } => {
+        ExperimentCommand::Compare { seeds, base_seed, envs, set, run } => {
             let envs = if envs.is_empty() {
                 registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect()
             } else {
                 envs
             };
-            let specs = plan_compare(&envs, seeds, base_seed).map_err(experiment_error)?;
+            let specs = plan_compare(&envs, seeds, base_seed, &settings(&set)?).map_err(experiment_error)?;
             let manifest = Manifest::of("compare", &specs, None);
             run_and_write(&specs, &run, "compare", &manifest)
         }

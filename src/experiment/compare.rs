@@ -22,9 +22,17 @@ pub const COMPARE_LEARNERS: [&str; 4] = ["friq", "friq-dense", "hfriq", "tile-sa
 ///
 /// # Errors
 /// [`ExperimentError::Invalid`] for an environment that is not a Gymnasium task with a
-/// built-in expert base ([`registry::gymnasium_tasks`]), or a
-/// plan beyond [`super::MAX_RUNS`].
-pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec<RunSpec>, ExperimentError> {
+/// built-in expert base ([`registry::gymnasium_tasks`]), a plan beyond [`super::MAX_RUNS`],
+/// or a setting that is not a parameter of every FRIQ learner.
+///
+/// `settings` (dotted path, JSON value) are set in every FRIQ learner's parameters (`friq`,
+/// `friq-dense`, HFRIQ); the baseline keeps its own.
+pub fn plan_compare(
+    envs: &[String],
+    seeds: usize,
+    base_seed: u64,
+    settings: &[(String, serde_json::Value)],
+) -> Result<Vec<RunSpec>, ExperimentError> {
     if seeds == 0 {
         return Err(ExperimentError::Invalid("seeds: must be at least 1".into()));
     }
@@ -75,6 +83,21 @@ pub fn plan_compare(envs: &[String], seeds: usize, base_seed: u64) -> Result<Vec
                     experts: (learner == "hfriq").then(|| planned.clone()),
                     q_init: registry::expert_q(spec),
                 });
+            }
+        }
+    }
+    if !settings.is_empty() {
+        for run in &mut specs {
+            let case = run.case.clone();
+            if let Some(params) = run.friq_params_mut() {
+                *params =
+                    params.with_settings(settings).map_err(|e| ExperimentError::Invalid(format!("{case}: {e}")))?;
+            }
+        }
+        // Checked before any run: a value out of range is bad input, not a failed run.
+        for case in super::case_order(&specs) {
+            if let Some(run) = specs.iter().find(|s| s.case == case) {
+                run.check().map_err(|e| ExperimentError::Invalid(format!("case {case}: {e}")))?;
             }
         }
     }
@@ -282,7 +305,7 @@ mod tests {
     #[test]
     fn every_task_gets_three_learners_paired_by_seed() {
         let envs: Vec<String> = registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect();
-        let specs = plan_compare(&envs, 2, 0).unwrap();
+        let specs = plan_compare(&envs, 2, 0, &[]).unwrap();
         assert_eq!(specs.len(), 4 * 4 * 2);
         for spec in &specs {
             spec.check().unwrap();
@@ -293,7 +316,17 @@ mod tests {
         let seeds = |case: &str| specs.iter().filter(|s| s.case == case).map(|s| s.seed).collect::<Vec<_>>();
         assert_eq!(seeds("gym-acrobot/friq"), seeds("gym-acrobot/tile-sarsa"));
         assert_ne!(seeds("gym-acrobot/friq"), seeds("gym-pendulum/friq"));
-        assert!(plan_compare(&["mountain-car".into()], 1, 0).is_err());
-        assert!(plan_compare(&envs, 0, 0).is_err());
+        assert!(plan_compare(&["mountain-car".into()], 1, 0, &[]).is_err());
+        assert!(plan_compare(&envs, 0, 0, &[]).is_err());
+        let set = [("update.alpha".to_string(), serde_json::json!(0.25))];
+        for spec in plan_compare(&envs, 1, 0, &set).unwrap() {
+            match &spec.learner {
+                LearnerParams::Friq(p) => assert_eq!(p.update.alpha, 0.25, "{}", spec.case),
+                LearnerParams::TileSarsa(p) => assert_eq!(p.alpha, 0.5, "the baseline keeps its own"),
+            }
+        }
+        let bad = [("update.alhpa".to_string(), serde_json::json!(0.25))];
+        let e = plan_compare(&envs, 1, 0, &bad).unwrap_err().to_string();
+        assert!(e.contains("did you mean 'update.alpha'?"), "{e}");
     }
 }
