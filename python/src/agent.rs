@@ -112,10 +112,8 @@ fn parameters(
     if optimize {
         params.optimize();
     }
-    for (key, value) in settings {
-        let json: serde_json::Value = serde_json::from_str(value)
-            .map_err(|e| parameter_error(key, format!("{key}: {value} is not a JSON value: {e}")))?;
-        params.set(key, json).map_err(|e| parameter_error(key, e.to_string()))?;
+    for (key, json) in crate::experiment::parse_settings(settings.to_vec())? {
+        params.set(&key, json).map_err(|e| parameter_error(&key, e.to_string()))?;
     }
     Ok(params)
 }

@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// `(key, JSON text)` settings as the library takes them; a value that is not JSON is named.
-fn parse_settings(pairs: Vec<(String, String)>) -> PyResult<Vec<(String, serde_json::Value)>> {
+pub(crate) fn parse_settings(pairs: Vec<(String, String)>) -> PyResult<Vec<(String, serde_json::Value)>> {
     pairs
         .into_iter()
         .map(|(key, value)| {

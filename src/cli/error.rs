@@ -37,6 +37,11 @@ impl From<LearnError> for CliError {
         match e {
             LearnError::NotFinite { .. } | LearnError::Interpolation { .. } => CliError::Run(e.to_string()),
             LearnError::Interrupted { .. } => CliError::Interrupted(e.to_string()),
+            // The budget is the flag's: say it as the user typed it.
+            LearnError::BudgetSpent { max_episodes, episodes, run } => CliError::Input(format!(
+                "--max-episodes {max_episodes}: the run in {} has already run {episodes} episodes",
+                run.display()
+            )),
             LearnError::Rules(r) => r.into(),
             other => CliError::Input(other.to_string()),
         }

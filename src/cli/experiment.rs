@@ -3,8 +3,8 @@ use super::setup::load_experts;
 use clap::{Args, Subcommand};
 use hfriq::experiment::{
     CaseRow, ComparisonRow, CorrectBase, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
-    Table1Presets, Table1Request, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare,
-    plan_sweep, prepare_folder, read_jsonl, read_runs, utc_timestamp, write_finished, write_outputs,
+    Table1Request, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare, plan_sweep,
+    prepare_folder, read_jsonl, read_runs, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::registry;
 use hfriq::registry::preset;
@@ -125,11 +125,6 @@ struct Table1Plan {
     set_optimised: Vec<String>,
 }
 
-/// `KEY=JSON` settings.
-fn settings(items: &[String]) -> Result<Vec<(String, serde_json::Value)>, CliError> {
-    items.iter().map(|item| hfriq::learn::parse_setting(item).map_err(|e| CliError::Input(e.to_string()))).collect()
-}
-
 #[derive(Debug, Clone, Args)]
 struct RunOptions {
     /// Threads (0: all cores). Results do not depend on it.
@@ -147,12 +142,12 @@ struct RunOptions {
 pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
     match args.command {
         ExperimentCommand::Table1 { plan, run } => {
-            let (specs, _, settings) = table1_specs(&plan)?;
+            let (specs, settings) = table1_specs(&plan)?;
             let manifest = Manifest::of("table1", &specs, Some(settings));
             run_and_write(&specs, &run, "table1", &manifest)
         }
         ExperimentCommand::Plan { what: PlanWhat::Table1 { plan } } => {
-            let (specs, _, _) = table1_specs(&plan)?;
+            let (specs, _) = table1_specs(&plan)?;
             let mut out = String::new();
             for s in &specs {
                 out.push_str(&serde_json::to_string(s).map_err(|e| CliError::Run(e.to_string()))?);
@@ -183,7 +178,8 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             } else {
                 envs
             };
-            let specs = plan_compare(&envs, seeds, base_seed, &settings(&set)?).map_err(experiment_error)?;
+            let specs =
+                plan_compare(&envs, seeds, base_seed, &super::parse_settings(&set)?).map_err(experiment_error)?;
             let manifest = Manifest::of("compare", &specs, None);
             run_and_write(&specs, &run, "compare", &manifest)
         }
@@ -218,18 +214,17 @@ impl Table1Plan {
             preset: self.preset.clone(),
             reference_preset: self.reference_preset.clone(),
             q_init: self.q_init,
-            set: settings(&self.set)?,
-            set_optimised: settings(&self.set_optimised)?,
+            set: super::parse_settings(&self.set)?,
+            set_optimised: super::parse_settings(&self.set_optimised)?,
         })
     }
 }
 
-/// The run specs, presets and manifest settings of `plan`.
-fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Presets, Table1Settings), CliError> {
+/// The run specs of `plan`, and the settings its manifest records.
+fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Settings), CliError> {
     let request = plan.request()?;
     let (specs, presets) = request.plan().map_err(|e| CliError::Input(e.to_string()))?;
-    let settings = request.settings(&presets);
-    Ok((specs, presets, settings))
+    Ok((specs, request.settings(&presets)))
 }
 
 fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {

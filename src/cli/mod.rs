@@ -141,6 +141,11 @@ fn check_outputs(outputs: &[(&str, Option<&std::path::Path>)]) -> Result<(), Cli
 
 /// What a failed write means for the command: a path that cannot be written (missing,
 /// forbidden, not a file) is bad input; anything else (a full disk, an I/O error) a failed run.
+/// `--set` items, `KEY=JSON` each, as the library takes them.
+fn parse_settings(items: &[String]) -> Result<Vec<(String, serde_json::Value)>, CliError> {
+    items.iter().map(|item| hfriq::learn::parse_setting(item).map_err(|e| CliError::Input(e.to_string()))).collect()
+}
+
 fn io_error(e: &std::io::Error, message: String) -> CliError {
     use std::io::ErrorKind::{
         AlreadyExists, InvalidFilename, InvalidInput, IsADirectory, NotADirectory, NotFound, PermissionDenied,

@@ -63,12 +63,9 @@ impl Setup {
         if self.set.is_empty() {
             return Ok(params);
         }
-        let settings: Vec<(String, serde_json::Value)> = self
-            .set
-            .iter()
-            .map(|item| hfriq::learn::parse_setting(item).map_err(|e| CliError::Input(e.to_string())))
-            .collect::<Result<_, _>>()?;
-        let params = params.with_settings(&settings).map_err(|e| CliError::Input(format!("--set: {e}")))?;
+        let params = params
+            .with_settings(&super::parse_settings(&self.set)?)
+            .map_err(|e| CliError::Input(format!("--set: {e}")))?;
         params
             .clone()
             .check_for(environment.spec())

@@ -365,13 +365,7 @@ fn open_run(args: &TrainArgs) -> Result<OpenRun, CliError> {
         Some(dir) => {
             lock = Some(lock_run_folder(dir, "--resume", false)?);
             let resumed =
-                RunFolder::resume(dir, args.max_episodes, |name| registry::make(name).map_err(CliError::from))
-                    .map_err(|e| match e {
-                        CliError::Input(message) if message.starts_with("max_episodes ") => {
-                            CliError::Input(format!("--{}", message.replacen("max_episodes", "max-episodes", 1)))
-                        }
-                        other => other,
-                    })?;
+                RunFolder::resume(dir, args.max_episodes, |name| registry::make(name).map_err(CliError::from))?;
             let ResumedRun { environment, trainer, episodes, checkpoint_every } = resumed;
             let base = trainer.learner().rule_base();
             let injected = (0..base.len()).any(|i| base.injected(i).is_some())

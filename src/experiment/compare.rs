@@ -87,19 +87,7 @@ pub fn plan_compare(
         }
     }
     if !settings.is_empty() {
-        for run in &mut specs {
-            let case = run.case.clone();
-            if let Some(params) = run.friq_params_mut() {
-                *params =
-                    params.with_settings(settings).map_err(|e| ExperimentError::Invalid(format!("{case}: {e}")))?;
-            }
-        }
-        // Checked before any run: a value out of range is bad input, not a failed run.
-        for case in super::case_order(&specs) {
-            if let Some(run) = specs.iter().find(|s| s.case == case) {
-                run.check().map_err(|e| ExperimentError::Invalid(format!("case {case}: {e}")))?;
-            }
-        }
+        super::settle(&mut specs, |_| settings.to_vec())?;
     }
     Ok(specs)
 }

@@ -29,10 +29,11 @@ pub use manifest::{
 };
 pub use outputs::write_outputs;
 pub use runs_file::{RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_runs, write_finished};
+pub(crate) use spec::settle;
 pub use spec::{LearnerParams, PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
 pub use sweep::{SweepSpec, plan_sweep};
 pub use table1::{
-    CorrectBase, PAPER_TABLE1, TABLE1_CASES, TABLE1_CORRECT_RULES, TABLE1_ENV, Table1Presets, Table1Request,
-    plan_table1, run_seed, table1_correct_name,
+    CorrectBase, PAPER_TABLE1, TABLE1_CASES, TABLE1_ENV, Table1Presets, Table1Request, plan_table1, run_seed,
+    table1_correct_name,
 };
 pub use tables::{CaseRow, case_rows, table_csv, table_markdown};

@@ -107,6 +107,31 @@ impl RunSpec {
     }
 }
 
+/// Set `settings_of(case)` in the FRIQ parameters of each run of `specs` (the baseline keeps
+/// its own), then check each case's first run: before any run, so that a value out of range
+/// is bad input, not a failed run.
+///
+/// # Errors
+/// [`ExperimentError::Invalid`] naming the case and the setting or parameter.
+pub(crate) fn settle(
+    specs: &mut [RunSpec],
+    settings_of: impl Fn(&str) -> Vec<(String, serde_json::Value)>,
+) -> Result<(), ExperimentError> {
+    for run in specs.iter_mut() {
+        let settings = settings_of(&run.case);
+        let case = run.case.clone();
+        if let (false, Some(params)) = (settings.is_empty(), run.friq_params_mut()) {
+            *params = params.with_settings(&settings).map_err(|e| ExperimentError::Invalid(format!("{case}: {e}")))?;
+        }
+    }
+    for case in super::case_order(specs) {
+        if let Some(run) = specs.iter().find(|s| s.case == case) {
+            run.check().map_err(|e| ExperimentError::Invalid(format!("case {case}: {e}")))?;
+        }
+    }
+    Ok(())
+}
+
 /// What one run gave: its summary (flattened: `episodes`, `rules`, `converged`, … at the top
 /// level of its JSON line), its wall time and its learning curve.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

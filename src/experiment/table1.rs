@@ -1,4 +1,5 @@
-use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec, TABLE1_SEED_DERIVATION, Table1Settings};
+use super::{ExperimentError, LearnerParams, PlannedExpert, RunSpec, TABLE1_SEED_DERIVATION, Table1Settings, settle};
+use crate::env::EnvSpec;
 use crate::knowledge::{fragment, partial, random_base};
 use crate::registry;
 use crate::registry::preset;
@@ -24,10 +25,6 @@ pub const PAPER_TABLE1: [(&str, f64, f64); 9] = [
 
 /// Table 1's environment: Mountain car, the paper's benchmark.
 pub const TABLE1_ENV: &str = registry::mountain_car::ID;
-
-/// Table 1's correct base as the repository ships it, built in so that the experiment runs
-/// from any folder.
-pub const TABLE1_CORRECT_RULES: &str = registry::mountain_car::TABLE1_CORRECT.text;
 
 /// The name the built-in correct base goes by in errors and in the manifest.
 pub fn table1_correct_name() -> String {
@@ -138,7 +135,8 @@ pub fn plan_table1(
 /// Where Table 1's correct base comes from.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub enum CorrectBase {
-    /// The base built into hfriq ([`TABLE1_CORRECT_RULES`]).
+    /// The base built into hfriq (`registry::mountain_car::TABLE1_CORRECT`), so that the
+    /// experiment runs from any folder.
     #[default]
     BuiltIn,
     /// The text of a `.rules` file, and the name it goes by in errors and the manifest.
@@ -176,17 +174,13 @@ pub struct Table1Request {
 }
 
 impl Table1Request {
-    /// The presets the plan takes: the requested ones, else Mountain car's own.
-    ///
-    /// # Errors
-    /// [`ExperimentError::Invalid`] for an environment that cannot be made.
-    pub fn presets(&self) -> Result<Table1Presets, ExperimentError> {
-        let environment = registry::make(TABLE1_ENV).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
-        let own = Table1Presets::of(environment.spec());
-        Ok(Table1Presets {
+    /// The presets the plan takes: the requested ones, else those of `spec`, Mountain car's.
+    fn presets(&self, spec: &EnvSpec) -> Table1Presets {
+        let own = Table1Presets::of(spec);
+        Table1Presets {
             reference: self.reference_preset.clone().unwrap_or(own.reference),
             experts: self.preset.clone().unwrap_or(own.experts),
-        })
+        }
     }
 
     /// How the plan was made, as the manifest records it.
@@ -217,12 +211,16 @@ impl Table1Request {
         }
         let environment = registry::make(TABLE1_ENV).map_err(|e| invalid(e.to_string()))?;
         let spec = environment.spec();
-        let presets = self.presets()?;
+        let presets = self.presets(spec);
         preset(&presets.reference, spec).map_err(|e| invalid(format!("reference preset: {e}")))?;
         let params = preset(&presets.experts, spec).map_err(|e| invalid(e.to_string()))?;
         let schema = ExpertSchema { dimensions: &params.rules.dimensions, actions: &spec.actions };
         let correct = match &self.correct {
-            CorrectBase::BuiltIn => parse_expert_rules(TABLE1_CORRECT_RULES, Path::new(&table1_correct_name()), schema),
+            CorrectBase::BuiltIn => parse_expert_rules(
+                registry::mountain_car::TABLE1_CORRECT.text,
+                Path::new(&table1_correct_name()),
+                schema,
+            ),
             CorrectBase::Text { text, name } => parse_expert_rules(text, Path::new(name), schema),
             CorrectBase::File(path) => load_expert_rules(path, schema),
         }
@@ -234,22 +232,13 @@ impl Table1Request {
             }
             specs.iter_mut().filter(|s| s.experts.is_some() && s.case != "II.0").for_each(|s| s.q_init = q);
         }
-        for run in &mut specs {
+        settle(&mut specs, |case| {
             let mut changes = self.set.clone();
-            if run.case.starts_with("III") {
+            if case.starts_with("III") {
                 changes.extend(self.set_optimised.iter().cloned());
             }
-            let case = run.case.clone();
-            if let (false, Some(params)) = (changes.is_empty(), run.friq_params_mut()) {
-                *params = params.with_settings(&changes).map_err(|e| invalid(format!("{case}: {e}")))?;
-            }
-        }
-        // Checked before any run: a value out of range is bad input, not a failed run.
-        for case in super::case_order(&specs) {
-            if let Some(run) = specs.iter().find(|s| s.case == case) {
-                run.check().map_err(|e| invalid(format!("case {case}: {e}")))?;
-            }
-        }
+            changes
+        })?;
         Ok((specs, presets))
     }
 }

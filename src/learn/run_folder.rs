@@ -40,7 +40,7 @@ impl RunFolder {
     /// (`hfriq::registry::make`).
     ///
     /// # Errors
-    /// [`LearnError::InvalidParameter`] naming `max_episodes` below the episodes already run;
+    /// [`LearnError::BudgetSpent`] for `max_episodes` below the episodes already run;
     /// the checkpoint's errors ([`Checkpoint::read`], [`Checkpoint::trainer`],
     /// [`Checkpoint::check_environment`]), and `make`'s.
     pub fn resume<E: From<LearnError>>(
@@ -52,11 +52,8 @@ impl RunFolder {
         let mut checkpoint = Checkpoint::read(&path)?;
         if let Some(n) = max_episodes {
             if n < checkpoint.episodes.len() {
-                return Err(LearnError::param(
-                    format!("max_episodes {n}"),
-                    format!("the run in {} has already run {} episodes", dir.display(), checkpoint.episodes.len()),
-                )
-                .into());
+                let episodes = checkpoint.episodes.len();
+                return Err(LearnError::BudgetSpent { max_episodes: n, episodes, run: dir.into() }.into());
             }
             checkpoint.params.episode.max_episodes = n;
         }

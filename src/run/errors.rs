@@ -19,6 +19,9 @@ pub enum LearnError {
     /// A setting's key names no parameter here.
     #[error("'{key}' is not a parameter here{hint}")]
     UnknownSetting { key: String, hint: String },
+    /// A run resumed with an episode budget below the episodes it has already run.
+    #[error("max_episodes {max_episodes}: the run in {} has already run {episodes} episodes", run.display())]
+    BudgetSpent { max_episodes: usize, episodes: usize, run: std::path::PathBuf },
     /// A value became NaN or infinite during learning.
     #[error("numerical failure at episode {episode}, step {step}: {what}")]
     NotFinite { episode: usize, step: usize, what: String },

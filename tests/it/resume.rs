@@ -202,6 +202,8 @@ fn resume_refuses_what_it_cannot_honour() {
     }
     let o = train(&["--resume", out.to_str().unwrap(), "--max-episodes", "2"]);
     assert_eq!(o.status.code(), Some(2), "fewer episodes than were run");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--max-episodes 2: the run in") && err.contains("has already run 3 episodes"), "{err}");
     let log = dir.path().join("all.jsonl");
     let o = train(&["--resume", out.to_str().unwrap(), "--max-episodes", "5", "--jsonl", log.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
