@@ -210,6 +210,55 @@ fn gym_learners(c: &mut Criterion) {
     group.finish();
 }
 
+/// One learning step (the greedy action at a new state, then the TD update of the pair
+/// before) of `friq-dense` on Gymnasium's Mountain car, with `m` rules spread at random over
+/// the state-action space, from 100 to 100 000: the cost of a step as the base grows. The
+/// base is held at `m` (`insertion.max_rules`), so every step is a consequent update.
+fn step_cost(c: &mut Criterion) {
+    use hfriq::env::gym::GymMountainCar;
+    use hfriq::run::Learner;
+    let env = GymMountainCar::new();
+    let spec = env.spec();
+    let mut group = c.benchmark_group("step_cost");
+    group.sample_size(10);
+    for m in [100usize, 1_000, 10_000, 100_000] {
+        let mut params = preset("friq-dense", spec).unwrap_or_else(|_| unreachable!());
+        params.rules.grid_start = false;
+        params.insertion.max_rules = Some(m);
+        let config = params.check_for(spec).unwrap_or_else(|_| unreachable!());
+        let mut base = config.corner_rule_base();
+        let mut rng = hfriq::seeds::stream(1, "bench/step-cost");
+        let bounds: Vec<(f64, f64)> = base.dimensions().iter().map(|d| (d.lo, d.hi)).collect();
+        while base.len() < m {
+            let mut point: Vec<f64> = bounds[..2].iter().map(|&(lo, hi)| rng.random_range(lo..hi)).collect();
+            point.push(spec.actions[rng.random_range(0..spec.actions.len())]);
+            base.push(RuleKind::Learned, &point, rng.random_range(-100.0..0.0), None)
+                .unwrap_or_else(|_| unreachable!());
+        }
+        let mut learner = FriqLearner::new(config, base).unwrap_or_else(|_| unreachable!());
+        learner.start(0);
+        learner.begin_episode(1);
+        let actions = spec.actions.clone();
+        let mut x = -0.6;
+        let mut previous: Option<([f64; 2], usize)> = None;
+        group.throughput(Throughput::Elements(1));
+        group.bench_with_input(BenchmarkId::from_parameter(m), &m, |b, _| {
+            b.iter(|| {
+                // A new continuous state each step, as Gymnasium's are.
+                x = if x > 0.4 { -1.1 } else { x + 1.3e-3 };
+                let state = [x, 0.01];
+                let (a, q) = learner.act(&state, &actions).unwrap_or_else(|_| unreachable!());
+                if let Some((s, pa)) = previous {
+                    learner.learn(&s, pa, &actions, -1.0, q).unwrap_or_else(|_| unreachable!());
+                }
+                previous = Some((state, a));
+                black_box(q)
+            })
+        });
+    }
+    group.finish();
+}
+
 /// Injecting n expert rules (random grid states of a 2-D state space, with their
 /// alternatives) into the corner rules: per rule, flat in n when injection is linear.
 fn injection(c: &mut Criterion) {
@@ -247,6 +296,6 @@ fn injection(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    targets = conclusion, best_action, learning_step, tuning_and_merging, whole_run, reference_examples, gym_learners, injection
+    targets = conclusion, best_action, learning_step, step_cost, tuning_and_merging, whole_run, reference_examples, gym_learners, injection
 }
 criterion_main!(benches);

@@ -19,8 +19,7 @@ pub struct TileSarsa {
     weights: Vec<f64>,
     traces: EligibilityTraces,
     exploration: Pcg64,
-    /// Features of one `(s, a)`, and the actions tied for the best (scratch).
-    features: Vec<usize>,
+    /// The actions tied for the best (scratch).
     ties: Vec<usize>,
     /// Episode and step of the current update, for its errors.
     episode: usize,
@@ -40,7 +39,6 @@ impl TileSarsa {
             coder,
             config,
             exploration: crate::seeds::stream(0, "exploration"),
-            features: Vec::new(),
             ties: Vec::new(),
             episode: 0,
             step: 0,
@@ -69,8 +67,7 @@ impl TileSarsa {
 
     /// `Q(state, action)`.
     pub fn value(&mut self, state: &[f64], action: usize) -> f64 {
-        self.coder.features(state, action, &mut self.features);
-        self.features.iter().map(|&i| self.weights[i]).sum()
+        self.coder.tiles_of(state, action).iter().map(|&i| self.weights[i]).sum()
     }
 
     /// Start an episode: no traces.
@@ -127,7 +124,7 @@ impl TileSarsa {
             let what = format!("TD error {td} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q})");
             return Err(LearnError::NotFinite { episode: 0, step: 0, what });
         }
-        self.traces.visit_features(&self.features);
+        self.traces.visit_features(self.coder.tiles_of(state, action));
         for (i, trace) in self.traces.active() {
             self.weights[i] += step * td * trace;
         }

@@ -1,9 +1,6 @@
-use std::collections::HashMap;
-use std::hash::BuildHasherDefault;
-
-/// A hasher with fixed keys: the index table's order of first sight decides every index, and
-/// no per-process key enters a result.
-type FixedHasher = BuildHasherDefault<std::collections::hash_map::DefaultHasher>;
+use hashbrown::HashTable;
+use rustc_hash::FxHasher;
+use std::hash::Hasher;
 
 /// Tile coding as Sutton's `tiles3`: `tilings` offset grids over the scaled state, each tile of
 /// each tiling (with the action) one binary feature, indexed by order of first sight in a
@@ -12,6 +9,10 @@ type FixedHasher = BuildHasherDefault<std::collections::hash_map::DefaultHasher>
 /// The state is scaled so that a tile is one unit wide (`x * tiles / (hi - lo)`); tiling `t`
 /// is displaced by `t (1, 3, 5, …) / tilings` tile widths, the asymmetric offsets of
 /// Miller and Glanz that `tiles3` uses.
+///
+/// The coder remembers the tiles of the last two states it was asked about, for each action
+/// asked: a Sarsa step asks for the new state's actions, then updates the pair of the state
+/// before. A remembered tile's index never changes, so the memo gives what a new lookup would.
 ///
 /// # Examples
 /// ```
@@ -31,12 +32,40 @@ pub struct TileCoder {
     /// `(lo, tiles / (hi - lo))` per state dimension.
     scales: Vec<(f64, f64)>,
     memory: usize,
-    table: HashMap<Box<[i64]>, usize, FixedHasher>,
+    /// The coordinates of every tile in the table, in order of first sight: `width` words
+    /// each (the tiling, the tile in each state dimension, the action).
+    tiles: Vec<i64>,
+    width: usize,
+    /// Each tile's place in `tiles`, found by the hash of its coordinates.
+    table: HashTable<u32>,
     collisions: u64,
     /// `floor(x * tilings)` of each scaled coordinate (scratch).
     quantised: Vec<i64>,
-    /// One tile's coordinates (scratch).
+    /// The last two states' tiles, the most recent first.
+    memo: [StateTiles; 2],
+}
+
+/// One state's tiles: per tiling its coordinates without the action and their hash, and the
+/// feature indices of each action asked so far.
+#[derive(Debug, Clone, Default)]
+struct StateTiles {
+    /// The state's coordinates, bit for bit; empty while unused.
+    key: Vec<u64>,
+    /// `width - 1` words a tiling: the tiling and the tile in each state dimension.
     coords: Vec<i64>,
+    hashes: Vec<u64>,
+    /// Per tiling, the FNV-1a state of its coordinates without the action: filled once the
+    /// table is full, when every new tile's index is its hash.
+    fnv_prefixes: Vec<u64>,
+    /// `tilings` indices an action, valid where `known`.
+    features: Vec<usize>,
+    known: Vec<bool>,
+}
+
+impl StateTiles {
+    fn is(&self, state: &[f64]) -> bool {
+        self.key.len() == state.len() && self.key.iter().zip(state).all(|(&k, x)| k == x.to_bits())
+    }
 }
 
 impl TileCoder {
@@ -48,10 +77,12 @@ impl TileCoder {
             tilings,
             scales,
             memory,
-            table: HashMap::default(),
+            tiles: Vec::new(),
+            width: bounds.len() + 2,
+            table: HashTable::new(),
             collisions: 0,
             quantised: Vec::with_capacity(bounds.len()),
-            coords: Vec::with_capacity(bounds.len() + 2),
+            memo: Default::default(),
         }
     }
 
@@ -59,42 +90,112 @@ impl TileCoder {
     /// into `out`.
     pub fn features(&mut self, state: &[f64], action: usize, out: &mut Vec<usize>) {
         out.clear();
+        out.extend_from_slice(self.tiles_of(state, action));
+    }
+
+    /// The feature indices (one per tiling, each below `memory`) of `state` and `action`.
+    pub fn tiles_of(&mut self, state: &[f64], action: usize) -> &[usize] {
+        if !self.memo[0].is(state) {
+            self.memo.swap(0, 1);
+            if !self.memo[0].is(state) {
+                self.quantise_into_front(state);
+            }
+        }
+        let t = self.tilings;
+        let front = &mut self.memo[0];
+        if front.known.len() <= action {
+            front.known.resize(action + 1, false);
+            front.features.resize((action + 1) * t, 0);
+        }
+        if !front.known[action] {
+            // The tiles are looked up tiling by tiling, as without the memo: the order of
+            // first sight, and with it every index, is the same.
+            for tiling in 0..t {
+                let front = &self.memo[0];
+                let hash = finish(front.hashes[tiling], action);
+                let index = self.index(tiling, action, hash);
+                self.memo[0].features[action * t + tiling] = index;
+            }
+            self.memo[0].known[action] = true;
+        }
+        &self.memo[0].features[action * t..(action + 1) * t]
+    }
+
+    /// Make the front memo the tiles of `state`, no action asked yet.
+    fn quantise_into_front(&mut self, state: &[f64]) {
         let n = self.tilings as f64;
         self.quantised.clear();
         self.quantised
             .extend(self.scales.iter().zip(state).map(|(&(lo, scale), &x)| ((x - lo) * scale * n).floor() as i64));
         let tilings = self.tilings as i64;
+        let front = &mut self.memo[0];
+        front.key.clear();
+        front.key.extend(state.iter().map(|x| x.to_bits()));
+        front.coords.clear();
+        front.hashes.clear();
+        front.known.fill(false);
         for tiling in 0..tilings {
-            self.coords.clear();
-            self.coords.push(tiling);
+            let mut hasher = FxHasher::default();
+            hasher.write_i64(tiling);
             let mut offset = tiling;
             for &q in &self.quantised {
-                self.coords.push((q + offset).div_euclid(tilings));
+                let c = (q + offset).div_euclid(tilings);
+                front.coords.push(c);
+                hasher.write_i64(c);
                 offset += 2 * tiling;
             }
-            self.coords.push(action as i64);
-            out.push(self.index());
+            front.hashes.push(hasher.finish());
+        }
+        front.fnv_prefixes.clear();
+        if self.tiles.len() / self.width >= self.memory {
+            let d = self.quantised.len();
+            for (tiling, tile) in front.coords.chunks_exact(d.max(1)).enumerate().take(self.tilings) {
+                front
+                    .fnv_prefixes
+                    .push(fnv1a_from(FNV_OFFSET, std::iter::once(tiling as i64).chain(tile.iter().copied())));
+            }
         }
     }
 
-    /// The index of the tile in `coords`: its place in the table, or, when the table is full,
-    /// its hash.
-    fn index(&mut self) -> usize {
-        if let Some(&i) = self.table.get(self.coords.as_slice()) {
-            return i;
+    /// The index of `tiling`'s tile of the front state with `action` (its hash `hash`): its
+    /// place in the table, or, when the table is full, its hash.
+    fn index(&mut self, tiling: usize, action: usize, hash: u64) -> usize {
+        let d = self.width - 2;
+        let front = &self.memo[0];
+        let tile = &front.coords[tiling * d..(tiling + 1) * d];
+        let (tiles, width) = (&self.tiles, self.width);
+        let is_tile = |&i: &u32| {
+            let stored = &tiles[i as usize * width..(i as usize + 1) * width];
+            stored[0] == tiling as i64 && stored[width - 1] == action as i64 && stored[1..width - 1] == *tile
+        };
+        if let Some(&i) = self.table.find(hash, is_tile) {
+            return i as usize;
         }
-        if self.table.len() < self.memory {
-            let i = self.table.len();
-            self.table.insert(self.coords.clone().into_boxed_slice(), i);
-            return i;
+        let seen = self.tiles.len() / width;
+        if seen < self.memory {
+            self.tiles.push(tiling as i64);
+            self.tiles.extend_from_slice(tile);
+            self.tiles.push(action as i64);
+            let (tiles, width) = (&self.tiles, self.width);
+            self.table
+                .insert_unique(hash, seen as u32, |&i| rehash(&tiles[i as usize * width..(i as usize + 1) * width]));
+            return seen;
         }
         self.collisions += 1;
-        (fnv1a(&self.coords) % self.memory as u64) as usize
+        // The hash of the whole tile, from its state part's where the memo has it.
+        let hash = match front.fnv_prefixes.get(tiling) {
+            Some(&prefix) => fnv1a_from(prefix, std::iter::once(action as i64)),
+            None => fnv1a_from(
+                FNV_OFFSET,
+                std::iter::once(tiling as i64).chain(tile.iter().copied()).chain([action as i64]),
+            ),
+        };
+        (hash % self.memory as u64) as usize
     }
 
     /// The features in use (tiles seen, at most `memory`).
     pub fn features_used(&self) -> usize {
-        self.table.len()
+        self.tiles.len() / self.width
     }
 
     /// The tiles that found the table full and share an index by hash.
@@ -108,9 +209,30 @@ impl TileCoder {
     }
 }
 
-/// FNV-1a over the coordinates' bytes: stable across platforms and versions.
-fn fnv1a(coords: &[i64]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+/// The table's hash of a tile whose state part hashes to `state_hash`.
+#[inline]
+fn finish(state_hash: u64, action: usize) -> u64 {
+    let mut hasher = FxHasher::default();
+    hasher.write_u64(state_hash);
+    hasher.write_usize(action);
+    hasher.finish()
+}
+
+/// The table's hash of a stored tile (for the table's growth): as the lookup made it.
+fn rehash(tile: &[i64]) -> u64 {
+    let mut hasher = FxHasher::default();
+    for &c in &tile[..tile.len() - 1] {
+        hasher.write_i64(c);
+    }
+    finish(hasher.finish(), tile[tile.len() - 1] as usize)
+}
+
+/// FNV-1a's starting state.
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// FNV-1a over the coordinates' little-endian bytes, continuing from the state `h`
+/// ([`FNV_OFFSET`] for a whole tile): stable across platforms and versions.
+fn fnv1a_from(mut h: u64, coords: impl Iterator<Item = i64>) -> u64 {
     for c in coords {
         for b in c.to_le_bytes() {
             h ^= u64::from(b);
@@ -147,6 +269,32 @@ mod tests {
         }
         assert_eq!(coder.features_used(), 6);
         assert!(coder.collisions() > 0);
+    }
+
+    #[test]
+    fn a_full_tables_hash_is_fnv1a_of_the_whole_tile_whenever_the_table_filled() {
+        // One dimension of 4 tiles over [0, 1), 2 tilings. The tiles of 0.8 with action 1,
+        // by tiles3's formula, and their FNV-1a hashes modulo the memory.
+        let x = 0.8;
+        let tile = |tiling: i64| ((x * 4.0 * 2.0_f64).floor() as i64 + tiling).div_euclid(2);
+        let hashed = |tiling: i64, memory: u64| {
+            (fnv1a_from(FNV_OFFSET, [tiling, tile(tiling), 1].into_iter()) % memory) as usize
+        };
+        let mut out = Vec::new();
+        // A table of 2, full before 0.8 is seen: both of its tiles hashed, from the memo's
+        // hash of the state part.
+        let mut full_before = TileCoder::new(2, vec![(0.0, 1.0)], vec![4], 2);
+        full_before.features(&[0.1], 0, &mut out);
+        assert_eq!(out, [0, 1]);
+        full_before.features(&[x], 1, &mut out);
+        assert_eq!(out, [hashed(0, 2), hashed(1, 2)]);
+        assert_eq!(full_before.collisions(), 2);
+        // A table of 3, filled by 0.8's first tile: the second hashed from the whole tile.
+        let mut full_within = TileCoder::new(2, vec![(0.0, 1.0)], vec![4], 3);
+        full_within.features(&[0.1], 0, &mut out);
+        full_within.features(&[x], 1, &mut out);
+        assert_eq!(out, [2, hashed(1, 3)]);
+        assert_eq!(full_within.collisions(), 1);
     }
 
     #[test]

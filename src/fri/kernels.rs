@@ -208,6 +208,22 @@ simd_kernel! {
     }
 }
 
+/// Elements [`zero_positions`] tests at once.
+const ZERO_BLOCK: usize = 16;
+
+simd_kernel! {
+    /// The indices `i` where `d2_i` is zero, in increasing order, appended to `out`: a block
+    /// is tested without a branch per element (the compiler vectorises it), and only a block
+    /// with a zero is searched.
+    pub fn zero_positions(d2: &[f64], out: &mut Vec<usize>) {
+        for (b, block) in d2.chunks(ZERO_BLOCK).enumerate() {
+            if block.iter().fold(false, |zero, &d| zero | (d == 0.0)) {
+                out.extend(block.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| b * ZERO_BLOCK + i));
+            }
+        }
+    }
+}
+
 simd_kernel! {
     /// `near_i &= |at - column_i| < half_width`: one dimension of a box test over all rules.
     pub fn keep_within(column: &[f64], at: f64, half_width: f64, near: &mut [bool]) {
@@ -301,6 +317,19 @@ mod tests {
     /// Distance in units of the last place between two positive finite doubles.
     fn ulps(a: f64, b: f64) -> u64 {
         a.to_bits().abs_diff(b.to_bits())
+    }
+
+    #[test]
+    fn zero_positions_are_every_zero_in_order_across_blocks_and_lengths() {
+        for len in [0, 1, 15, 16, 17, 40, 100] {
+            let d2: Vec<f64> =
+                (0..len).map(|i| if i % 7 == 3 || i == len - 1 { 0.0 } else { i as f64 + 0.5 }).collect();
+            let mut out = vec![99];
+            zero_positions(&d2, &mut out);
+            let expected: Vec<usize> =
+                std::iter::once(99).chain((0..len).filter(|&i| i % 7 == 3 || i == len - 1)).collect();
+            assert_eq!(out, expected, "length {len}");
+        }
     }
 
     #[test]

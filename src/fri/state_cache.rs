@@ -3,7 +3,7 @@
 //! positions only, so they stay good until a rule appears, goes or moves; quantised states
 //! repeat, and the learner's next update evaluates one of the points of the last query.
 
-use super::kernels::{lane_dot, lane_sum, squared_offsets_from};
+use super::kernels::{lane_dot, lane_sum, squared_offsets_from, zero_positions};
 use super::{Five, FriError, VagueDimension};
 use rustc_hash::FxHashMap;
 
@@ -157,7 +157,7 @@ impl CachedState {
             exact.clear();
             if squared_offsets_from(state_d2, action_column, sa, d2) {
                 // A rule at this point decides it: its action's weights go unused.
-                exact.extend(d2.iter().enumerate().filter(|(_, d)| **d == 0.0).map(|(i, _)| i));
+                zero_positions(d2, exact);
             }
         }
         rules.five.raw_weights(&self.d2, &mut self.raw);

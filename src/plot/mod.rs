@@ -18,6 +18,7 @@
 //! - [`TaskCurves`], [`comparison_curves_svg`]: a comparison of learners, a panel per task
 //!   (their medians over one another, against environment steps).
 //! - [`validation_svg`], [`most_moved_dimensions`]: the validation report's plot.
+//! - [`ScalingSeries`], [`scaling_svg`]: a cost against a size, log-log (the benchmarks').
 //!
 //! Arrows: `experiment` → `plot` → `learn`, `knowledge`, `rules`.
 
@@ -27,6 +28,7 @@ mod experiment_curves;
 mod plane;
 mod policy;
 mod run_curves;
+mod scaling;
 mod style;
 mod validation;
 mod value;
@@ -39,6 +41,7 @@ pub use policy::policy_map_svg;
 pub use run_curves::{
     RunLog, StopLine, parse_run_log, read_run_log, run_curves_svg, run_curves_svg_with, write_run_figures,
 };
+pub use scaling::{ScalingSeries, scaling_svg};
 pub use style::{axis_label, format_number, nice_ticks};
 pub use validation::{ValidationReport, most_moved_dimensions, validation_svg};
 pub use value::value_map_svg;
