@@ -67,7 +67,11 @@ def test_infinite_bounds_need_an_override():
     with pytest.raises(ValueError, match=r"dimension 1 \(x1\)"):
         hfriq.Agent.for_env(env)
     agent = hfriq.Agent.for_env(env, bounds={1: (-3, 3), 3: (-3.5, 3.5)}, params={"episode.max_episodes": 2})
+    rules = agent.params["rules"]
+    # Not a twin: the generic friq-dense, a 4^4 grid for both actions, optimistic from its rewards.
+    assert rules["grid_start"] and rules["optimistic_start"] and len(agent.rules) == 4**4 * 2
     assert len(agent.fit(env)) == 2
+    assert min(r["q"] for r in agent.rules) > 100, "CartPole's +1 a step raised every rule to about 200"
 
 
 def test_observations_must_be_finite_and_boxes_not_too_large():

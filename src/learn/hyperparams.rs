@@ -112,6 +112,14 @@ pub struct RuleBaseParams {
     /// would hand it theirs.
     #[serde(default)]
     pub grid_start: bool,
+    /// Raise the start value to what the rewards seen allow, at the end of each episode
+    /// (docs/design.md §13.1): with `r` the largest reward of a step so far, every corner or
+    /// learned rule still at the start value moves to `max(0, r) · H`, where `H` is
+    /// `min(episode.max_steps, 1 / (1 − gamma))`, the most a return can then be worth. An
+    /// environment of costs keeps `initial_q`; one that pays per step starts as optimistic
+    /// as its rewards allow, without the user naming their scale.
+    #[serde(default)]
+    pub optimistic_start: bool,
 }
 
 /// The TD update and how consequents take it.

@@ -23,6 +23,7 @@ impl Trainer<FriqLearner> {
             update_limit: self.learner.update_limit(),
             recent_rewards: self.recent_rewards.iter().copied().collect(),
             evaluation: self.evaluation.clone(),
+            largest_reward: self.learner.largest_reward(),
         }
     }
 
@@ -31,6 +32,7 @@ impl Trainer<FriqLearner> {
     pub fn resume(mut learner: FriqLearner, state: TrainerState) -> Self {
         learner.set_update_limit(state.update_limit);
         learner.set_exploration(state.exploration);
+        learner.set_largest_reward(state.largest_reward);
         Self {
             protocol: learner.protocol(),
             learner,
@@ -106,6 +108,9 @@ pub struct TrainerState {
     /// The last greedy evaluation of the stop test.
     #[serde(default)]
     pub evaluation: Option<GreedyEvaluation>,
+    /// The largest reward of a step so far (`rules.optimistic_start`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub largest_reward: Option<f64>,
 }
 
 pub(crate) fn snapshot(learner: &FriqLearner) -> Vec<(RuleId, f64)> {

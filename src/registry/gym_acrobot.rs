@@ -76,7 +76,7 @@ fn acrobot_dense() -> FriqParams {
     dense(
         acrobot_within(3.0, 6.0),
         Dense {
-            counts: &[2, 2, 2, 2, 2, 4],
+            counts: vec![2, 2, 2, 2, 2, 4],
             alpha: 0.8,
             trace_decay: 0.9,
             weight_threshold: 0.0,

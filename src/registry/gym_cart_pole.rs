@@ -70,7 +70,7 @@ fn cart_pole_dense() -> FriqParams {
     dense(
         cart_pole(),
         Dense {
-            counts: &[3, 3, 5, 5],
+            counts: vec![3, 3, 5, 5],
             alpha: 0.5,
             trace_decay: 0.6,
             weight_threshold: 0.05,

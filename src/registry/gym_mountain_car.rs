@@ -54,7 +54,7 @@ fn mountain_car_dense() -> FriqParams {
     dense(
         mountain_car(),
         Dense {
-            counts: &[10, 9],
+            counts: vec![10, 9],
             alpha: 0.8,
             trace_decay: 0.95,
             weight_threshold: 0.0,

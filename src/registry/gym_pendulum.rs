@@ -53,7 +53,7 @@ fn pendulum_dense() -> FriqParams {
     dense(
         pendulum(),
         Dense {
-            counts: &[5, 5, 9],
+            counts: vec![5, 5, 9],
             alpha: 0.8,
             trace_decay: 0.9,
             weight_threshold: 0.0,

@@ -88,6 +88,7 @@ pub(super) fn build(shape: Shape) -> FriqParams {
             dimensions,
             initial_q: shape.initial_q,
             grid_start: false,
+            optimistic_start: false,
         },
         update: UpdateParams {
             alpha: shape.alpha,
@@ -123,7 +124,7 @@ pub(super) const SIGNED: &[(&str, f64)] = &[("NEGATIVE", -1.0), ("ZERO", 0.0), (
 /// What `friq-dense` changes in an environment's `friq` preset.
 pub(super) struct Dense {
     /// Grid points per state dimension, evenly spaced over the universe.
-    pub counts: &'static [usize],
+    pub counts: Vec<usize>,
     pub alpha: f64,
     pub trace_decay: f64,
     /// The normalised weight a rule needs to take an update (0: every rule takes its share).
@@ -157,7 +158,7 @@ pub(super) fn taught(alternatives_q: f64) -> InjectionParams {
 pub(super) fn dense(mut base: FriqParams, dense: Dense) -> FriqParams {
     let grid = base.interpolation.universes[..dense.counts.len()]
         .iter()
-        .zip(dense.counts)
+        .zip(&dense.counts)
         .map(|(u, &n)| evenly(u.lo, u.hi, n))
         .collect();
     base.episode.observation_grid = Some(grid);

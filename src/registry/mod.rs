@@ -22,7 +22,7 @@ mod gym_shapes;
 pub mod mountain_car;
 mod reference_shapes;
 
-pub use generic::generic;
+pub use generic::{generic, generic_dense};
 
 use crate::baseline::TileSarsaParams;
 use crate::env::{EnvError, EnvSpec, Environment};
@@ -177,14 +177,17 @@ pub fn preset_names() -> Vec<&'static str> {
     names
 }
 
-/// The presets defined for the environment `spec` describes (`friq` alone for one hfriq does
-/// not ship).
+/// The presets defined for the environment `spec` describes (`friq` and `friq-dense` for one
+/// hfriq does not ship).
 pub fn presets_for(spec: &EnvSpec) -> Vec<&'static str> {
-    entry_of(spec).map_or_else(|| vec![GENERIC], |e| e.presets.iter().map(|p| p.name).collect())
+    entry_of(spec).map_or_else(|| vec![GENERIC, GENERIC_DENSE], |e| e.presets.iter().map(|p| p.name).collect())
 }
 
 /// The preset name of [`generic`].
 const GENERIC: &str = "friq";
+
+/// The preset name of [`generic_dense`], the default of an environment hfriq does not ship.
+const GENERIC_DENSE: &str = "friq-dense";
 
 /// The parameters of preset `name` for the environment described by `spec`; for an
 /// environment hfriq does not ship, `friq` is [`generic`].
@@ -216,19 +219,24 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             available: presets_for(spec).join(", "),
         }),
         None if name == GENERIC => generic(spec),
-        None => {
-            Err(LearnError::PresetNotForEnv { preset: name.into(), env: spec.name.clone(), available: GENERIC.into() })
-        }
+        None if name == GENERIC_DENSE => generic_dense(spec),
+        None => Err(LearnError::PresetNotForEnv {
+            preset: name.into(),
+            env: spec.name.clone(),
+            available: presets_for(spec).join(", "),
+        }),
     }
 }
 
 /// The preset the environment described by `spec` trains with when none is named: its
-/// expert preset when it learns from expert rules (`with_experts`), else its default
-/// (`friq` for an environment hfriq does not ship).
+/// expert preset when it learns from expert rules (`with_experts`), else its default. For
+/// an environment hfriq does not ship: `friq-dense` ([`generic_dense`]) where a grid of two
+/// points a state dimension has at most 768 rules, else `friq`.
 pub fn default_preset(spec: &EnvSpec, with_experts: bool) -> &'static str {
     match entry_of(spec) {
         Some(e) if with_experts => e.expert_preset,
         Some(e) => e.default_preset,
+        None if generic::dense_fits(spec) => GENERIC_DENSE,
         None => GENERIC,
     }
 }
@@ -284,6 +292,29 @@ pub fn gymnasium_tasks() -> Vec<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_unknown_environment_learns_dense_where_its_coarsest_grid_is_small() {
+        use crate::env::{ActionSpace, ObservationDim, Terminal};
+        let spec = |dims: usize| EnvSpec {
+            name: "my-env".into(),
+            observation: (0..dims).map(|k| ObservationDim::new(&format!("x{k}"), -1.0, 1.0)).collect(),
+            action_name: "a".into(),
+            actions: vec![0.0, 1.0, 2.0],
+            action_space: ActionSpace::Discrete,
+            terminal: Terminal::Goal,
+            time_limit: Some(100),
+            reward_scale: 100.0,
+        };
+        // 2^8 grid states × 3 actions = 768 rules: dense; 2^9 × 3 is more: friq.
+        assert_eq!(default_preset(&spec(8), false), "friq-dense");
+        assert_eq!(default_preset(&spec(9), false), "friq");
+        assert_eq!(presets_for(&spec(2)), ["friq", "friq-dense"]);
+        let dense = preset("friq-dense", &spec(2)).unwrap();
+        assert!(dense.rules.grid_start && dense.rules.optimistic_start);
+        let e = preset("paper", &spec(2)).unwrap_err().to_string();
+        assert!(e.contains("friq, friq-dense"), "{e}");
+    }
 
     #[test]
     fn each_entry_makes_the_environment_it_names_and_its_presets_fit_it() {

@@ -133,6 +133,7 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             corners: vec![(-1.5, 0.345), (-0.07, 0.07), (-1.0, 1.0)],
             initial_q: 0.0,
             grid_start: false,
+            optimistic_start: false,
         },
         update: UpdateParams {
             alpha: 0.5,
@@ -177,6 +178,7 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
             dimensions,
             initial_q: 0.0,
             grid_start: false,
+            optimistic_start: false,
         },
         update: UpdateParams {
             alpha: 0.5,

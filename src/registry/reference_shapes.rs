@@ -49,7 +49,13 @@ pub(super) fn reference(
             quantise_observations: true,
         },
         interpolation: InterpolationParams { lambda: None, universes },
-        rules: RuleBaseParams { corners: corners(&dimensions), dimensions, initial_q: 0.0, grid_start: false },
+        rules: RuleBaseParams {
+            corners: corners(&dimensions),
+            dimensions,
+            initial_q: 0.0,
+            grid_start: false,
+            optimistic_start: false,
+        },
         update: UpdateParams {
             alpha,
             gamma: 1.0,

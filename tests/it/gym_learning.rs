@@ -182,3 +182,59 @@ fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
     let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
     assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
 }
+
+/// An environment hfriq does not ship (here CartPole-v1 under another name, with the bounds
+/// a Python user gives) learns with the generic `friq-dense` by default. Its rules start at
+/// 0 and rise with the first reward of +1 to 1 · min(500, 1 / (1 − 0.995)) = 200
+/// (`rules.optimistic_start`); a checkpoint keeps the largest reward, so a resumed run ends
+/// as the whole run does.
+#[test]
+fn an_unknown_environment_starts_optimistic_from_its_rewards_and_resumes_as_a_whole_run() {
+    let mut spec = registry::make("gym-cart-pole").unwrap().spec().clone();
+    spec.name = "my-cart-pole".into();
+    for (o, bound) in spec.observation.iter_mut().zip([4.8, 3.0, 0.42, 3.5]) {
+        (o.lo, o.hi) = (-bound, bound);
+    }
+    assert_eq!(registry::default_preset(&spec, false), "friq-dense");
+    let mut params = preset("friq-dense", &spec).unwrap();
+    assert!(params.rules.optimistic_start && params.rules.initial_q == 0.0);
+    params.episode.max_episodes = 40;
+    let run = RunBuilder::new(params, &spec).seed(5);
+
+    let mut environment = registry::make("gym-cart-pole").unwrap();
+    let mut trainer = run.build().unwrap();
+    trainer.run_episode(environment.as_mut()).unwrap();
+    let q = trainer.learner().rule_base().consequents();
+    let risen = q.iter().filter(|&&v| v > 150.0).count();
+    assert!(risen * 10 >= q.len() * 9, "{risen} of {} rules near 200 after one episode", q.len());
+    assert_eq!(trainer.learner().largest_reward(), Some(1.0));
+
+    let whole = {
+        let mut environment = registry::make("gym-cart-pole").unwrap();
+        run.build().unwrap().run(environment.as_mut(), &mut []).unwrap()
+    };
+    // The trainer's state through its JSON, as a checkpoint keeps it.
+    let (state, base, env_random) = {
+        let mut environment = registry::make("gym-cart-pole").unwrap();
+        let mut first = run.build().unwrap();
+        for _ in 0..15 {
+            first.run_episode(environment.as_mut()).unwrap();
+        }
+        let json = serde_json::to_string(&first.state()).unwrap();
+        (json, first.learner().rule_base().clone(), environment.random_state().unwrap())
+    };
+    let state: hfriq::learn::TrainerState = serde_json::from_str(&state).unwrap();
+    assert_eq!(state.largest_reward, Some(1.0));
+    let learner = FriqLearner::new(run.config().unwrap(), base).unwrap();
+    let mut resumed = Trainer::resume(learner, state);
+    let mut environment = registry::make("gym-cart-pole").unwrap();
+    environment.set_random_state(env_random);
+    let rest = resumed.run(environment.as_mut(), &mut []).unwrap();
+    assert_eq!((rest.episodes, rest.total_steps, rest.rules), (whole.episodes, whole.total_steps, whole.rules));
+    assert_eq!(resumed.learner().rule_base().consequents(), {
+        let mut environment = registry::make("gym-cart-pole").unwrap();
+        let mut again = run.build().unwrap();
+        again.run(environment.as_mut(), &mut []).unwrap();
+        again.into_learner().rule_base().consequents().to_vec()
+    });
+}

@@ -1,7 +1,7 @@
 use super::{ConsequentStep, EligibilityTraces, InsertionTest};
 use crate::env::Environment;
 use crate::fri::FriError;
-use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, prune_redundant, prune_to_policy};
+use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, RuleEditor, prune_redundant, prune_to_policy};
 use crate::learn::Greedy;
 use crate::learn::trainer::{max_change, snapshot};
 use crate::learn::{FriqConfig, QFunction, Weights};
@@ -48,6 +48,11 @@ pub struct FriqLearner {
     step: usize,
     /// The run's `exploration` stream (ε-greedy actions), seeded by `Learner::start`.
     exploration: Pcg64,
+    /// The largest reward of a step so far, when `rules.optimistic_start` is on.
+    largest_reward: Option<f64>,
+    /// The value the untouched rules hold: `initial_q`, or what `rules.optimistic_start` has
+    /// raised it to.
+    start_value: f64,
 }
 
 impl FriqLearner {
@@ -57,6 +62,7 @@ impl FriqLearner {
     /// [`LearnError::Five`] when a rule of `initial` lies outside the universes.
     pub fn new(config: FriqConfig, initial: RuleBase) -> Result<Self, LearnError> {
         let consequents = ConsequentStep::of(&config, initial.len());
+        let start_value = config.params.rules.initial_q;
         let mut q = QFunction::new(initial, config.five().clone())?;
         // Quantised states repeat, so their weights are worth keeping.
         q.cache_every_state(config.observation_grid().is_some() && config.params.episode.quantise_observations);
@@ -79,7 +85,32 @@ impl FriqLearner {
             episode: 0,
             step: 0,
             exploration: crate::seeds::stream(0, "exploration"),
+            largest_reward: None,
+            start_value,
         })
+    }
+
+    /// The largest reward of a step so far, kept for `rules.optimistic_start` (a checkpoint
+    /// keeps it).
+    pub fn largest_reward(&self) -> Option<f64> {
+        self.largest_reward
+    }
+
+    /// Continue with `largest` as the largest reward so far (from a checkpoint).
+    pub fn set_largest_reward(&mut self, largest: Option<f64>) {
+        self.largest_reward = largest;
+        // Checkpoints fall between episodes, where the last raise used this reward.
+        self.start_value = self.optimistic_value();
+    }
+
+    /// The start value the rewards seen allow (`rules.optimistic_start`): `initial_q` until a
+    /// positive reward, then that reward times the longest horizon a return sums.
+    fn optimistic_value(&self) -> f64 {
+        let p = &self.config.params;
+        let Some(r) = self.largest_reward.filter(|r| *r > 0.0) else { return p.rules.initial_q };
+        let steps = p.episode.max_steps as f64;
+        let horizon = if p.update.gamma < 1.0 { (1.0 / (1.0 - p.update.gamma)).min(steps) } else { steps };
+        (r * horizon).max(p.rules.initial_q)
     }
 
     /// The exploration stream, where it stands (a checkpoint keeps it).
@@ -163,6 +194,26 @@ impl FriqLearner {
         Ok(())
     }
 
+    /// Move every corner or learned rule still at the start value of before to the one the
+    /// rewards seen allow (`rules.optimistic_start`); returns by how much, when every rule
+    /// moved (the whole Q-function then rose by that much), else 0.
+    fn raise_start_value(&mut self) -> f64 {
+        let (before, after) = (self.start_value, self.optimistic_value());
+        if after <= before {
+            return 0.0;
+        }
+        let mut all = true;
+        for i in 0..self.q.base().len() {
+            if self.q.base().kind(i) != RuleKind::Expert && self.q.base().q(i) == before {
+                self.q.set_q(i, after);
+            } else {
+                all = false;
+            }
+        }
+        self.start_value = after;
+        if all { after - before } else { 0.0 }
+    }
+
     /// After the stop test has passed: remove the learned rules the policy does not need, if
     /// pruning asks for it (`pruning.converged_tolerance`); returns how many went.
     ///
@@ -195,6 +246,12 @@ impl FriqLearner {
     /// rule cannot be built.
     pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
         self.step += 1;
+        let mut q_next = q_next;
+        if self.config.params.rules.optimistic_start && self.largest_reward.is_none_or(|r| reward > r) {
+            self.largest_reward = Some(reward);
+            // Q(s', a') was concluded before the rise: where every rule rose, so did it.
+            q_next += self.raise_start_value();
+        }
         if self.pruning.is_some()
             && let Some(grid) = self.config.observation_grid()
         {
