@@ -71,6 +71,11 @@ impl Shift {
 }
 
 impl QFunction {
+    /// [`RuleBase::reinject`] on the rule base.
+    pub(crate) fn reinject(&mut self, index: usize, q: f64) {
+        self.base.reinject(index, q);
+    }
+
     /// # Errors
     /// [`FriError`] when a rule lies outside the interpolator's universes or the dimension
     /// counts differ.

@@ -550,6 +550,16 @@ impl RuleBase {
         self.injected_qs[index]
     }
 
+    /// Move rule `index`'s consequent and the value it was injected with to `q` together: the
+    /// rule stays as injected, in a Q-function that rose as a whole (`rules.optimistic_start`).
+    ///
+    /// # Panics
+    /// When `index` is out of bounds.
+    pub(crate) fn reinject(&mut self, index: usize, q: f64) {
+        self.consequents[index] = q;
+        self.injected_qs[index] = Some(q);
+    }
+
     /// Set the consequent rule `index` was injected with.
     ///
     /// # Panics

@@ -208,6 +208,18 @@ fn an_unknown_environment_starts_optimistic_from_its_rewards_and_resumes_as_a_wh
     let risen = q.iter().filter(|&&v| v > 150.0).count();
     assert!(risen * 10 >= q.len() * 9, "{risen} of {} rules near 200 after one episode", q.len());
     assert_eq!(trainer.learner().largest_reward(), Some(1.0));
+    // An expert rule rises with the rest and keeps its margin: injected at 10 over the
+    // start value 0, it is injected at about 210 over about 200.
+    let experts = hfriq::rules::ExpertBase {
+        rules: vec![hfriq::rules::ExpertRule { state: vec![0.0, 0.0, 0.05, 0.5], action: 1.0, line: 1 }],
+        allow_conflicts: false,
+    };
+    let mut with_expert =
+        RunBuilder::new(preset("friq-dense", &spec).unwrap(), &spec).seed(5).experts(experts, 10.0).build().unwrap();
+    with_expert.run_episode(registry::make("gym-cart-pole").unwrap().as_mut()).unwrap();
+    let base = with_expert.learner().rule_base();
+    let expert = (0..base.len()).find(|&i| base.kind(i) == hfriq::rules::RuleKind::Expert).unwrap();
+    assert_eq!(base.injected_q(expert), Some(10.0 + 1.0 / (1.0 - 0.995)), "10 over 1 / (1 − γ), about 200");
 
     let whole = {
         let mut environment = registry::make("gym-cart-pole").unwrap();

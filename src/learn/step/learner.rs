@@ -195,23 +195,28 @@ impl FriqLearner {
     }
 
     /// Move every corner or learned rule still at the start value of before to the one the
-    /// rewards seen allow (`rules.optimistic_start`); returns by how much, when every rule
-    /// moved (the whole Q-function then rose by that much), else 0.
+    /// rewards seen allow, and every expert rule still at its injected value by as much, so
+    /// that it keeps its margin over the rules around it (`rules.optimistic_start`). Returns
+    /// the rise when every rule moved (the whole Q-function then rose by that much), else 0.
     fn raise_start_value(&mut self) -> f64 {
         let (before, after) = (self.start_value, self.optimistic_value());
         if after <= before {
             return 0.0;
         }
+        let rise = after - before;
         let mut all = true;
         for i in 0..self.q.base().len() {
-            if self.q.base().kind(i) != RuleKind::Expert && self.q.base().q(i) == before {
-                self.q.set_q(i, after);
-            } else {
-                all = false;
+            let base = self.q.base();
+            let q = base.q(i);
+            match (base.kind(i), base.injected_q(i)) {
+                (RuleKind::Expert, Some(injected)) if q == injected => self.q.reinject(i, injected + rise),
+                (RuleKind::Expert, _) => all = false,
+                _ if q == before => self.q.set_q(i, after),
+                _ => all = false,
             }
         }
         self.start_value = after;
-        if all { after - before } else { 0.0 }
+        if all { rise } else { 0.0 }
     }
 
     /// After the stop test has passed: remove the learned rules the policy does not need, if
