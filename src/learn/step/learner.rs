@@ -76,7 +76,10 @@ impl FriqLearner {
             merging: config.params.merging.clone().map(DistanceMerging::new),
             visited: vec![false; pruning.as_ref().map_or(0, |(_, states)| states.len())],
             traces: (config.params.update.trace_decay > 0.0).then(|| {
-                EligibilityTraces::new(config.params.update.gamma, config.params.update.trace_decay, q.base().len())
+                let u = &config.params.update;
+                // With no weight threshold every rule is traced at every step: one dense pass.
+                let traces = if u.weight_threshold == 0.0 { EligibilityTraces::dense } else { EligibilityTraces::new };
+                traces(u.gamma, u.trace_decay, q.base().len())
             }),
             pruning,
             config,

@@ -9,22 +9,37 @@ const TRACE_FLOOR: f64 = 1e-4;
 /// by γλ, sets the trace of each parameter that takes part in `(s, a)` to at least its weight
 /// there (a rule's normalised weight, a tile's 1), and moves every traced parameter by the
 /// update times its trace, so that a TD error reaches the parameters of the steps before it.
+///
+/// Sparse traces ([`EligibilityTraces::new`]) keep a list of the traced parameters, for many
+/// parameters of which few are traced (the tiles). Dense ones ([`EligibilityTraces::dense`])
+/// pass over every parameter in one loop, for a rule base whose every rule takes a share of
+/// every update (a weight threshold of 0). Both give every trace the same bits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EligibilityTraces {
     decay: f64,
     traces: Vec<f64>,
-    /// The parameters whose trace is not zero.
+    /// The parameters whose trace is not zero, in the order they were traced (sparse only).
     active: Vec<usize>,
+    dense: bool,
 }
 
 impl EligibilityTraces {
-    /// Traces of decay `gamma * lambda` over `len` parameters, all zero.
+    /// Sparse traces of decay `gamma * lambda` over `len` parameters, all zero.
     pub fn new(gamma: f64, lambda: f64, len: usize) -> Self {
-        Self { decay: gamma * lambda, traces: vec![0.0; len], active: Vec::new() }
+        Self { decay: gamma * lambda, traces: vec![0.0; len], active: Vec::new(), dense: false }
+    }
+
+    /// Dense traces of decay `gamma * lambda` over `len` parameters, all zero.
+    pub fn dense(gamma: f64, lambda: f64, len: usize) -> Self {
+        Self { dense: true, ..Self::new(gamma, lambda, len) }
     }
 
     /// Forget every trace (a new episode).
     pub fn clear(&mut self) {
+        if self.dense {
+            self.traces.fill(0.0);
+            return;
+        }
         for &i in &self.active {
             self.traces[i] = 0.0;
         }
@@ -41,6 +56,17 @@ impl EligibilityTraces {
     /// Decay every trace, then trace the parameters whose weight in `weights` exceeds
     /// `threshold`.
     pub fn visit(&mut self, weights: &[f64], threshold: f64) {
+        if self.dense {
+            // Decay, drop below the floor and trace each parameter in one pass.
+            let (decay, n) = (self.decay, weights.len().min(self.traces.len()));
+            let (head, tail) = self.traces.split_at_mut(n);
+            for (t, &w) in head.iter_mut().zip(weights) {
+                let v = decayed(*t, decay);
+                *t = if w > threshold { v.max(w) } else { v };
+            }
+            tail.iter_mut().for_each(|t| *t = decayed(*t, decay));
+            return;
+        }
         self.decay_all();
         for (i, &w) in weights.iter().enumerate() {
             if w > threshold {
@@ -60,26 +86,29 @@ impl EligibilityTraces {
     /// Decay every trace, dropping the ones that fall below the floor.
     fn decay_all(&mut self) {
         let (decay, traces) = (self.decay, &mut self.traces);
+        if self.dense {
+            traces.iter_mut().for_each(|t| *t = decayed(*t, decay));
+            return;
+        }
         self.active.retain(|&i| {
-            traces[i] *= decay;
-            let keep = traces[i] >= TRACE_FLOOR;
-            if !keep {
-                traces[i] = 0.0;
-            }
-            keep
+            traces[i] = decayed(traces[i], decay);
+            traces[i] != 0.0
         });
     }
 
     fn mark(&mut self, i: usize, trace: f64) {
-        if self.traces[i] == 0.0 {
+        if self.traces[i] == 0.0 && !self.dense {
             self.active.push(i);
         }
         self.traces[i] = self.traces[i].max(trace);
     }
 
-    /// Each traced parameter and its trace.
+    /// Each traced parameter and its trace: in the order they were traced (sparse), or of
+    /// their indices (dense).
     pub fn active(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.active.iter().map(|&i| (i, self.traces[i]))
+        let dense = self.dense.then(|| self.traces.iter().copied().enumerate().filter(|&(_, t)| t != 0.0));
+        let sparse = (!self.dense).then(|| self.active.iter().map(|&i| (i, self.traces[i])));
+        dense.into_iter().flatten().chain(sparse.into_iter().flatten())
     }
 
     /// Move each traced rule's consequent by `dq` times its trace, but `skip` (a rule just
@@ -104,9 +133,41 @@ impl EligibilityTraces {
     }
 }
 
+/// `trace * decay`, or 0 below the floor.
+#[inline(always)]
+fn decayed(trace: f64, decay: f64) -> f64 {
+    let v = trace * decay;
+    if v >= TRACE_FLOOR { v } else { 0.0 }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dense_traces_give_the_bits_of_sparse_ones() {
+        use rand::RngExt;
+        let mut rng = crate::seeds::stream(3, "test/traces");
+        let (mut sparse, mut dense) = (EligibilityTraces::new(1.0, 0.9, 40), EligibilityTraces::dense(1.0, 0.9, 40));
+        for step in 0..300 {
+            if step % 37 == 36 {
+                sparse.push(0.7);
+                dense.push(0.7);
+            }
+            let n = sparse.traces.len();
+            let weights: Vec<f64> =
+                (0..n).map(|_| if rng.random::<f64>() < 0.3 { rng.random::<f64>() } else { 0.0 }).collect();
+            sparse.visit(&weights, 0.0);
+            dense.visit(&weights, 0.0);
+            assert_eq!(sparse.traces, dense.traces, "step {step}");
+            let mut by_index: Vec<(usize, f64)> = sparse.active().collect();
+            by_index.sort_by_key(|&(i, _)| i);
+            assert_eq!(by_index, dense.active().collect::<Vec<_>>());
+        }
+        sparse.clear();
+        dense.clear();
+        assert_eq!(sparse.traces, dense.traces);
+    }
 
     #[test]
     fn traces_decay_replace_and_clear() {
