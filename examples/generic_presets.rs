@@ -5,7 +5,8 @@
 //! the runs that converge, their median environment steps and rules, and greedy successes.
 //!
 //! `cargo run --release --example generic_presets [FIRST_SEED] [RUNS] [KEY=JSON …]`: each
-//! `KEY=JSON` sets a parameter of `friq-dense`, as `hfriq train --set` does.
+//! `KEY=JSON` sets a parameter of `friq-dense`, as `hfriq train --set` does; `TASKS=gym-a,gym-b`
+//! in the environment runs those tasks alone, and `DENSE_ONLY=1` leaves out `friq`.
 
 use hfriq::learn::RunBuilder;
 use hfriq::registry::{entry, generic, generic_dense, preset};
