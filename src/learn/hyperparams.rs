@@ -113,12 +113,14 @@ pub struct RuleBaseParams {
     #[serde(default)]
     pub grid_start: bool,
     /// Raise the start value to what the rewards seen allow, whenever a larger reward is seen
-    /// (docs/design.md §13.1): with `r` the largest reward of a step so far, every corner or
-    /// learned rule still at the start value moves to `max(0, r) · H`, where `H` is
-    /// `min(episode.max_steps, 1 / (1 − gamma))`, the most a return can then be worth, and
-    /// every expert rule still at its injected value rises by as much. An environment of
-    /// costs keeps `initial_q`; one that pays per step starts as optimistic as its rewards
-    /// allow, without the user naming their scale.
+    /// (docs/design.md §13.1). With `r` the largest reward of a step so far, the start value
+    /// is `max(0, r) · H`, where `H` is `min(episode.max_steps, 1 / (1 − gamma))`: the most a
+    /// return can then be worth (`initial_q` while no reward is positive). When it rises, the
+    /// whole Q-function rises by as much as soon as the reward is seen, before the action at
+    /// the next state is chosen: every consequent, and the value each expert rule was
+    /// injected with. An environment of costs keeps `initial_q`;
+    /// one that pays per step starts as optimistic as its rewards allow, without the user
+    /// naming their scale.
     #[serde(default)]
     pub optimistic_start: bool,
 }

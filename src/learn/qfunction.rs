@@ -72,8 +72,8 @@ impl Shift {
 
 impl QFunction {
     /// [`RuleBase::reinject`] on the rule base.
-    pub(crate) fn reinject(&mut self, index: usize, q: f64) {
-        self.base.reinject(index, q);
+    pub(crate) fn reinject(&mut self, index: usize, q: f64, injected: f64) {
+        self.base.reinject(index, q, injected);
     }
 
     /// # Errors

@@ -550,14 +550,14 @@ impl RuleBase {
         self.injected_qs[index]
     }
 
-    /// Move rule `index`'s consequent and the value it was injected with to `q` together: the
-    /// rule stays as injected, in a Q-function that rose as a whole (`rules.optimistic_start`).
+    /// Set rule `index`'s consequent to `q` and the value it was injected with to `injected`:
+    /// an expert rule in a Q-function that rose as a whole (`rules.optimistic_start`).
     ///
     /// # Panics
     /// When `index` is out of bounds.
-    pub(crate) fn reinject(&mut self, index: usize, q: f64) {
+    pub(crate) fn reinject(&mut self, index: usize, q: f64, injected: f64) {
         self.consequents[index] = q;
-        self.injected_qs[index] = Some(q);
+        self.injected_qs[index] = Some(injected);
     }
 
     /// Set the consequent rule `index` was injected with.

@@ -98,6 +98,8 @@ impl EpisodeOutcome {
 pub(crate) trait Agent {
     /// The action index to take in `state` and its Q value.
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError>;
+    /// A step's reward, before the action at `s'` is chosen (see `Learner::observe_reward`).
+    fn observe_reward(&mut self, _reward: f64) {}
     /// Learn from `(s, a) -> r` with greedy value `q_next` at `s'`; `a` is `actions[action]`.
     fn learn(
         &mut self,
@@ -179,6 +181,7 @@ impl EpisodeRun {
         self.next.copy_from_slice(observation);
         protocol.clip(&mut self.next);
         protocol.quantise(&mut self.next);
+        agent.observe_reward(result.reward);
         let (next_action, mut q_next) =
             agent.act(&self.next, actions).map_err(|source| LearnError::Interpolation { episode, step, source })?;
         if result.terminated && protocol.zero_terminal_value {

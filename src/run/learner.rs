@@ -30,6 +30,10 @@ pub trait Learner: Clone {
     /// # Errors
     /// The interpolation's errors.
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError>;
+    /// A step's reward, as soon as the environment gives it: before the action at `s'` is
+    /// chosen and the pair before learns from it (FRIQ's `rules.optimistic_start` raises its
+    /// start value here). Nothing by default.
+    fn observe_reward(&mut self, _reward: f64) {}
     /// Learn from `(s, a) -> r` with value `q_next` at `s'`; `a` is `actions[action]`.
     ///
     /// # Errors
@@ -87,6 +91,10 @@ pub(crate) struct Learning<'a, L> {
 impl<L: Learner> Agent for Learning<'_, L> {
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
         self.learner.act(state, actions)
+    }
+
+    fn observe_reward(&mut self, reward: f64) {
+        self.learner.observe_reward(reward);
     }
 
     fn learn(

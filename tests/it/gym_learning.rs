@@ -250,3 +250,41 @@ fn an_unknown_environment_starts_optimistic_from_its_rewards_and_resumes_as_a_wh
         again.into_learner().rule_base().consequents().to_vec()
     });
 }
+
+/// A one-step task that pays 1 and ends: with `rules.optimistic_start`, the first reward
+/// raises every rule to 1 · min(10, 1 / (1 − 0.995)) = 10 before the pair learns, and the
+/// terminal state is still worth 0, so the update pulls the action taken from 10 towards 1.
+#[test]
+fn the_optimistic_start_leaves_a_terminal_state_worth_nothing() {
+    use hfriq::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
+    struct PaysOnce(EnvSpec);
+    impl Environment for PaysOnce {
+        fn spec(&self) -> &EnvSpec {
+            &self.0
+        }
+        fn reset(&mut self, _seed: Option<u64>, observation: &mut [f64]) {
+            observation[0] = 0.5;
+        }
+        fn step(&mut self, _action: usize, observation: &mut [f64]) -> StepOutcome {
+            observation[0] = 0.5;
+            StepOutcome { reward: 1.0, terminated: true, truncated: false }
+        }
+    }
+    let spec = EnvSpec {
+        name: "pays-once".into(),
+        observation: vec![ObservationDim::new("x", 0.0, 1.0)],
+        action_name: "a".into(),
+        actions: vec![0.0, 1.0],
+        action_space: ActionSpace::Discrete,
+        terminal: Terminal::Goal,
+        time_limit: Some(10),
+        reward_scale: 10.0,
+    };
+    let mut env = PaysOnce(spec.clone());
+    let mut trainer = RunBuilder::new(preset("friq-dense", &spec).unwrap(), &spec).seed(1).build().unwrap();
+    trainer.run_episode(&mut env).unwrap();
+    let q = trainer.action_values(&spec, &[0.5]).unwrap();
+    let (low, high) = (q[0].min(q[1]), q[0].max(q[1]));
+    assert!((9.99..=10.0).contains(&high), "the action not taken keeps the raised 10: {q:?}");
+    assert!(low < 9.0, "the action taken learned 1 + 0 (a terminal state) − 10 < 0: {q:?}");
+}

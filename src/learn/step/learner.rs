@@ -197,29 +197,35 @@ impl FriqLearner {
         Ok(())
     }
 
-    /// Move every corner or learned rule still at the start value of before to the one the
-    /// rewards seen allow, and every expert rule still at its injected value by as much, so
-    /// that it keeps its margin over the rules around it (`rules.optimistic_start`). Returns
-    /// the rise when every rule moved (the whole Q-function then rose by that much), else 0.
-    fn raise_start_value(&mut self) -> f64 {
+    /// A step's reward, before the action at the next state is chosen: with
+    /// `rules.optimistic_start`, a reward larger than any before raises the start value, and
+    /// the whole Q-function with it, so that `Q(s', a')` and the update of the pair before both
+    /// see the raised values (and a terminal `s'` is still worth 0).
+    pub fn observe_reward(&mut self, reward: f64) {
+        if self.config.params.rules.optimistic_start && self.largest_reward.is_none_or(|r| reward > r) {
+            self.largest_reward = Some(reward);
+            self.raise_start_value();
+        }
+    }
+
+    /// Raise the whole Q-function by as much as the start value the rewards seen allow
+    /// exceeds the one before (`rules.optimistic_start`): every consequent, and the value each
+    /// expert rule was injected with, so that an expert keeps its margin and the validation
+    /// report judges it from where it now starts.
+    fn raise_start_value(&mut self) {
         let (before, after) = (self.start_value, self.optimistic_value());
         if after <= before {
-            return 0.0;
+            return;
         }
         let rise = after - before;
-        let mut all = true;
         for i in 0..self.q.base().len() {
-            let base = self.q.base();
-            let q = base.q(i);
-            match (base.kind(i), base.injected_q(i)) {
-                (RuleKind::Expert, Some(injected)) if q == injected => self.q.reinject(i, injected + rise),
-                (RuleKind::Expert, _) => all = false,
-                _ if q == before => self.q.set_q(i, after),
-                _ => all = false,
+            let q = self.q.base().q(i) + rise;
+            match self.q.base().injected_q(i) {
+                Some(injected) => self.q.reinject(i, q, injected + rise),
+                None => self.q.set_q(i, q),
             }
         }
         self.start_value = after;
-        if all { rise } else { 0.0 }
     }
 
     /// After the stop test has passed: remove the learned rules the policy does not need, if
@@ -254,12 +260,6 @@ impl FriqLearner {
     /// rule cannot be built.
     pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
         self.step += 1;
-        let mut q_next = q_next;
-        if self.config.params.rules.optimistic_start && self.largest_reward.is_none_or(|r| reward > r) {
-            self.largest_reward = Some(reward);
-            // Q(s', a') was concluded before the rise: where every rule rose, so did it.
-            q_next += self.raise_start_value();
-        }
         if self.pruning.is_some()
             && let Some(grid) = self.config.observation_grid()
         {
@@ -392,6 +392,10 @@ impl Learner for FriqLearner {
         q_next: f64,
     ) -> Result<(), LearnError> {
         self.update(state, actions[action], reward, q_next).map(|_| ())
+    }
+
+    fn observe_reward(&mut self, reward: f64) {
+        FriqLearner::observe_reward(self, reward);
     }
 
     fn end_episode(&mut self, actions: &[f64]) -> Result<(), LearnError> {
