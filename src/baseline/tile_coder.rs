@@ -1,3 +1,4 @@
+use crate::fri::state_cache::StateKey;
 use hashbrown::HashTable;
 use rustc_hash::FxHasher;
 use std::hash::Hasher;
@@ -50,7 +51,7 @@ pub struct TileCoder {
 #[derive(Debug, Clone, Default)]
 struct StateTiles {
     /// The state's coordinates, bit for bit; empty while unused.
-    key: Vec<u64>,
+    key: StateKey,
     /// `width - 1` words a tiling: the tiling and the tile in each state dimension.
     coords: Vec<i64>,
     hashes: Vec<u64>,
@@ -60,12 +61,6 @@ struct StateTiles {
     /// `tilings` indices an action, valid where `known`.
     features: Vec<usize>,
     known: Vec<bool>,
-}
-
-impl StateTiles {
-    fn is(&self, state: &[f64]) -> bool {
-        self.key.len() == state.len() && self.key.iter().zip(state).all(|(&k, x)| k == x.to_bits())
-    }
 }
 
 impl TileCoder {
@@ -95,9 +90,9 @@ impl TileCoder {
 
     /// The feature indices (one per tiling, each below `memory`) of `state` and `action`.
     pub fn tiles_of(&mut self, state: &[f64], action: usize) -> &[usize] {
-        if !self.memo[0].is(state) {
+        if !self.memo[0].key.is(state) {
             self.memo.swap(0, 1);
-            if !self.memo[0].is(state) {
+            if !self.memo[0].key.is(state) {
                 self.quantise_into_front(state);
             }
         }
@@ -129,30 +124,23 @@ impl TileCoder {
             .extend(self.scales.iter().zip(state).map(|(&(lo, scale), &x)| ((x - lo) * scale * n).floor() as i64));
         let tilings = self.tilings as i64;
         let front = &mut self.memo[0];
-        front.key.clear();
-        front.key.extend(state.iter().map(|x| x.to_bits()));
+        front.key.set(state);
         front.coords.clear();
         front.hashes.clear();
+        front.fnv_prefixes.clear();
         front.known.fill(false);
+        let full = self.tiles.len() / self.width >= self.memory;
         for tiling in 0..tilings {
-            let mut hasher = FxHasher::default();
-            hasher.write_i64(tiling);
+            let start = front.coords.len();
             let mut offset = tiling;
             for &q in &self.quantised {
-                let c = (q + offset).div_euclid(tilings);
-                front.coords.push(c);
-                hasher.write_i64(c);
+                front.coords.push((q + offset).div_euclid(tilings));
                 offset += 2 * tiling;
             }
-            front.hashes.push(hasher.finish());
-        }
-        front.fnv_prefixes.clear();
-        if self.tiles.len() / self.width >= self.memory {
-            let d = self.quantised.len();
-            for (tiling, tile) in front.coords.chunks_exact(d.max(1)).enumerate().take(self.tilings) {
-                front
-                    .fnv_prefixes
-                    .push(fnv1a_from(FNV_OFFSET, std::iter::once(tiling as i64).chain(tile.iter().copied())));
+            let tile = &front.coords[start..];
+            front.hashes.push(state_part_hash(tiling, tile));
+            if full {
+                front.fnv_prefixes.push(fnv_prefix(tiling, tile));
             }
         }
     }
@@ -182,14 +170,9 @@ impl TileCoder {
             return seen;
         }
         self.collisions += 1;
-        // The hash of the whole tile, from its state part's where the memo has it.
-        let hash = match front.fnv_prefixes.get(tiling) {
-            Some(&prefix) => fnv1a_from(prefix, std::iter::once(action as i64)),
-            None => fnv1a_from(
-                FNV_OFFSET,
-                std::iter::once(tiling as i64).chain(tile.iter().copied()).chain([action as i64]),
-            ),
-        };
+        // The hash of the whole tile, from its state part's (the memo's where it has it).
+        let prefix = front.fnv_prefixes.get(tiling).copied().unwrap_or_else(|| fnv_prefix(tiling as i64, tile));
+        let hash = fnv1a_from(prefix, std::iter::once(action as i64));
         (hash % self.memory as u64) as usize
     }
 
@@ -218,13 +201,25 @@ fn finish(state_hash: u64, action: usize) -> u64 {
     hasher.finish()
 }
 
-/// The table's hash of a stored tile (for the table's growth): as the lookup made it.
-fn rehash(tile: &[i64]) -> u64 {
+/// The table's hash of `tiling`'s tile `tile` without the action (which [`finish`] adds).
+fn state_part_hash(tiling: i64, tile: &[i64]) -> u64 {
     let mut hasher = FxHasher::default();
-    for &c in &tile[..tile.len() - 1] {
+    hasher.write_i64(tiling);
+    for &c in tile {
         hasher.write_i64(c);
     }
-    finish(hasher.finish(), tile[tile.len() - 1] as usize)
+    hasher.finish()
+}
+
+/// The table's hash of a stored tile (for the table's growth): as the lookup made it.
+fn rehash(tile: &[i64]) -> u64 {
+    let (action, state_part) = (tile[tile.len() - 1], &tile[..tile.len() - 1]);
+    finish(state_part_hash(state_part[0], &state_part[1..]), action as usize)
+}
+
+/// The FNV-1a state of `tiling`'s tile `tile` without the action.
+fn fnv_prefix(tiling: i64, tile: &[i64]) -> u64 {
+    fnv1a_from(FNV_OFFSET, std::iter::once(tiling).chain(tile.iter().copied()))
 }
 
 /// FNV-1a's starting state.
