@@ -48,11 +48,9 @@ pub struct FriqLearner {
     step: usize,
     /// The run's `exploration` stream (ε-greedy actions), seeded by `Learner::start`.
     exploration: Pcg64,
-    /// The largest reward of a step so far, when `rules.optimistic_start` is on.
+    /// The largest reward of a step so far, when `rules.optimistic_start` is on (the start
+    /// value follows from it).
     largest_reward: Option<f64>,
-    /// The value the untouched rules hold: `initial_q`, or what `rules.optimistic_start` has
-    /// raised it to.
-    start_value: f64,
 }
 
 impl FriqLearner {
@@ -62,7 +60,6 @@ impl FriqLearner {
     /// [`LearnError::Five`] when a rule of `initial` lies outside the universes.
     pub fn new(config: FriqConfig, initial: RuleBase) -> Result<Self, LearnError> {
         let consequents = ConsequentStep::of(&config, initial.len());
-        let start_value = config.params.rules.initial_q;
         let mut q = QFunction::new(initial, config.five().clone())?;
         // Quantised states repeat, so their weights are worth keeping.
         q.cache_every_state(config.observation_grid().is_some() && config.params.episode.quantise_observations);
@@ -89,7 +86,6 @@ impl FriqLearner {
             step: 0,
             exploration: crate::seeds::stream(0, "exploration"),
             largest_reward: None,
-            start_value,
         })
     }
 
@@ -102,8 +98,6 @@ impl FriqLearner {
     /// Continue with `largest` as the largest reward so far (from a checkpoint).
     pub fn set_largest_reward(&mut self, largest: Option<f64>) {
         self.largest_reward = largest;
-        // Checkpoints fall between episodes, where the last raise used this reward.
-        self.start_value = self.optimistic_value();
     }
 
     /// The start value the rewards seen allow (`rules.optimistic_start`): `initial_q` until a
@@ -203,17 +197,18 @@ impl FriqLearner {
     /// see the raised values (and a terminal `s'` is still worth 0).
     pub fn observe_reward(&mut self, reward: f64) {
         if self.config.params.rules.optimistic_start && self.largest_reward.is_none_or(|r| reward > r) {
+            let before = self.optimistic_value();
             self.largest_reward = Some(reward);
-            self.raise_start_value();
+            self.raise_start_value(before);
         }
     }
 
     /// Raise the whole Q-function by as much as the start value the rewards seen allow
-    /// exceeds the one before (`rules.optimistic_start`): every consequent, and the value each
+    /// exceeds `before` (`rules.optimistic_start`): every consequent, and the value each
     /// expert rule was injected with, so that an expert keeps its margin and the validation
     /// report judges it from where it now starts.
-    fn raise_start_value(&mut self) {
-        let (before, after) = (self.start_value, self.optimistic_value());
+    fn raise_start_value(&mut self, before: f64) {
+        let after = self.optimistic_value();
         if after <= before {
             return;
         }
@@ -225,7 +220,6 @@ impl FriqLearner {
                 None => self.q.set_q(i, q),
             }
         }
-        self.start_value = after;
     }
 
     /// After the stop test has passed: remove the learned rules the policy does not need, if
