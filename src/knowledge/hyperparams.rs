@@ -123,6 +123,25 @@ pub struct InjectionParams {
     /// there.
     #[serde(default)]
     pub placement: ExpertPlacement,
+    /// With `placement = "advised"`: the bonus the expert's action takes in the greedy
+    /// choice near its state, and how it fades after failed episodes.
+    #[serde(default)]
+    pub advice: Option<AdviceParams>,
+}
+
+/// Expert rules as advice in the greedy choice (`placement = "advised"`, docs/design.md
+/// §5.8): near an expert's state its action is chosen as if its value were larger by
+/// `bonus`, and after every episode whose reward falls short of the stop test's
+/// `min_reward`, the bonus is multiplied by `decay`. Advice that solves the task is kept;
+/// advice that fails fades, and the learned values decide.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdviceParams {
+    /// The advantage, in Q units, of the expert's action at its state; it falls linearly to
+    /// 0 one grid step away (the largest distance over the state dimensions, in steps).
+    pub bonus: f64,
+    /// The factor applied to the bonus after each episode that fails the stop test's reward.
+    pub decay: f64,
 }
 
 /// How an expert rule enters the Q rule base (docs/design.md §5.7).
@@ -136,6 +155,10 @@ pub enum ExpertPlacement {
     /// its state by the smallest change of their consequents that makes the interpolation
     /// give them (`Q(s, A) = q_init`, and `Q(s, a') = alternatives_q` for the other actions).
     Taught,
+    /// No rule is added and no value changed: the expert speaks in the greedy choice alone,
+    /// as a bonus of its action near its state that fades after failed episodes
+    /// ([`AdviceParams`]).
+    Advised,
 }
 
 /// Where an injected expert rule (and its alternatives) speaks (docs/design.md §5.4).
@@ -158,8 +181,21 @@ impl InjectionParams {
     /// # Errors
     /// [`ParamError`] naming the field.
     pub fn check(&self) -> Result<(), ParamError> {
-        match self.alternatives_q {
-            Some(q) if !q.is_finite() => Err(param_error("alternatives_q", format!("{q} must be finite"))),
+        if let Some(q) = self.alternatives_q
+            && !q.is_finite()
+        {
+            return Err(param_error("alternatives_q", format!("{q} must be finite")));
+        }
+        match (self.placement, self.advice) {
+            (ExpertPlacement::Advised, None) => {
+                Err(param_error("advice", "placement \"advised\" needs advice: {\"bonus\": …, \"decay\": …}"))
+            }
+            (_, Some(advice)) if !(advice.bonus.is_finite() && advice.bonus >= 0.0) => {
+                Err(param_error("advice.bonus", format!("{} must be a non-negative number", advice.bonus)))
+            }
+            (_, Some(advice)) if !(advice.decay > 0.0 && advice.decay <= 1.0) => {
+                Err(param_error("advice.decay", format!("{} must lie in (0, 1]", advice.decay)))
+            }
             _ => Ok(()),
         }
     }

@@ -180,6 +180,41 @@ pub fn teach(
     Ok(())
 }
 
+/// Let the expert rules speak to `q` as advice ([`ExpertPlacement::Advised`], docs/design.md
+/// §5.8): no rule is added and no value changed; each expert is recorded in the base
+/// ([`RuleBase::taught`], with the value `Q(s, A)` had) and near its state its action takes
+/// up to `bonus` more in the greedy choice, falling to 0 at `widths` away.
+///
+/// # Errors
+/// [`RuleError::Invalid`] when an expert's state lies outside the ranges.
+///
+/// # Examples
+/// ```
+/// use hfriq::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
+/// use hfriq::knowledge::advise;
+/// use hfriq::learn::QFunction;
+/// use hfriq::rules::{Dimension, ExpertBase, ExpertRule, RuleBase};
+/// let unit = ScalingFunction::constant(1.0).unwrap();
+/// let dim = |k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
+/// let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
+/// let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
+/// let mut q = QFunction::new(RuleBase::with_corners(dims).unwrap(), five).unwrap();
+/// let experts = ExpertBase { rules: vec![ExpertRule { state: vec![0.0], action: 1.0, line: 1 }], allow_conflicts: false };
+/// assert_eq!(q.best_action(&[0.0], &[-1.0, 1.0]).unwrap().0, 0, "a tie goes to the first action");
+/// advise(&mut q, &experts, 5.0, &[0.5]).unwrap();
+/// assert_eq!(q.best_action(&[0.0], &[-1.0, 1.0]).unwrap(), (1, 0.0), "chosen with the bonus, worth its own value");
+/// assert_eq!(q.best_action(&[0.9], &[-1.0, 1.0]).unwrap().0, 0, "out of its reach");
+/// ```
+pub fn advise(q: &mut QFunction, experts: &ExpertBase, bonus: f64, widths: &[f64]) -> Result<(), RuleError> {
+    for rule in &experts.rules {
+        let point: Vec<f64> = rule.state.iter().copied().chain([rule.action]).collect();
+        let value = q.value(&point).map_err(|e| RuleError::invalid("expert state", e.to_string()))?;
+        q.record_taught(&point, value)?;
+    }
+    q.set_advice(Some(crate::rules::ExpertAdvice { bonus, widths: widths.to_vec() }));
+    Ok(())
+}
+
 /// The first rule at each point of a rule base, by id and kind, so that injecting n rules
 /// looks each point up once instead of scanning the base (n² for large bases).
 struct PointIndex(rustc_hash::FxHashMap<Vec<u64>, (RuleId, RuleKind)>);

@@ -16,10 +16,10 @@ mod tuning;
 pub use editor::RuleEditor;
 pub use expert_bases::{MAX_DRAWN_RULES, fragment, partial, random_base};
 pub use hyperparams::{
-    ExpertPlacement, ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams, TunedConsequents,
-    TuningParams,
+    AdviceParams, ExpertPlacement, ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams,
+    TunedConsequents, TuningParams,
 };
-pub use injection::{inject, inject_with, teach};
+pub use injection::{advise, inject, inject_with, teach};
 pub use merging::{DistanceMerging, MergeType, merge_type};
 pub use oracle::{Judgement, MountainCarOracle, ORACLE_GRID, judge_mountain_car};
 pub use pruning::{prune_redundant, prune_to_policy};

@@ -1,6 +1,6 @@
 use super::{FriqConfig, FriqLearner, FriqParams};
 use crate::env::EnvSpec;
-use crate::knowledge::{ExpertPlacement, inject_with, teach};
+use crate::knowledge::{ExpertPlacement, advise, inject_with, teach};
 use crate::rules::{ExpertBase, RuleBase};
 use crate::run::{LearnError, Trainer};
 
@@ -112,8 +112,16 @@ impl RunBuilder {
             inject_with(&mut initial, experts, q, &injection, &self.actions, reach.as_deref())?;
         }
         let mut learner = FriqLearner::new(config, initial)?;
-        if let (Some((experts, q)), ExpertPlacement::Taught) = (experts, injection.placement) {
-            teach(learner.q_function_mut(), experts, q, &injection, &self.actions)?;
+        match (experts, injection.placement, injection.advice) {
+            (Some((experts, q)), ExpertPlacement::Taught, _) => {
+                teach(learner.q_function_mut(), experts, q, &injection, &self.actions)?;
+            }
+            (Some((experts, _)), ExpertPlacement::Advised, Some(advice)) => {
+                // An expert speaks over its cell and fades into the next: one grid step.
+                let widths: Vec<f64> = learner.config().cell_half_widths().iter().map(|h| 2.0 * h).collect();
+                advise(learner.q_function_mut(), experts, advice.bonus, &widths)?;
+            }
+            _ => {}
         }
         learner.merge_initial()?;
         Ok(learner)

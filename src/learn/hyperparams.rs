@@ -558,14 +558,18 @@ impl FriqConfig {
     /// How far from its state, per state dimension, an injected expert rule speaks
     /// (`injection.reach`, docs/design.md §5.4); `None` when everywhere.
     pub fn expert_reach(&self) -> Option<Vec<f64>> {
-        if self.params.injection.reach == ExpertReach::Everywhere {
-            return None;
-        }
+        (self.params.injection.reach == ExpertReach::Cell).then(|| self.cell_half_widths())
+    }
+
+    /// Per state dimension, half the cell an expert rule's state names: half a step of the
+    /// observation grid, without a grid half the spacing of the dimension's terms, and
+    /// without terms a twentieth of its range.
+    pub fn cell_half_widths(&self) -> Vec<f64> {
         let half_spacing = |points: &[f64]| {
             points.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|d| *d > 0.0).fold(f64::INFINITY, f64::min) / 2.0
         };
         let dimensions = &self.params.rules.dimensions;
-        let reach = (0..dimensions.len() - 1)
+        (0..dimensions.len() - 1)
             .map(|k| {
                 let grid = self.observation_grid().map(|g| half_spacing(g.dimension(k).points()));
                 let terms: Vec<f64> = dimensions[k].terms.iter().map(|t| t.value).collect();
@@ -576,8 +580,7 @@ impl FriqConfig {
                     _ => (dimensions[k].hi - dimensions[k].lo) / 20.0,
                 }
             })
-            .collect();
-        Some(reach)
+            .collect()
     }
 }
 
@@ -591,6 +594,25 @@ mod tests {
         let mut params = preset("friq-reference", env.spec()).unwrap_or_else(|_| unreachable!());
         change(&mut params);
         params.check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default()
+    }
+
+    /// Advice needs its parameters, and they must make sense.
+    #[test]
+    fn advice_without_its_parameters_or_with_bad_ones_is_refused_by_name() {
+        use crate::knowledge::{AdviceParams, ExpertPlacement};
+        let e = error_of(|p| p.injection.placement = ExpertPlacement::Advised);
+        assert!(e.contains("injection.advice"), "{e}");
+        let advice = |bonus, decay| {
+            error_of(move |p| {
+                p.injection.placement = ExpertPlacement::Advised;
+                p.injection.advice = Some(AdviceParams { bonus, decay });
+            })
+        };
+        assert_eq!(advice(50.0, 0.9), "");
+        assert!(advice(-1.0, 0.9).contains("injection.advice.bonus"));
+        assert!(advice(f64::NAN, 0.9).contains("injection.advice.bonus"));
+        assert!(advice(50.0, 0.0).contains("injection.advice.decay"));
+        assert!(advice(50.0, 1.5).contains("injection.advice.decay"));
     }
 
     /// A grid of 10^8 states is refused when it is checked, before any state is made.

@@ -39,6 +39,8 @@ pub struct QFunction {
     key: StateKey,
     /// The actions of the last query, scaled.
     scaled_actions: ScaledActions,
+    /// The advice's bonus of each action at the state being queried (scratch).
+    bonus: Vec<f64>,
 }
 
 /// How a consequent update moves each rule: by `dq` times its weight, from its own consequent
@@ -95,6 +97,7 @@ impl QFunction {
             cache: StateCache::default(),
             key: StateKey::default(),
             scaled_actions: ScaledActions::default(),
+            bonus: Vec::new(),
         })
     }
 
@@ -311,7 +314,8 @@ impl QFunction {
     }
 
     /// The greedy action for `state`: its index into `actions` and its Q value; ties go to the
-    /// first action. The state part of every rule's distance is computed once and shared by
+    /// first action. Where the base's taught experts are advice, an action's value counts
+    /// with its bonus in the choice (the value returned is without it). The state part of every rule's distance is computed once and shared by
     /// all actions.
     ///
     /// # Errors
@@ -330,13 +334,20 @@ impl QFunction {
         }
         entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
         self.cache.set_last(slot);
-        let mut best: Option<(usize, f64)> = None;
-        for (j, &value) in self.scratch.iter().enumerate() {
-            if best.is_none_or(|(_, b)| value > b) {
-                best = Some((j, value));
+        // Advice (docs/design.md §5.8) weighs in the choice alone: the value returned is the
+        // action's own.
+        self.bonus.resize(actions.len(), 0.0);
+        match self.base.advice() {
+            Some(advice) => advice.bonuses(self.base.taught(), state, actions, &mut self.bonus),
+            None => self.bonus.fill(0.0),
+        }
+        let mut best: Option<(usize, f64, f64)> = None;
+        for (j, (&value, &bonus)) in self.scratch.iter().zip(&self.bonus).enumerate() {
+            if best.is_none_or(|(_, _, b)| value + bonus > b) {
+                best = Some((j, value, value + bonus));
             }
         }
-        best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+        best.map(|(j, value, _)| (j, value)).ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
     }
 
     /// Before a rule appears, goes or moves: the cached distances go stale. No evaluation can
@@ -386,6 +397,21 @@ impl QFunction {
         q: f64,
     ) -> Result<crate::rules::RuleId, crate::rules::RuleError> {
         self.base.record_taught(antecedent, q)
+    }
+
+    /// Let the taught experts speak as `advice` in the greedy choice (see
+    /// [`RuleBase::set_advice`]); values and weights stay as they are.
+    pub fn set_advice(&mut self, advice: Option<crate::rules::ExpertAdvice>) {
+        self.base.set_advice(advice);
+    }
+
+    /// Multiply the advice's bonus by `factor` (advice that failed fades); without advice,
+    /// nothing.
+    pub fn fade_advice(&mut self, factor: f64) {
+        if let Some(advice) = self.base.advice() {
+            let faded = crate::rules::ExpertAdvice { bonus: advice.bonus * factor, widths: advice.widths.clone() };
+            self.base.set_advice(Some(faded));
+        }
     }
 }
 

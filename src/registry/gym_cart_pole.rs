@@ -1,6 +1,6 @@
 //! Gymnasium's CartPole-v1: its presets, its shipped expert base, units and the baseline's tiling.
 
-use super::gym_shapes::{Dense, Shape, axis, build, dense, taught};
+use super::gym_shapes::{Dense, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::baseline::TileSarsaParams;
 use crate::env::gym::GymCartPole;
@@ -14,7 +14,7 @@ pub(super) const ENTRY: Entry = Entry {
     presets: &[Preset { name: "friq", make: cart_pole }, Preset { name: "friq-dense", make: cart_pole_dense }],
     default_preset: "friq-dense",
     expert_preset: "friq-dense",
-    // The expert's action is taught: the push at 250, above the grid's 150 (docs/design.md §5.7).
+    // The experts advise (docs/design.md §5.8): their value is unused.
     expert_q: 250.0,
     experts: Some(BuiltinExperts {
         file: "experts/gym/cart-pole.rules",
@@ -63,9 +63,10 @@ fn cart_pole() -> FriqParams {
 }
 
 /// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 150 (above the
-/// `friq` corners' 100), alpha 0.5 and trace decay 0.6 (docs/design.md §13). Expert rules are taught: their push at 250 (the
-/// environment's `expert_q`), the other push held at the grid's 150, so an expert raises the
-/// optimism of its action and lowers none.
+/// `friq` corners' 100), alpha 0.5 and trace decay 0.6 (docs/design.md §13). Expert rules
+/// advise: their push counts 50 more in the greedy choice near their state (a third of the
+/// grid's optimism), fading by 0.9 after every episode that fails the stop test's reward
+/// (docs/design.md §5.8).
 fn cart_pole_dense() -> FriqParams {
     dense(
         cart_pole(),
@@ -77,7 +78,7 @@ fn cart_pole_dense() -> FriqParams {
             initial_q: 150.0,
             action_scaling: None,
             lambda: None,
-            injection: taught(150.0),
+            injection: advised(50.0, 0.9),
         },
     )
 }

@@ -5,7 +5,7 @@
 //! return that counts as solving the task. `friq-dense`: the same from a grid of rules, with
 //! traces (docs/design.md §10, §13).
 
-use crate::knowledge::{ExpertPlacement, InjectionParams};
+use crate::knowledge::{AdviceParams, ExpertPlacement, InjectionParams};
 use crate::learn::{
     ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, RuleBaseParams,
     UniverseParams, UpdateParams,
@@ -146,6 +146,16 @@ pub(super) struct Dense {
 /// `alternatives_q` at each expert state.
 pub(super) fn taught(alternatives_q: f64) -> InjectionParams {
     InjectionParams { alternatives_q: Some(alternatives_q), placement: ExpertPlacement::Taught, ..Default::default() }
+}
+
+/// Expert rules as advice in the greedy choice (docs/design.md §5.8): their action takes
+/// `bonus` more at their state, and the bonus fades by `decay` after each failed episode.
+pub(super) fn advised(bonus: f64, decay: f64) -> InjectionParams {
+    InjectionParams {
+        placement: ExpertPlacement::Advised,
+        advice: Some(AdviceParams { bonus, decay }),
+        ..Default::default()
+    }
 }
 
 /// `friq-dense`: `base` learning on observations as they are, from a rule at every point of

@@ -1,4 +1,4 @@
-use super::{Dimension, MergeRecord, Rule, RuleError, RuleId, RuleKind, TaughtExpert};
+use super::{Dimension, ExpertAdvice, MergeRecord, Rule, RuleError, RuleId, RuleKind, TaughtExpert};
 
 /// The most dimensions (states and the action) a base of corner rules may have: 2^20 corner
 /// rules, about a million, already make every conclusion slow.
@@ -39,6 +39,8 @@ pub struct RuleBase {
     merges: Vec<MergeRecord>,
     /// Expert rules taught to the rules rather than added (see [`TaughtExpert`]).
     taught: Vec<TaughtExpert>,
+    /// How the taught experts speak in the greedy choice, when they are advice.
+    advice: Option<ExpertAdvice>,
     /// Merges that absorbed a rule other than an expert rule: counted, not kept, so the log
     /// follows the rule count rather than the run's length.
     other_merges: u64,
@@ -117,6 +119,7 @@ impl RuleBase {
             next_id: 1,
             merges: Vec::new(),
             taught: Vec::new(),
+            advice: None,
             other_merges: 0,
             env: None,
             preset: None,
@@ -241,6 +244,17 @@ impl RuleBase {
     /// Set the taught expert rules (a loaded file's).
     pub fn set_taught(&mut self, taught: Vec<TaughtExpert>) {
         self.taught = taught;
+    }
+
+    /// How the taught experts speak in the greedy choice, when they are advice
+    /// (`injection.placement = "advised"`).
+    pub fn advice(&self) -> Option<&ExpertAdvice> {
+        self.advice.as_ref()
+    }
+
+    /// Let the taught experts speak as `advice` (or not, with `None`).
+    pub fn set_advice(&mut self, advice: Option<ExpertAdvice>) {
+        self.advice = advice;
     }
 
     /// Append a rule with a fresh id.

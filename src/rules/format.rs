@@ -11,7 +11,7 @@
 //! ```
 //! Numbers are written with round-trip precision; unknown fields are rejected.
 
-use super::{Dimension, MergeRecord, Rule, RuleBase, RuleError, TaughtExpert};
+use super::{Dimension, ExpertAdvice, MergeRecord, Rule, RuleBase, RuleError, TaughtExpert};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -39,6 +39,9 @@ struct RuleBaseFile {
     /// Expert rules taught to the rules rather than added.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     taught: Vec<TaughtExpert>,
+    /// How the taught experts speak in the greedy choice, when they are advice.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    advice: Option<ExpertAdvice>,
     /// Merges of learned rules, counted.
     #[serde(default, skip_serializing_if = "is_zero")]
     other_merges: u64,
@@ -60,6 +63,7 @@ pub fn rule_base_to_json(base: &RuleBase) -> String {
         rules: base.rules(),
         merges: base.merges().to_vec(),
         taught: base.taught().to_vec(),
+        advice: base.advice().cloned(),
         other_merges: base.other_merges(),
     };
     // Serialising plain data with finite numbers cannot fail.
@@ -221,8 +225,12 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
             other => other,
         })?;
     }
+    if let Some(problem) = file.advice.as_ref().and_then(|a| a.problem(base.dimensions().len().saturating_sub(1))) {
+        return Err(content("advice", problem));
+    }
     base.set_merges(file.merges);
     base.set_taught(file.taught);
+    base.set_advice(file.advice);
     base.set_other_merges(file.other_merges);
     base.set_env(file.env);
     base.set_preset(file.preset);
@@ -291,6 +299,22 @@ mod tests {
         writer.finish().unwrap();
         let e = load_rule_base(&other).unwrap_err().to_string();
         assert!(e.contains("other.zip") && e.contains("rules.json"), "{e}");
+    }
+
+    #[test]
+    fn advice_round_trips_and_a_bad_one_is_refused_by_name() {
+        let mut b = base();
+        b.record_taught(&[0.5, -1.0], 10.0).unwrap();
+        b.set_advice(Some(ExpertAdvice { bonus: 12.5, widths: vec![0.25] }));
+        let text = rule_base_to_json(&b);
+        let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
+        assert_eq!(back.advice(), b.advice());
+        for (good, bad, says) in [("12.5", "-1.0", "bonus -1"), ("0.25", "0.0", "width 0")] {
+            let broken = text.replace(good, bad);
+            assert_ne!(broken, text);
+            let e = parse_rule_base(&broken, Path::new("t.json")).unwrap_err().to_string();
+            assert!(e.contains("t.json") && e.contains("advice") && e.contains(says), "{e}");
+        }
     }
 
     #[test]

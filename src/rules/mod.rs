@@ -2,6 +2,7 @@
 //! point (states, then the action), a consequent; the corner rules of eq. 3; the versioned
 //! rule-base file format and a humanised display.
 
+mod advice;
 mod base;
 mod dimension;
 mod errors;
@@ -11,6 +12,7 @@ mod lineage;
 mod rule;
 mod table;
 
+pub use advice::ExpertAdvice;
 pub use base::{MAX_CORNER_DIMENSIONS, RuleBase};
 pub use dimension::{Dimension, Term};
 pub use errors::RuleError;

@@ -136,18 +136,19 @@ fn a_resumed_gym_run_ends_as_the_whole_run() {
     assert_eq!(rest.total_steps, whole.total_steps);
 }
 
-/// gym-mountain-car's expert preset teaches its expert rules to the grid (`friq-dense`,
-/// `injection.placement = "taught"`): the shipped base cuts the steps to the stop test, the
-/// same rules reversed still converge, and the validation report flags them.
-#[test]
-fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
-    use hfriq::knowledge::{Fate, validation_report};
+/// Runs `env`'s expert preset on seed 31 alone, with its shipped expert base and with that
+/// base reversed: the summaries, and the validation report of the shipped and reversed runs.
+fn shipped_and_reversed(
+    env: &str,
+    placement: hfriq::knowledge::ExpertPlacement,
+) -> [(hfriq::run::RunSummary, Vec<hfriq::knowledge::ExpertFate>); 3] {
+    use hfriq::knowledge::validation_report;
     use hfriq::registry::default_preset;
     let run = |experts: Option<&str>| {
-        let mut environment = registry::make("gym-mountain-car").unwrap();
+        let mut environment = registry::make(env).unwrap();
         let spec = environment.spec().clone();
         let params = preset(default_preset(&spec, experts.is_some()), &spec).unwrap();
-        assert_eq!(params.injection.placement, hfriq::knowledge::ExpertPlacement::Taught);
+        assert_eq!(params.injection.placement, placement);
         let mut run = RunBuilder::new(params, &spec).seed(31);
         if let Some(text) = experts {
             let dimensions = run.params().rules.dimensions.clone();
@@ -163,22 +164,49 @@ fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
             trainer.run_episode(environment.as_mut()).unwrap();
         }
         let base = trainer.learner().rule_base();
-        assert_eq!(base.len(), rules_before, "taught rules add none");
+        assert_eq!(base.len(), rules_before, "taught and advising rules add none");
         let rows = validation_report(base, trainer.learner().config().five(), &spec.actions).unwrap();
         (trainer.summary(), rows)
     };
-    let shipped =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/mountain-car.rules")).unwrap();
+    let file = format!("experts/gym/{}.rules", env.trim_start_matches("gym-"));
+    let shipped = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap();
     let reversed =
         shipped.replace("is LEFT\n", "is X\n").replace("is RIGHT\n", "is LEFT\n").replace("is X\n", "is RIGHT\n");
     assert_ne!(reversed, shipped);
-    let (alone, _) = run(None);
-    let (with, rows) = run(Some(&shipped));
-    let (against, flagged) = run(Some(&reversed));
+    [run(None), run(Some(&shipped)), run(Some(&reversed))]
+}
+
+/// gym-mountain-car's expert preset teaches its expert rules to the grid (`friq-dense`,
+/// `injection.placement = "taught"`): the shipped base cuts the steps to the stop test, the
+/// same rules reversed still converge, and the validation report flags them.
+#[test]
+fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
+    use hfriq::knowledge::{ExpertPlacement, Fate};
+    let [(alone, _), (with, rows), (against, flagged)] =
+        shipped_and_reversed("gym-mountain-car", ExpertPlacement::Taught);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
     // Seed 31: 10 354, 2 929 and 7 576 steps.
     assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     assert!(rows.len() == 4 && rows.iter().all(|r| r.fate == Fate::Confirmed), "{rows:?}");
+    let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
+    assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
+}
+
+/// gym-cart-pole's expert preset lets its expert rules advise (`injection.placement =
+/// "advised"`, docs/design.md §5.8): the shipped base balances from the first episodes and
+/// passes the stop test in under half the steps of the learner alone; reversed, its advice
+/// fades after the failed episodes, the run converges, and the report flags the rules.
+#[test]
+fn advising_expert_rules_pay_on_gym_cart_pole_and_reversed_ones_fade_and_are_flagged() {
+    use hfriq::knowledge::{ExpertPlacement, Fate};
+    let [(alone, _), (with, rows), (against, flagged)] =
+        shipped_and_reversed("gym-cart-pole", ExpertPlacement::Advised);
+    assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
+    // Seed 31: 10 500 steps with the shipped base (21 episodes), 19 559 reversed.
+    assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
+    assert!(with.episodes <= 25, "{with:?}");
+    let confirmed = rows.iter().filter(|r| r.fate == Fate::Confirmed).count();
+    assert!(rows.len() == 6 && confirmed >= 4, "{rows:?}");
     let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
     assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
 }
