@@ -22,6 +22,11 @@ pub struct DistillArgs {
     /// How a state's action is chosen: the interpolated greedy action, or the best rule's.
     #[arg(long, value_enum, default_value = "greedy")]
     by: ByArg,
+    /// With `--by greedy`, leave out a state where the greedy action leads the next best by
+    /// less than this (default: a hundredth of the range of the base's consequents); 0 keeps
+    /// every state.
+    #[arg(long, value_name = "Q")]
+    min_margin: Option<f64>,
     #[command(flatten)]
     setup: Setup,
 }
@@ -51,11 +56,27 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     let config = params.check_for(spec)?;
     let mut q = QFunction::new(base.clone(), config.five().clone())
         .map_err(|e| CliError::Input(format!("{}: {e}", args.input.display())))?;
-    let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners)
+    let margin = match args.min_margin {
+        Some(m) if !(m.is_finite() && m >= 0.0) => {
+            return Err(CliError::Input(format!("--min-margin {m}: must be a non-negative number")));
+        }
+        Some(m) => m,
+        None => {
+            let (lo, hi) = base
+                .consequents()
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &q| (lo.min(q), hi.max(q)));
+            if hi > lo { (hi - lo) / 100.0 } else { 0.0 }
+        }
+    };
+    let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners, margin)
         .map_err(|e| CliError::Input(e.to_string()))?;
     let how = match args.by.into() {
-        DistillBy::Greedy => "the greedy action of the interpolated Q-function",
-        DistillBy::RuleQ => "the action of the rule with the largest q",
+        DistillBy::Greedy if margin > 0.0 => format!(
+            "the greedy action of the interpolated Q-function,\nwhere it leads the next best by at least {margin:.4}"
+        ),
+        DistillBy::Greedy => "the greedy action of the interpolated Q-function".to_string(),
+        DistillBy::RuleQ => "the action of the rule with the largest q".to_string(),
     };
     let header = format!(
         "Distilled from {} ({} rules) by `hfriq distill`:\nfor each state of its rules, {how}.",

@@ -14,7 +14,10 @@ pub enum DistillBy {
 
 /// Distil a rule base into state → action expert rules: one rule for each distinct state of
 /// its rules (in order of first appearance), with the action `by` picks. Corner rules' states
-/// take part only with `include_corners`.
+/// take part only with `include_corners`. With [`DistillBy::Greedy`], a state where the
+/// greedy action leads the next best by less than `min_margin` is left out (with a positive
+/// margin, ties too): a state the learning never settled says nothing, and a dense base's
+/// unvisited states would otherwise all speak for its first action.
 ///
 /// # Errors
 /// [`FriError`] when a state lies outside the interpolator's universes.
@@ -32,15 +35,19 @@ pub enum DistillBy {
 /// let unit = ScalingFunction::constant(1.0).unwrap();
 /// let five = Five::new((0..2).map(|k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), VagueMode::Exact).unwrap()).collect(), 2.0).unwrap();
 /// let mut q = QFunction::new(base, five).unwrap();
-/// let experts = distill(&mut q, &[-1.0, 1.0], DistillBy::Greedy, false).unwrap();
+/// let experts = distill(&mut q, &[-1.0, 1.0], DistillBy::Greedy, false, 0.0).unwrap();
 /// assert_eq!(experts.rules.len(), 1);
 /// assert_eq!((experts.rules[0].state.clone(), experts.rules[0].action), (vec![0.5], 1.0));
+/// // Q(0.5, 1) = 7 leads Q(0.5, -1) = 3 by 4.
+/// assert_eq!(distill(&mut q, &[-1.0, 1.0], DistillBy::Greedy, false, 4.0).unwrap().rules.len(), 1);
+/// assert!(distill(&mut q, &[-1.0, 1.0], DistillBy::Greedy, false, 4.5).unwrap().rules.is_empty());
 /// ```
 pub fn distill(
     q: &mut QFunction,
     actions: &[f64],
     by: DistillBy,
     include_corners: bool,
+    min_margin: f64,
 ) -> Result<ExpertBase, FriError> {
     let base: RuleBase = q.base().clone();
     let n_states = base.dimensions().len() - 1;
@@ -57,7 +64,9 @@ pub fn distill(
             (DistillBy::RuleQ, None) => picked.push((state, point[n_states], base.q(i))),
             (DistillBy::Greedy, None) => {
                 let (a, value) = q.best_action(&state, actions)?;
-                picked.push((state, actions[a], value));
+                if min_margin <= 0.0 || greedy_lead(q, &state, actions, a)? >= min_margin {
+                    picked.push((state, actions[a], value));
+                }
             }
         }
     }
@@ -65,4 +74,22 @@ pub fn distill(
         rules: picked.into_iter().map(|(state, action, _)| ExpertRule { state, action, line: 0 }).collect(),
         allow_conflicts: false,
     })
+}
+
+/// How far the greedy action `greedy` at `state` leads the next best action, in the values
+/// the greedy choice weighs (with an expert's advice, if the base has it).
+fn greedy_lead(q: &mut QFunction, state: &[f64], actions: &[f64], greedy: usize) -> Result<f64, FriError> {
+    let mut weighed = vec![0.0; actions.len()];
+    if let Some(advice) = q.base().advice() {
+        advice.bonuses(q.base().taught(), state, actions, &mut weighed);
+    }
+    let mut point = state.to_vec();
+    point.push(0.0);
+    for (j, &a) in actions.iter().enumerate() {
+        point[state.len()] = a;
+        weighed[j] += q.value(&point)?;
+    }
+    let next =
+        weighed.iter().enumerate().filter(|(j, _)| *j != greedy).map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
+    Ok(weighed[greedy] - next)
 }

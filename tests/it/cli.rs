@@ -128,6 +128,20 @@ fn reduce_distill_and_draw_expert_bases() {
     let rules = std::fs::read_to_string(path("correct.rules")).unwrap();
     let count = rules.lines().filter(|l| l.starts_with("if ")).count();
     assert!(count > 0, "{rules}");
+    // The default margin leaves out states the greedy action barely leads; 0 keeps them all.
+    let o = hfriq(&["distill", &path("reduced.json"), "--min-margin", "0", "--out", &path("all.rules")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let all = std::fs::read_to_string(path("all.rules")).unwrap();
+    assert!(all.lines().filter(|l| l.starts_with("if ")).count() >= count, "{all}");
+    let o = hfriq(&["distill", &path("reduced.json"), "--min-margin", "1e9", "--out", &path("none.rules")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(path("none.rules")).unwrap().lines().filter(|l| l.starts_with("if ")).count(),
+        0
+    );
+    let o = hfriq(&["distill", &path("reduced.json"), "--min-margin", "nan", "--out", &path("bad.rules")]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--min-margin"), "{}", stderr(&o));
     for kind in ["fragment", "partial", "random"] {
         let o = hfriq(&[
             "experts",
