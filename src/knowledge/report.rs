@@ -186,8 +186,16 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     let mut rows = Vec::with_capacity(injected.len());
     // Rules with a reach speak only within it: the Q-function knows where (built once).
-    let mut local =
-        base.has_local_rules().then(|| crate::learn::QFunction::new(base.clone(), five.clone())).transpose()?;
+    // The report judges by the learned values alone: advice (docs/design.md §5.8) would
+    // otherwise confirm itself.
+    let mut local = base
+        .has_local_rules()
+        .then(|| {
+            let mut unadvised = base.clone();
+            unadvised.set_advice(None);
+            crate::learn::QFunction::new(unadvised, five.clone())
+        })
+        .transpose()?;
     for (index, r) in injected.iter().enumerate() {
         for (k, dim) in five.dims().iter().enumerate() {
             a[k] = dim.scaled_exact(r.original[k])?;
