@@ -136,6 +136,41 @@ fn a_resumed_gym_run_ends_as_the_whole_run() {
     assert_eq!(rest.total_steps, whole.total_steps);
 }
 
+/// An advising run's faded bonus is part of its rule base, so a run resumed from a
+/// checkpoint fades as the whole run does and ends as it does.
+#[test]
+fn a_resumed_advising_run_fades_and_ends_as_the_whole_run() {
+    let spec = registry::make("gym-cart-pole").unwrap().spec().clone();
+    let params = preset(registry::default_preset(&spec, true), &spec).unwrap();
+    let mut run = RunBuilder::new(params, &spec).seed(31);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/reversed/cart-pole.rules");
+    let dimensions = run.params().rules.dimensions.clone();
+    let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+    run = run.experts(load_expert_rules(&path, schema).unwrap(), registry::expert_q(&spec));
+    let mut environment = registry::make("gym-cart-pole").unwrap();
+    let mut trainer = run.build().unwrap();
+    let whole = trainer.run(environment.as_mut(), &mut []).unwrap();
+    let faded = trainer.learner().rule_base().advice().unwrap().bonus;
+    assert!(whole.converged && faded < 1.0, "the reversed advice faded to {faded}: {whole:?}");
+    let dir = tempfile::tempdir().unwrap();
+    let checkpoint = dir.path().join("checkpoint.json");
+    {
+        let mut environment = registry::make("gym-cart-pole").unwrap();
+        let mut first = run.build().unwrap();
+        let episodes: Vec<_> = (0..5).map(|_| first.run_episode(environment.as_mut()).unwrap()).collect();
+        let bonus = first.learner().rule_base().advice().unwrap().bonus;
+        assert!(bonus < 50.0 && bonus > faded, "{bonus}");
+        Checkpoint::of(&first, environment.as_ref(), &episodes).save(&checkpoint).unwrap();
+    }
+    let saved = Checkpoint::read(&checkpoint).unwrap();
+    let mut environment = registry::make(&saved.env).unwrap();
+    environment.set_random_state(saved.env_random.clone().unwrap());
+    let mut resumed = saved.trainer(&checkpoint, spec.observation.len(), &spec.actions).unwrap();
+    let rest = resumed.run(environment.as_mut(), &mut []).unwrap();
+    assert_eq!((rest.episodes, rest.total_steps, rest.converged), (whole.episodes, whole.total_steps, whole.converged));
+    assert_eq!(resumed.learner().rule_base().advice().unwrap().bonus, faded);
+}
+
 /// Runs `env`'s expert preset on seed 31 alone, with its shipped expert base and with that
 /// base reversed: the summaries, and the validation report of the shipped and reversed runs.
 fn shipped_and_reversed(
