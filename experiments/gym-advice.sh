@@ -18,14 +18,6 @@ cat > "$tmp/angle-only.rules" <<'RULES'
 if cart_position is CENTRE and cart_velocity is STILL and pole_angle is RIGHT and pole_velocity is STILL then push is RIGHT
 if cart_position is CENTRE and cart_velocity is STILL and pole_angle is LEFT and pole_velocity is STILL then push is LEFT
 RULES
-summarise() {
-  python3 -c '
-import json, statistics, sys
-runs = [json.loads(l)["summary"] for l in sys.stdin if l.startswith("{\"summary\"")]
-done = [r["total_steps"] for r in runs if r["converged"]]
-median = statistics.median(done) if done else float("nan")
-print(f"{len(done)} of {len(runs)} converged, median steps {median:.0f}")'
-}
 advice="injection.advice={\"bonus\":$bonus,\"decay\":$decay}"
 for first in 0 31 100 200; do
   for base in none experts/gym/cart-pole.rules experts/gym/second/cart-pole.rules \
@@ -35,6 +27,6 @@ for first in 0 31 100 200; do
     printf 'seeds %s-%s %s: ' "$first" "$((first + 9))" "${base#"$tmp/"}"
     for seed in $(seq "$first" "$((first + 9))"); do
       "$hfriq" train --env gym-cart-pole --seed "$seed" "${flags[@]}" -q --jsonl - 2>/dev/null | tail -n 1
-    done | summarise
+    done | python3 experiments/summarise-steps.py
   done
 done

@@ -6,14 +6,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hfriq=${1:-target/release/hfriq}
-summarise() {
-  python3 -c '
-import json, statistics, sys
-runs = [json.loads(l)["summary"] for l in sys.stdin if l.startswith("{\"summary\"")]
-done = [r["total_steps"] for r in runs if r["converged"]]
-median = statistics.median(done) if done else float("nan")
-print(f"{len(done)} of {len(runs)} converged, median steps {median:.0f}")'
-}
 for task in mountain-car cart-pole acrobot pendulum; do
   for base in none "experts/gym/$task.rules" "experts/gym/second/$task.rules" "experts/gym/reversed/$task.rules"; do
     flags=()
@@ -21,6 +13,6 @@ for task in mountain-car cart-pole acrobot pendulum; do
     printf 'gym-%s %s: ' "$task" "$base"
     for seed in $(seq 31 40); do
       "$hfriq" train --env "gym-$task" --seed "$seed" "${flags[@]}" -q --jsonl - 2>/dev/null | tail -n 1
-    done | summarise
+    done | python3 experiments/summarise-steps.py
   done
 done
