@@ -315,8 +315,8 @@ impl QFunction {
 
     /// The greedy action for `state`: its index into `actions` and its Q value; ties go to the
     /// first action. Where the base's taught experts are advice, an action's value counts
-    /// with its bonus in the choice (the value returned is without it). The state part of every rule's distance is computed once and shared by
-    /// all actions.
+    /// with its bonus in the choice (the value returned is without it). The state part of
+    /// every rule's distance is computed once and shared by all actions.
     ///
     /// # Errors
     /// As [`QFunction::value`]; also when there are no actions.
@@ -334,13 +334,19 @@ impl QFunction {
         }
         entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
         self.cache.set_last(slot);
+        let Some(advice) = self.base.advice() else {
+            let mut best: Option<(usize, f64)> = None;
+            for (j, &value) in self.scratch.iter().enumerate() {
+                if best.is_none_or(|(_, b)| value > b) {
+                    best = Some((j, value));
+                }
+            }
+            return best.ok_or(FriError::DimensionMismatch { expected: 1, found: 0 });
+        };
         // Advice (docs/design.md §5.8) weighs in the choice alone: the value returned is the
         // action's own.
         self.bonus.resize(actions.len(), 0.0);
-        match self.base.advice() {
-            Some(advice) => advice.bonuses(self.base.taught(), state, actions, &mut self.bonus),
-            None => self.bonus.fill(0.0),
-        }
+        advice.bonuses(self.base.taught(), state, actions, &mut self.bonus);
         let mut best: Option<(usize, f64, f64)> = None;
         for (j, (&value, &bonus)) in self.scratch.iter().zip(&self.bonus).enumerate() {
             if best.is_none_or(|(_, _, b)| value + bonus > b) {
@@ -408,9 +414,8 @@ impl QFunction {
     /// Multiply the advice's bonus by `factor` (advice that failed fades); without advice,
     /// nothing.
     pub fn fade_advice(&mut self, factor: f64) {
-        if let Some(advice) = self.base.advice() {
-            let faded = crate::rules::ExpertAdvice { bonus: advice.bonus * factor, widths: advice.widths.clone() };
-            self.base.set_advice(Some(faded));
+        if let Some(advice) = self.base.advice_mut() {
+            advice.bonus *= factor;
         }
     }
 }

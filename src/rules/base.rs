@@ -252,6 +252,11 @@ impl RuleBase {
         self.advice.as_ref()
     }
 
+    /// The advice, to fade its bonus.
+    pub fn advice_mut(&mut self) -> Option<&mut ExpertAdvice> {
+        self.advice.as_mut()
+    }
+
     /// Let the taught experts speak as `advice` (or not, with `None`).
     pub fn set_advice(&mut self, advice: Option<ExpertAdvice>) {
         self.advice = advice;
