@@ -189,3 +189,22 @@ def test_the_core_speaks_by_field():
     agent = hfriq.Agent.for_builtin("mountain-car")
     agent.train(max_episodes=2)
     assert agent.summary()["episodes"] == 2 and agent.converged is False
+
+
+def test_advising_expert_rules_choose_and_are_kept_by_save_and_load(tmp_path, repo):
+    # On gym-cart-pole the expert rules advise (docs/design.md §5.8): no value changes, but
+    # near an expert's state its push wins the greedy choice, and a saved agent keeps that.
+    experts = repo / "experts/gym/cart-pole.rules"
+    advised = hfriq.Agent.for_builtin("gym-cart-pole", experts=experts)
+    alone = hfriq.Agent.for_builtin("gym-cart-pole")
+    leaning_right = np.array([0.0, 0.0, 0.1, 0.0])
+    leaning_left = np.array([0.0, 0.0, -0.1, 0.0])
+    np.testing.assert_array_equal(advised.q_values(leaning_right), alone.q_values(leaning_right))
+    assert alone.greedy_action(leaning_right) == 0, "a tie goes to the first push"
+    assert (advised.greedy_action(leaning_right), advised.greedy_action(leaning_left)) == (1, 0)
+    path = tmp_path / "advised.zip"
+    advised.save(path)
+    loaded = hfriq.Agent.load(path)
+    assert loaded.greedy_action(leaning_right) == 1
+    advised.train()
+    assert advised.summary()["converged"] and advised.summary()["episodes"] <= 25
