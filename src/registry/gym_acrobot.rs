@@ -1,6 +1,6 @@
 //! Gymnasium's Acrobot-v1: its presets, its shipped expert base, units and the baseline's tiling.
 
-use super::gym_shapes::{Dense, SIDES, SIGNED, Shape, axis, build, dense, taught};
+use super::gym_shapes::{Dense, SIDES, SIGNED, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::baseline::TileSarsaParams;
 use crate::env::gym::GymAcrobot;
@@ -14,7 +14,7 @@ pub(super) const ENTRY: Entry = Entry {
     presets: &[Preset { name: "friq", make: acrobot }, Preset { name: "friq-dense", make: acrobot_dense }],
     default_preset: "friq-dense",
     expert_preset: "friq-dense",
-    // The expert's action is taught at the grid's optimistic 100, the other torques at −100 (docs/design.md §5.7).
+    // The experts advise (docs/design.md §5.8): their value is unused.
     expert_q: 100.0,
     experts: Some(BuiltinExperts {
         file: "experts/gym/acrobot.rules",
@@ -69,9 +69,10 @@ fn acrobot_within(velocity1: f64, velocity2: f64) -> FriqParams {
 /// square, joint velocities at ±3 rad/s (`velocity1`) and ±2 and ±6 (`velocity2`, whose sign
 /// a good policy follows), Shepard exponent 2 (smooth between rules this far apart), torques 5
 /// apart and every rule at q = 100, optimism that keeps the greedy learner trying until the
-/// values are learned. Expert rules are taught: their torque at 100 (the environment's
-/// `expert_q`), the others at −100 at their states (added as rules, even a neutral one at the
-/// start state stops every run).
+/// values are learned. Expert rules advise: their torque counts 10 more in the greedy choice
+/// near their state, fading by 0.9 after every episode that fails the stop test's reward
+/// (docs/design.md §5.8). Added as rules, even a neutral one at the start state stops every
+/// run; taught, a second and a reversed base never converge (docs/results.md).
 fn acrobot_dense() -> FriqParams {
     dense(
         acrobot_within(3.0, 6.0),
@@ -83,7 +84,7 @@ fn acrobot_dense() -> FriqParams {
             initial_q: 100.0,
             action_scaling: Some(5.0),
             lambda: Some(2.0),
-            injection: taught(-100.0),
+            injection: advised(10.0, 0.9),
         },
     )
 }

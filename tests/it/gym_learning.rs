@@ -136,6 +136,19 @@ fn a_resumed_gym_run_ends_as_the_whole_run() {
     assert_eq!(rest.total_steps, whole.total_steps);
 }
 
+/// gym-acrobot's expert preset advises too: taught, its reversed base never converges; as
+/// advice it fades, the run converges and the report flags both rules.
+#[test]
+fn advising_expert_rules_on_gym_acrobot_converge_even_reversed_and_are_flagged() {
+    use hfriq::knowledge::{ExpertPlacement, Fate};
+    let [(alone, _), (with, rows), (against, flagged)] = shipped_and_reversed("gym-acrobot", ExpertPlacement::Advised);
+    assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
+    // Seed 31: 23 686 steps with the shipped base, 20 830 reversed.
+    assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
+    assert!(rows.iter().any(|r| r.fate == Fate::Confirmed), "{rows:?}");
+    assert!(flagged.iter().all(|r| matches!(r.fate, Fate::Corrected { .. })), "{flagged:?}");
+}
+
 /// An advising run's faded bonus is part of its rule base, so a run resumed from a
 /// checkpoint fades as the whole run does and ends as it does.
 #[test]
