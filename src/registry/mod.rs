@@ -208,7 +208,10 @@ pub fn preset(name: &str, spec: &EnvSpec) -> Result<FriqParams, LearnError> {
     if !names.contains(&name) {
         return Err(LearnError::UnknownPreset {
             name: name.into(),
-            suggestion: crate::suggest::did_you_mean(name, presets_for(spec)),
+            // The environment's own presets first; a near miss of another's is still named.
+            suggestion: Some(crate::suggest::did_you_mean(name, presets_for(spec)))
+                .filter(|s| !s.is_empty())
+                .unwrap_or_else(|| crate::suggest::did_you_mean(name, names.iter().copied())),
             available: names.join(", "),
         });
     }
@@ -346,6 +349,12 @@ mod tests {
         let car = make("mountain-car").unwrap();
         let e = preset("friq-refrence", car.spec()).unwrap_err().to_string();
         assert!(e.contains("did you mean 'friq-reference'?"), "{e}");
+        // A near miss of a preset of another environment is named too.
+        let pole = make("gym-cart-pole").unwrap();
+        let e = preset("friq-referenc", pole.spec()).unwrap_err().to_string();
+        assert!(e.contains("did you mean 'friq-reference'?"), "{e}");
+        let e = preset("friq-dens", pole.spec()).unwrap_err().to_string();
+        assert!(e.contains("did you mean 'friq-dense'?"), "{e}");
         let e = preset("friq-dense", car.spec()).unwrap_err().to_string();
         assert!(e.contains("its presets: friq-reference, friq-reference-plain, paper, paper-normalised, hfriq"), "{e}");
         assert_eq!(
