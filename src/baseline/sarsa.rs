@@ -176,7 +176,7 @@ impl Learner for TileSarsa {
         })
     }
 
-    fn end_episode(&mut self, _: &[f64]) -> Result<(), LearnError> {
+    fn end_episode(&mut self, _: &[f64], _: f64) -> Result<(), LearnError> {
         Ok(())
     }
 

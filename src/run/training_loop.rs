@@ -66,7 +66,7 @@ mod tests {
         fn learn(&mut self, _: &[f64], _: usize, _: &[f64], _: f64, _: f64) -> Result<(), LearnError> {
             Ok(())
         }
-        fn end_episode(&mut self, _: &[f64]) -> Result<(), LearnError> {
+        fn end_episode(&mut self, _: &[f64], _: f64) -> Result<(), LearnError> {
             Ok(())
         }
         fn size(&self) -> usize {

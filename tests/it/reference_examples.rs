@@ -207,6 +207,7 @@ fn replay(env: &mut dyn Environment, trace: &str) -> f64 {
         let mut state = vec![0.0; env.spec().observation.len()];
         env.reset(None, &mut state);
         learner.begin_episode(number);
+        let mut reward = 0.0;
         let (mut action, _) = learner.greedy(&state, &actions).unwrap();
         assert_eq!(action, start_action, "episode {number}: start action");
         while let Some(t) = traced.next_if(|t| t.episode == number) {
@@ -228,6 +229,7 @@ fn replay(env: &mut dyn Environment, trace: &str) -> f64 {
             assert_eq!(exact_hit(&learner, &point), t.hit, "{at}: exact hit");
             let q_now = learner.q_function_mut().value(&point).unwrap();
             let report = learner.update(&state, actions[action], out.reward, q_next).unwrap();
+            reward += out.reward;
             for (what, ours, theirs) in
                 [("Q(s, a)", q_now, t.q_now), ("Q(s', a')", q_next, t.q_next), ("dQ", report.dq, t.dq)]
             {
@@ -238,7 +240,7 @@ fn replay(env: &mut dyn Environment, trace: &str) -> f64 {
             state = next;
             action = next_action;
         }
-        learner.end_episode(&actions).unwrap();
+        learner.end_episode(&actions, reward).unwrap();
     }
     assert!(traced.next().is_none(), "trace steps left over");
     worst

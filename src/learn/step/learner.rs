@@ -51,9 +51,6 @@ pub struct FriqLearner {
     /// The largest reward of a step so far, when `rules.optimistic_start` is on (the start
     /// value follows from it).
     largest_reward: Option<f64>,
-    /// The reward of the episode so far: advice fades after an episode that falls short of
-    /// the stop test's reward (docs/design.md §5.8).
-    episode_reward: f64,
 }
 
 impl FriqLearner {
@@ -89,7 +86,6 @@ impl FriqLearner {
             step: 0,
             exploration: crate::seeds::stream(0, "exploration"),
             largest_reward: None,
-            episode_reward: 0.0,
         })
     }
 
@@ -158,7 +154,6 @@ impl FriqLearner {
     pub fn begin_episode(&mut self, episode: usize) {
         self.episode = episode;
         self.step = 0;
-        self.episode_reward = 0.0;
         if let Some(traces) = &mut self.traces {
             traces.clear();
         }
@@ -179,16 +174,17 @@ impl FriqLearner {
         Ok(())
     }
 
-    /// End the current episode: fade the experts' advice if the episode fell short of the
-    /// stop test's reward, and remove the redundant learned rules, if pruning is on, keeping
-    /// the quirk's update limit pointing at the same rules.
+    /// End the current episode, whose total reward was `reward`: fade the experts' advice if
+    /// it fell short of the stop test's reward (docs/design.md §5.8), and remove the redundant
+    /// learned rules, if pruning is on, keeping the quirk's update limit pointing at the same
+    /// rules.
     ///
     /// # Errors
     /// [`LearnError::Five`] when a grid state lies outside the universes (cannot happen for a
     /// checked configuration).
-    pub fn end_episode(&mut self, actions: &[f64]) -> Result<(), LearnError> {
+    pub fn end_episode(&mut self, actions: &[f64], reward: f64) -> Result<(), LearnError> {
         if let Some(advice) = self.config.params.injection.advice
-            && self.episode_reward < self.config.params.convergence.min_reward()
+            && reward < self.config.params.convergence.min_reward()
         {
             self.q.fade_advice(advice.decay);
         }
@@ -202,13 +198,11 @@ impl FriqLearner {
         Ok(())
     }
 
-    /// A step's reward, before the action at the next state is chosen: it counts toward the
-    /// episode's reward, and with
+    /// A step's reward, before the action at the next state is chosen: with
     /// `rules.optimistic_start`, a reward larger than any before raises the start value, and
     /// the whole Q-function with it, so that `Q(s', a')` and the update of the pair before both
     /// see the raised values (and a terminal `s'` is still worth 0).
     pub fn observe_reward(&mut self, reward: f64) {
-        self.episode_reward += reward;
         if self.config.params.rules.optimistic_start && self.largest_reward.is_none_or(|r| reward > r) {
             let before = self.optimistic_value();
             self.largest_reward = Some(reward);
@@ -405,8 +399,8 @@ impl Learner for FriqLearner {
         FriqLearner::observe_reward(self, reward);
     }
 
-    fn end_episode(&mut self, actions: &[f64]) -> Result<(), LearnError> {
-        FriqLearner::end_episode(self, actions)
+    fn end_episode(&mut self, actions: &[f64], reward: f64) -> Result<(), LearnError> {
+        FriqLearner::end_episode(self, actions, reward)
     }
 
     fn size(&self) -> usize {
