@@ -3,7 +3,7 @@ use super::{CliError, write_file};
 use clap::{Args, Subcommand};
 use hfriq::knowledge::{fragment, partial, random_base};
 use hfriq::learn::QFunction;
-use hfriq::reduce::{DistillBy, distill};
+use hfriq::reduce::{DistillBy, default_min_margin, distill};
 use hfriq::registry;
 use hfriq::rules::render_expert_rules;
 use hfriq::seeds::stream;
@@ -61,13 +61,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
             return Err(CliError::Input(format!("--min-margin {m}: must be a non-negative number")));
         }
         Some(m) => m,
-        None => {
-            let (lo, hi) = base
-                .consequents()
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &q| (lo.min(q), hi.max(q)));
-            if hi > lo { (hi - lo) / 100.0 } else { 0.0 }
-        }
+        None => default_min_margin(&base),
     };
     let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners, margin)
         .map_err(|e| CliError::Input(e.to_string()))?;

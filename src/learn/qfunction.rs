@@ -356,6 +356,22 @@ impl QFunction {
         best.map(|(j, value, _)| (j, value)).ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
     }
 
+    /// The greedy action for `state` and its Q value, as [`QFunction::best_action`], and how
+    /// far it leads the next best action in the values the choice weighs (with the advice's
+    /// bonus, where the base has advice); infinite with one action.
+    ///
+    /// # Errors
+    /// As [`QFunction::best_action`].
+    pub fn best_action_and_lead(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64, f64), FriError> {
+        let (best, value) = self.best_action(state, actions)?;
+        // `best_action` left every action's value in `scratch`, and with advice its bonus in
+        // `bonus`.
+        let advised = self.base.advice().is_some();
+        let weighed = |j: usize| self.scratch[j] + if advised { self.bonus[j] } else { 0.0 };
+        let next = (0..actions.len()).filter(|&j| j != best).map(weighed).fold(f64::NEG_INFINITY, f64::max);
+        Ok((best, value, weighed(best) - next))
+    }
+
     /// Before a rule appears, goes or moves: the cached distances go stale. No evaluation can
     /// be alive (it borrows the Q-function), so the held weights are let go.
     fn rules_change(&mut self) {

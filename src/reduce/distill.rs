@@ -63,8 +63,8 @@ pub fn distill(
             (_, Some(_)) => {}
             (DistillBy::RuleQ, None) => picked.push((state, point[n_states], base.q(i))),
             (DistillBy::Greedy, None) => {
-                let (a, value) = q.best_action(&state, actions)?;
-                if min_margin <= 0.0 || greedy_lead(q, &state, actions, a)? >= min_margin {
+                let (a, value, lead) = q.best_action_and_lead(&state, actions)?;
+                if min_margin <= 0.0 || lead >= min_margin {
                     picked.push((state, actions[a], value));
                 }
             }
@@ -76,20 +76,20 @@ pub fn distill(
     })
 }
 
-/// How far the greedy action `greedy` at `state` leads the next best action, in the values
-/// the greedy choice weighs (with an expert's advice, if the base has it).
-fn greedy_lead(q: &mut QFunction, state: &[f64], actions: &[f64], greedy: usize) -> Result<f64, FriError> {
-    let mut weighed = vec![0.0; actions.len()];
-    if let Some(advice) = q.base().advice() {
-        advice.bonuses(q.base().taught(), state, actions, &mut weighed);
-    }
-    let mut point = state.to_vec();
-    point.push(0.0);
-    for (j, &a) in actions.iter().enumerate() {
-        point[state.len()] = a;
-        weighed[j] += q.value(&point)?;
-    }
-    let next =
-        weighed.iter().enumerate().filter(|(j, _)| *j != greedy).map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
-    Ok(weighed[greedy] - next)
+/// The margin `hfriq distill` leaves states out below by default: a hundredth of the range of
+/// `base`'s consequents (0 when they are all one value).
+///
+/// # Examples
+/// ```
+/// use hfriq::reduce::default_min_margin;
+/// use hfriq::rules::{Dimension, RuleBase, RuleKind};
+/// let mut base = RuleBase::new(vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)]).unwrap();
+/// base.push(RuleKind::Learned, &[0.5, -1.0], -40.0, None).unwrap();
+/// base.push(RuleKind::Learned, &[0.5, 1.0], 60.0, None).unwrap();
+/// assert_eq!(default_min_margin(&base), 1.0);
+/// ```
+pub fn default_min_margin(base: &RuleBase) -> f64 {
+    let (lo, hi) =
+        base.consequents().iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &q| (lo.min(q), hi.max(q)));
+    if hi > lo { (hi - lo) / 100.0 } else { 0.0 }
 }

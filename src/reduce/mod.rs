@@ -10,5 +10,5 @@ mod distill;
 mod strategies;
 
 pub use agreement::policy_agreement;
-pub use distill::{DistillBy, distill};
+pub use distill::{DistillBy, default_min_margin, distill};
 pub use strategies::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, ReductionReport, Strategy, reduce};
