@@ -175,9 +175,23 @@ pub fn teach(
     }
     for rule in &experts.rules {
         let point: Vec<f64> = rule.state.iter().copied().chain([rule.action]).collect();
-        q.record_taught(&point, q_init)?;
+        let start = values_at(q, &rule.state, actions)?;
+        q.record_taught(&point, q_init, start)?;
     }
     Ok(())
+}
+
+/// `Q(s, a)` at `state` for each of `actions`, as (action, value).
+fn values_at(q: &mut QFunction, state: &[f64], actions: &[f64]) -> Result<Vec<(f64, f64)>, RuleError> {
+    let mut point: Vec<f64> = state.iter().copied().chain([0.0]).collect();
+    let mut values = Vec::with_capacity(actions.len());
+    for &a in actions {
+        if let Some(last) = point.last_mut() {
+            *last = a;
+        }
+        values.push((a, q.value(&point).map_err(|e| RuleError::invalid("expert state", e.to_string()))?));
+    }
+    Ok(values)
 }
 
 /// Let the expert rules speak to `q` as advice ([`ExpertPlacement::Advised`], docs/design.md
@@ -201,15 +215,22 @@ pub fn teach(
 /// let mut q = QFunction::new(RuleBase::with_corners(dims).unwrap(), five).unwrap();
 /// let experts = ExpertBase { rules: vec![ExpertRule { state: vec![0.0], action: 1.0, line: 1 }], allow_conflicts: false };
 /// assert_eq!(q.best_action(&[0.0], &[-1.0, 1.0]).unwrap().0, 0, "a tie goes to the first action");
-/// advise(&mut q, &experts, 5.0, &[0.5]).unwrap();
+/// advise(&mut q, &experts, 5.0, &[0.5], &[-1.0, 1.0]).unwrap();
 /// assert_eq!(q.best_action(&[0.0], &[-1.0, 1.0]).unwrap(), (1, 0.0), "chosen with the bonus, worth its own value");
 /// assert_eq!(q.best_action(&[0.9], &[-1.0, 1.0]).unwrap().0, 0, "out of its reach");
 /// ```
-pub fn advise(q: &mut QFunction, experts: &ExpertBase, bonus: f64, widths: &[f64]) -> Result<(), RuleError> {
+pub fn advise(
+    q: &mut QFunction,
+    experts: &ExpertBase,
+    bonus: f64,
+    widths: &[f64],
+    actions: &[f64],
+) -> Result<(), RuleError> {
     for rule in &experts.rules {
         let point: Vec<f64> = rule.state.iter().copied().chain([rule.action]).collect();
         let value = q.value(&point).map_err(|e| RuleError::invalid("expert state", e.to_string()))?;
-        q.record_taught(&point, value)?;
+        let start = values_at(q, &rule.state, actions)?;
+        q.record_taught(&point, value, start)?;
     }
     q.set_advice(Some(crate::rules::ExpertAdvice { bonus, widths: widths.to_vec() }));
     Ok(())

@@ -22,12 +22,18 @@ pub enum Fate {
     Confirmed,
     /// Still in the rule base, where it was injected, and the greedy action at its state is
     /// its action, but on the rule's own word: its value never left the injected one, or only
-    /// its own vote holds the action (or both).
+    /// its own vote holds the action (or both). Or, for a taught or advising expert, the
+    /// greedy action there is another whose value never moved from where it started: an
+    /// untried action's optimism, no evidence against the expert.
     Unverified {
         /// Whether its value is still the one it was injected with (no update reached it).
         untouched: bool,
         /// The greedy action at its state of the base without the rule, when it is another.
         without_it: Option<f64>,
+        /// The greedy action at its state, when it is another whose value there is still its
+        /// start value.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        untried: Option<f64>,
     },
     /// Still in the rule base, but moved away from where it was injected, or its injected
     /// state now prefers another action (or both).
@@ -64,13 +70,16 @@ impl Fate {
     pub fn describe(&self, action_name: &dyn Fn(f64) -> String) -> String {
         match self {
             Fate::Confirmed => "confirmed".into(),
-            Fate::Unverified { untouched, without_it } => {
+            Fate::Unverified { untouched, without_it, untried } => {
                 let mut what = Vec::new();
                 if *untouched {
                     what.push("never updated".to_string());
                 }
                 if let Some(a) = without_it {
                     what.push(format!("without it {}", action_name(*a)));
+                }
+                if let Some(a) = untried {
+                    what.push(format!("{} preferred untried", action_name(*a)));
                 }
                 format!("unverified: {}", what.join(", "))
             }
@@ -219,7 +228,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
                 let without_it = greedy_without(base, five, r.id, &r.original[..n - 1], actions)?;
                 let without_it = (without_it != action).then_some(without_it);
                 if untouched || without_it.is_some() {
-                    Fate::Unverified { untouched, without_it }
+                    Fate::Unverified { untouched, without_it, untried: None }
                 } else {
                     Fate::Confirmed
                 }
@@ -245,6 +254,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
     }
     // Taught experts are no rules: their word is in the values at their state. Learning bore
     // one out when the greedy action there is its action and the value taught there moved.
+    let untried_margin = crate::reduce::default_min_margin(base);
     for t in base.taught() {
         let state = &t.antecedent[..n - 1];
         let action = t.antecedent[n - 1];
@@ -254,9 +264,22 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
             None => five.conclusion(&t.antecedent, base.columns(), base.consequents())?,
         };
         let fate = if greedy_action != action {
-            Fate::Corrected { moved: false, prefers: Some(greedy_action) }
+            let mut point = state.to_vec();
+            point.push(greedy_action);
+            let preferred = match local.as_mut() {
+                Some(q) => q.value(&point)?,
+                None => five.conclusion(&point, base.columns(), base.consequents())?,
+            };
+            // Dense traces touch every rule a little: a value counts as learned once it moved
+            // by more than a hundredth of the range of the base's values (distill's margin).
+            let start = t.start.iter().find(|(a, _)| *a == greedy_action).map(|&(_, v)| v);
+            if start.is_some_and(|v| (preferred - v).abs() <= untried_margin) {
+                Fate::Unverified { untouched: final_q == t.q, without_it: None, untried: Some(greedy_action) }
+            } else {
+                Fate::Corrected { moved: false, prefers: Some(greedy_action) }
+            }
         } else if final_q == t.q {
-            Fate::Unverified { untouched: true, without_it: None }
+            Fate::Unverified { untouched: true, without_it: None, untried: None }
         } else {
             Fate::Confirmed
         };
@@ -426,8 +449,8 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
     for r in rows {
         let (moved_away, prefers, into) = match &r.fate {
             Fate::Confirmed => (String::new(), String::new(), String::new()),
-            Fate::Unverified { without_it, .. } => {
-                (String::new(), without_it.map_or(String::new(), |a| format!("{a:?}")), String::new())
+            Fate::Unverified { without_it, untried, .. } => {
+                (String::new(), untried.or(*without_it).map_or(String::new(), |a| format!("{a:?}")), String::new())
             }
             Fate::Corrected { moved, prefers } => {
                 (moved.to_string(), prefers.map_or(String::new(), |a| format!("{a:?}")), String::new())
@@ -441,4 +464,47 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
         table.row(fields);
     }
     table.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fri::{ScalingFunction, VagueDimension, VagueMode};
+    use crate::knowledge::advise;
+    use crate::learn::QFunction;
+    use crate::rules::{ExpertBase, ExpertRule};
+
+    /// A one-dimensional task with actions −1 and 1, its corner rules at 0, and an expert
+    /// advising action 1 at x = 0; `shift` adds to the values of action −1's rules.
+    fn advised_base(shift: f64) -> (RuleBase, Five) {
+        let unit = ScalingFunction::constant(1.0).unwrap();
+        let dim = |k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
+        let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
+        let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
+        let mut q = QFunction::new(RuleBase::with_corners(dims).unwrap(), five.clone()).unwrap();
+        let experts =
+            ExpertBase { rules: vec![ExpertRule { state: vec![0.0], action: 1.0, line: 1 }], allow_conflicts: false };
+        advise(&mut q, &experts, 5.0, &[0.5], &[-1.0, 1.0]).unwrap();
+        let mut base = q.base().clone();
+        for i in 0..base.len() {
+            if base.coordinate(i, 1) == -1.0 {
+                base.set_q(i, base.q(i) + shift);
+            }
+        }
+        (base, five)
+    }
+
+    #[test]
+    fn an_untried_action_leading_an_advising_expert_leaves_it_unverified_and_a_learned_one_corrects_it() {
+        let fate = |shift| {
+            let (base, five) = advised_base(shift);
+            validation_report(&base, &five, &[-1.0, 1.0]).unwrap().remove(0).fate
+        };
+        // A tie goes to action −1, whose value is still its start: no evidence either way.
+        assert_eq!(fate(0.0), Fate::Unverified { untouched: true, without_it: None, untried: Some(-1.0) });
+        // Action −1 learned better there: the expert is corrected.
+        assert_eq!(fate(10.0), Fate::Corrected { moved: false, prefers: Some(-1.0) });
+        // Action −1 learned worse: the values agree with the expert.
+        assert_eq!(fate(-10.0).word(), "confirmed");
+    }
 }

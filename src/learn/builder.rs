@@ -119,7 +119,7 @@ impl RunBuilder {
             (Some((experts, _)), ExpertPlacement::Advised, Some(advice)) => {
                 // An expert speaks over its cell and fades into the next: one grid step.
                 let widths: Vec<f64> = learner.config().cell_half_widths().iter().map(|h| 2.0 * h).collect();
-                advise(learner.q_function_mut(), experts, advice.bonus, &widths)?;
+                advise(learner.q_function_mut(), experts, advice.bonus, &widths, &self.actions)?;
             }
             _ => {}
         }

@@ -417,8 +417,9 @@ impl QFunction {
         &mut self,
         antecedent: &[f64],
         q: f64,
+        start: Vec<(f64, f64)>,
     ) -> Result<crate::rules::RuleId, crate::rules::RuleError> {
-        self.base.record_taught(antecedent, q)
+        self.base.record_taught(antecedent, q, start)
     }
 
     /// Let the taught experts speak as `advice` in the greedy choice (see

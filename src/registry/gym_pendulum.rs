@@ -1,9 +1,8 @@
 //! Gymnasium's Pendulum-v1 (torque −2, 0, 2): its presets, its shipped expert base and units.
 
-use super::gym_shapes::{Dense, SIGNED, Shape, axis, build, dense};
+use super::gym_shapes::{Dense, SIGNED, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::env::gym::GymPendulum;
-use crate::knowledge::InjectionParams;
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -14,7 +13,7 @@ pub(super) const ENTRY: Entry = Entry {
     presets: &[Preset { name: "friq", make: pendulum }, Preset { name: "friq-dense", make: pendulum_dense }],
     default_preset: "friq-dense",
     expert_preset: "friq-dense",
-    // The expert's action is added as rules at 10 (teaching gains nothing here).
+    // The experts advise (docs/design.md §5.8): their value is unused.
     expert_q: 10.0,
     experts: Some(BuiltinExperts {
         file: "experts/gym/pendulum.rules",
@@ -48,7 +47,10 @@ fn pendulum() -> FriqParams {
     })
 }
 
-/// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque.
+/// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque. Expert rules advise: their torque
+/// counts 300 more in the greedy choice near their state (a third of the range of the values,
+/// 16.3 / (1 − 0.98) at most), fading by 0.9 after every episode that fails the stop test's
+/// reward (docs/design.md §5.8; docs/results.md measures 100 to 300).
 fn pendulum_dense() -> FriqParams {
     dense(
         pendulum(),
@@ -60,7 +62,7 @@ fn pendulum_dense() -> FriqParams {
             initial_q: 0.0,
             action_scaling: None,
             lambda: None,
-            injection: InjectionParams::default(),
+            injection: advised(300.0, 0.9),
         },
     )
 }

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 /// ```
 /// use hfriq::rules::{ExpertAdvice, RuleId, TaughtExpert};
 /// let advice = ExpertAdvice { bonus: 10.0, widths: vec![1.0] };
-/// let experts = [TaughtExpert { id: RuleId(7), antecedent: vec![0.0, 1.0], q: 0.0 }];
+/// let experts = [TaughtExpert { id: RuleId(7), antecedent: vec![0.0, 1.0], q: 0.0, start: Vec::new() }];
 /// let mut bonus = [0.0; 2];
 /// advice.bonuses(&experts, &[0.25], &[-1.0, 1.0], &mut bonus);
 /// assert_eq!(bonus, [0.0, 7.5]);
@@ -70,7 +70,7 @@ mod tests {
     use crate::rules::RuleId;
 
     fn expert(state: f64, action: f64) -> TaughtExpert {
-        TaughtExpert { id: RuleId(0), antecedent: vec![state, 0.0, action], q: 0.0 }
+        TaughtExpert { id: RuleId(0), antecedent: vec![state, 0.0, action], q: 0.0, start: Vec::new() }
     }
 
     #[test]

@@ -217,13 +217,17 @@ impl RuleBase {
     }
 
     /// Record an expert rule taught at `antecedent` (state, then action) with value `q`,
-    /// under a fresh id.
+    /// under a fresh id, with `start`, the value of each action at its state once taught
+    /// (see [`TaughtExpert::start`]).
     ///
     /// # Errors
-    /// As [`RuleBase::push`].
-    pub fn record_taught(&mut self, antecedent: &[f64], q: f64) -> Result<RuleId, RuleError> {
+    /// As [`RuleBase::push`]; [`RuleError::Invalid`] when a start value is not finite.
+    pub fn record_taught(&mut self, antecedent: &[f64], q: f64, start: Vec<(f64, f64)>) -> Result<RuleId, RuleError> {
+        if let Some((a, v)) = start.iter().find(|(a, v)| !a.is_finite() || !v.is_finite()) {
+            return Err(RuleError::invalid("start", format!("Q at action {a} is {v}, not finite")));
+        }
         let id = self.fresh_id(antecedent, q)?;
-        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q });
+        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q, start });
         Ok(id)
     }
 

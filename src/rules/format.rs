@@ -214,7 +214,7 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         }
     }
     for (i, t) in file.taught.iter().enumerate() {
-        if t.id.0 >= file.next_id || !t.q.is_finite() {
+        if t.id.0 >= file.next_id || !t.q.is_finite() || t.start.iter().any(|(a, v)| !a.is_finite() || !v.is_finite()) {
             return Err(content(
                 &format!("taught[{i}]"),
                 format!("names an id beyond next_id {} or holds a value that is not finite", file.next_id),
@@ -304,7 +304,7 @@ mod tests {
     #[test]
     fn advice_round_trips_and_a_bad_one_is_refused_by_name() {
         let mut b = base();
-        b.record_taught(&[0.5, -1.0], 10.0).unwrap();
+        b.record_taught(&[0.5, -1.0], 10.0, Vec::new()).unwrap();
         b.set_advice(Some(ExpertAdvice { bonus: 12.5, widths: vec![0.25] }));
         let text = rule_base_to_json(&b);
         let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
@@ -320,8 +320,9 @@ mod tests {
     #[test]
     fn taught_experts_round_trip_and_are_checked() {
         let mut b = base();
-        let id = b.record_taught(&[0.5, -1.0], 10.0).unwrap();
+        let id = b.record_taught(&[0.5, -1.0], 10.0, vec![(-1.0, 10.0), (1.0, 7.25)]).unwrap();
         assert_eq!(id.0 + 1, b.next_id(), "a fresh id");
+        assert!(b.record_taught(&[0.5, 1.0], 10.0, vec![(1.0, f64::NAN)]).is_err(), "a start value that is not finite");
         let text = rule_base_to_json(&b);
         let back = parse_rule_base(&text, Path::new("t.json")).unwrap();
         assert_eq!(back.taught(), b.taught());

@@ -29,4 +29,9 @@ pub struct TaughtExpert {
     pub antecedent: Vec<f64>,
     /// The value `Q(s, A)` was taught.
     pub q: f64,
+    /// `Q(s, a)` at its state for every action, as (action, value), once it was taught or
+    /// advised: what the validation report needs to tell a value learned there from one never
+    /// touched (an optimistic start). Empty when not recorded.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub start: Vec<(f64, f64)>,
 }

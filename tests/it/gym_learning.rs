@@ -259,6 +259,28 @@ fn advising_expert_rules_pay_on_gym_cart_pole_and_reversed_ones_fade_and_are_fla
     assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
 }
 
+/// gym-pendulum's expert preset lets its expert rules advise with a bonus of about a third of
+/// the range of its values: the shipped base (energy pumping and balancing) passes the stop
+/// test in under half the steps of the learner alone; reversed, its advice fades, the run
+/// converges, and the report keeps at most a third of the rules. Most of the shipped rules
+/// are not found wrong: where the values prefer another torque that was never tried, the
+/// report says unverified.
+#[test]
+fn advising_expert_rules_pay_on_gym_pendulum_and_reversed_ones_fade_and_are_flagged() {
+    use hfriq::knowledge::{ExpertPlacement, Fate};
+    let [(alone, _), (with, rows), (against, flagged)] = shipped_and_reversed("gym-pendulum", ExpertPlacement::Advised);
+    assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
+    // Seed 31: 21 200 steps alone, 4 000 with the shipped base (20 episodes), 19 800 reversed.
+    assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
+    assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
+    let corrected = |rows: &[hfriq::knowledge::ExpertFate]| {
+        rows.iter().filter(|r| matches!(r.fate, Fate::Corrected { .. })).count()
+    };
+    assert!(rows.len() == 84 && corrected(&rows) * 2 <= rows.len(), "{rows:?}");
+    assert!(rows.iter().any(|r| matches!(r.fate, Fate::Unverified { untried: Some(_), .. })), "{rows:?}");
+    assert!((flagged.len() - corrected(&flagged)) * 3 <= flagged.len(), "at most a third kept: {flagged:?}");
+}
+
 /// An environment hfriq does not ship (here CartPole-v1 under another name, with the bounds
 /// a Python user gives) learns with the generic `friq-dense` by default. Its rules start at
 /// 0 and rise with the first reward of +1 to 1 · min(500, 1 / (1 − 0.995)) = 200

@@ -131,7 +131,7 @@ fn a_rule_confirmed_on_its_own_word_is_unverified() {
         let never_updated = r.final_q == 1000.0;
         match &r.fate {
             Fate::Confirmed => assert!(!never_updated, "confirmed on no evidence: {r:?}"),
-            Fate::Unverified { untouched: u, without_it } => {
+            Fate::Unverified { untouched: u, without_it, .. } => {
                 assert_eq!(*u, never_updated, "{r:?}");
                 assert!(*u || without_it.is_some_and(|a| a != r.original[2]), "{r:?}");
                 untouched += usize::from(*u);
