@@ -3,7 +3,7 @@ use super::{CliError, write_file};
 use clap::{Args, Subcommand};
 use hfriq::knowledge::{fragment, partial, random_base};
 use hfriq::learn::QFunction;
-use hfriq::reduce::{DistillBy, default_min_margin, distill};
+use hfriq::reduce::{DistillBy, default_min_margin, distill, distill_at, lattice_states};
 use hfriq::registry;
 use hfriq::rules::render_expert_rules;
 use hfriq::seeds::stream;
@@ -27,9 +27,17 @@ pub struct DistillArgs {
     /// every state.
     #[arg(long, value_name = "Q")]
     min_margin: Option<f64>,
+    /// Distil at the states of a lattice K times finer than the rules' (each gap between
+    /// neighbouring rule coordinates cut into K) instead of at the rules' own states; with
+    /// `--by greedy` only.
+    #[arg(long, value_name = "K")]
+    refine: Option<usize>,
     #[command(flatten)]
     setup: Setup,
 }
+
+/// The most states `--refine` may ask for.
+const MAX_LATTICE_STATES: usize = 200_000;
 
 /// `--by`: the library's [`DistillBy`] as a command-line value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -63,8 +71,22 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         Some(m) => m,
         None => default_min_margin(&base),
     };
-    let experts = distill(&mut q, &spec.actions, args.by.into(), args.include_corners, margin)
-        .map_err(|e| CliError::Input(e.to_string()))?;
+    let experts = match (args.refine, args.by) {
+        (None, by) => distill(&mut q, &spec.actions, by.into(), args.include_corners, margin),
+        (Some(_), ByArg::RuleQ) => {
+            return Err(CliError::Input("--refine: needs --by greedy (a lattice state has no rule of its own)".into()));
+        }
+        (Some(k), ByArg::Greedy) => {
+            let states = lattice_states(&base, k, args.include_corners, MAX_LATTICE_STATES)
+                .map_err(|e| CliError::Input(format!("--refine {k}: {e}")))?;
+            distill_at(&mut q, &states, &spec.actions, margin)
+        }
+    }
+    .map_err(|e| CliError::Input(e.to_string()))?;
+    let states = match args.refine {
+        Some(k) => format!("each state of a lattice {k} times finer than its rules'"),
+        None => "each state of its rules".to_string(),
+    };
     let how = match args.by.into() {
         DistillBy::Greedy if margin > 0.0 => format!(
             "the greedy action of the interpolated Q-function,\nwhere it leads the next best by at least {margin:.4}"
@@ -73,7 +95,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         DistillBy::RuleQ => "the action of the rule with the largest q".to_string(),
     };
     let header = format!(
-        "Distilled from {} ({} rules) by `hfriq distill`:\nfor each state of its rules, {how}.",
+        "Distilled from {} ({} rules) by `hfriq distill`:\nfor {states}, {how}.",
         args.input.display(),
         base.len()
     );

@@ -10,5 +10,5 @@ mod distill;
 mod strategies;
 
 pub use agreement::policy_agreement;
-pub use distill::{DistillBy, default_min_margin, distill};
+pub use distill::{DistillBy, DistillError, default_min_margin, distill, distill_at, lattice_states};
 pub use strategies::{Acceptance, DEFAULT_TOLERANCE_SHARE, ReductionParams, ReductionReport, Strategy, reduce};

@@ -142,6 +142,28 @@ fn reduce_distill_and_draw_expert_bases() {
     let o = hfriq(&["distill", &path("reduced.json"), "--min-margin", "nan", "--out", &path("bad.rules")]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--min-margin"), "{}", stderr(&o));
+    // A lattice finer than the rules' states: at --min-margin 0, refining by 1 gives every
+    // state of the rules' own lattice, refining by 2 more, and each is an expert file.
+    let count_rules =
+        |name: &str| std::fs::read_to_string(path(name)).unwrap().lines().filter(|l| l.starts_with("if ")).count();
+    for (k, name) in [("1", "lattice1.rules"), ("2", "lattice2.rules")] {
+        let o = hfriq(&["distill", &path("reduced.json"), "--refine", k, "--min-margin", "0", "--out", &path(name)]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(std::fs::read_to_string(path(name)).unwrap().contains("times finer than its rules'"));
+    }
+    assert!(count_rules("lattice1.rules") >= count_rules("all.rules"));
+    assert!(count_rules("lattice2.rules") > 2 * count_rules("lattice1.rules"));
+    let o = hfriq(&["train", "-q", "--max-episodes", "1", "--expert", &path("lattice2.rules")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for bad in [&["--refine", "0"][..], &["--refine", "2", "--by", "rule-q"], &["--refine", "100000"]] {
+        let (input, out) = (path("reduced.json"), path("bad.rules"));
+        let mut args = vec!["distill", input.as_str(), "--out", out.as_str()];
+        args.extend_from_slice(bad);
+        let o = hfriq(&args);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert!(stderr(&o).contains("--refine"), "{}", stderr(&o));
+        assert!(!dir.path().join("bad.rules").exists());
+    }
     for kind in ["fragment", "partial", "random"] {
         let o = hfriq(&[
             "experts",
