@@ -86,32 +86,38 @@ def write(path, header, lines):
     os.replace(path + ".tmp", path)
 
 
+BASES = [
+    (
+        "pendulum.rules",
+        "Pendulum-v1 (gym-pendulum): pump energy in along the velocity below the top, brake\n"
+        "above E = 17, and near the top push against theta + 0.3 velocity.",
+        shipped_states,
+        shipped_law,
+        False,
+    ),
+    (
+        os.path.join("second", "pendulum.rules"),
+        "Pendulum-v1 (gym-pendulum), a second base: pump along the velocity, brake above\n"
+        "E = 16.5, and near the top push against 2 theta + 0.5 velocity.",
+        second_states,
+        second_law,
+        False,
+    ),
+    (
+        os.path.join("reversed", "pendulum.rules"),
+        "Pendulum-v1 (gym-pendulum): the shipped base with every push reversed.",
+        shipped_states,
+        shipped_law,
+        True,
+    ),
+]
+
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "experts/gym"
     made = "Written by experiments/pendulum-experts.py; angles from upright, velocities in rad/s."
-    write(
-        os.path.join(out, "pendulum.rules"),
-        [
-            "Pendulum-v1 (gym-pendulum): pump energy in along the velocity below the top, brake",
-            "above E = 17, and near the top push against theta + 0.3 velocity.",
-            made,
-        ],
-        rules(shipped_states(), shipped_law),
-    )
-    write(
-        os.path.join(out, "second", "pendulum.rules"),
-        [
-            "Pendulum-v1 (gym-pendulum), a second base: pump along the velocity, brake above",
-            "E = 16.5, and near the top push against 2 theta + 0.5 velocity.",
-            made,
-        ],
-        rules(second_states(), second_law),
-    )
-    write(
-        os.path.join(out, "reversed", "pendulum.rules"),
-        ["Pendulum-v1 (gym-pendulum): the shipped base with every push reversed.", made],
-        rules(shipped_states(), shipped_law, flip=True),
-    )
+    for path, header, states, law, flip in BASES:
+        write(os.path.join(out, path), header.split("\n") + [made], rules(states(), law, flip))
 
 
 if __name__ == "__main__":
