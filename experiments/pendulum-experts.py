@@ -8,11 +8,11 @@ upright. Both laws pump energy in below the top (push along the velocity; at res
 way gravity will start it) and balance near the top; they differ in where they stop pumping,
 how they balance, and at which states they are written:
 
-- shipped: balance by -2 sign(theta + 0.3 theta') within cos(theta) > 0.8 and |theta'| <= 4,
-  brake above E = 17; states every 45 degrees below the top at 7 velocities, and at 0, +-8,
+- shipped: balance by -2 sign(theta + 0.3 theta') within cos(theta) > 0.8 and |theta'| <= 4
+  (no torque where |theta + 0.3 theta'| <= 0.05), brake above E = 17; states every 45 degrees below the top at 7 velocities, and at 0, +-8,
   +-16 and +-25 degrees near the top at 5 velocities (84 rules);
 - second: balance by -2 sign(2 theta + 0.5 theta') within cos(theta) > 0.85 and
-  |theta'| <= 3, brake above E = 16.5; states every 36 degrees at 7 velocities, and every few
+  |theta'| <= 3 (+2 where the sum is 0), brake above E = 16.5; states every 36 degrees at 7 velocities, and every few
   degrees within 30 of the top at 5 velocities (112 rules);
 - reversed: the shipped states with every push turned the other way.
 

@@ -30,8 +30,9 @@ pub enum Fate {
         untouched: bool,
         /// The greedy action at its state of the base without the rule, when it is another.
         without_it: Option<f64>,
-        /// The greedy action at its state, when it is another whose value there is still its
-        /// start value.
+        /// The greedy action at its state, when it is another whose value there lies within
+        /// a hundredth of the range of the base's values of its start value, and started at
+        /// least as high as the expert's own.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         untried: Option<f64>,
     },
@@ -272,8 +273,14 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
             };
             // Dense traces touch every rule a little: a value counts as learned once it moved
             // by more than a hundredth of the range of the base's values (distill's margin).
-            let start = t.start.iter().find(|(a, _)| *a == greedy_action).map(|&(_, v)| v);
-            if start.is_some_and(|v| (preferred - v).abs() <= untried_margin) {
+            // Only an action that started at least as high as the expert's is optimism: one
+            // taught below it (the alternatives) leads only because the expert's value fell.
+            let start_of = |action: f64| t.start.iter().find(|(a, _)| *a == action).map(|&(_, v)| v);
+            let untried = match (start_of(greedy_action), start_of(action)) {
+                (Some(v), Some(own)) => (preferred - v).abs() <= untried_margin && v >= own - untried_margin,
+                _ => false,
+            };
+            if untried {
                 Fate::Unverified { untouched: final_q == t.q, without_it: None, untried: Some(greedy_action) }
             } else {
                 Fate::Corrected { moved: false, prefers: Some(greedy_action) }
@@ -442,11 +449,15 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
         .chain(names.iter().cloned())
         .chain(names.iter().map(|name| format!("tuned_{name}")))
         .chain(
-            ["tuned_action", "moved", "final_q", "greedy_action", "fate", "moved_away", "prefers", "into"]
+            ["tuned_action", "moved", "final_q", "greedy_action", "fate", "moved_away", "prefers", "into", "untried"]
                 .map(String::from),
         );
     let mut table = CsvTable::new(header);
     for r in rows {
+        let untried = match &r.fate {
+            Fate::Unverified { untried: Some(a), .. } => format!("{a:?}"),
+            _ => String::new(),
+        };
         let (moved_away, prefers, into) = match &r.fate {
             Fate::Confirmed => (String::new(), String::new(), String::new()),
             Fate::Unverified { without_it, untried, .. } => {
@@ -460,7 +471,7 @@ pub fn report_csv(rows: &[ExpertFate], names: &[String]) -> String {
         let mut fields = vec![r.number.to_string(), r.id.0.to_string()];
         fields.extend(r.original.iter().chain(&r.tuned).map(|x| format!("{x:?}")));
         fields.extend([r.tuned_action, r.moved, r.final_q, r.greedy_action].iter().map(|x| format!("{x:?}")));
-        fields.extend([r.fate.word().to_string(), moved_away, prefers, into]);
+        fields.extend([r.fate.word().to_string(), moved_away, prefers, into, untried]);
         table.row(fields);
     }
     table.finish()
@@ -474,14 +485,18 @@ mod tests {
     use crate::learn::QFunction;
     use crate::rules::{ExpertBase, ExpertRule};
 
-    /// A one-dimensional task with actions −1 and 1, its corner rules at 0, and an expert
-    /// advising action 1 at x = 0; `shift` adds to the values of action −1's rules.
-    fn advised_base(shift: f64) -> (RuleBase, Five) {
+    /// A one-dimensional task with actions −1 and 1, its corner rules at 0 (the one at x = 1,
+    /// a = 1 at `low`), and an expert advising action 1 at x = 0; then `shift` adds to the
+    /// values of action −1's rules.
+    fn advised_base(low: f64, shift: f64) -> (RuleBase, Five) {
         let unit = ScalingFunction::constant(1.0).unwrap();
         let dim = |k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
         let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
         let dims = vec![Dimension::new("x", -1.0, 1.0), Dimension::new("a", -1.0, 1.0)];
-        let mut q = QFunction::new(RuleBase::with_corners(dims).unwrap(), five.clone()).unwrap();
+        let mut corners = RuleBase::with_corners(dims).unwrap();
+        let far = corners.find_exact(&[1.0, 1.0]).unwrap();
+        corners.set_q(far, low);
+        let mut q = QFunction::new(corners, five.clone()).unwrap();
         let experts =
             ExpertBase { rules: vec![ExpertRule { state: vec![0.0], action: 1.0, line: 1 }], allow_conflicts: false };
         advise(&mut q, &experts, 5.0, &[0.5], &[-1.0, 1.0]).unwrap();
@@ -497,7 +512,7 @@ mod tests {
     #[test]
     fn an_untried_action_leading_an_advising_expert_leaves_it_unverified_and_a_learned_one_corrects_it() {
         let fate = |shift| {
-            let (base, five) = advised_base(shift);
+            let (base, five) = advised_base(0.0, shift);
             validation_report(&base, &five, &[-1.0, 1.0]).unwrap().remove(0).fate
         };
         // A tie goes to action −1, whose value is still its start: no evidence either way.
@@ -506,5 +521,16 @@ mod tests {
         assert_eq!(fate(10.0), Fate::Corrected { moved: false, prefers: Some(-1.0) });
         // Action −1 learned worse: the values agree with the expert.
         assert_eq!(fate(-10.0).word(), "confirmed");
+    }
+
+    #[test]
+    fn a_preferred_value_counts_as_learned_once_it_moved_by_more_than_a_hundredth_of_the_range() {
+        // The far rule at −1 000 sets the range of the values, so the margin is about 10.
+        let fate = |shift| {
+            let (base, five) = advised_base(-1000.0, shift);
+            validation_report(&base, &five, &[-1.0, 1.0]).unwrap().remove(0).fate
+        };
+        assert!(matches!(fate(5.0), Fate::Unverified { untried: Some(a), .. } if a == -1.0), "{:?}", fate(5.0));
+        assert_eq!(fate(50.0), Fate::Corrected { moved: false, prefers: Some(-1.0) });
     }
 }

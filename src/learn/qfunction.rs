@@ -422,6 +422,12 @@ impl QFunction {
         self.base.record_taught(antecedent, q, start)
     }
 
+    /// Add `rise` to the values recorded with the taught experts (see
+    /// [`RuleBase::raise_taught`]), as when the whole Q-function rises.
+    pub fn raise_taught(&mut self, rise: f64) {
+        self.base.raise_taught(rise);
+    }
+
     /// Let the taught experts speak as `advice` in the greedy choice (see
     /// [`RuleBase::set_advice`]); values and weights stay as they are.
     pub fn set_advice(&mut self, advice: Option<crate::rules::ExpertAdvice>) {

@@ -104,7 +104,7 @@ pub fn default_min_margin(base: &RuleBase) -> f64 {
 /// balance (docs/results.md, *Expert rules as advice*).
 ///
 /// # Errors
-/// [`DistillError::Refine`] when `refine` is 0, [`DistillError::TooManyStates`] when the
+/// [`DistillError::ZeroRefine`] when `refine` is 0, [`DistillError::TooManyStates`] when the
 /// lattice would hold more than `max_states` states.
 ///
 /// # Examples
@@ -127,10 +127,10 @@ pub fn lattice_states(
     max_states: usize,
 ) -> Result<Vec<Vec<f64>>, DistillError> {
     if refine == 0 {
-        return Err(DistillError::Refine);
+        return Err(DistillError::ZeroRefine);
     }
     let n_states = base.dimensions().len().saturating_sub(1);
-    let axes: Vec<Vec<f64>> = (0..n_states)
+    let coordinates: Vec<Vec<f64>> = (0..n_states)
         .map(|k| {
             let mut points: Vec<f64> = (0..base.len())
                 .filter(|&i| include_corners || base.kind(i) != RuleKind::Corner)
@@ -138,7 +138,22 @@ pub fn lattice_states(
                 .collect();
             points.sort_by(f64::total_cmp);
             points.dedup();
-            let mut axis = Vec::with_capacity(points.len() * refine);
+            points
+        })
+        .collect();
+    // Counted before anything is built, so that a huge `refine` fails instead of filling memory.
+    let count = coordinates.iter().try_fold(1usize, |n, points| match points.len() {
+        0 => Some(0),
+        len => (len - 1).checked_mul(refine)?.checked_add(1)?.checked_mul(n),
+    });
+    match count {
+        Some(n) if n <= max_states => {}
+        _ => return Err(DistillError::TooManyStates { max: max_states }),
+    }
+    let axes: Vec<Vec<f64>> = coordinates
+        .into_iter()
+        .map(|points| {
+            let mut axis = Vec::with_capacity((points.len().saturating_sub(1)) * refine + 1);
             for pair in points.windows(2) {
                 let step = (pair[1] - pair[0]) / refine as f64;
                 axis.extend((0..refine).map(|j| if j == 0 { pair[0] } else { pair[0] + step * j as f64 }));
@@ -147,11 +162,6 @@ pub fn lattice_states(
             axis
         })
         .collect();
-    let count = axes.iter().try_fold(1usize, |n, axis| n.checked_mul(axis.len()));
-    match count {
-        Some(n) if n <= max_states => {}
-        _ => return Err(DistillError::TooManyStates { max: max_states }),
-    }
     let mut states: Vec<Vec<f64>> = vec![Vec::with_capacity(n_states)];
     for axis in &axes {
         states = states
@@ -175,7 +185,8 @@ pub fn lattice_states(
 /// Q-function, where it leads the next best by at least `min_margin` (see [`distill`]).
 ///
 /// # Errors
-/// [`FriError`] when a state lies outside the interpolator's universes.
+/// [`FriError`] when a state lies outside the interpolator's universes or has not one
+/// coordinate per state dimension.
 ///
 /// # Examples
 /// ```
@@ -217,7 +228,7 @@ pub fn distill_at(
 pub enum DistillError {
     /// A lattice must refine by at least 1.
     #[error("refine must be at least 1")]
-    Refine,
+    ZeroRefine,
     /// The lattice would be larger than allowed.
     #[error("the lattice would hold more than {max} states")]
     TooManyStates {

@@ -245,6 +245,17 @@ impl RuleBase {
         Ok(id)
     }
 
+    /// Add `rise` to the values recorded with each taught expert (its `q` and its `start`
+    /// values), when every value of the base has risen by as much.
+    pub fn raise_taught(&mut self, rise: f64) {
+        for t in &mut self.taught {
+            t.q += rise;
+            for (_, v) in &mut t.start {
+                *v += rise;
+            }
+        }
+    }
+
     /// Set the taught expert rules (a loaded file's).
     pub fn set_taught(&mut self, taught: Vec<TaughtExpert>) {
         self.taught = taught;

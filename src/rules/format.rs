@@ -214,7 +214,10 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
         }
     }
     for (i, t) in file.taught.iter().enumerate() {
-        if t.id.0 >= file.next_id || !t.q.is_finite() || t.start.iter().any(|(a, v)| !a.is_finite() || !v.is_finite()) {
+        if let Some(j) = t.start.iter().position(|(a, v)| !a.is_finite() || !v.is_finite()) {
+            return Err(content(&format!("taught[{i}].start[{j}]"), "an action or value that is not finite".into()));
+        }
+        if t.id.0 >= file.next_id || !t.q.is_finite() {
             return Err(content(
                 &format!("taught[{i}]"),
                 format!("names an id beyond next_id {} or holds a value that is not finite", file.next_id),

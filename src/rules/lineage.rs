@@ -17,9 +17,10 @@ pub struct MergeRecord {
     pub absorbed: Rule,
 }
 
-/// An expert rule taught to the rules already there instead of added as one
-/// (`injection.placement = "taught"`): its id (drawn from the base's ids, so no rule ever has
-/// it), its state and action, and the value it was taught with, for the validation report.
+/// An expert rule taught to the rules already there (`injection.placement = "taught"`) or
+/// advising the greedy choice (`"advised"`) instead of added as one: its id (drawn from the
+/// base's ids, so no rule ever has it), its state and action, the value it was taught with or
+/// found, and the values of every action at its state, for the validation report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaughtExpert {

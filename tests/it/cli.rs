@@ -155,7 +155,7 @@ fn reduce_distill_and_draw_expert_bases() {
     assert!(count_rules("lattice2.rules") > 2 * count_rules("lattice1.rules"));
     let o = hfriq(&["train", "-q", "--max-episodes", "1", "--expert", &path("lattice2.rules")]);
     assert!(o.status.success(), "{}", stderr(&o));
-    for bad in [&["--refine", "0"][..], &["--refine", "2", "--by", "rule-q"], &["--refine", "100000"]] {
+    for bad in [&["--refine", "0"][..], &["--refine", "2", "--by", "rule-q"], &["--refine", "1000000000"]] {
         let (input, out) = (path("reduced.json"), path("bad.rules"));
         let mut args = vec!["distill", input.as_str(), "--out", out.as_str()];
         args.extend_from_slice(bad);

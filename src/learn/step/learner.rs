@@ -211,9 +211,10 @@ impl FriqLearner {
     }
 
     /// Raise the whole Q-function by as much as the start value the rewards seen allow
-    /// exceeds `before` (`rules.optimistic_start`): every consequent, and the value each
-    /// expert rule was injected with, so that an expert keeps its margin and the validation
-    /// report judges it from where it now starts.
+    /// exceeds `before` (`rules.optimistic_start`): every consequent, the value each expert
+    /// rule was injected with and the values recorded with each taught or advising expert, so
+    /// that an expert keeps its margin and the validation report judges it from where it now
+    /// starts.
     fn raise_start_value(&mut self, before: f64) {
         let after = self.optimistic_value();
         if after <= before {
@@ -227,6 +228,7 @@ impl FriqLearner {
                 None => self.q.set_q(i, q),
             }
         }
+        self.q.raise_taught(rise);
     }
 
     /// After the stop test has passed: remove the learned rules the policy does not need, if
