@@ -183,15 +183,8 @@ pub fn teach(
 
 /// `Q(s, a)` at `state` for each of `actions`, as (action, value).
 fn values_at(q: &mut QFunction, state: &[f64], actions: &[f64]) -> Result<Vec<(f64, f64)>, RuleError> {
-    let mut point: Vec<f64> = state.iter().copied().chain([0.0]).collect();
-    let mut values = Vec::with_capacity(actions.len());
-    for &a in actions {
-        if let Some(last) = point.last_mut() {
-            *last = a;
-        }
-        values.push((a, q.value(&point).map_err(|e| RuleError::invalid("expert state", e.to_string()))?));
-    }
-    Ok(values)
+    let values = q.action_values(state, actions).map_err(|e| RuleError::invalid("expert state", e.to_string()))?;
+    Ok(actions.iter().copied().zip(values).collect())
 }
 
 /// Let the expert rules speak to `q` as advice ([`ExpertPlacement::Advised`], docs/design.md

@@ -260,17 +260,11 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
         let state = &t.antecedent[..n - 1];
         let action = t.antecedent[n - 1];
         let greedy_action = greedy_at(base, five, local.as_mut(), state, actions)?;
-        let final_q = match local.as_mut() {
-            Some(q) => q.value(&t.antecedent)?,
-            None => five.conclusion(&t.antecedent, base.columns(), base.consequents())?,
-        };
+        let final_q = value_at(base, five, local.as_mut(), &t.antecedent)?;
         let fate = if greedy_action != action {
             let mut point = state.to_vec();
             point.push(greedy_action);
-            let preferred = match local.as_mut() {
-                Some(q) => q.value(&point)?,
-                None => five.conclusion(&point, base.columns(), base.consequents())?,
-            };
+            let preferred = value_at(base, five, local.as_mut(), &point)?;
             // Dense traces touch every rule a little: a value counts as learned once it moved
             // by more than a hundredth of the range of the base's values (distill's margin).
             // Only an action that started at least as high as the expert's is optimism: one
@@ -330,6 +324,20 @@ fn greedy_at(
         values.push(five.conclusion(&point, base.columns(), base.consequents())?);
     }
     Ok(actions[argmax(&values)])
+}
+
+/// `Q(point)` of `base`; `local`, the Q-function of a base whose rules have a reach, answers
+/// for it.
+fn value_at(
+    base: &RuleBase,
+    five: &Five,
+    local: Option<&mut crate::learn::QFunction>,
+    point: &[f64],
+) -> Result<f64, FriError> {
+    match local {
+        Some(q) => q.value(point),
+        None => five.conclusion(point, base.columns(), base.consequents()),
+    }
 }
 
 /// The greedy action at `state` of `base` without the rule `id`.

@@ -143,6 +143,22 @@ impl QFunction {
         Ok(self.five.conclude_weighted(&self.d2, &self.scratch, self.base.consequents())?.value)
     }
 
+    /// `Q(state, a)` for each of `actions`, in order.
+    ///
+    /// # Errors
+    /// As [`QFunction::value`].
+    pub fn action_values(&mut self, state: &[f64], actions: &[f64]) -> Result<Vec<f64>, FriError> {
+        let mut point: Vec<f64> = state.iter().copied().chain([0.0]).collect();
+        let n = point.len();
+        actions
+            .iter()
+            .map(|&a| {
+                point[n - 1] = a;
+                self.value(&point)
+            })
+            .collect()
+    }
+
     /// `Q(point)` with the weights a consequent update there takes, as an [`Evaluation`] that
     /// borrows the Q-function: no rule can appear, go or move before the update consumes it.
     /// When the state part of `point` was queried by [`QFunction::best_action`] and no rule

@@ -56,18 +56,9 @@ impl Trainer<FriqLearner> {
     /// [`LearnError::Five`] for an observation outside the universes (with clipping off) or
     /// of the wrong length.
     pub fn action_values(&mut self, spec: &EnvSpec, observation: &[f64]) -> Result<Vec<f64>, LearnError> {
-        let mut point = observation.to_vec();
-        self.protocol.prepare(&mut point);
-        point.push(0.0);
-        let n = point.len();
-        let q = self.learner.q_function_mut();
-        spec.actions
-            .iter()
-            .map(|&a| {
-                point[n - 1] = a;
-                q.value(&point).map_err(LearnError::from)
-            })
-            .collect()
+        let mut state = observation.to_vec();
+        self.protocol.prepare(&mut state);
+        Ok(self.learner.q_function_mut().action_values(&state, &spec.actions)?)
     }
 
     /// The greedy action index at `observation`, as the learner sees it mid-episode, and its

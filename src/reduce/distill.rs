@@ -175,9 +175,6 @@ pub fn lattice_states(
             })
             .collect();
     }
-    if axes.iter().any(Vec::is_empty) {
-        states.clear();
-    }
     Ok(states)
 }
 
