@@ -13,3 +13,14 @@ def test_pendulum_expert_bases_are_the_generators_output(repo, tmp_path):
         shipped = (repo / "experts/gym" / name).read_text()
         assert written == shipped, f"experts/gym/{name} differs from experiments/pendulum-experts.py's output"
         assert sum(line.startswith("if ") for line in written.splitlines()) > 50
+
+
+def test_acrobot_expert_bases_are_the_generators_output(repo, tmp_path):
+    subprocess.run(
+        [sys.executable, str(repo / "experiments/acrobot-controller.py"), "--experts", str(tmp_path)], check=True
+    )
+    for name in ("acrobot.rules", "second/acrobot.rules", "reversed/acrobot.rules"):
+        written = (tmp_path / name).read_text()
+        shipped = (repo / "experts/gym" / name).read_text()
+        assert written == shipped, f"experts/gym/{name} differs from experiments/acrobot-controller.py's output"
+        assert sum(line.startswith("if ") for line in written.splitlines()) > 150

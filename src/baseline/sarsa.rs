@@ -2,7 +2,9 @@ use super::{TileCoder, TileSarsaConfig};
 use crate::env::Environment;
 use crate::fri::FriError;
 use crate::learn::EligibilityTraces;
-use crate::run::{Agent, Convergence, EpisodeProtocol, GreedyEvaluation, LearnError, Learner, evaluate_on_fresh_seeds};
+use crate::run::{
+    Agent, Convergence, EpisodeOutcome, EpisodeProtocol, GreedyEvaluation, LearnError, Learner, evaluate_on_fresh_seeds,
+};
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
@@ -176,7 +178,7 @@ impl Learner for TileSarsa {
         })
     }
 
-    fn end_episode(&mut self, _: &[f64], _: f64) -> Result<(), LearnError> {
+    fn end_episode(&mut self, _: &[f64], _: &EpisodeOutcome) -> Result<(), LearnError> {
         Ok(())
     }
 

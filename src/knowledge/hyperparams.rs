@@ -142,6 +142,36 @@ pub struct AdviceParams {
     pub bonus: f64,
     /// The factor applied to the bonus after each episode that fails the stop test's reward.
     pub decay: f64,
+    /// The factor after such an episode that reached the goal all the same (advice that gets
+    /// there, only slowly); `decay` when not given.
+    #[serde(default)]
+    pub decay_at_goal: Option<f64>,
+    /// What a TD update bootstraps from at the next state: the value of the action the
+    /// advised choice takes there, or the best value without the advice.
+    #[serde(default)]
+    pub bootstrap: AdviceBootstrap,
+}
+
+impl AdviceParams {
+    /// The factor applied to the bonus after an episode that failed the stop test's reward
+    /// and did or did not reach the goal.
+    pub fn fade(&self, reached_goal: bool) -> f64 {
+        if reached_goal { self.decay_at_goal.unwrap_or(self.decay) } else { self.decay }
+    }
+}
+
+/// The value at the next state a TD update of an advised learner bootstraps from
+/// (docs/design.md §5.8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AdviceBootstrap {
+    /// The value of the action the advised choice takes: the values learn the policy the
+    /// agent follows, so advice that works is learned fast.
+    #[default]
+    Chosen,
+    /// The largest value without the advice (Q-learning's target): the values learn the
+    /// greedy policy of the values alone, and held advice cannot drag them below it.
+    Greedy,
 }
 
 /// How an expert rule enters the Q rule base (docs/design.md §5.7).
@@ -195,6 +225,9 @@ impl InjectionParams {
             }
             (_, Some(advice)) if !(advice.decay > 0.0 && advice.decay <= 1.0) => {
                 Err(param_error("advice.decay", format!("{} must lie in (0, 1]", advice.decay)))
+            }
+            (_, Some(AdviceParams { decay_at_goal: Some(decay), .. })) if !(decay > 0.0 && decay <= 1.0) => {
+                Err(param_error("advice.decay_at_goal", format!("{decay} must lie in (0, 1]")))
             }
             _ => Ok(()),
         }

@@ -16,8 +16,8 @@ mod tuning;
 pub use editor::RuleEditor;
 pub use expert_bases::{MAX_DRAWN_RULES, fragment, partial, random_base};
 pub use hyperparams::{
-    AdviceParams, ExpertPlacement, ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams,
-    TunedConsequents, TuningParams,
+    AdviceBootstrap, AdviceParams, ExpertPlacement, ExpertReach, InjectionParams, MergingParams, ParamError,
+    PruningParams, TunedConsequents, TuningParams,
 };
 pub use injection::{advise, inject, inject_with, teach};
 pub use merging::{DistanceMerging, MergeType, merge_type};

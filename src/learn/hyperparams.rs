@@ -605,7 +605,8 @@ mod tests {
         let advice = |bonus, decay| {
             error_of(move |p| {
                 p.injection.placement = ExpertPlacement::Advised;
-                p.injection.advice = Some(AdviceParams { bonus, decay });
+                p.injection.advice =
+                    Some(AdviceParams { bonus, decay, decay_at_goal: None, bootstrap: Default::default() });
             })
         };
         assert_eq!(advice(50.0, 0.9), "");

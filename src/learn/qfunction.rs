@@ -372,6 +372,12 @@ impl QFunction {
         best.map(|(j, value, _)| (j, value)).ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
     }
 
+    /// The largest of the actions' values the last [`QFunction::best_action`] weighed, without
+    /// the advice's bonus (what the greedy policy of the values alone would take).
+    pub fn last_best_value(&self) -> f64 {
+        self.scratch.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// The greedy action for `state` and its Q value, as [`QFunction::best_action`], and how
     /// far it leads the next best action in the values the choice weighs (with the advice's
     /// bonus, where the base has advice); infinite with one action.

@@ -4,6 +4,7 @@ use super::gym_shapes::{Dense, SIDES, SIGNED, Shape, advised, axis, build, dense
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::baseline::TileSarsaParams;
 use crate::env::gym::GymAcrobot;
+use crate::knowledge::AdviceBootstrap;
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -69,10 +70,12 @@ fn acrobot_within(velocity1: f64, velocity2: f64) -> FriqParams {
 /// square, joint velocities at ±3 rad/s (`velocity1`) and ±2 and ±6 (`velocity2`, whose sign
 /// a good policy follows), Shepard exponent 2 (smooth between rules this far apart), torques 5
 /// apart and every rule at q = 100, optimism that keeps the greedy learner trying until the
-/// values are learned. Expert rules advise: their torque counts 10 more in the greedy choice
-/// near their state, fading by 0.9 after every episode that fails the stop test's reward
-/// (docs/design.md §5.8). Added as rules, even a neutral one at the start state stops every
-/// run; taught, a second and a reversed base never converge (docs/results.md).
+/// values are learned. Expert rules advise: their torque counts 200 more in the greedy choice
+/// near their state, fading by 0.5 after every episode that fails the stop test's reward, by
+/// 0.8 if it reached the goal all the same, and the TD updates bootstrap from the best value
+/// without the bonus, so that held advice does not drag the values down (docs/design.md
+/// §5.8). Added as rules, even a neutral one at the start state stops every run; taught, a
+/// second and a reversed base never converge (docs/results.md).
 fn acrobot_dense() -> FriqParams {
     dense(
         acrobot_within(3.0, 6.0),
@@ -84,7 +87,7 @@ fn acrobot_dense() -> FriqParams {
             initial_q: 100.0,
             action_scaling: Some(5.0),
             lambda: Some(2.0),
-            injection: advised(10.0, 0.9),
+            injection: advised(200.0, 0.5, Some(0.8), AdviceBootstrap::Greedy),
         },
     )
 }

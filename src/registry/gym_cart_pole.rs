@@ -4,6 +4,7 @@ use super::gym_shapes::{Dense, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::baseline::TileSarsaParams;
 use crate::env::gym::GymCartPole;
+use crate::knowledge::AdviceBootstrap;
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -78,7 +79,7 @@ fn cart_pole_dense() -> FriqParams {
             initial_q: 150.0,
             action_scaling: None,
             lambda: None,
-            injection: advised(50.0, 0.9),
+            injection: advised(50.0, 0.9, None, AdviceBootstrap::Chosen),
         },
     )
 }

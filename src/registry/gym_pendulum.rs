@@ -3,6 +3,7 @@
 use super::gym_shapes::{Dense, SIGNED, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::env::gym::GymPendulum;
+use crate::knowledge::AdviceBootstrap;
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -62,7 +63,7 @@ fn pendulum_dense() -> FriqParams {
             initial_q: 0.0,
             action_scaling: None,
             lambda: None,
-            injection: advised(300.0, 0.9),
+            injection: advised(300.0, 0.9, None, AdviceBootstrap::Chosen),
         },
     )
 }

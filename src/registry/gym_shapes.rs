@@ -5,7 +5,7 @@
 //! return that counts as solving the task. `friq-dense`: the same from a grid of rules, with
 //! traces (docs/design.md §10, §13).
 
-use crate::knowledge::{AdviceParams, ExpertPlacement, InjectionParams};
+use crate::knowledge::{AdviceBootstrap, AdviceParams, ExpertPlacement, InjectionParams};
 use crate::learn::{
     ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, RuleBaseParams,
     UniverseParams, UpdateParams,
@@ -149,11 +149,18 @@ pub(super) fn taught(alternatives_q: f64) -> InjectionParams {
 }
 
 /// Expert rules as advice in the greedy choice (docs/design.md §5.8): their action takes
-/// `bonus` more at their state, and the bonus fades by `decay` after each failed episode.
-pub(super) fn advised(bonus: f64, decay: f64) -> InjectionParams {
+/// `bonus` more at their state, the bonus fades by `decay` after each failed episode (by
+/// `decay_at_goal`, when given, after one that reached the goal), and the TD updates
+/// bootstrap from `bootstrap`.
+pub(super) fn advised(
+    bonus: f64,
+    decay: f64,
+    decay_at_goal: Option<f64>,
+    bootstrap: AdviceBootstrap,
+) -> InjectionParams {
     InjectionParams {
         placement: ExpertPlacement::Advised,
-        advice: Some(AdviceParams { bonus, decay }),
+        advice: Some(AdviceParams { bonus, decay, decay_at_goal, bootstrap }),
         ..Default::default()
     }
 }

@@ -3,7 +3,7 @@
 //! ([`crate::learn::FriqLearner`]) and the tile-coding baseline
 //! ([`crate::baseline::TileSarsa`]) plug into it.
 
-use super::episode::{Agent, EpisodeProtocol};
+use super::episode::{Agent, EpisodeOutcome, EpisodeProtocol};
 use super::{Convergence, GreedyEvaluation, LearnError};
 use crate::env::Environment;
 use crate::fri::FriError;
@@ -46,11 +46,11 @@ pub trait Learner: Clone {
         reward: f64,
         q_next: f64,
     ) -> Result<(), LearnError>;
-    /// The episode has ended, with the action set `actions` and total reward `reward`.
+    /// The episode has ended, with the action set `actions`, as `outcome` says.
     ///
     /// # Errors
     /// The learner's errors at the end of an episode (FRIQ: those of pruning).
-    fn end_episode(&mut self, actions: &[f64], reward: f64) -> Result<(), LearnError>;
+    fn end_episode(&mut self, actions: &[f64], outcome: &EpisodeOutcome) -> Result<(), LearnError>;
     /// Its size: rules (FRIQ), features in use (tile coding).
     fn size(&self) -> usize;
     /// Its values as they stand.

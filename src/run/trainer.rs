@@ -281,7 +281,7 @@ impl<L: Learner> Trainer<L> {
         env: Option<&mut dyn Environment>,
     ) -> Result<EpisodeRecord, LearnError> {
         let episode = self.episode;
-        self.learner.end_episode(actions, outcome.reward)?;
+        self.learner.end_episode(actions, &outcome)?;
         self.total_steps += outcome.steps;
         let now = self.learner.snapshot();
         let max_q_change = L::max_change(&self.snapshot, &now);

@@ -39,8 +39,8 @@ mod tests {
     use super::*;
     use crate::env::{Environment, MountainCar};
     use crate::fri::FriError;
-    use crate::run::EpisodeProtocol;
     use crate::run::{Convergence, EpisodeRecord, GreedyEvaluation, LearnError, Learner, Observer, Trainer};
+    use crate::run::{EpisodeOutcome, EpisodeProtocol};
 
     /// Episodes of one step (Mountain car: reward −10); the stop test is the mean of the last 3 above
     /// `min_reward`, and the budget 5.
@@ -66,7 +66,7 @@ mod tests {
         fn learn(&mut self, _: &[f64], _: usize, _: &[f64], _: f64, _: f64) -> Result<(), LearnError> {
             Ok(())
         }
-        fn end_episode(&mut self, _: &[f64], _: f64) -> Result<(), LearnError> {
+        fn end_episode(&mut self, _: &[f64], _: &EpisodeOutcome) -> Result<(), LearnError> {
             Ok(())
         }
         fn size(&self) -> usize {

@@ -136,17 +136,22 @@ fn a_resumed_gym_run_ends_as_the_whole_run() {
     assert_eq!(rest.total_steps, whole.total_steps);
 }
 
-/// gym-acrobot's expert preset advises too: taught, its reversed base never converges; as
-/// advice it fades, the run converges and the report flags both rules.
+/// gym-acrobot's expert preset advises too: the shipped controller (192 rules) passes the stop
+/// test in a tenth of the learner's steps; reversed, its advice fades, the run converges
+/// within 1.5 times the learner's steps and the report flags most of its rules.
 #[test]
-fn advising_expert_rules_on_gym_acrobot_converge_even_reversed_and_are_flagged() {
+fn advising_expert_rules_on_gym_acrobot_pay_and_reversed_ones_fade_and_are_flagged() {
     use hfriq::knowledge::{ExpertPlacement, Fate};
     let [(alone, _), (with, rows), (against, flagged)] = shipped_and_reversed("gym-acrobot", ExpertPlacement::Advised);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
-    // Seed 31: 23 686 steps with the shipped base, 20 830 reversed.
+    // Seed 31: 22 978 steps alone, 1 604 with the shipped base, 22 327 reversed.
+    assert!(with.total_steps * 4 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
-    assert!(rows.iter().any(|r| r.fate == Fate::Confirmed), "{rows:?}");
-    assert!(flagged.iter().all(|r| matches!(r.fate, Fate::Corrected { .. })), "{flagged:?}");
+    assert_eq!((rows.len(), flagged.len()), (192, 192));
+    // Seed 31: 113 of the 192 reversed rules corrected. The learned policy of 384 rules is
+    // not the controller's law everywhere, so a reversed rule can agree with it.
+    let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
+    assert!(kept * 2 < flagged.len(), "most are flagged, but {kept} were kept: {flagged:?}");
 }
 
 /// An advising run's faded bonus is part of its rule base, so a run resumed from a

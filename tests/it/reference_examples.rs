@@ -240,7 +240,15 @@ fn replay(env: &mut dyn Environment, trace: &str) -> f64 {
             state = next;
             action = next_action;
         }
-        learner.end_episode(&actions, reward).unwrap();
+        let outcome = hfriq::run::EpisodeOutcome {
+            steps: 0,
+            reward,
+            terminated: false,
+            truncated: false,
+            reached_goal: false,
+            succeeded: false,
+        };
+        learner.end_episode(&actions, &outcome).unwrap();
     }
     assert!(traced.next().is_none(), "trace steps left over");
     worst

@@ -1,12 +1,16 @@
 use super::{ConsequentStep, EligibilityTraces, InsertionTest};
 use crate::env::Environment;
 use crate::fri::FriError;
-use crate::knowledge::{DistanceMerging, GradientTuning, PruningParams, RuleEditor, prune_redundant, prune_to_policy};
+use crate::knowledge::{
+    AdviceBootstrap, DistanceMerging, GradientTuning, PruningParams, RuleEditor, prune_redundant, prune_to_policy,
+};
 use crate::learn::Greedy;
 use crate::learn::trainer::{max_change, snapshot};
 use crate::learn::{FriqConfig, QFunction, Weights};
 use crate::rules::{RuleBase, RuleId, RuleKind};
-use crate::run::{Convergence, EpisodeProtocol, GreedyEvaluation, LearnError, Learner, evaluate_on_fresh_seeds};
+use crate::run::{
+    Convergence, EpisodeOutcome, EpisodeProtocol, GreedyEvaluation, LearnError, Learner, evaluate_on_fresh_seeds,
+};
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
@@ -174,19 +178,19 @@ impl FriqLearner {
         Ok(())
     }
 
-    /// End the current episode, whose total reward was `reward`: fade the experts' advice if
-    /// it fell short of the stop test's reward (docs/design.md §5.8), and remove the redundant
+    /// End the current episode, which ended as `outcome` says: fade the experts' advice if its
+    /// reward fell short of the stop test's (docs/design.md §5.8), and remove the redundant
     /// learned rules, if pruning is on, keeping the quirk's update limit pointing at the same
     /// rules.
     ///
     /// # Errors
     /// [`LearnError::Five`] when a grid state lies outside the universes (cannot happen for a
     /// checked configuration).
-    pub fn end_episode(&mut self, actions: &[f64], reward: f64) -> Result<(), LearnError> {
+    pub fn end_episode(&mut self, actions: &[f64], outcome: &EpisodeOutcome) -> Result<(), LearnError> {
         if let Some(advice) = self.config.params.injection.advice
-            && reward < self.config.params.convergence.min_reward()
+            && outcome.reward < self.config.params.convergence.min_reward()
         {
-            self.q.fade_advice(advice.decay);
+            self.q.fade_advice(advice.fade(outcome.reached_goal));
         }
         if let Some((params, states)) = &self.pruning {
             let five = self.config.five();
@@ -377,13 +381,21 @@ impl Learner for FriqLearner {
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
         let epsilon = self.config.params.episode.epsilon;
         let (greedy, value) = self.greedy(state, actions)?;
+        // With advice bootstrapping from the values alone, the value returned (the next TD
+        // target's) is the best without the bonus, whichever action is taken.
+        let greedy_value = (self.q.base().advice().is_some()
+            && self.config.params.injection.advice.is_some_and(|a| a.bootstrap == AdviceBootstrap::Greedy))
+        .then(|| self.q.last_best_value());
         if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
             let a = self.exploration.random_range(0..actions.len());
+            if let Some(best) = greedy_value {
+                return Ok((a, best));
+            }
             let mut point = state.to_vec();
             point.push(actions[a]);
             return self.q.value(&point).map(|q| (a, q));
         }
-        Ok((greedy, value))
+        Ok((greedy, greedy_value.unwrap_or(value)))
     }
 
     fn learn(
@@ -401,8 +413,8 @@ impl Learner for FriqLearner {
         FriqLearner::observe_reward(self, reward);
     }
 
-    fn end_episode(&mut self, actions: &[f64], reward: f64) -> Result<(), LearnError> {
-        FriqLearner::end_episode(self, actions, reward)
+    fn end_episode(&mut self, actions: &[f64], outcome: &EpisodeOutcome) -> Result<(), LearnError> {
+        FriqLearner::end_episode(self, actions, outcome)
     }
 
     fn size(&self) -> usize {
