@@ -279,3 +279,27 @@ impl PruningParams {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn advice_that_reached_the_goal_fades_by_its_own_factor_when_it_has_one() {
+        let mut advice =
+            AdviceParams { bonus: 10.0, decay: 0.5, decay_at_goal: None, bootstrap: AdviceBootstrap::Greedy };
+        assert_eq!((advice.fade(false), advice.fade(true)), (0.5, 0.5));
+        advice.decay_at_goal = Some(0.8);
+        assert_eq!((advice.fade(false), advice.fade(true)), (0.5, 0.8));
+    }
+
+    #[test]
+    fn advice_parameters_written_before_bootstrap_and_decay_at_goal_read_as_before() {
+        let advice: AdviceParams = serde_json::from_str(r#"{"bonus": 50.0, "decay": 0.9}"#).unwrap();
+        assert_eq!((advice.decay_at_goal, advice.bootstrap), (None, AdviceBootstrap::Chosen));
+        let greedy: AdviceParams =
+            serde_json::from_str(r#"{"bonus": 1.0, "decay": 1.0, "decay_at_goal": 0.8, "bootstrap": "greedy"}"#)
+                .unwrap();
+        assert_eq!((greedy.decay_at_goal, greedy.bootstrap), (Some(0.8), AdviceBootstrap::Greedy));
+    }
+}

@@ -614,6 +614,18 @@ mod tests {
         assert!(advice(f64::NAN, 0.9).contains("injection.advice.bonus"));
         assert!(advice(50.0, 0.0).contains("injection.advice.decay"));
         assert!(advice(50.0, 1.5).contains("injection.advice.decay"));
+        for bad in [0.0, 1.5, f64::NAN] {
+            let e = error_of(move |p| {
+                p.injection.placement = ExpertPlacement::Advised;
+                p.injection.advice = Some(AdviceParams {
+                    bonus: 50.0,
+                    decay: 0.9,
+                    decay_at_goal: Some(bad),
+                    bootstrap: Default::default(),
+                });
+            });
+            assert!(e.contains("injection.advice.decay_at_goal"), "{bad}: {e}");
+        }
     }
 
     /// A grid of 10^8 states is refused when it is checked, before any state is made.

@@ -644,6 +644,27 @@ mod tests {
     }
 
     #[test]
+    fn advice_chooses_its_action_and_the_best_value_without_it_is_kept() {
+        use crate::rules::{ExpertAdvice, RuleId, TaughtExpert};
+        let mut q = q_function(&[([0.0, 0.0], 4.0), ([0.0, 1.0], 1.0), ([1.0, 0.0], 4.0), ([1.0, 1.0], 1.0)]);
+        let mut base = q.base().clone();
+        base.set_taught(vec![TaughtExpert { id: RuleId(9), antecedent: vec![0.5, 1.0], q: 0.0, start: Vec::new() }]);
+        base.set_advice(Some(ExpertAdvice { bonus: 10.0, widths: vec![1.0] }));
+        q = QFunction::new(base, q.five().clone()).unwrap();
+        let (action, value) = q.best_action(&[0.5], &[0.0, 1.0]).unwrap();
+        let best = q.last_best_value();
+        let (own, other) = (q.value(&[0.5, 1.0]).unwrap(), q.value(&[0.5, 0.0]).unwrap());
+        assert_eq!((action, value), (1, own), "the advised action, with its own value");
+        assert!(best == other && other > own, "the greedy value of the values alone: {best} {other} {own}");
+        q.fade_advice(0.01);
+        assert_eq!(
+            q.best_action(&[0.5], &[0.0, 1.0]).unwrap(),
+            (0, other),
+            "a faded bonus leaves the values to choose"
+        );
+    }
+
+    #[test]
     fn cached_and_fresh_weights_give_the_same_update() {
         let rules = [([0.0, 0.0], 1.0), ([1.0, 0.0], -2.0), ([0.3, 1.0], 5.0), ([0.9, 1.0], 0.5)];
         let (mut cached, mut fresh) = (q_function(&rules), q_function(&rules));
