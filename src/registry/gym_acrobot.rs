@@ -72,7 +72,7 @@ fn acrobot_within(velocity1: f64, velocity2: f64) -> FriqParams {
 /// apart and every rule at q = 100, optimism that keeps the greedy learner trying until the
 /// values are learned. Expert rules advise: their torque counts 200 more in the greedy choice
 /// near their state, fading by 0.5 after every episode that fails the stop test's reward, by
-/// 0.8 if it reached the goal all the same, and the TD updates bootstrap from the best value
+/// 0.98 if it reached the goal all the same, and the TD updates bootstrap from the best value
 /// without the bonus, so that held advice does not drag the values down (docs/design.md
 /// §5.8). Added as rules, even a neutral one at the start state stops every run; taught, a
 /// second and a reversed base never converge (docs/results.md).
@@ -87,7 +87,7 @@ fn acrobot_dense() -> FriqParams {
             initial_q: 100.0,
             action_scaling: Some(5.0),
             lambda: Some(2.0),
-            injection: advised(200.0, 0.5, Some(0.8), AdviceBootstrap::Greedy),
+            injection: advised(200.0, 0.5, Some(0.98), AdviceBootstrap::Greedy),
         },
     )
 }

@@ -433,3 +433,28 @@ fn train_takes_set_as_params_prints_it() {
     assert_bad_input(&hfriq(&["train", "--set", "update.alpha"]), &["expected KEY=JSON"]);
     assert_bad_input(&hfriq(&["train", "--set", "update.alpha=-1"]), &["alpha"]);
 }
+
+/// Learn once, distil, start the next run from it: on gym-acrobot the policy a converged run
+/// (seed 22) hands back as advice takes another seed (31) to the stop test in a fraction of the
+/// steps it takes alone (1 824 against 22 978).
+#[test]
+fn a_distilled_acrobot_run_advises_the_next_one_to_the_goal_in_a_fraction_of_the_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
+    let steps = |extra: &[&str]| {
+        let mut args = vec!["train", "--env", "gym-acrobot", "--seed", "31", "-q", "--jsonl", "-"];
+        args.extend_from_slice(extra);
+        let o = hfriq(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8(o.stdout).unwrap();
+        let summary: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+        assert_eq!(summary["summary"]["converged"], true, "{summary}");
+        summary["summary"]["total_steps"].as_u64().unwrap()
+    };
+    let o = hfriq(&["train", "--env", "gym-acrobot", "--seed", "22", "-q", "--save", &path("a.json")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = hfriq(&["distill", &path("a.json"), "--include-corners", "--out", &path("a.rules")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (alone, advised) = (steps(&[]), steps(&["--expert", &path("a.rules")]));
+    assert!(advised * 5 < alone * 2, "{advised} against {alone}");
+}
