@@ -270,10 +270,14 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
             // Only an action that started at least as high as the expert's is optimism: one
             // taught below it (the alternatives) leads only because the expert's value fell.
             let start_of = |action: f64| t.start.iter().find(|(a, _)| *a == action).map(|&(_, v)| v);
-            let untried = match (start_of(greedy_action), start_of(action)) {
+            let optimism = match (start_of(greedy_action), start_of(action)) {
                 (Some(v), Some(own)) => (preferred - v).abs() <= untried_margin && v >= own - untried_margin,
                 _ => false,
             };
+            // An advising expert counts the actions learning took in its cell: one never taken
+            // there leads only by what reached it from elsewhere.
+            let never_taken = !t.tried.is_empty() && t.tried.iter().all(|&(a, _)| a != greedy_action);
+            let untried = optimism || never_taken;
             if untried {
                 Fate::Unverified { untouched: final_q == t.q, without_it: None, untried: Some(greedy_action) }
             } else {
@@ -529,6 +533,22 @@ mod tests {
         assert_eq!(fate(10.0), Fate::Corrected { moved: false, prefers: Some(-1.0) });
         // Action −1 learned worse: the values agree with the expert.
         assert_eq!(fate(-10.0).word(), "confirmed");
+    }
+
+    #[test]
+    fn an_action_the_values_prefer_but_learning_never_took_in_the_experts_cell_is_no_evidence() {
+        let fate = |tried: Vec<(f64, u64)>| {
+            let (mut base, five) = advised_base(0.0, 10.0);
+            let mut taught = base.taught().to_vec();
+            taught[0].tried = tried;
+            base.set_taught(taught);
+            validation_report(&base, &five, &[-1.0, 1.0]).unwrap().remove(0).fate
+        };
+        // Action −1 leads by 10, learned elsewhere: taken there, it corrects the expert.
+        assert_eq!(fate(vec![(1.0, 4), (-1.0, 3)]), Fate::Corrected { moved: false, prefers: Some(-1.0) });
+        assert!(matches!(fate(vec![(1.0, 4)]), Fate::Unverified { untried: Some(a), .. } if a == -1.0));
+        // Not counted (a base saved before the counts, or taught rather than advising).
+        assert_eq!(fate(Vec::new()), Fate::Corrected { moved: false, prefers: Some(-1.0) });
     }
 
     #[test]

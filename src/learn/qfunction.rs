@@ -41,6 +41,8 @@ pub struct QFunction {
     scaled_actions: ScaledActions,
     /// The advice's bonus of each action at the state being queried (scratch).
     bonus: Vec<f64>,
+    /// The taught experts in whose cell the state of the last advised choice lies.
+    cell: Vec<usize>,
 }
 
 /// How a consequent update moves each rule: by `dq` times its weight, from its own consequent
@@ -98,6 +100,7 @@ impl QFunction {
             key: StateKey::default(),
             scaled_actions: ScaledActions::default(),
             bonus: Vec::new(),
+            cell: Vec::new(),
         })
     }
 
@@ -362,7 +365,7 @@ impl QFunction {
         // Advice (docs/design.md §5.8) weighs in the choice alone: the value returned is the
         // action's own.
         self.bonus.resize(actions.len(), 0.0);
-        advice.bonuses(self.base.taught(), state, actions, &mut self.bonus);
+        advice.bonuses_and_cell(self.base.taught(), state, actions, &mut self.bonus, &mut self.cell);
         let mut best: Option<(usize, f64, f64)> = None;
         for (j, (&value, &bonus)) in self.scratch.iter().zip(&self.bonus).enumerate() {
             if best.is_none_or(|(_, _, b)| value + bonus > b) {
@@ -370,6 +373,15 @@ impl QFunction {
             }
         }
         best.map(|(j, value, _)| (j, value)).ok_or(FriError::DimensionMismatch { expected: 1, found: 0 })
+    }
+
+    /// Count a learning step that takes `action` at the state of the last advised
+    /// [`QFunction::best_action`], for the experts in whose cell it lies
+    /// ([`crate::rules::TaughtExpert::tried`]).
+    pub fn count_taken(&mut self, action: f64) {
+        for &i in &self.cell {
+            self.base.count_tried(i, action);
+        }
     }
 
     /// The largest of the actions' values the last [`QFunction::best_action`] weighed, without
@@ -648,7 +660,9 @@ mod tests {
         use crate::rules::{ExpertAdvice, RuleId, TaughtExpert};
         let mut q = q_function(&[([0.0, 0.0], 4.0), ([0.0, 1.0], 1.0), ([1.0, 0.0], 4.0), ([1.0, 1.0], 1.0)]);
         let mut base = q.base().clone();
-        base.set_taught(vec![TaughtExpert { id: RuleId(9), antecedent: vec![0.5, 1.0], q: 0.0, start: Vec::new() }]);
+        let expert =
+            TaughtExpert { id: RuleId(9), antecedent: vec![0.5, 1.0], q: 0.0, start: Vec::new(), tried: Vec::new() };
+        base.set_taught(vec![expert]);
         base.set_advice(Some(ExpertAdvice { bonus: 10.0, widths: vec![1.0] }));
         q = QFunction::new(base, q.five().clone()).unwrap();
         let (action, value) = q.best_action(&[0.5], &[0.0, 1.0]).unwrap();

@@ -227,7 +227,7 @@ impl RuleBase {
             return Err(RuleError::invalid("start", format!("Q at action {a} is {v}, not finite")));
         }
         let id = self.fresh_id(antecedent, q)?;
-        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q, start });
+        self.taught.push(TaughtExpert { id, antecedent: antecedent.to_vec(), q, start, tried: Vec::new() });
         Ok(id)
     }
 
@@ -253,6 +253,16 @@ impl RuleBase {
             for (_, v) in &mut t.start {
                 *v += rise;
             }
+        }
+    }
+
+    /// Count one learning step that took `action` in the cell of taught expert `expert` (see
+    /// [`TaughtExpert::tried`]).
+    pub fn count_tried(&mut self, expert: usize, action: f64) {
+        let tried = &mut self.taught[expert].tried;
+        match tried.iter_mut().find(|(a, _)| *a == action) {
+            Some((_, steps)) => *steps += 1,
+            None => tried.push((action, 1)),
         }
     }
 

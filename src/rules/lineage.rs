@@ -35,4 +35,9 @@ pub struct TaughtExpert {
     /// touched (an optimistic start). Empty when not recorded.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub start: Vec<(f64, f64)>,
+    /// While it advised: how many learning steps took each action in its own cell (within
+    /// half the advice's reach of its state), as (action, steps). What tells an action the
+    /// values prefer there from one never tried. Empty when not counted.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tried: Vec<(f64, u64)>,
 }

@@ -138,7 +138,8 @@ fn a_resumed_gym_run_ends_as_the_whole_run() {
 
 /// gym-acrobot's expert preset advises too: the shipped controller (192 rules) passes the stop
 /// test in a tenth of the learner's steps; reversed, its advice fades, the run converges
-/// within 1.5 times the learner's steps and the report flags most of its rules.
+/// within 1.5 times the learner's steps and the report flags most of its rules, where it
+/// finds hardly any of the shipped ones wrong.
 #[test]
 fn advising_expert_rules_on_gym_acrobot_pay_and_reversed_ones_fade_and_are_flagged() {
     use hfriq::knowledge::{ExpertPlacement, Fate};
@@ -148,6 +149,10 @@ fn advising_expert_rules_on_gym_acrobot_pay_and_reversed_ones_fade_and_are_flagg
     assert!(with.total_steps * 4 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
     assert_eq!((rows.len(), flagged.len()), (192, 192));
+    // After 20 advised episodes the values of the torques the advice never took in an
+    // expert's cell lead only by what reached them from elsewhere: no evidence either way.
+    let corrected = rows.iter().filter(|r| matches!(r.fate, Fate::Corrected { .. })).count();
+    assert!(corrected * 10 < rows.len(), "{corrected} of the shipped rules corrected: {rows:?}");
     // Seed 31: 113 of the 192 reversed rules corrected. The learned policy of 384 rules is
     // not the controller's law everywhere, so a reversed rule can agree with it.
     let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();

@@ -386,14 +386,21 @@ impl Learner for FriqLearner {
         let greedy_value = (self.q.base().advice().is_some()
             && self.config.params.injection.advice.is_some_and(|a| a.bootstrap == AdviceBootstrap::Greedy))
         .then(|| self.q.last_best_value());
+        let advised = self.q.base().advice().is_some();
         if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
             let a = self.exploration.random_range(0..actions.len());
+            if advised {
+                self.q.count_taken(actions[a]);
+            }
             if let Some(best) = greedy_value {
                 return Ok((a, best));
             }
             let mut point = state.to_vec();
             point.push(actions[a]);
             return self.q.value(&point).map(|q| (a, q));
+        }
+        if advised {
+            self.q.count_taken(actions[greedy]);
         }
         Ok((greedy, greedy_value.unwrap_or(value)))
     }
