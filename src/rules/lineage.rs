@@ -20,7 +20,8 @@ pub struct MergeRecord {
 /// An expert rule taught to the rules already there (`injection.placement = "taught"`) or
 /// advising the greedy choice (`"advised"`) instead of added as one: its id (drawn from the
 /// base's ids, so no rule ever has it), its state and action, the value it was taught with or
-/// found, and the values of every action at its state, for the validation report.
+/// found, the values of every action at its state and, while it advises, the actions learning
+/// took in its cell, for the validation report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaughtExpert {

@@ -192,6 +192,10 @@ fn a_resumed_advising_run_fades_and_ends_as_the_whole_run() {
     let rest = resumed.run(environment.as_mut(), &mut []).unwrap();
     assert_eq!((rest.episodes, rest.total_steps, rest.converged), (whole.episodes, whole.total_steps, whole.converged));
     assert_eq!(resumed.learner().rule_base().advice().unwrap().bonus, faded);
+    let counts = |base: &hfriq::rules::RuleBase| base.taught().iter().map(|t| t.tried.clone()).collect::<Vec<_>>();
+    let whole_counts = counts(trainer.learner().rule_base());
+    assert!(whole_counts.iter().any(|t| !t.is_empty()), "the experts counted the actions taken in their cells");
+    assert_eq!(counts(resumed.learner().rule_base()), whole_counts, "and the checkpoint kept the counts");
 }
 
 /// Runs `env`'s expert preset on seed 31 alone, with its shipped expert base and with that
