@@ -5,7 +5,7 @@
 # user might write in a minute. Prints converged of 10 and the median environment steps to
 # the stop test for each.
 #   TASK=cart-pole (the default): the distilled base at the rules' states, and a two-rule base
-#     ("push toward the pole's lean"); the preset's bonus 50 and decay 0.9.
+#     ("push toward the pole's lean"); the preset's bonus 50 and decay 0.5.
 #   TASK=pendulum: the distilled base on the lattice of `distill --refine 2`, and eight sparse
 #     rules (docs/results.md); the preset's bonus 300 and decay 0.9.
 # Usage: [TASK=pendulum] experiments/gym-advice.sh [BONUS DECAY [HFRIQ]]   (default: the preset's, target/release/hfriq)
@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 task=${TASK:-cart-pole}
 case "$task" in
-  cart-pole) preset_advice=(50 0.9) refine=() ;;
+  cart-pole) preset_advice=(50 0.5) refine=() ;;
   pendulum) preset_advice=(300 0.9) refine=(--refine 2) ;;
   *) echo "TASK must be cart-pole or pendulum" >&2; exit 2 ;;
 esac

@@ -131,7 +131,9 @@ pub struct PyEnvSpec {
     pub continuous: Option<(f64, f64)>,
     /// Steps after which the environment truncates an episode, if it does.
     pub time_limit: Option<usize>,
-    /// What a terminal state means: `goal`, `failure` or `never`.
+    /// What a terminal state means: `goal`, `failure`, `never` or `upright` (never
+    /// terminates; succeeds when the observation `(cos θ, sin θ, θ̇)` ends with cos θ ≥ 0.9
+    /// and |θ̇| ≤ 1).
     pub terminal: String,
 }
 
@@ -170,6 +172,7 @@ impl PyEnvSpec {
             Terminal::Goal => "goal",
             Terminal::Failure => "failure",
             Terminal::Never => "never",
+            Terminal::Upright => "upright",
         };
         Self {
             name: spec.name.clone(),
@@ -185,7 +188,7 @@ impl PyEnvSpec {
     /// The library's spec of this description.
     ///
     /// # Errors
-    /// A `ParameterError` naming `terminal` when it is none of `goal`, `failure`, `never`.
+    /// A `ParameterError` naming `terminal` when it is none of `goal`, `failure`, `never`, `upright`.
     pub fn to_spec(&self) -> PyResult<EnvSpec> {
         custom_spec(
             self.name.clone(),
@@ -201,7 +204,7 @@ impl PyEnvSpec {
 
 /// An environment Python describes: its name, observation dimensions `(name, lo, hi)`, the
 /// action dimension's name, the action values, whether the space is continuous (`(lo, hi)`),
-/// its time limit and what termination means (`goal`, `failure` or `never`).
+/// its time limit and what termination means (`goal`, `failure`, `never` or `upright`).
 fn custom_spec(
     name: String,
     observation: Vec<(String, f64, f64)>,
@@ -215,10 +218,11 @@ fn custom_spec(
         "goal" => Terminal::Goal,
         "failure" => Terminal::Failure,
         "never" => Terminal::Never,
+        "upright" => Terminal::Upright,
         other => {
             return Err(crate::errors::parameter_error(
                 "terminal",
-                format!("terminal: '{other}' is none of goal, failure, never"),
+                format!("terminal: '{other}' is none of goal, failure, never, upright"),
             ));
         }
     };

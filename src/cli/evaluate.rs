@@ -56,6 +56,8 @@ pub fn run(args: EvaluateArgs) -> Result<(), CliError> {
     let ending = match (spec.terminal, outcome.terminated) {
         (terminal, true) => terminal.word(),
         (Terminal::Goal, false) => "did not reach the goal",
+        (Terminal::Upright, false) if outcome.succeeded => "ended upright",
+        (Terminal::Upright, false) => "did not end upright",
         (_, false) => "lasted to the end",
     };
     outln!("greedy episode with {rules} rules: {} steps, reward {}, {ending}", outcome.steps, outcome.reward);

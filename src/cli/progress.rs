@@ -18,7 +18,7 @@ impl ProgressObserver {
         let terminal_mark = match terminal {
             Terminal::Goal => "  goal",
             Terminal::Failure => "  failed",
-            Terminal::Never => "  terminated",
+            Terminal::Never | Terminal::Upright => "  terminated",
         };
         let bar = ProgressBar::with_draw_target(Some(max_episodes as u64), ProgressDrawTarget::stderr());
         bar.set_style(

@@ -38,9 +38,25 @@ pub enum Terminal {
     Goal,
     /// A failure: an episode succeeds by lasting to its end (cart-pole: the pole fell).
     Failure,
-    /// The environment never terminates (Pendulum): success is a matter of reward.
+    /// The environment never terminates: every episode counts as a success, and success is a
+    /// matter of reward.
     Never,
+    /// The environment never terminates, and an episode succeeds when it ends with the
+    /// pendulum balanced: its last observation `(cos θ, sin θ, θ̇)` with cos θ at least
+    /// [`UPRIGHT_COS`] and |θ̇| at most [`UPRIGHT_SPEED`] (Pendulum). A policy that leaves
+    /// the pendulum hanging, or spinning through the top, fails there, whatever its mean
+    /// reward.
+    Upright,
 }
+
+/// The least cos θ of a pendulum that [`Terminal::Upright`] counts as upright: within about
+/// 26 degrees of the top. Pendulum-v1's episodes that swing up end above 0.95 and those that
+/// do not below 0.5 (docs/results.md).
+pub const UPRIGHT_COS: f64 = 0.9;
+
+/// The largest angular speed (rad/s) of a pendulum that [`Terminal::Upright`] counts as
+/// balanced, so that one spinning through the top at the last step is not.
+pub const UPRIGHT_SPEED: f64 = 1.0;
 
 impl Terminal {
     /// A word for an episode that ended in a terminal state.
@@ -48,16 +64,31 @@ impl Terminal {
         match self {
             Terminal::Goal => "reached the goal",
             Terminal::Failure => "failed",
-            Terminal::Never => "terminated",
+            Terminal::Never | Terminal::Upright => "terminated",
         }
     }
 
-    /// Whether an episode that did (`terminated`) or did not end in a terminal state succeeded.
-    pub fn succeeded(self, terminated: bool) -> bool {
+    /// Whether an episode that did (`terminated`) or did not end in a terminal state, with
+    /// `last_observation` its last observation, succeeded.
+    ///
+    /// # Examples
+    /// ```
+    /// use hfriq::env::Terminal;
+    /// assert!(Terminal::Goal.succeeded(true, &[0.5, 0.0]));
+    /// assert!(!Terminal::Failure.succeeded(true, &[0.1]));
+    /// assert!(Terminal::Upright.succeeded(false, &[0.99, 0.1, 0.0]));
+    /// assert!(!Terminal::Upright.succeeded(false, &[-0.95, 0.3, 1.0]), "hanging");
+    /// assert!(!Terminal::Upright.succeeded(false, &[0.99, 0.1, 6.0]), "spinning through the top");
+    /// ```
+    pub fn succeeded(self, terminated: bool, last_observation: &[f64]) -> bool {
         match self {
             Terminal::Goal => terminated,
             Terminal::Failure => !terminated,
             Terminal::Never => true,
+            Terminal::Upright => match last_observation {
+                [cos, _, speed, ..] => *cos >= UPRIGHT_COS && speed.abs() <= UPRIGHT_SPEED,
+                _ => false,
+            },
         }
     }
 }

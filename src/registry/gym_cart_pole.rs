@@ -66,7 +66,7 @@ fn cart_pole() -> FriqParams {
 /// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 150 (above the
 /// `friq` corners' 100), alpha 0.5 and trace decay 0.6 (docs/design.md §13). Expert rules
 /// advise: their push counts 50 more in the greedy choice near their state (a third of the
-/// grid's optimism), fading by 0.9 after every episode that fails the stop test's reward
+/// grid's optimism), fading by half after every episode that fails the stop test's reward
 /// (docs/design.md §5.8).
 fn cart_pole_dense() -> FriqParams {
     dense(
@@ -79,7 +79,7 @@ fn cart_pole_dense() -> FriqParams {
             initial_q: 150.0,
             action_scaling: None,
             lambda: None,
-            injection: advised(50.0, 0.9, None, AdviceBootstrap::Chosen),
+            injection: advised(50.0, 0.5, None, AdviceBootstrap::Chosen),
         },
     )
 }

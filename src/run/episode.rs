@@ -149,7 +149,7 @@ impl EpisodeRun {
             terminated: false,
             truncated: false,
             reached_goal: false,
-            succeeded: terminal.succeeded(false),
+            succeeded: terminal.succeeded(false, observation),
         };
         Ok(Self { episode, next: state.clone(), state, action, outcome })
     }
@@ -200,10 +200,13 @@ impl EpisodeRun {
             self.outcome.terminated = result.terminated;
             self.outcome.truncated = !result.terminated;
             self.outcome.reached_goal = result.terminated && terminal == crate::env::Terminal::Goal;
-            self.outcome.succeeded = terminal.succeeded(result.terminated);
+            self.outcome.succeeded = terminal.succeeded(result.terminated, observation);
             return Ok(true);
         }
         self.outcome.truncated = step >= protocol.max_steps;
+        if self.outcome.truncated {
+            self.outcome.succeeded = terminal.succeeded(false, observation);
+        }
         Ok(self.outcome.truncated)
     }
 }

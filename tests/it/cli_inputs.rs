@@ -66,7 +66,10 @@ fn a_rule_base_says_its_environment_which_is_taken_when_env_is_not_given() {
     let s = saved.to_str().unwrap();
     assert!(hfriq(&["train", "-q", "--env", "gym-pendulum", "--max-episodes", "1", "--save", s]).status.success());
     let o = hfriq(&["evaluate", "--rules", s]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("lasted to the end"), "{}", stderr(&o));
+    // One episode does not swing the pendulum up, and an episode that does not end upright
+    // fails (Terminal::Upright).
+    assert!(String::from_utf8_lossy(&o.stdout).contains("did not end upright"), "{}", stderr(&o));
+    assert!(!o.status.success());
     refused(
         &hfriq(&["evaluate", "--rules", s, "--env", "mountain-car"]),
         &["pendulum.json: dimensions[0]", "made for gym-pendulum, not mountain-car"],

@@ -255,22 +255,29 @@ fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
 }
 
 /// gym-cart-pole's expert preset lets its expert rules advise (`injection.placement =
-/// "advised"`, docs/design.md §5.8): the shipped base balances from the first episodes and
-/// passes the stop test in under half the steps of the learner alone; reversed, its advice
-/// fades after the failed episodes, the run converges, and the report flags the rules.
+/// "advised"`, docs/design.md §5.8): the shipped controller (222 rules) balances from the
+/// first episode and passes the stop test in the least steps a run can take, under half the
+/// learner's; reversed, its advice fades after the failed episodes, the run converges within
+/// 1.5 times the learner's steps, and the report corrects many times more of its rules.
 #[test]
 fn advising_expert_rules_pay_on_gym_cart_pole_and_reversed_ones_fade_and_are_flagged() {
     use hfriq::knowledge::{ExpertPlacement, Fate};
     let [(alone, _), (with, rows), (against, flagged)] =
         shipped_and_reversed("gym-cart-pole", ExpertPlacement::Advised);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
-    // Seed 31: 10 500 steps with the shipped base (21 episodes), 19 559 reversed.
+    // Seed 31: 23 705 steps alone, 10 000 with the shipped base (20 episodes), 25 749 reversed.
     assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
-    assert!(with.episodes <= 25, "{with:?}");
-    let confirmed = rows.iter().filter(|r| r.fate == Fate::Confirmed).count();
-    assert!(rows.len() == 6 && confirmed >= 4, "{rows:?}");
-    let kept = flagged.iter().filter(|r| !matches!(r.fate, Fate::Corrected { .. })).count();
-    assert!(kept * 3 <= flagged.len(), "at most a third of the reversed rules kept: {flagged:?}");
+    assert_eq!((with.episodes, with.total_steps), (20, 10_000), "{with:?}");
+    assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
+    assert_eq!((rows.len(), flagged.len()), (222, 222));
+    // Seed 31: 14 of the shipped rules corrected, 99 of the reversed. Most lattice states are
+    // ones a balancing pole never visits, where either push will do.
+    let corrected = |rows: &[hfriq::knowledge::ExpertFate]| {
+        rows.iter().filter(|r| matches!(r.fate, Fate::Corrected { .. })).count()
+    };
+    let (right, wrong) = (corrected(&rows), corrected(&flagged));
+    assert!(right * 10 < rows.len(), "{right} of the shipped rules corrected");
+    assert!(wrong > right * 5 && wrong * 3 > flagged.len(), "{wrong} of the reversed rules corrected, {right} shipped");
 }
 
 /// gym-pendulum's expert preset lets its expert rules advise with a bonus of about a third of

@@ -4,7 +4,8 @@ use std::f64::consts::PI;
 
 /// Gymnasium's `Pendulum-v1` (g = 10): θ ~ U(−π, π), θ̇ ~ U(−1, 1); torque clipped to ±2 and
 /// used as a `float32`, as Gymnasium's action space holds it; reward
-/// `−(θ_n² + 0.1 θ̇² + 0.001 u²)`; never terminates; truncated after 200 steps. Observations
+/// `−(θ_n² + 0.1 θ̇² + 0.001 u²)`; never terminates; truncated after 200 steps; an episode
+/// succeeds when it ends upright ([`Terminal::Upright`]). Observations
 /// are `(cos θ, sin θ, θ̇)`. For FRIQ the torque is discretised: action `i` applies
 /// `spec().actions[i]` (−2, 0, 2 N m); [`GymPendulum::step_torque`] takes any torque.
 ///
@@ -56,7 +57,7 @@ impl GymPendulum {
             action_name: "torque".into(),
             actions: vec![-2.0, 0.0, 2.0],
             action_space: ActionSpace::Continuous { lo: -MAX_TORQUE, hi: MAX_TORQUE },
-            terminal: Terminal::Never,
+            terminal: Terminal::Upright,
             time_limit: Some(200),
             // 200 steps between about -16.3 and 0
             reward_scale: 3300.0,
