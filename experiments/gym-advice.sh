@@ -7,19 +7,22 @@
 #   TASK=cart-pole (the default): the distilled base at the rules' states, and a two-rule base
 #     ("push toward the pole's lean"); the preset's bonus 50 and decay 0.5.
 #   TASK=pendulum: the distilled base on the lattice of `distill --refine 2`, and eight sparse
-#     rules (docs/results.md); the preset's bonus 300 and decay 0.9.
-# Usage: [TASK=pendulum] experiments/gym-advice.sh [BONUS DECAY [HFRIQ]]   (default: the preset's, target/release/hfriq)
+#     rules (docs/results.md); the preset's bonus 300, decay 0.7 and 0.98 after an episode
+#     that ends balanced.
+# Usage: [TASK=pendulum] experiments/gym-advice.sh [BONUS DECAY [AT_GOAL [HFRIQ]]]
+#   (default: the preset's; AT_GOAL null for none; target/release/hfriq)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 task=${TASK:-cart-pole}
 case "$task" in
-  cart-pole) preset_advice=(50 0.5) refine=() ;;
-  pendulum) preset_advice=(300 0.9) refine=(--refine 2) ;;
+  cart-pole) preset_advice=(50 0.5 null) refine=() ;;
+  pendulum) preset_advice=(300 0.7 0.98) refine=(--refine 2) ;;
   *) echo "TASK must be cart-pole or pendulum" >&2; exit 2 ;;
 esac
 bonus=${1:-${preset_advice[0]}}
 decay=${2:-${preset_advice[1]}}
-hfriq=${3:-target/release/hfriq}
+at_goal=${3:-${preset_advice[2]}}
+hfriq=${4:-target/release/hfriq}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$hfriq" train --env "gym-$task" --seed 21 -q --save "$tmp/seed21.json" > /dev/null
@@ -41,7 +44,7 @@ if cos_theta is 1 and sin_theta is 0 and velocity is 1 then torque is LEFT
 if cos_theta is 1 and sin_theta is 0 and velocity is -1 then torque is RIGHT
 RULES
 fi
-advice="injection.advice={\"bonus\":$bonus,\"decay\":$decay}"
+advice="injection.advice={\"bonus\":$bonus,\"decay\":$decay,\"decay_at_goal\":$at_goal}"
 for first in 0 31 100 200; do
   for base in none "experts/gym/$task.rules" "experts/gym/second/$task.rules" \
     "experts/gym/reversed/$task.rules" "$tmp/distilled.rules" "$tmp/sparse.rules"; do

@@ -142,8 +142,9 @@ pub struct AdviceParams {
     pub bonus: f64,
     /// The factor applied to the bonus after each episode that fails the stop test's reward.
     pub decay: f64,
-    /// The factor after such an episode that reached the goal all the same (advice that gets
-    /// there, only slowly); `decay` when not given.
+    /// The factor after such an episode that succeeded all the same, as the environment counts
+    /// success ([`crate::env::Terminal`]: the goal reached; on Pendulum, the pendulum
+    /// balanced at the end): advice that gets there, only slowly. `decay` when not given.
     #[serde(default)]
     pub decay_at_goal: Option<f64>,
     /// What a TD update bootstraps from at the next state: the value of the action the
@@ -154,9 +155,9 @@ pub struct AdviceParams {
 
 impl AdviceParams {
     /// The factor applied to the bonus after an episode that failed the stop test's reward
-    /// and did or did not reach the goal.
-    pub fn fade(&self, reached_goal: bool) -> f64 {
-        if reached_goal { self.decay_at_goal.unwrap_or(self.decay) } else { self.decay }
+    /// and did or did not succeed.
+    pub fn fade(&self, succeeded: bool) -> f64 {
+        if succeeded { self.decay_at_goal.unwrap_or(self.decay) } else { self.decay }
     }
 }
 

@@ -50,8 +50,9 @@ fn pendulum() -> FriqParams {
 
 /// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque. Expert rules advise: their torque
 /// counts 300 more in the greedy choice near their state (a third of the range of the values,
-/// 16.3 / (1 − 0.98) at most), fading by 0.9 after every episode that fails the stop test's
-/// reward (docs/design.md §5.8; docs/results.md measures 100 to 300).
+/// 16.3 / (1 − 0.98) at most), fading by 0.7 after every episode that fails the stop test's
+/// reward, and by 0.98 when it ends balanced all the same (docs/design.md §5.8;
+/// docs/results.md measures bonuses of 100 to 300 and decays of 0.3 to 0.9).
 fn pendulum_dense() -> FriqParams {
     dense(
         pendulum(),
@@ -63,7 +64,7 @@ fn pendulum_dense() -> FriqParams {
             initial_q: 0.0,
             action_scaling: None,
             lambda: None,
-            injection: advised(300.0, 0.9, None, AdviceBootstrap::Chosen),
+            injection: advised(300.0, 0.7, Some(0.98), AdviceBootstrap::Chosen),
         },
     )
 }

@@ -150,7 +150,7 @@ pub(super) fn taught(alternatives_q: f64) -> InjectionParams {
 
 /// Expert rules as advice in the greedy choice (docs/design.md §5.8): their action takes
 /// `bonus` more at their state, the bonus fades by `decay` after each failed episode (by
-/// `decay_at_goal`, when given, after one that reached the goal), and the TD updates
+/// `decay_at_goal`, when given, after one that succeeded all the same), and the TD updates
 /// bootstrap from `bootstrap`.
 pub(super) fn advised(
     bonus: f64,

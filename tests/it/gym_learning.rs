@@ -407,3 +407,33 @@ fn the_optimistic_start_leaves_a_terminal_state_worth_nothing() {
     assert!((9.99..=10.0).contains(&high), "the action not taken keeps the raised 10: {q:?}");
     assert!(low < 9.0, "the action taken learned 1 + 0 (a terminal state) − 10 < 0: {q:?}");
 }
+
+/// On gym-pendulum, which has no goal, advice whose episode falls short of the stop test's
+/// reward fades by `decay` (0.7) when the pendulum hangs at the end, and only by
+/// `decay_at_goal` (0.98) when it ends balanced: the episode succeeded, only slowly.
+#[test]
+fn pendulum_advice_fades_slowly_after_an_episode_that_ends_balanced() {
+    let spec = registry::make("gym-pendulum").unwrap().spec().clone();
+    let params = preset(registry::default_preset(&spec, true), &spec).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/pendulum.rules");
+    let dimensions = params.rules.dimensions.clone();
+    let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+    let run = RunBuilder::new(params, &spec).experts(load_expert_rules(&path, schema).unwrap(), 10.0);
+    let mut learner = run.learner().unwrap();
+    let bonus = |l: &FriqLearner| l.rule_base().advice().unwrap().bonus;
+    assert_eq!(bonus(&learner), 300.0);
+    let outcome = |reward: f64, succeeded: bool| hfriq::run::EpisodeOutcome {
+        steps: 200,
+        reward,
+        terminated: false,
+        truncated: true,
+        reached_goal: false,
+        succeeded,
+    };
+    learner.end_episode(&spec.actions, &outcome(-400.0, true)).unwrap();
+    assert!((bonus(&learner) - 300.0 * 0.98).abs() < 1e-9, "{}", bonus(&learner));
+    learner.end_episode(&spec.actions, &outcome(-1200.0, false)).unwrap();
+    assert!((bonus(&learner) - 300.0 * 0.98 * 0.7).abs() < 1e-9, "{}", bonus(&learner));
+    learner.end_episode(&spec.actions, &outcome(-150.0, false)).unwrap();
+    assert!((bonus(&learner) - 300.0 * 0.98 * 0.7).abs() < 1e-9, "an episode above the floor keeps the bonus");
+}

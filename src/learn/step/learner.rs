@@ -179,7 +179,8 @@ impl FriqLearner {
     }
 
     /// End the current episode, which ended as `outcome` says: fade the experts' advice if its
-    /// reward fell short of the stop test's (docs/design.md §5.8), and remove the redundant
+    /// reward fell short of the stop test's, more slowly if it succeeded all the same
+    /// (docs/design.md §5.8), and remove the redundant
     /// learned rules, if pruning is on, keeping the quirk's update limit pointing at the same
     /// rules.
     ///
@@ -190,7 +191,7 @@ impl FriqLearner {
         if let Some(advice) = self.config.params.injection.advice
             && outcome.reward < self.config.params.convergence.min_reward()
         {
-            self.q.fade_advice(advice.fade(outcome.reached_goal));
+            self.q.fade_advice(advice.fade(outcome.succeeded));
         }
         if let Some((params, states)) = &self.pruning {
             let five = self.config.five();
