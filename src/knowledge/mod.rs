@@ -24,7 +24,7 @@ pub use merging::{DistanceMerging, MergeType, merge_type};
 pub use oracle::{Judgement, MountainCarOracle, ORACLE_GRID, judge_mountain_car};
 pub use pruning::{prune_redundant, prune_to_policy};
 pub use report::{
-    ExpertFate, Fate, FateCounts, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary,
+    ExpertFate, Fate, FateCounts, Lacking, MOVED_RATE, fate_counts, report_csv, report_markdown, report_summary,
     validation_report,
 };
 pub use tuning::GradientTuning;

@@ -35,6 +35,10 @@ pub enum Fate {
         /// least as high as the expert's own.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         untried: Option<f64>,
+        /// For a taught or advising expert whose action the greedy choice takes: the evidence
+        /// learning did not give.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        lacking: Option<Lacking>,
     },
     /// Still in the rule base, but moved away from where it was injected, or its injected
     /// state now prefers another action (or both).
@@ -54,6 +58,30 @@ pub enum Fate {
     },
 }
 
+/// The evidence a taught or advising expert lacks to be confirmed (the margin is a hundredth
+/// of the range of the base's values, distill's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Lacking {
+    /// Its value at its state moved by no more than the margin: dense traces touched it, and
+    /// learning did not reach it.
+    Learned,
+    /// No learning step took its action in its own cell (an advising expert counts them).
+    Taken,
+    /// The values prefer its action by no more than the margin: either action will do.
+    Preference,
+}
+
+impl Lacking {
+    fn words(self) -> &'static str {
+        match self {
+            Lacking::Learned => "value not learned",
+            Lacking::Taken => "action never taken in its cell",
+            Lacking::Preference => "values barely prefer it",
+        }
+    }
+}
+
 impl Fate {
     /// The fate's one word: `confirmed`, `unverified`, `corrected` or `merged`.
     pub fn word(&self) -> &'static str {
@@ -71,10 +99,12 @@ impl Fate {
     pub fn describe(&self, action_name: &dyn Fn(f64) -> String) -> String {
         match self {
             Fate::Confirmed => "confirmed".into(),
-            Fate::Unverified { untouched, without_it, untried } => {
+            Fate::Unverified { untouched, without_it, untried, lacking } => {
                 let mut what = Vec::new();
                 if *untouched {
                     what.push("never updated".to_string());
+                } else if let Some(l) = lacking {
+                    what.push(l.words().to_string());
                 }
                 if let Some(a) = without_it {
                     what.push(format!("without it {}", action_name(*a)));
@@ -229,7 +259,7 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
                 let without_it = greedy_without(base, five, r.id, &r.original[..n - 1], actions)?;
                 let without_it = (without_it != action).then_some(without_it);
                 if untouched || without_it.is_some() {
-                    Fate::Unverified { untouched, without_it, untried: None }
+                    Fate::Unverified { untouched, without_it, untried: None, lacking: None }
                 } else {
                     Fate::Confirmed
                 }
@@ -279,14 +309,42 @@ pub fn validation_report(base: &RuleBase, five: &Five, actions: &[f64]) -> Resul
             let never_taken = !t.tried.is_empty() && t.tried.iter().all(|&(a, _)| a != greedy_action);
             let untried = optimism || never_taken;
             if untried {
-                Fate::Unverified { untouched: final_q == t.q, without_it: None, untried: Some(greedy_action) }
+                Fate::Unverified {
+                    untouched: final_q == t.q,
+                    without_it: None,
+                    untried: Some(greedy_action),
+                    lacking: None,
+                }
             } else {
                 Fate::Corrected { moved: false, prefers: Some(greedy_action) }
             }
-        } else if final_q == t.q {
-            Fate::Unverified { untouched: true, without_it: None, untried: None }
         } else {
-            Fate::Confirmed
+            // Evidence for the expert: its value learned (moved by more than the margin, not
+            // only touched by dense traces) and, for an advising expert, its action taken in
+            // its own cell.
+            let learned = (final_q - t.q).abs() > untried_margin;
+            let taken = t.tried.is_empty() || t.tried.iter().any(|&(a, count)| a == action && count > 0);
+            // ... and the values preferring its action by more than the margin: where every
+            // action is worth about the same, either will do and the values say nothing.
+            let mut runner_up = f64::NEG_INFINITY;
+            for &other in actions.iter().filter(|&&a| a != action) {
+                let mut point = state.to_vec();
+                point.push(other);
+                runner_up = runner_up.max(value_at(base, five, local.as_mut(), &point)?);
+            }
+            let lacking = if !learned {
+                Some(Lacking::Learned)
+            } else if !taken {
+                Some(Lacking::Taken)
+            } else if final_q - runner_up <= untried_margin {
+                Some(Lacking::Preference)
+            } else {
+                None
+            };
+            match lacking {
+                None => Fate::Confirmed,
+                lacking => Fate::Unverified { untouched: final_q == t.q, without_it: None, untried: None, lacking },
+            }
         };
         rows.push(ExpertFate {
             number: rows.len() + 1,
@@ -501,6 +559,11 @@ mod tests {
     /// a = 1 at `low`), and an expert advising action 1 at x = 0; then `shift` adds to the
     /// values of action −1's rules.
     fn advised_base(low: f64, shift: f64) -> (RuleBase, Five) {
+        advised_and_shifted(low, shift, 0.0)
+    }
+
+    /// As [`advised_base`], and `own` added to the values of action 1's rules.
+    fn advised_and_shifted(low: f64, shift: f64, own: f64) -> (RuleBase, Five) {
         let unit = ScalingFunction::constant(1.0).unwrap();
         let dim = |k| VagueDimension::new(k, -1.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
         let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
@@ -514,9 +577,8 @@ mod tests {
         advise(&mut q, &experts, 5.0, &[0.5], &[-1.0, 1.0]).unwrap();
         let mut base = q.base().clone();
         for i in 0..base.len() {
-            if base.coordinate(i, 1) == -1.0 {
-                base.set_q(i, base.q(i) + shift);
-            }
+            let add = if base.coordinate(i, 1) == -1.0 { shift } else { own };
+            base.set_q(i, base.q(i) + add);
         }
         (base, five)
     }
@@ -528,11 +590,46 @@ mod tests {
             validation_report(&base, &five, &[-1.0, 1.0]).unwrap().remove(0).fate
         };
         // A tie goes to action −1, whose value is still its start: no evidence either way.
-        assert_eq!(fate(0.0), Fate::Unverified { untouched: true, without_it: None, untried: Some(-1.0) });
+        assert_eq!(
+            fate(0.0),
+            Fate::Unverified { untouched: true, without_it: None, untried: Some(-1.0), lacking: None }
+        );
         // Action −1 learned better there: the expert is corrected.
         assert_eq!(fate(10.0), Fate::Corrected { moved: false, prefers: Some(-1.0) });
         // Action −1 learned worse: the values agree with the expert.
         assert_eq!(fate(-10.0).word(), "confirmed");
+    }
+
+    #[test]
+    fn an_advising_expert_is_confirmed_only_when_its_value_was_learned_its_action_taken_and_clearly_preferred() {
+        // At x = 0 a rule of the same action weighs 1 and one of the other 1/5, so
+        // Q(0, 1) = (low + 2 own + 0.4 shift) / 2.4 and Q(0, −1) = (2 shift + 0.2 low + 0.4 own) / 2.4;
+        // the margin is a hundredth of the range of the rules' values.
+        let fate = |low, shift, own, tried: Vec<(f64, u64)>| {
+            let (mut base, five) = advised_and_shifted(low, shift, own);
+            let mut taught = base.taught().to_vec();
+            taught[0].tried = tried;
+            base.set_taught(taught);
+            validation_report(&base, &five, &[-1.0, 1.0]).unwrap().remove(0).fate
+        };
+        let both = || vec![(1.0, 4), (-1.0, 2)];
+        let lacking = |fate: Fate| match fate {
+            Fate::Unverified { lacking, untried: None, without_it: None, .. } => lacking,
+            other => panic!("{other:?}"),
+        };
+        // Its value rose by 20 / 2.4, and leads the other action's by 16 / 2.4.
+        assert_eq!(fate(0.0, 0.0, 10.0, both()), Fate::Confirmed);
+        // Its action never taken in its cell.
+        assert_eq!(lacking(fate(0.0, 0.0, 10.0, vec![(-1.0, 2)])), Some(Lacking::Taken));
+        // It leads by 0.4 / 2.4, below the margin 0.195 (values from −9.5 to 10).
+        assert_eq!(lacking(fate(-19.5, 0.0, 10.0, both())), Some(Lacking::Preference));
+        // The other action fell by 10 and its own value stayed where it was.
+        assert_eq!(lacking(fate(0.0, -10.0, 2.0, both())), Some(Lacking::Learned));
+        assert_eq!(
+            Fate::Unverified { untouched: false, without_it: None, untried: None, lacking: Some(Lacking::Preference) }
+                .describe(&|a| format!("{a}")),
+            "unverified: values barely prefer it"
+        );
     }
 
     #[test]
