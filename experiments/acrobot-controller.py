@@ -24,6 +24,8 @@ import math
 import os
 import sys
 
+from rules_file import write_atomically
+
 LAWS = {
     "velocity2": ("torque along velocity2", lambda v1, v2: v2 > 0),
     "mixed": ("torque along velocity2 - 0.5 velocity1", lambda v1, v2: v2 - 0.5 * v1 > 0),
@@ -57,13 +59,6 @@ def rules(lattice, reversed_):
     return "\n".join(lines) + "\n"
 
 
-def write(path, text):
-    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    with open(path + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(path + ".tmp", path)
-
-
 def main():
     args = [a for a in sys.argv[1:] if a != "--reversed"]
     experts = bool(args) and args[0] == "--experts"
@@ -71,11 +66,11 @@ def main():
         sys.exit(__doc__)
     if experts:
         out = args[1]
-        write(os.path.join(out, "acrobot.rules"), rules("fine", False))
-        write(os.path.join(out, "second", "acrobot.rules"), rules("second", False))
-        write(os.path.join(out, "reversed", "acrobot.rules"), rules("fine", True))
+        write_atomically(os.path.join(out, "acrobot.rules"), rules("fine", False))
+        write_atomically(os.path.join(out, "second", "acrobot.rules"), rules("second", False))
+        write_atomically(os.path.join(out, "reversed", "acrobot.rules"), rules("fine", True))
         return
-    write(args[0], rules(args[1] if len(args) > 1 else "fine", "--reversed" in sys.argv))
+    write_atomically(args[0], rules(args[1] if len(args) > 1 else "fine", "--reversed" in sys.argv))
 
 
 if __name__ == "__main__":

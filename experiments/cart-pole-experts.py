@@ -20,6 +20,8 @@ import itertools
 import os
 import sys
 
+from rules_file import write_base
+
 POSITIONS = (-2.4, 0.0, 2.4)
 VELOCITIES = (-2.0, 0.0, 2.0)
 ANGLES = (-0.2, -0.1, 0.0, 0.1, 0.2)
@@ -45,14 +47,6 @@ def rules(flip):
     return lines
 
 
-def write(path, header, lines):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path + ".tmp", "w") as f:
-        f.write("".join(f"# {h}\n" for h in header))
-        f.write("\n".join(lines) + "\n")
-    os.replace(path + ".tmp", path)
-
-
 BASES = [
     (
         "cart-pole.rules",
@@ -72,7 +66,7 @@ def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "experts/gym"
     made = "Written by experiments/cart-pole-experts.py; metres, m/s, radians and rad/s."
     for path, header, flip in BASES:
-        write(os.path.join(out, path), header.split("\n") + [made], rules(flip))
+        write_base(os.path.join(out, path), header.split("\n") + [made], rules(flip))
 
 
 if __name__ == "__main__":

@@ -22,6 +22,8 @@ import math
 import os
 import sys
 
+from rules_file import write_base
+
 NAMES = {-2: "LEFT", 0: "NONE", 2: "RIGHT"}
 
 
@@ -78,14 +80,6 @@ def rules(states, law, flip=False):
     return lines
 
 
-def write(path, header, lines):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path + ".tmp", "w") as f:
-        f.write("".join(f"# {h}\n" for h in header))
-        f.write("\n".join(lines) + "\n")
-    os.replace(path + ".tmp", path)
-
-
 BASES = [
     (
         "pendulum.rules",
@@ -117,7 +111,7 @@ def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "experts/gym"
     made = "Written by experiments/pendulum-experts.py; angles from upright, velocities in rad/s."
     for path, header, states, law, flip in BASES:
-        write(os.path.join(out, path), header.split("\n") + [made], rules(states(), law, flip))
+        write_base(os.path.join(out, path), header.split("\n") + [made], rules(states(), law, flip))
 
 
 if __name__ == "__main__":
