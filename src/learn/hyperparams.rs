@@ -154,6 +154,12 @@ pub struct UpdateParams {
     /// cannot grow without end (docs/results.md). `None`: no bound.
     #[serde(default)]
     pub max_target: Option<f64>,
+    /// A step size that falls with the episodes, `alpha · K / (K + k)` in episode `k` (counted
+    /// from 1, so halved after `K`): late episodes refine the values instead of overturning
+    /// them, and a run that found its policy settles (docs/results.md, gym-acrobot). `None`:
+    /// `alpha` throughout.
+    #[serde(default)]
+    pub alpha_halved_after: Option<f64>,
 }
 
 /// When a TD update is large, and where it then puts a new rule.
@@ -277,7 +283,33 @@ impl UpdateParams {
         in_unit("update.alpha", self.alpha)?;
         in_unit("update.gamma", self.gamma)?;
         in_unit("update.weight_threshold", self.weight_threshold)?;
-        in_unit("update.trace_decay", self.trace_decay)
+        in_unit("update.trace_decay", self.trace_decay)?;
+        match self.alpha_halved_after {
+            Some(k) if !(k.is_finite() && k > 0.0) => Err(LearnError::param(
+                "update.alpha_halved_after",
+                format!("{k} must be a positive number of episodes"),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The step size in episode `episode` (counted from 1): `alpha`, or with
+    /// `alpha_halved_after = K`, `alpha · K / (K + episode)`.
+    ///
+    /// # Examples
+    /// ```
+    /// let spec = hfriq::registry::make("gym-acrobot").unwrap().spec().clone();
+    /// let mut update = hfriq::registry::preset("friq-dense", &spec).unwrap().update;
+    /// update.alpha_halved_after = Some(60.0);
+    /// assert_eq!(update.alpha_at(60), update.alpha / 2.0);
+    /// update.alpha_halved_after = None;
+    /// assert_eq!(update.alpha_at(1000), update.alpha);
+    /// ```
+    pub fn alpha_at(&self, episode: usize) -> f64 {
+        match self.alpha_halved_after {
+            Some(k) => self.alpha * k / (k + episode as f64),
+            None => self.alpha,
+        }
     }
 }
 

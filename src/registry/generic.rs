@@ -110,6 +110,7 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             zero_terminal_value: true,
             trace_decay: 0.0,
             max_target: None,
+            alpha_halved_after: None,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

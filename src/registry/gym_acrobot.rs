@@ -75,9 +75,11 @@ fn acrobot_within(velocity1: f64, velocity2: f64) -> FriqParams {
 /// 0.98 if it reached the goal all the same, and the TD updates bootstrap from the best value
 /// without the bonus, so that held advice does not drag the values down (docs/design.md
 /// §5.8). Added as rules, even a neutral one at the start state stops every run; taught, a
-/// second and a reversed base never converge (docs/results.md).
+/// second and a reversed base never converge (docs/results.md). The step size falls with the
+/// episodes, halved after 60: at a constant 0.8, one run in twelve never settles on a policy
+/// that passes the stop test.
 fn acrobot_dense() -> FriqParams {
-    dense(
+    let mut params = dense(
         acrobot_within(3.0, 6.0),
         Dense {
             counts: vec![2, 2, 2, 2, 2, 4],
@@ -89,7 +91,9 @@ fn acrobot_dense() -> FriqParams {
             lambda: Some(2.0),
             injection: advised(200.0, 0.5, Some(0.98), AdviceBootstrap::Greedy),
         },
-    )
+    );
+    params.update.alpha_halved_after = Some(60.0);
+    params
 }
 
 /// The tile-coding baseline's settings.

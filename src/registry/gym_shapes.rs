@@ -99,6 +99,7 @@ pub(super) fn build(shape: Shape) -> FriqParams {
             zero_terminal_value: true,
             trace_decay: 0.0,
             max_target: None,
+            alpha_halved_after: None,
         },
         insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion, max_rules: None },
         tuning: None,

@@ -144,6 +144,7 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             zero_terminal_value: false,
             trace_decay: 0.0,
             max_target: None,
+            alpha_halved_after: None,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -4.0, test: Insertion::Grid, max_rules: None },
         tuning: None,
@@ -189,6 +190,7 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
             zero_terminal_value: false,
             trace_decay: 0.0,
             max_target: None,
+            alpha_halved_after: None,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

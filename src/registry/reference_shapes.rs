@@ -65,6 +65,7 @@ pub(super) fn reference(
             zero_terminal_value: false,
             trace_decay: 0.0,
             max_target: None,
+            alpha_halved_after: None,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -200.0, test: Insertion::Terms, max_rules: None },
         tuning: None,

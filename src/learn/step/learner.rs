@@ -281,7 +281,7 @@ impl FriqLearner {
         let q_sa = at.value();
         let target = reward + p.update.gamma * q_next;
         let td = p.update.max_target.map_or(target, |max| target.min(max)) - q_sa;
-        let dq = p.update.alpha * td;
+        let dq = p.update.alpha_at(self.episode) * td;
         if !dq.is_finite() {
             let what = format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})");
             return Err(LearnError::NotFinite { episode: self.episode, step: self.step, what });
