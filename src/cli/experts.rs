@@ -28,13 +28,20 @@ pub struct DistillArgs {
     #[arg(long, value_name = "Q")]
     min_margin: Option<f64>,
     /// Distil at the states of a lattice K times finer than the rules' (each gap between
-    /// neighbouring rule coordinates cut into K) instead of at the rules' own states; with
-    /// `--by greedy` only.
+    /// neighbouring rule coordinates cut into K); with `--by greedy` only. Default: 2 where
+    /// the base was learned on observations as they come and its preset's experts advise
+    /// (`friq-dense` on cart-pole, Pendulum and Acrobot): the greedy action changes between
+    /// rule states, and advice speaks only in the greedy choice. Otherwise the rules' own
+    /// states: on quantised observations they are the only states the learner saw, and taught
+    /// experts give every state they are taught at the same margin (1 is that lattice).
     #[arg(long, value_name = "K")]
     refine: Option<usize>,
     #[command(flatten)]
     setup: Setup,
 }
+
+/// `--refine` for a base learned on observations as they come, whose experts advise.
+const DEFAULT_REFINE: usize = 2;
 
 /// The most states `--refine` may ask for.
 const MAX_LATTICE_STATES: usize = 200_000;
@@ -71,7 +78,14 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         Some(m) => m,
         None => default_min_margin(&base),
     };
-    let experts = match (args.refine, args.by) {
+    // On continuous observations the policy lives between the rules' states too, and advice
+    // can follow it there (docs/results.md, *The distill workflow*).
+    let p = config.params();
+    let advised = p.injection.placement == hfriq::knowledge::ExpertPlacement::Advised;
+    let refine = args.refine.or_else(|| {
+        (args.by == ByArg::Greedy && !p.episode.quantise_observations && advised).then_some(DEFAULT_REFINE)
+    });
+    let experts = match (refine, args.by) {
         (None, by) => distill(&mut q, &spec.actions, by.into(), args.include_corners, margin),
         (Some(_), ByArg::RuleQ) => {
             return Err(CliError::Input("--refine: needs --by greedy (a lattice state has no rule of its own)".into()));
@@ -83,7 +97,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         }
     }
     .map_err(|e| CliError::Input(e.to_string()))?;
-    let states = match args.refine {
+    let states = match refine {
         Some(k) => format!("each state of a lattice {k} times finer than its rules'"),
         None => "each state of its rules".to_string(),
     };

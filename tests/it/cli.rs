@@ -185,6 +185,28 @@ fn reduce_distill_and_draw_expert_bases() {
     }
 }
 
+/// `hfriq distill` of a `friq-dense` base whose experts advise distils on a lattice twice as
+/// fine as the rules' states by default (the policy lives between them, and advice can follow
+/// it there); of one whose experts are taught, at the rules' own states.
+#[test]
+fn distill_refines_by_default_where_the_experts_advise_on_continuous_observations() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    for (env, lattice) in [("gym-pendulum", true), ("gym-mountain-car", false)] {
+        let o = hfriq(&["train", "-q", "--env", env, "--max-episodes", "2", "--save", &path("r.json")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = hfriq(&["distill", &path("r.json"), "--min-margin", "0", "--out", &path("d.rules")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(path("d.rules")).unwrap();
+        assert_eq!(text.contains("a lattice 2 times finer than its rules'"), lattice, "{env}: {text}");
+        let o = hfriq(&["distill", &path("r.json"), "--min-margin", "0", "--refine", "1", "--out", &path("one.rules")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let rules =
+            |name: &str| std::fs::read_to_string(path(name)).unwrap().lines().filter(|l| l.starts_with("if ")).count();
+        assert_eq!(rules("d.rules") > rules("one.rules"), lattice, "{env}");
+    }
+}
+
 #[test]
 fn the_same_seed_gives_byte_identical_jsonl() {
     let dir = tempfile::tempdir().unwrap();
