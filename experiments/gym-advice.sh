@@ -5,7 +5,7 @@
 # user might write in a minute. Prints converged of 10 and the median environment steps to
 # the stop test for each.
 #   TASK=cart-pole (the default): the distilled base at the rules' states, and a two-rule base
-#     ("push toward the pole's lean"); the preset's bonus 50 and decay 0.5.
+#     ("push toward the pole's lean"); the preset's bonus 50 and decay 0.5 (from the fifth episode).
 #   TASK=pendulum: the distilled base on the lattice of `distill --refine 2`, and eight sparse
 #     rules (docs/results.md); the preset's bonus 300, decay 0.7 and 0.98 after an episode
 #     that ends balanced.
@@ -44,12 +44,13 @@ if cos_theta is 1 and sin_theta is 0 and velocity is 1 then torque is LEFT
 if cos_theta is 1 and sin_theta is 0 and velocity is -1 then torque is RIGHT
 RULES
 fi
-advice="injection.advice={\"bonus\":$bonus,\"decay\":$decay,\"decay_at_goal\":$at_goal}"
+# Field by field, so that the preset's other advice settings (grace_episodes) stay.
+advice=(--set "injection.advice.bonus=$bonus" --set "injection.advice.decay=$decay" --set "injection.advice.decay_at_goal=$at_goal")
 for first in 0 31 100 200; do
   for base in none "experts/gym/$task.rules" "experts/gym/second/$task.rules" \
     "experts/gym/reversed/$task.rules" "$tmp/distilled.rules" "$tmp/sparse.rules"; do
     flags=()
-    [ "$base" != none ] && flags=(--expert "$base" --set "$advice")
+    [ "$base" != none ] && flags=(--expert "$base" "${advice[@]}")
     printf 'seeds %s-%s %s: ' "$first" "$((first + 9))" "${base#"$tmp/"}"
     for seed in $(seq "$first" "$((first + 9))"); do
       "$hfriq" train --env "gym-$task" --seed "$seed" "${flags[@]}" -q --jsonl - 2>/dev/null | tail -n 1

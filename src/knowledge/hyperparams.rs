@@ -151,6 +151,10 @@ pub struct AdviceParams {
     /// advised choice takes there, or the best value without the advice.
     #[serde(default)]
     pub bootstrap: AdviceBootstrap,
+    /// The first episodes of a run, in which the advice does not fade: the values around
+    /// sparse advice need a few episodes to learn before it can show what it is worth.
+    #[serde(default)]
+    pub grace_episodes: usize,
 }
 
 impl AdviceParams {
@@ -287,8 +291,13 @@ mod tests {
 
     #[test]
     fn advice_that_reached_the_goal_fades_by_its_own_factor_when_it_has_one() {
-        let mut advice =
-            AdviceParams { bonus: 10.0, decay: 0.5, decay_at_goal: None, bootstrap: AdviceBootstrap::Greedy };
+        let mut advice = AdviceParams {
+            bonus: 10.0,
+            decay: 0.5,
+            decay_at_goal: None,
+            bootstrap: AdviceBootstrap::Greedy,
+            grace_episodes: 0,
+        };
         assert_eq!((advice.fade(false), advice.fade(true)), (0.5, 0.5));
         advice.decay_at_goal = Some(0.8);
         assert_eq!((advice.fade(false), advice.fade(true)), (0.5, 0.8));

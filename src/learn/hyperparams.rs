@@ -637,8 +637,13 @@ mod tests {
         let advice = |bonus, decay| {
             error_of(move |p| {
                 p.injection.placement = ExpertPlacement::Advised;
-                p.injection.advice =
-                    Some(AdviceParams { bonus, decay, decay_at_goal: None, bootstrap: Default::default() });
+                p.injection.advice = Some(AdviceParams {
+                    bonus,
+                    decay,
+                    decay_at_goal: None,
+                    bootstrap: Default::default(),
+                    grace_episodes: 0,
+                });
             })
         };
         assert_eq!(advice(50.0, 0.9), "");
@@ -654,6 +659,7 @@ mod tests {
                     decay: 0.9,
                     decay_at_goal: Some(bad),
                     bootstrap: Default::default(),
+                    grace_episodes: 0,
                 });
             });
             assert!(e.contains("injection.advice.decay_at_goal"), "{bad}: {e}");

@@ -67,9 +67,10 @@ fn cart_pole() -> FriqParams {
 /// `friq` corners' 100), alpha 0.5 and trace decay 0.6 (docs/design.md §13). Expert rules
 /// advise: their push counts 50 more in the greedy choice near their state (a third of the
 /// grid's optimism), fading by half after every episode that fails the stop test's reward
-/// (docs/design.md §5.8).
+/// from the fifth episode on: in the first four the values learn around sparse advice before
+/// it balances (docs/design.md §5.8).
 fn cart_pole_dense() -> FriqParams {
-    dense(
+    let mut params = dense(
         cart_pole(),
         Dense {
             counts: vec![3, 3, 5, 5],
@@ -81,7 +82,11 @@ fn cart_pole_dense() -> FriqParams {
             lambda: None,
             injection: advised(50.0, 0.5, None, AdviceBootstrap::Chosen),
         },
-    )
+    );
+    if let Some(advice) = &mut params.injection.advice {
+        advice.grace_episodes = 4;
+    }
+    params
 }
 
 /// The tile-coding baseline's settings.

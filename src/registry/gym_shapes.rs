@@ -161,7 +161,7 @@ pub(super) fn advised(
 ) -> InjectionParams {
     InjectionParams {
         placement: ExpertPlacement::Advised,
-        advice: Some(AdviceParams { bonus, decay, decay_at_goal, bootstrap }),
+        advice: Some(AdviceParams { bonus, decay, decay_at_goal, bootstrap, grace_episodes: 0 }),
         ..Default::default()
     }
 }

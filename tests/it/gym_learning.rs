@@ -269,19 +269,19 @@ fn advising_expert_rules_pay_on_gym_cart_pole_and_reversed_ones_fade_and_are_fla
     let [(alone, _), (with, rows), (against, flagged)] =
         shipped_and_reversed("gym-cart-pole", ExpertPlacement::Advised);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
-    // Seed 31: 23 705 steps alone, 10 000 with the shipped base (20 episodes), 25 749 reversed.
+    // Seed 31: 23 705 steps alone, 10 000 with the shipped base (20 episodes), 12 579 reversed.
     assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     assert_eq!((with.episodes, with.total_steps), (20, 10_000), "{with:?}");
     assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
     assert_eq!((rows.len(), flagged.len()), (222, 222));
-    // Seed 31: 14 of the shipped rules corrected, 99 of the reversed. Most lattice states are
+    // Seed 31: 14 of the shipped rules corrected, 71 of the reversed. Most lattice states are
     // ones a balancing pole never visits, where either push will do.
     let corrected = |rows: &[hfriq::knowledge::ExpertFate]| {
         rows.iter().filter(|r| matches!(r.fate, Fate::Corrected { .. })).count()
     };
     let (right, wrong) = (corrected(&rows), corrected(&flagged));
     assert!(right * 10 < rows.len(), "{right} of the shipped rules corrected");
-    assert!(wrong > right * 5 && wrong * 3 > flagged.len(), "{wrong} of the reversed rules corrected, {right} shipped");
+    assert!(wrong > right * 4 && wrong * 4 > flagged.len(), "{wrong} of the reversed rules corrected, {right} shipped");
 }
 
 /// gym-pendulum's expert preset lets its expert rules advise with a bonus of about a third of
@@ -440,4 +440,33 @@ fn pendulum_advice_fades_slowly_after_an_episode_that_ends_balanced() {
     assert!((bonus(&learner) - 300.0 * 0.98 * 0.7).abs() < 1e-9, "{}", bonus(&learner));
     learner.end_episode(&spec.actions, &outcome(-150.0, false)).unwrap();
     assert!((bonus(&learner) - 300.0 * 0.98 * 0.7).abs() < 1e-9, "an episode above the floor keeps the bonus");
+}
+
+/// gym-cart-pole's advice does not fade in a run's first four episodes (`grace_episodes`):
+/// sparse advice that is right fails a few episodes while the values learn around it.
+#[test]
+fn cart_pole_advice_fades_only_after_its_grace_episodes() {
+    let spec = registry::make("gym-cart-pole").unwrap().spec().clone();
+    let params = preset(registry::default_preset(&spec, true), &spec).unwrap();
+    assert_eq!(params.injection.advice.unwrap().grace_episodes, 4);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/second/cart-pole.rules");
+    let dimensions = params.rules.dimensions.clone();
+    let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+    let run = RunBuilder::new(params, &spec).experts(load_expert_rules(&path, schema).unwrap(), 250.0);
+    let mut learner = run.learner().unwrap();
+    let failed = hfriq::run::EpisodeOutcome {
+        steps: 40,
+        reward: 40.0,
+        terminated: true,
+        truncated: false,
+        reached_goal: false,
+        succeeded: false,
+    };
+    let mut bonuses = Vec::new();
+    for episode in 1..=6 {
+        learner.begin_episode(episode);
+        learner.end_episode(&spec.actions, &failed).unwrap();
+        bonuses.push(learner.rule_base().advice().unwrap().bonus);
+    }
+    assert_eq!(bonuses, [50.0, 50.0, 50.0, 50.0, 25.0, 12.5]);
 }

@@ -190,6 +190,7 @@ impl FriqLearner {
     pub fn end_episode(&mut self, actions: &[f64], outcome: &EpisodeOutcome) -> Result<(), LearnError> {
         if let Some(advice) = self.config.params.injection.advice
             && outcome.reward < self.config.params.convergence.min_reward()
+            && (advice.grace_episodes == 0 || self.episode > advice.grace_episodes)
         {
             self.q.fade_advice(advice.fade(outcome.succeeded));
         }
