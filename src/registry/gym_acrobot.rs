@@ -4,7 +4,7 @@ use super::gym_shapes::{Dense, SIDES, SIGNED, Shape, advised, axis, build, dense
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::baseline::TileSarsaParams;
 use crate::env::gym::GymAcrobot;
-use crate::knowledge::AdviceBootstrap;
+use crate::knowledge::{AdviceBootstrap, AdviceParams};
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -89,7 +89,13 @@ fn acrobot_dense() -> FriqParams {
             initial_q: 100.0,
             action_scaling: Some(5.0),
             lambda: Some(2.0),
-            injection: advised(200.0, 0.5, Some(0.98), AdviceBootstrap::Greedy),
+            injection: advised(AdviceParams {
+                bonus: 200.0,
+                decay: 0.5,
+                decay_at_goal: Some(0.98),
+                bootstrap: AdviceBootstrap::Greedy,
+                grace_episodes: 0,
+            }),
         },
     );
     params.update.alpha_halved_after = Some(60.0);

@@ -4,7 +4,7 @@ use super::gym_shapes::{Dense, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::baseline::TileSarsaParams;
 use crate::env::gym::GymCartPole;
-use crate::knowledge::AdviceBootstrap;
+use crate::knowledge::{AdviceBootstrap, AdviceParams};
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -70,7 +70,7 @@ fn cart_pole() -> FriqParams {
 /// from the fifth episode on: in the first four the values learn around sparse advice before
 /// it balances (docs/design.md §5.8).
 fn cart_pole_dense() -> FriqParams {
-    let mut params = dense(
+    dense(
         cart_pole(),
         Dense {
             counts: vec![3, 3, 5, 5],
@@ -80,13 +80,15 @@ fn cart_pole_dense() -> FriqParams {
             initial_q: 150.0,
             action_scaling: None,
             lambda: None,
-            injection: advised(50.0, 0.5, None, AdviceBootstrap::Chosen),
+            injection: advised(AdviceParams {
+                bonus: 50.0,
+                decay: 0.5,
+                decay_at_goal: None,
+                bootstrap: AdviceBootstrap::Chosen,
+                grace_episodes: 4,
+            }),
         },
-    );
-    if let Some(advice) = &mut params.injection.advice {
-        advice.grace_episodes = 4;
-    }
-    params
+    )
 }
 
 /// The tile-coding baseline's settings.

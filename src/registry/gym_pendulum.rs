@@ -3,7 +3,7 @@
 use super::gym_shapes::{Dense, SIGNED, Shape, advised, axis, build, dense};
 use super::{BuiltinExperts, DIMENSIONLESS, Entry, Preset};
 use crate::env::gym::GymPendulum;
-use crate::knowledge::AdviceBootstrap;
+use crate::knowledge::{AdviceBootstrap, AdviceParams};
 use crate::learn::FriqParams;
 
 pub(super) const ENTRY: Entry = Entry {
@@ -64,7 +64,13 @@ fn pendulum_dense() -> FriqParams {
             initial_q: 0.0,
             action_scaling: None,
             lambda: None,
-            injection: advised(300.0, 0.7, Some(0.98), AdviceBootstrap::Chosen),
+            injection: advised(AdviceParams {
+                bonus: 300.0,
+                decay: 0.7,
+                decay_at_goal: Some(0.98),
+                bootstrap: AdviceBootstrap::Chosen,
+                grace_episodes: 0,
+            }),
         },
     )
 }

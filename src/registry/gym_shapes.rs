@@ -5,7 +5,7 @@
 //! return that counts as solving the task. `friq-dense`: the same from a grid of rules, with
 //! traces (docs/design.md §10, §13).
 
-use crate::knowledge::{AdviceBootstrap, AdviceParams, ExpertPlacement, InjectionParams};
+use crate::knowledge::{AdviceParams, ExpertPlacement, InjectionParams};
 use crate::learn::{
     ConsequentUpdate, EpisodeParams, FriqParams, Insertion, InsertionParams, InterpolationParams, RuleBaseParams,
     UniverseParams, UpdateParams,
@@ -150,20 +150,9 @@ pub(super) fn taught(alternatives_q: f64) -> InjectionParams {
 }
 
 /// Expert rules as advice in the greedy choice (docs/design.md §5.8): their action takes
-/// `bonus` more at their state, the bonus fades by `decay` after each failed episode (by
-/// `decay_at_goal`, when given, after one that succeeded all the same), and the TD updates
-/// bootstrap from `bootstrap`.
-pub(super) fn advised(
-    bonus: f64,
-    decay: f64,
-    decay_at_goal: Option<f64>,
-    bootstrap: AdviceBootstrap,
-) -> InjectionParams {
-    InjectionParams {
-        placement: ExpertPlacement::Advised,
-        advice: Some(AdviceParams { bonus, decay, decay_at_goal, bootstrap, grace_episodes: 0 }),
-        ..Default::default()
-    }
+/// `advice.bonus` more at their state, and the bonus fades as `advice` says.
+pub(super) fn advised(advice: AdviceParams) -> InjectionParams {
+    InjectionParams { placement: ExpertPlacement::Advised, advice: Some(advice), ..Default::default() }
 }
 
 /// `friq-dense`: `base` learning on observations as they are, from a rule at every point of

@@ -412,18 +412,24 @@ fn the_optimistic_start_leaves_a_terminal_state_worth_nothing() {
     assert!(low < 9.0, "the action taken learned 1 + 0 (a terminal state) − 10 < 0: {q:?}");
 }
 
+/// A learner of `env`'s expert preset advised by `experts/gym/<file>`, before any episode.
+fn advising_learner(env: &str, file: &str) -> (hfriq::env::EnvSpec, FriqLearner) {
+    let spec = registry::make(env).unwrap().spec().clone();
+    let params = preset(registry::default_preset(&spec, true), &spec).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym").join(file);
+    let dimensions = params.rules.dimensions.clone();
+    let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
+    let experts = load_expert_rules(&path, schema).unwrap();
+    let run = RunBuilder::new(params, &spec).experts(experts, registry::expert_q(&spec));
+    (spec, run.learner().unwrap())
+}
+
 /// On gym-pendulum, which has no goal, advice whose episode falls short of the stop test's
 /// reward fades by `decay` (0.7) when the pendulum hangs at the end, and only by
 /// `decay_at_goal` (0.98) when it ends balanced: the episode succeeded, only slowly.
 #[test]
 fn pendulum_advice_fades_slowly_after_an_episode_that_ends_balanced() {
-    let spec = registry::make("gym-pendulum").unwrap().spec().clone();
-    let params = preset(registry::default_preset(&spec, true), &spec).unwrap();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/pendulum.rules");
-    let dimensions = params.rules.dimensions.clone();
-    let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
-    let run = RunBuilder::new(params, &spec).experts(load_expert_rules(&path, schema).unwrap(), 10.0);
-    let mut learner = run.learner().unwrap();
+    let (spec, mut learner) = advising_learner("gym-pendulum", "pendulum.rules");
     let bonus = |l: &FriqLearner| l.rule_base().advice().unwrap().bonus;
     assert_eq!(bonus(&learner), 300.0);
     let outcome = |reward: f64, succeeded: bool| hfriq::run::EpisodeOutcome {
@@ -446,14 +452,8 @@ fn pendulum_advice_fades_slowly_after_an_episode_that_ends_balanced() {
 /// sparse advice that is right fails a few episodes while the values learn around it.
 #[test]
 fn cart_pole_advice_fades_only_after_its_grace_episodes() {
-    let spec = registry::make("gym-cart-pole").unwrap().spec().clone();
-    let params = preset(registry::default_preset(&spec, true), &spec).unwrap();
-    assert_eq!(params.injection.advice.unwrap().grace_episodes, 4);
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experts/gym/second/cart-pole.rules");
-    let dimensions = params.rules.dimensions.clone();
-    let schema = ExpertSchema { dimensions: &dimensions, actions: &spec.actions };
-    let run = RunBuilder::new(params, &spec).experts(load_expert_rules(&path, schema).unwrap(), 250.0);
-    let mut learner = run.learner().unwrap();
+    let (spec, mut learner) = advising_learner("gym-cart-pole", "second/cart-pole.rules");
+    assert_eq!(learner.config().params().injection.advice.unwrap().grace_episodes, 4);
     let failed = hfriq::run::EpisodeOutcome {
         steps: 40,
         reward: 40.0,

@@ -383,28 +383,27 @@ impl Learner for FriqLearner {
     fn act(&mut self, state: &[f64], actions: &[f64]) -> Result<(usize, f64), FriError> {
         let epsilon = self.config.params.episode.epsilon;
         let (greedy, value) = self.greedy(state, actions)?;
+        let advised = self.q.base().advice().is_some();
         // With advice bootstrapping from the values alone, the value returned (the next TD
         // target's) is the best without the bonus, whichever action is taken.
-        let greedy_value = (self.q.base().advice().is_some()
+        let greedy_value = (advised
             && self.config.params.injection.advice.is_some_and(|a| a.bootstrap == AdviceBootstrap::Greedy))
         .then(|| self.q.last_best_value());
-        let advised = self.q.base().advice().is_some();
-        if epsilon > 0.0 && self.exploration.random::<f64>() < epsilon {
-            let a = self.exploration.random_range(0..actions.len());
-            if advised {
-                self.q.count_taken(actions[a]);
-            }
-            if let Some(best) = greedy_value {
-                return Ok((a, best));
-            }
-            let mut point = state.to_vec();
-            point.push(actions[a]);
-            return self.q.value(&point).map(|q| (a, q));
-        }
+        let explored = (epsilon > 0.0 && self.exploration.random::<f64>() < epsilon)
+            .then(|| self.exploration.random_range(0..actions.len()));
+        let taken = explored.unwrap_or(greedy);
         if advised {
-            self.q.count_taken(actions[greedy]);
+            self.q.count_taken(actions[taken]);
         }
-        Ok((greedy, greedy_value.unwrap_or(value)))
+        match (explored, greedy_value) {
+            (_, Some(best)) => Ok((taken, best)),
+            (None, None) => Ok((greedy, value)),
+            (Some(a), None) => {
+                let mut point = state.to_vec();
+                point.push(actions[a]);
+                self.q.value(&point).map(|q| (a, q))
+            }
+        }
     }
 
     fn learn(
