@@ -2,7 +2,6 @@
 
 import signal
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -59,14 +58,12 @@ def test_train_gives_the_reference_run():
     assert (cart_pole["summary"]["episodes"], cart_pole["summary"]["rules"]) == (58, 182)
 
 
-def test_ctrl_c_interrupts_a_long_rust_run_within_a_second():
-    timer = threading.Timer(0.5, lambda: signal.raise_signal(signal.SIGINT))
-    started = time.monotonic()
-    timer.start()
+def test_ctrl_c_interrupts_a_long_rust_run_promptly(interrupt):
+    interrupt.after(0.5)
     with pytest.raises(KeyboardInterrupt):
         # A run that cannot pass its stop test: it goes on until interrupted.
         hfriq.train("gym-acrobot", params={"episode.max_episodes": 100000, "convergence.min_reward": 1e9})
-    assert time.monotonic() - started < 1.5
+    interrupt.assert_prompt()
 
 
 def test_an_interrupted_agent_is_left_after_its_last_whole_episode():
@@ -84,17 +81,23 @@ def test_an_interrupted_agent_is_left_after_its_last_whole_episode():
     assert again.rules == agent.rules, "no learning of the interrupted episode is kept"
 
 
-def test_ctrl_c_interrupts_fit_on_a_python_environment():
+def test_ctrl_c_interrupts_fit_on_a_python_environment(interrupt):
     import gymnasium
 
-    env = gymnasium.make("CartPole-v1")
+    class CountingSteps(gymnasium.Wrapper):
+        steps = 0
+
+        def step(self, action):
+            CountingSteps.steps += 1
+            return self.env.step(action)
+
+    env = CountingSteps(gymnasium.make("CartPole-v1"))
     agent = hfriq.Agent.for_env(env, seed=1, params={"episode.max_episodes": 100000, "convergence.min_reward": 1e9})
-    timer = threading.Timer(0.5, lambda: signal.raise_signal(signal.SIGINT))
-    started = time.monotonic()
-    timer.start()
+    interrupt.after(0.5, note=lambda: CountingSteps.steps)
     with pytest.raises(KeyboardInterrupt):
         agent.fit(env)
-    assert time.monotonic() - started < 1.5
+    # The signal is looked at before every step: at most the step under way when it came ends.
+    assert CountingSteps.steps - interrupt.noted <= 1
     # What it learned up to the interrupt is kept, and learning goes on from it.
     assert agent.episodes > 0
     assert len(agent.fit(env, max_episodes=2)) == 2

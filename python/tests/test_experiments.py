@@ -47,19 +47,13 @@ def test_a_sweep(tmp_path):
     assert by_alpha["update.alpha=0.5"] == (29, 110)
 
 
-def test_ctrl_c_interrupts_an_experiment_within_a_second():
-    import signal
-    import threading
-    import time
-
+def test_ctrl_c_interrupts_an_experiment_promptly(interrupt):
     import pytest
 
-    timer = threading.Timer(0.5, lambda: signal.raise_signal(signal.SIGINT))
-    started = time.monotonic()
-    timer.start()
+    interrupt.after(0.5)
     with pytest.raises(KeyboardInterrupt):
         hfriq.experiment.table1(seeds=200, jobs=2)
-    assert time.monotonic() - started < 1.5
+    interrupt.assert_prompt()
 
 
 def test_the_comparison_gives_the_clis_runs_and_table(hfriq_binary, tmp_path):
