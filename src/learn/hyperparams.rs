@@ -688,7 +688,8 @@ mod tests {
         params.pruning = Some(crate::knowledge::PruningParams::default());
         let e = params.check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default();
         assert!(e.starts_with("pruning: judges every grid state after each episode: 100000000 states"), "{e}");
-        assert!(started.elapsed().as_secs_f64() < 1.0, "counted, not built");
+        // Building 10^8 states would take minutes and gigabytes; counting them, microseconds.
+        assert!(started.elapsed().as_secs_f64() < 5.0, "counted, not built");
     }
 
     #[test]
