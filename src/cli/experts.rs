@@ -103,7 +103,8 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     };
     let how = match args.by.into() {
         DistillBy::Greedy if margin > 0.0 => format!(
-            "the greedy action of the interpolated Q-function,\nwhere it leads the next best by at least {margin:.4}"
+            "the greedy action of the interpolated Q-function,\nwhere it leads the next best by at least {}",
+            if margin >= 1e6 { format!("{margin:.4e}") } else { format!("{margin:.4}") }
         ),
         DistillBy::Greedy => "the greedy action of the interpolated Q-function".to_string(),
         DistillBy::RuleQ => "the action of the rule with the largest q".to_string(),
@@ -113,6 +114,13 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         args.input.display(),
         base.len()
     );
+    if experts.rules.is_empty() {
+        // A rule file holds at least one rule (the reader refuses an empty one).
+        return Err(CliError::Run(format!(
+            "{}: no state gives an expert rule (the greedy action leads by {margin:.4} nowhere); nothing written",
+            args.input.display()
+        )));
+    }
     write_file(&args.out, render_expert_rules(&experts, base.dimensions(), &header).as_bytes())?;
     outln!("{} expert rules from {} rules", experts.rules.len(), base.len());
     Ok(())
@@ -187,6 +195,9 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
         )));
     }
     let (environment, params) = draw.setup.load()?;
+    if draw.count == Some(0) {
+        return Err(CliError::Input("--count 0: a rule file holds at least one rule".into()));
+    }
     let params = draw.setup.settled(params, environment.as_ref())?;
     let from = load_experts(&draw.from, &params, environment.as_ref())?;
     let actions = &environment.spec().actions;

@@ -7,7 +7,7 @@ use hfriq::learn::{FriqLearner, RUN_FILES, ResumedRun, RunBuilder, RunFolder};
 use hfriq::registry;
 use hfriq::rules::save_rule_base;
 use hfriq::run::{EndReason, Flow, JsonlObserver, Observer, Trainer};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
@@ -96,13 +96,17 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     // An output that cannot be written fails now, not after the run.
     let beside = |extension: &str| args.report.as_ref().map(|p| p.with_extension(extension));
     let (report_csv, report_svg) = (beside("csv"), beside("svg"));
-    super::check_outputs(&[
+    let outputs = [
         ("--save", args.save.as_deref()),
         ("--report", args.report.as_deref()),
         ("--report's CSV", report_csv.as_deref()),
         ("--report's SVG", report_svg.as_deref()),
         ("--jsonl", args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")),
-    ])?;
+    ];
+    super::check_outputs(&outputs)?;
+    if let Some(dir) = args.out.as_deref().or(args.resume.as_deref()) {
+        check_outside_run_folder(dir, &outputs)?;
+    }
     // A folder holds one run at a time: its lock is held until this command ends.
     let OpenRun { mut environment, mut trainer, episodes, out, every, lock: _lock } = open_run(&args)?;
     let spec = environment.spec().clone();
@@ -299,6 +303,25 @@ fn jsonl_error(path: &std::path::Path, e: std::io::Error) -> CliError {
 
 /// The lock file of a run folder.
 const LOCK_FILE: &str = ".hfriq.lock";
+
+/// No output flag may name a file the run folder `dir` holds for itself: the run would
+/// overwrite it, or it the run's (a rule base written over the checkpoint cannot be resumed).
+fn check_outside_run_folder(dir: &Path, outputs: &[(&str, Option<&Path>)]) -> Result<(), CliError> {
+    let folder = std::fs::canonicalize(dir).ok();
+    for &(flag, path) in outputs {
+        let Some((path, name)) = path.and_then(|p| Some((p, p.file_name()?))) else { continue };
+        let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let in_folder = parent == dir || folder.is_some() && std::fs::canonicalize(parent).ok() == folder;
+        if in_folder && (RUN_FILES.iter().any(|f| name == *f) || name == LOCK_FILE) {
+            return Err(CliError::Input(format!(
+                "{flag} {}: the run folder {} writes this file itself; name another file",
+                path.display(),
+                dir.display()
+            )));
+        }
+    }
+    Ok(())
+}
 
 /// Take the run folder `dir` of `flag` for this command (made first when `create`): an
 /// advisory lock on its lock file, which the system releases when the process ends, however

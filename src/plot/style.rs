@@ -139,8 +139,13 @@ fn decimals_for(x: f64) -> usize {
 /// assert_eq!(hfriq::plot::format_number(1000.0, 0), "1000");
 /// assert_eq!(hfriq::plot::format_number(-0.0001, 2), "0.00");
 /// assert_eq!(hfriq::plot::format_number(0.035, 3), "0.035");
+/// assert_eq!(hfriq::plot::format_number(-1.7e308, 0), "-1.700e308");
 /// ```
 pub fn format_number(x: f64, decimals: usize) -> String {
+    if x.abs() >= 1e15 {
+        // Beyond the digits an f64 holds: in scientific notation.
+        return format!("{x:.3e}");
+    }
     let s = format!("{x:.decimals$}");
     match s.strip_prefix('-') {
         Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
@@ -161,16 +166,17 @@ pub fn format_number(x: f64, decimals: usize) -> String {
 pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> (Vec<f64>, usize) {
     use plotters::coord::ranged1d::Ranged;
     let span = hi - lo;
-    if !(span.is_finite() && span > 0.0) {
+    if !(span.is_finite() && span > 1e-9 * lo.abs().max(hi.abs())) {
         return (vec![lo], decimals_for(lo));
     }
     // plotters' key points: 1, 2 or 5 times a power of ten apart, at most the points asked for.
     let ticks = plotters::coord::types::RangedCoordf64::from(lo..hi).key_points(max_ticks.max(1) + 1);
     let step = match ticks.as_slice() {
-        [a, b, ..] => b - a,
+        [a, b, ..] if b > a => b - a,
         _ => span,
     };
-    let decimals = (-(step * (1.0 + 1e-9)).log10().floor()).max(0.0) as usize;
+    // At most 12: a label needs no more than f64 holds over a span of 1e-9 of its values.
+    let decimals = (-(step * (1.0 + 1e-9)).log10().floor()).clamp(0.0, 12.0) as usize;
     (ticks, decimals)
 }
 
@@ -178,7 +184,9 @@ pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> (Vec<f64>, usize) {
 /// drawn whole); a single value is widened by one.
 pub(crate) fn padded(lo: f64, hi: f64, share: f64) -> (f64, f64) {
     let span = hi - lo;
-    if span > 0.0 { (lo - span * share, hi + span * share) } else { (lo - 1.0, hi + 1.0) }
+    let (a, b) = if span > 0.0 { (lo - span * share, hi + span * share) } else { (lo - 1.0, hi + 1.0) };
+    // Values near the ends of f64 are drawn unpadded rather than out to infinity.
+    if a.is_finite() && b.is_finite() { (a, b) } else { (lo, hi) }
 }
 
 /// An axis: its range, ticks and label.
@@ -199,7 +207,13 @@ pub(crate) struct Axis {
 impl Axis {
     /// An axis over `[lo, hi]` with at most about `max_ticks` round ticks.
     pub fn continuous(lo: f64, hi: f64, label: impl Into<String>, max_ticks: usize) -> Self {
-        let (lo, hi) = if hi > lo { (lo, hi) } else { padded(lo, hi, 0.0) };
+        // A span that is only rounding noise (a flat value surface) is drawn as a flat one.
+        let (lo, hi) = if hi - lo > 1e-9 * lo.abs().max(hi.abs()) {
+            (lo, hi)
+        } else {
+            let mid = lo + (hi - lo) / 2.0;
+            padded(mid, mid, 0.0)
+        };
         let (ticks, decimals) = nice_ticks(lo, hi, max_ticks);
         Self { lo, hi, ticks, decimals, label: label.into(), log: false, compact: false }
     }
@@ -833,6 +847,16 @@ mod tests {
             let farther = (0..3).all(|k| b[k] >= a[k]);
             assert!(if i < 10 { closer } else { farther }, "{i}: {a:?} {b:?}");
         }
+    }
+
+    #[test]
+    fn a_span_of_rounding_noise_gets_one_tick_and_a_printable_label() {
+        let (ticks, d) = nice_ticks(1234.5678, 1234.5678 + 2e-13, 5);
+        assert_eq!((ticks, d), (vec![1234.5678], 4));
+        let axis = Axis::continuous(1234.5678, 1234.5678 + 2e-13, "q", 5);
+        assert!(axis.hi - axis.lo > 1.0 && axis.ticks.len() >= 2, "{:?}", axis.ticks);
+        let (lo, hi) = padded(-1.7e308, 1.7e308, 0.05);
+        assert!(lo.is_finite() && hi.is_finite());
     }
 
     #[test]

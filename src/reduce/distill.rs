@@ -91,7 +91,12 @@ pub fn distill(
 pub fn default_min_margin(base: &RuleBase) -> f64 {
     let (lo, hi) =
         base.consequents().iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &q| (lo.min(q), hi.max(q)));
-    if hi > lo { (hi - lo) / 100.0 } else { 0.0 }
+    match hi - lo {
+        span if span.is_finite() && span > 0.0 => span / 100.0,
+        // A span of values near the ends of f64 overflows: each end scaled first.
+        span if span > 0.0 => hi / 100.0 - lo / 100.0,
+        _ => 0.0,
+    }
 }
 
 /// The states of a lattice `refine` times finer than the rules' own: along each state

@@ -165,6 +165,67 @@ fn train_does_not_overwrite_a_run_folder_without_force() {
 }
 
 #[test]
+fn an_output_flag_may_not_name_a_file_the_run_folder_writes_itself() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let r = run.to_str().unwrap();
+    assert!(hfriq(&["train", "-q", "--max-episodes", "2", "--out", r]).status.success());
+    let checkpoint = std::fs::read(run.join("checkpoint.json")).unwrap();
+    let inside = run.join("checkpoint.json");
+    refused(
+        &hfriq(&["train", "-q", "--resume", r, "--max-episodes", "3", "--save", inside.to_str().unwrap()]),
+        &["--save", "checkpoint.json", "writes this file itself"],
+    );
+    assert_eq!(std::fs::read(run.join("checkpoint.json")).unwrap(), checkpoint);
+    // The same folder by another name.
+    let other = format!("{r}/../run/rules.json");
+    refused(
+        &hfriq(&["train", "-q", "--out", r, "--force", "--max-episodes", "2", "--jsonl", &other]),
+        &["--jsonl", "writes this file itself"],
+    );
+    // A file of another name in the folder is the user's.
+    let mine = run.join("mine.json");
+    let o = hfriq(&["train", "-q", "--resume", r, "--max-episodes", "3", "--save", mine.to_str().unwrap()]);
+    assert!(o.status.success() && mine.exists(), "{}", stderr(&o));
+}
+
+#[test]
+fn no_command_writes_a_rule_file_without_rules() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.rules");
+    let o = out.to_str().unwrap();
+    let correct = format!("{}/experts/mountain_car/correct.rules", env!("CARGO_MANIFEST_DIR"));
+    refused(
+        &hfriq(&["experts", "fragment", "--from", &correct, "--seed", "1", "--count", "0", "--out", o]),
+        &["--count 0"],
+    );
+    let b = format!("{}/experts/mountain_car/correct-reduced.json", env!("CARGO_MANIFEST_DIR"));
+    let e = hfriq(&["distill", &b, "--min-margin", "1e300", "--out", o]);
+    assert_eq!(e.status.code(), Some(1), "{}", stderr(&e));
+    assert!(stderr(&e).contains("nothing written") && !stderr(&e).contains("panicked"), "{}", stderr(&e));
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_flat_value_surface_is_drawn_with_one_honest_scale() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut flat = base();
+    for rule in flat["rules"].as_array_mut().unwrap() {
+        rule["q"] = serde_json::json!(1234.5678);
+    }
+    let path = write_json(dir.path(), "flat.json", &flat);
+    let svg = dir.path().join("v.svg");
+    let o = hfriq(&["plot", "value", &path, "--out", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let labels: Vec<&str> = text.lines().map(str::trim).collect();
+    assert!(
+        labels.contains(&"1234.5") && !text.contains("NaN") && !text.contains("inf"),
+        "colour bar of a flat surface"
+    );
+}
+
+#[test]
 fn table1_runs_from_any_folder() {
     let dir = tempfile::tempdir().unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_hfriq"))
