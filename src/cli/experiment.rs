@@ -228,6 +228,10 @@ fn table1_specs(plan: &Table1Plan) -> Result<(Vec<RunSpec>, Table1Settings), Cli
 }
 
 fn run_and_write(specs: &[RunSpec], options: &RunOptions, name: &str, manifest: &Manifest) -> Result<(), CliError> {
+    if specs.is_empty() {
+        // Refused before the folder is made: a folder of no runs has no table to write.
+        return Err(CliError::Input("no runs to run (an empty plan, a --shard beyond its runs, or seeds = 0)".into()));
+    }
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/{name}-{}", utc_timestamp())));
     // The folder is checked and its plan written before any run; runs finished there by an
     // earlier, interrupted command are not run again.
@@ -375,6 +379,9 @@ fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
         }
     }
     let results = collect_results(parts.map_err(experiment_error)?, &manifest).map_err(experiment_error)?;
+    if results.is_empty() {
+        return Err(CliError::Input(format!("{}: no finished runs to collect", dirs[0].join("runs.jsonl").display())));
+    }
     let rows = write_outputs(out, "results", &results, &manifest).map_err(experiment_error)?;
     print_rows(&rows)?;
     outln!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());

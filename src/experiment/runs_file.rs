@@ -10,7 +10,35 @@ use std::path::Path;
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] naming the line that is not a run.
 pub fn read_runs(path: &Path) -> Result<Vec<RunResult>, ExperimentError> {
-    read_jsonl(path)
+    let text = crate::read_text_bounded(path)
+        .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
+    let runs: Vec<RunResult> = parse_jsonl(&text, path)?;
+    // An edited line whose counts disagree would be tabulated as it stands.
+    let lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()).map(|(i, _)| i + 1);
+    for (run, line) in runs.iter().zip(lines) {
+        if let Some(message) = inconsistency(run) {
+            return Err(ExperimentError::Line { path: path.into(), line, message });
+        }
+    }
+    Ok(runs)
+}
+
+/// What in a run's line contradicts the rest of it, if anything.
+fn inconsistency(run: &RunResult) -> Option<String> {
+    let s = &run.summary;
+    if s.episodes != run.steps.len() {
+        return Some(format!("episodes: {} against {} episodes in steps", s.episodes, run.steps.len()));
+    }
+    if !run.rewards.is_empty() && run.rewards.len() != run.steps.len() {
+        return Some(format!("rewards: {} episodes against {} in steps", run.rewards.len(), run.steps.len()));
+    }
+    if s.total_steps != run.steps.iter().sum::<usize>() {
+        return Some(format!("total_steps: {} is not the sum of steps", s.total_steps));
+    }
+    if run.stable_from > s.episodes {
+        return Some(format!("stable_from: {} is after the last of {} episodes", run.stable_from, s.episodes));
+    }
+    None
 }
 
 /// Read a JSONL file of `T`, one per non-blank line (runs, or a plan's run specs).

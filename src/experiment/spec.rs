@@ -92,6 +92,31 @@ impl RunSpec {
                     .clone()
                     .check_for(environment.spec())
                     .map_err(|e| ExperimentError::Invalid(format!("learner.friq.{e}")))?;
+                // Checked here, not at injection: a bad expert is bad input before any run.
+                let (dims, actions) = (&params.rules.dimensions, &environment.spec().actions);
+                for (i, expert) in self.experts.iter().flatten().enumerate() {
+                    if expert.state.len() + 1 != dims.len() {
+                        return Err(ExperimentError::Invalid(format!(
+                            "experts[{i}].state: {} values for {} state dimensions",
+                            expert.state.len(),
+                            dims.len() - 1
+                        )));
+                    }
+                    for (k, (&x, d)) in expert.state.iter().zip(dims).enumerate() {
+                        if !(x >= d.lo && x <= d.hi) {
+                            return Err(ExperimentError::Invalid(format!(
+                                "experts[{i}].state[{k}] ({}): {x} lies outside [{}, {}]",
+                                d.name, d.lo, d.hi
+                            )));
+                        }
+                    }
+                    if !actions.contains(&expert.action) {
+                        return Err(ExperimentError::Invalid(format!(
+                            "experts[{i}].action: {} is not one of the environment's actions {actions:?}",
+                            expert.action
+                        )));
+                    }
+                }
             }
             LearnerParams::TileSarsa(params) => {
                 params

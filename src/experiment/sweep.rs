@@ -102,6 +102,9 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
             "name '{name}': a sweep's name names its output files, so it must be a plain file name (letters, digits, '-', '_', '.'; not starting with '.')"
         )));
     }
+    if spec.seeds == 0 {
+        return Err(ExperimentError::Invalid("seeds = 0: a sweep runs each case at least once".into()));
+    }
     let points = spec.grid.values().fold(1usize, |n, values| n.saturating_mul(values.len()));
     if points.saturating_mul(spec.seeds) > super::MAX_RUNS {
         return Err(ExperimentError::Invalid(format!(

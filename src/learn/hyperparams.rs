@@ -7,7 +7,7 @@
 use super::InsertionTest;
 use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
 use crate::knowledge::{ExpertReach, InjectionParams, MergingParams, ParamError, PruningParams, TuningParams};
-use crate::rules::{Dimension, RuleBase, RuleKind};
+use crate::rules::{Dimension, RuleBase, RuleError, RuleKind};
 use crate::run::{Convergence, GridParams, LearnError, ObservationGrid};
 use serde::{Deserialize, Serialize};
 
@@ -428,6 +428,19 @@ impl RuleBaseParams {
         if !self.initial_q.is_finite() {
             return Err(LearnError::param("rules.initial_q", format!("{} must be finite", self.initial_q)));
         }
+        RuleBase::new(self.dimensions.clone()).map_err(|e| match e {
+            RuleError::Invalid { field, reason } => LearnError::param(format!("rules.{field}"), reason),
+            other => LearnError::param("rules.dimensions", other.to_string()),
+        })?;
+        for (k, (&(lo, hi), d)) in self.corners.iter().zip(&self.dimensions).enumerate() {
+            // Corners that coincide would be duplicate rules, and reversed ones no box at all.
+            if !(lo < hi && lo >= d.lo && hi <= d.hi) {
+                return Err(LearnError::param(
+                    format!("rules.corners[{k}]"),
+                    format!("[{lo}, {hi}] must have lo < hi inside {}'s range [{}, {}]", d.name, d.lo, d.hi),
+                ));
+            }
+        }
         let mut corner_base = RuleBase::with_corners_at(self.dimensions.clone(), &self.corners)
             .map_err(|e| LearnError::param("rules.corners", e.to_string()))?;
         for i in 0..corner_base.len() {
@@ -514,6 +527,18 @@ impl FriqParams {
         }
         let dimensions = &self.rules.dimensions;
         let five = self.interpolation.check(dimensions)?;
+        // Observations are quantised to the grid before they are interpolated: a point outside
+        // its universe would fail the first step of a run.
+        for (k, (grid, u)) in
+            self.episode.observation_grid.iter().flatten().zip(&self.interpolation.universes).enumerate()
+        {
+            if let Some((i, p)) = grid.points.iter().enumerate().find(|&(_, &p)| p < u.lo || p > u.hi) {
+                return Err(LearnError::param(
+                    format!("episode.observation_grid[{k}].points[{i}]"),
+                    format!("{p} lies outside the universe [{}, {}] (interpolation.universes[{k}])", u.lo, u.hi),
+                ));
+            }
+        }
         self.update.check()?;
         let insertion = self.insertion.check(dimensions, observation_grid.as_ref())?;
         if self.update.trace_decay > 0.0
@@ -721,6 +746,22 @@ mod tests {
             "merging.rates[2]: 0 must be positive"
         );
         assert!(error_of(|p| p.rules.corners.pop().map_or((), |_| ())).starts_with("rules.corners: has 2 entries"));
+        assert_eq!(
+            error_of(|p| p.rules.corners[0] = (0.0, 0.0)),
+            "rules.corners[0]: [0, 0] must have lo < hi inside position's range [-1.5, 0.5]"
+        );
+        assert_eq!(
+            error_of(|p| p.rules.dimensions[1].name = "position".into()),
+            "rules.dimensions[1].name: 'position' is also the name of dimensions[0]"
+        );
+        assert_eq!(
+            error_of(|p| p.rules.dimensions[2].terms[1].name = "LEFT".into()),
+            "rules.dimensions[2].terms[1] (force): 'LEFT' is also the name of terms[0]"
+        );
+        assert_eq!(
+            error_of(|p| p.episode.observation_grid.as_mut().unwrap()[0].points.iter_mut().for_each(|x| *x += 9.0)),
+            "episode.observation_grid[0].points[0]: 7.5 lies outside the universe [-2, 2] (interpolation.universes[0])"
+        );
         assert_eq!(error_of(|_| {}), "", "the preset itself checks");
     }
 

@@ -36,12 +36,54 @@ impl FriqParams {
     /// # Errors
     /// As [`FriqParams::set`], for the first setting that fails.
     pub fn with_settings(&self, settings: &[(String, Value)]) -> Result<FriqParams, LearnError> {
-        let mut json = serde_json::to_value(self).map_err(|e| LearnError::param("parameters", e.to_string()))?;
+        let original = serde_json::to_value(self).map_err(|e| LearnError::param("parameters", e.to_string()))?;
+        let mut json = original.clone();
         for (key, value) in settings {
             *slot_of(&mut json, key).ok_or_else(|| not_a_parameter(self, key))? = value.clone();
         }
-        serde_json::from_value(json).map_err(|e| LearnError::param("parameters", e.to_string()))
+        serde_json::from_value(json).map_err(|e| {
+            // Named by the first setting after which the parameters no longer read, in the
+            // words of JSON rather than of the Rust types behind them.
+            let mut json = original;
+            for (key, value) in settings {
+                if let Some(slot) = slot_of(&mut json, key) {
+                    *slot = value.clone();
+                }
+                if let Err(e) = serde_json::from_value::<FriqParams>(json.clone()) {
+                    return LearnError::param(key.clone(), format!("{value}: {}", in_json_terms(&e.to_string())));
+                }
+            }
+            LearnError::param("parameters", in_json_terms(&e.to_string()))
+        })
     }
+}
+
+/// A serde message with the Rust types it names (`struct UpdateParams`, `f64`, `usize`) said as
+/// the JSON they stand for.
+fn in_json_terms(message: &str) -> String {
+    let mut out = message.to_string();
+    while let Some(at) = out.find("expected struct ") {
+        // "struct Name" or "struct Name with 7 elements": a group of parameters.
+        let rest = &out[at + "expected struct ".len()..];
+        let name_end = rest.find(|c: char| !c.is_alphanumeric() && c != '_').unwrap_or(rest.len());
+        let mut end = at + "expected struct ".len() + name_end;
+        if let Some(with) = out[end..].strip_prefix(" with ") {
+            end += " with ".len() + with.find(" elements").map_or(0, |i| i + " elements".len());
+        }
+        out.replace_range(at..end, "expected an object of parameters (see `hfriq params`)");
+    }
+    for (rust, json) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected usize", "expected a whole number, 0 or more"),
+        ("expected u64", "expected a whole number, 0 or more"),
+        ("expected u32", "expected a whole number, 0 or more"),
+        ("expected i64", "expected a whole number"),
+        ("expected a sequence", "expected a list"),
+    ] {
+        out = out.replace(rust, json);
+    }
+    out
 }
 
 /// A setting as the command line takes it, `KEY=JSON` (`update.alpha=0.2`).
@@ -130,5 +172,27 @@ mod tests {
             let error = params.with_settings(&[(key.to_string(), json!(1.0))]).unwrap_err();
             assert!(error.to_string().contains(key), "{error}");
         }
+    }
+
+    #[test]
+    fn a_value_of_the_wrong_shape_is_named_by_its_key_in_json_terms() {
+        let spec = GymAcrobot::new().spec().clone();
+        let params = crate::registry::preset("friq-dense", &spec).unwrap();
+        let error = |settings: &[(&str, serde_json::Value)]| {
+            let settings: Vec<(String, serde_json::Value)> =
+                settings.iter().map(|(k, v)| ((*k).to_string(), v.clone())).collect();
+            params.with_settings(&settings).unwrap_err().to_string()
+        };
+        let fine = ("update.gamma", json!(0.9));
+        assert_eq!(
+            error(&[fine.clone(), ("update", json!(1))]),
+            "update: 1: invalid type: integer `1`, expected an object of parameters (see `hfriq params`)"
+        );
+        assert_eq!(
+            error(&[("update.alpha", json!("x")), fine]),
+            "update.alpha: \"x\": invalid type: string \"x\", expected a number"
+        );
+        assert!(error(&[("episode.max_episodes", json!(-1))]).ends_with("expected a whole number, 0 or more"));
+        assert!(!error(&[("episode", json!([1]))]).contains("struct"));
     }
 }

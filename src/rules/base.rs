@@ -103,6 +103,10 @@ impl RuleBase {
                         format!("{} = {} is not above the term before it", term.name, term.value),
                     ));
                 }
+                // Expert rules name a value by its term: one name, one value.
+                if let Some(j) = d.terms[..t].iter().position(|other| other.name == term.name) {
+                    return Err(RuleError::invalid(field(), format!("'{}' is also the name of terms[{j}]", term.name)));
+                }
             }
         }
         let n = dimensions.len();

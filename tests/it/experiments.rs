@@ -287,3 +287,63 @@ fn a_comparison_collected_from_runs_without_rewards_is_written_without_its_curve
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("runs without the rewards of their episodes"));
 }
+
+#[test]
+fn what_has_no_runs_or_contradicts_itself_is_refused_and_leaves_no_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |name: &str| dir.path().join(name);
+    let refused = |args: &[&str], part: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_hfriq")).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(part) && !err.contains("panicked"), "{args:?}: {err}");
+    };
+    let specs = short_plan(2);
+    let plan: String = specs.iter().map(|s| serde_json::to_string(s).unwrap() + "\n").collect();
+    std::fs::write(d("plan.jsonl"), &plan).unwrap();
+    let plan_path = d("plan.jsonl").to_str().unwrap().to_string();
+    let beyond = d("beyond");
+    refused(
+        &[
+            "experiment",
+            "run",
+            &plan_path,
+            "--shard",
+            &format!("{}/{}", specs.len(), specs.len() + 1),
+            "--out",
+            beyond.to_str().unwrap(),
+        ],
+        "no runs to run",
+    );
+    assert!(!beyond.exists(), "no folder of no runs");
+    let spec = d("zero.toml");
+    std::fs::write(&spec, "name = \"zero\"\nseeds = 0\n[grid]\n\"update.alpha\" = [0.5]\n").unwrap();
+    refused(&["experiment", "sweep", spec.to_str().unwrap(), "--out", d("z").to_str().unwrap()], "seeds = 0");
+    // An expert outside its dimension, in a plan's second line, is named before any run.
+    let mut bad = specs.clone();
+    let with_experts = bad.iter_mut().find(|s| s.experts.is_some()).expect("a case with experts");
+    with_experts.experts.as_mut().unwrap()[0].state[0] = 9.0;
+    let line = specs.iter().position(|s| s.experts.is_some()).unwrap() + 1;
+    let bad_plan: String = bad.iter().map(|s| serde_json::to_string(s).unwrap() + "\n").collect();
+    std::fs::write(d("bad.jsonl"), bad_plan).unwrap();
+    refused(
+        &["experiment", "run", d("bad.jsonl").to_str().unwrap(), "--out", d("b").to_str().unwrap()],
+        &format!("bad.jsonl:{line}: experts[0].state[0] (position): 9 lies outside [-1.5, 0.5]"),
+    );
+    assert!(!d("b").exists());
+    // A finished folder whose runs file was edited so that its counts disagree.
+    hfriq(&["experiment", "run", &plan_path, "--out", d("whole").to_str().unwrap()]);
+    let runs = std::fs::read_to_string(d("whole").join("runs.jsonl")).unwrap();
+    let edited = runs.replacen("\"episodes\":", "\"episodes\":1000", 1);
+    std::fs::write(d("whole").join("runs.jsonl"), edited).unwrap();
+    refused(
+        &["experiment", "collect", d("whole").to_str().unwrap(), "--out", d("c").to_str().unwrap()],
+        "runs.jsonl:1: episodes:",
+    );
+    std::fs::write(d("whole").join("runs.jsonl"), "").unwrap();
+    refused(
+        &["experiment", "collect", d("whole").to_str().unwrap(), "--out", d("c").to_str().unwrap()],
+        "no finished runs",
+    );
+    assert!(!d("c").exists());
+}

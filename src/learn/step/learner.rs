@@ -291,6 +291,10 @@ impl FriqLearner {
             self.consequents.limit_mut().on_large_update(at.rules().len());
             let room = p.insertion.max_rules.is_none_or(|max| at.rules().len() < max);
             if room && let Some(rule) = self.insertion.propose(&mut at, &self.point, dq)? {
+                // Q + dQ can overflow where dQ alone did not: refused before the base holds it.
+                if !rule.q.is_finite() {
+                    return Err(self.not_finite(format!("a new rule's consequent Q(s, a) + dQ would be {}", rule.q)));
+                }
                 let id = self.q.push(RuleKind::Learned, &rule.antecedent, rule.q, None)?;
                 // The new rule holds the update at (s, a); the traced rules of the steps
                 // before get theirs too.
