@@ -143,7 +143,7 @@ class Agent:
             k = dims.index(key) if isinstance(key, str) and key in dims else key
             if not isinstance(k, int) or not 0 <= k < size:
                 raise ValueError(f"bounds: {key!r} is not an observation dimension ({', '.join(dims)})")
-            overrides[k] = (float(value[0]), float(value[1]))
+            overrides[k] = _pair(f"bounds[{key!r}]", value)
         observation = []
         for k in range(size):
             lo, hi = overrides.get(k, (float(observation_space.low[k]), float(observation_space.high[k])))
@@ -162,8 +162,14 @@ class Agent:
             if action_values is None:
                 raise ValueError("a Box action space needs action_values, the actions FRIQ chooses among")
             values = [float(v) for v in action_values]
-            gym_actions = [np.full(space.shape, v, dtype=space.dtype) for v in values]
             continuous = (float(np.min(space.low)), float(np.max(space.high)))
+            for i, v in enumerate(values):
+                # The environment would get them as they are.
+                if not (math.isfinite(v) and continuous[0] <= v <= continuous[1]):
+                    raise ValueError(
+                        f"action_values[{i}]: {v} is not in the action space [{continuous[0]}, {continuous[1]}]"
+                    )
+            gym_actions = [np.full(space.shape, v, dtype=space.dtype) for v in values]
         else:
             raise ValueError(f"action space {space}: hfriq needs Discrete, or a one-value Box with action_values")
         limit = getattr(getattr(env, "spec", None), "max_episode_steps", None)
@@ -276,7 +282,8 @@ class Agent:
         """Learn from one step of your own loop (``action`` must be the one :meth:`act`
         gave); returns the episode's record when the episode has ended."""
         del observation  # the agent holds the state it chose ``action`` in
-        return self._core.observe(int(action), float(reward), next_observation, bool(terminated), bool(truncated))
+        # The action as given: the core names a negative or non-integer one.
+        return self._core.observe(action, float(reward), next_observation, bool(terminated), bool(truncated))
 
     def gym_action(self, action: int) -> Any:
         """The Gymnasium action of hfriq's action index ``action``."""
@@ -372,6 +379,15 @@ class Agent:
     def write_report(self, path: Union[str, "os.PathLike[str]"], title: Optional[str] = None) -> None:
         """Write the validation report: Markdown at ``path``, CSV and SVG beside it."""
         self._core.write_report(os.fspath(path), title)
+
+
+def _pair(name: str, value: Any) -> "tuple[float, float]":
+    """A ``(low, high)`` pair of numbers, the argument ``name``."""
+    try:
+        lo, hi = value
+        return float(lo), float(hi)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a (low, high) pair of numbers, got {value!r}") from None
 
 
 def _progress(progress: Optional[bool]) -> bool:

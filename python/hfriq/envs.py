@@ -55,9 +55,17 @@ class HfriqEnv(gymnasium.Env):
 
     def step(self, action: Any) -> "tuple[np.ndarray, float, bool, bool, dict]":
         if self._continuous:
-            obs, reward, terminated, truncated = self._env.step_continuous(float(np.asarray(action).reshape(-1)[0]))
+            try:
+                value = np.asarray(action, dtype=np.float64).reshape(-1)
+            except (TypeError, ValueError):
+                value = None
+            if value is None or value.size != 1:
+                raise ValueError(f"action: {action!r} is not a value of the action space {self.action_space}")
+            # The core refuses a value outside the space.
+            obs, reward, terminated, truncated = self._env.step_continuous(float(value[0]))
         else:
-            obs, reward, terminated, truncated = self._env.step(int(action))
+            # As given: the core refuses a negative, non-integer or out-of-range action.
+            obs, reward, terminated, truncated = self._env.step(action)
         return np.asarray(obs, dtype=np.float64), float(reward), terminated, truncated, {}
 
 

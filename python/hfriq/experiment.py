@@ -11,10 +11,11 @@ shards over the cluster's machines, each of which needs ``hfriq`` installed.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Optional, Union
+from typing import Any, Callable, Mapping, Optional, Union
 
 from . import _core
 
@@ -32,6 +33,9 @@ class Results:
 
 
 def _run(specs: "list[str]", jobs: int, executor: str, shards: Optional[int]) -> "list[str]":
+    if shards is not None and shards < 0:
+        # It would make no shards, and no results.
+        raise ValueError(f"shards: {shards} must be 0 or more")
     if executor == "local":
         return _core.run_specs(specs, jobs)
     if executor != "ray":
@@ -62,6 +66,21 @@ def _results(specs: "list[str]", results: "list[str]", title: Optional[str], tab
     return Results(runs=[json.loads(r) for r in results], table=table, rows=json.loads(rows))
 
 
+def _text(value: Union[str, "os.PathLike[str]"], name: str, looks_like_text: "Callable[[str], bool]") -> str:
+    """The text of the argument ``name``: a file's, for a path (``os.PathLike``, or a string of
+    one line that does not read as the text itself), or else the string. A missing file is a
+    ``FileNotFoundError`` naming it, not text that fails to parse."""
+    if not isinstance(value, (str, os.PathLike)):
+        raise TypeError(f"{name}: expected a path or a file's text, got {type(value).__name__}")
+    if isinstance(value, str) and ("\n" in value or (not os.path.exists(value) and looks_like_text(value))):
+        return value
+    path = os.fspath(value)
+    if not os.path.exists(path):
+        raise FileNotFoundError(errno.ENOENT, f"{name}: no such file", path)
+    with open(path) as f:
+        return f.read()
+
+
 def _pairs(settings: Optional[Mapping[str, Any]]) -> "list[tuple[str, str]]":
     """Settings by dotted path, each value as JSON."""
     return [(key, json.dumps(value)) for key, value in (settings or {}).items()]
@@ -88,9 +107,8 @@ def table1(
     expert base (a path or the text of a ``.rules`` file; the repository's by default);
     ``q_init``, ``set`` and ``set_optimised`` (``{"pruning.q_tolerance": 20}``) are the CLI's
     ``--q-init``, ``--set`` and ``--set-optimised``."""
-    text = None
-    if correct is not None:
-        text = open(correct).read() if os.path.exists(os.fspath(correct)) else str(correct)
+    # One line of rule text begins with `if` (or is a comment).
+    text = None if correct is None else _text(correct, "correct", lambda s: s.lstrip().startswith(("if ", "#")))
     specs = _core.plan_table1(
         seeds, base_seed, preset, text, reference_preset, q_init, _pairs(set), _pairs(set_optimised)
     )
@@ -106,9 +124,8 @@ def sweep(
     shards: Optional[int] = None,
 ) -> Results:
     """A sweep from a TOML spec (a path, or its text), as ``hfriq experiment sweep`` runs it."""
-    path = os.fspath(spec)
-    text = open(path).read() if os.path.exists(path) else str(spec)
-    specs = _core.plan_sweep(text)
+    # One line of TOML sets a key.
+    specs = _core.plan_sweep(_text(spec, "spec", lambda s: "=" in s))
     return _results(specs, _run(specs, jobs, executor, shards), "Sweep")
 
 

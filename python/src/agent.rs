@@ -2,7 +2,9 @@
 //! from Python by a Gymnasium environment, a built-in one, or the caller's own loop.
 
 use crate::env::{PyEnvSpec, PyEnvironment, read_observation};
-use crate::errors::{expert_error, learn_error, parameter_error, parse_error, rule_error};
+use crate::errors::{
+    expert_error, learn_error, parameter_error, parse_error, rule_error, type_name, unsigned, unsigned_or_none,
+};
 use hfriq::env::{EnvSpec, StepOutcome};
 use hfriq::knowledge::validation_report;
 use hfriq::learn::{FriqLearner, FriqParams, RunBuilder};
@@ -148,7 +150,7 @@ pub struct LearnerConfig {
 impl LearnerConfig {
     #[new]
     #[pyo3(signature = (*, preset=None, params=None, settings=Vec::new(), experts=None, experts_path=None,
-        q_init=None, seed=0, optimize=false, start_from=None))]
+        q_init=None, seed=None, optimize=false, start_from=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         preset: Option<String>,
@@ -157,11 +159,12 @@ impl LearnerConfig {
         experts: Option<String>,
         experts_path: Option<PathBuf>,
         q_init: Option<f64>,
-        seed: u64,
+        seed: Option<&Bound<'_, PyAny>>,
         optimize: bool,
         start_from: Option<PathBuf>,
-    ) -> Self {
-        Self { preset, params, settings, experts, experts_path, q_init, seed, optimize, start_from }
+    ) -> PyResult<Self> {
+        let seed = unsigned_or_none("seed", seed)?.unwrap_or(0);
+        Ok(Self { preset, params, settings, experts, experts_path, q_init, seed, optimize, start_from })
     }
 }
 
@@ -199,12 +202,18 @@ impl AgentCore {
     /// drives, learning as `learner` says.
     #[staticmethod]
     fn create(env: &Bound<'_, PyAny>, learner: &LearnerConfig) -> PyResult<Self> {
-        let (builtin, spec) = match env.extract::<String>() {
-            Ok(env_name) => {
-                let spec = registry::make(&env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone();
-                (Some(env_name), spec)
-            }
-            Err(_) => (None, env.extract::<PyRef<'_, PyEnvSpec>>()?.to_spec()?),
+        let (builtin, spec) = if let Ok(env_name) = env.extract::<String>() {
+            let spec = registry::make(&env_name).map_err(|e| parameter_error("env", e.to_string()))?.spec().clone();
+            (Some(env_name), spec)
+        } else if let Ok(spec) = env.extract::<PyRef<'_, PyEnvSpec>>() {
+            (None, spec.to_spec()?)
+        } else {
+            let names: Vec<&str> = registry::entries().map(|e| e.id).collect();
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "env: expected the name of a built-in environment (one of {}), got {}",
+                names.join(", "),
+                type_name(env)
+            )));
         };
         let LearnerConfig { preset, params, settings, experts, experts_path, q_init, seed, optimize, start_from } =
             learner.clone();
@@ -307,11 +316,13 @@ impl AgentCore {
         py: Python<'py>,
         env: Py<PyAny>,
         actions: Vec<Py<PyAny>>,
-        max_episodes: Option<usize>,
+        max_episodes: Option<&Bound<'_, PyAny>>,
         callback: Option<Py<PyAny>>,
         progress: bool,
-        max_steps: Option<usize>,
+        max_steps: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let (max_episodes, max_steps) =
+            (unsigned_or_none("max_episodes", max_episodes)?, unsigned_or_none("max_steps", max_steps)?);
         if actions.len() != self.spec.actions.len() {
             return Err(parameter_error(
                 "actions",
@@ -326,14 +337,15 @@ impl AgentCore {
         let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
         let mut records = Records::new(callback, progress, budget as u64, self.interrupt.clone());
         let (start, start_steps) = (self.trainer.episodes(), self.trainer.summary().total_steps);
-        // As in `train`: an interrupt inside an episode leaves the agent after its last whole one.
+        // As in `train`: an interrupt or a failure inside an episode leaves the agent after its
+        // last whole one.
         let mut last_whole = self.trainer.clone();
         let outcome = self.trainer.run_until(&mut python_env, &mut [&mut records], |t, _, _| {
             last_whole = t.clone();
             Ok::<_, LearnError>(spent(t, start, budget, start_steps, max_steps))
         });
         records.finish();
-        if matches!(outcome, Err(LearnError::Interrupted { .. })) {
+        if outcome.is_err() {
             self.trainer = last_whole;
         }
         if let Some(e) = python_env.take_error().or(records.error.take()) {
@@ -349,10 +361,12 @@ impl AgentCore {
     fn train<'py>(
         &mut self,
         py: Python<'py>,
-        max_episodes: Option<usize>,
+        max_episodes: Option<&Bound<'_, PyAny>>,
         progress: bool,
-        max_steps: Option<usize>,
+        max_steps: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let (max_episodes, max_steps) =
+            (unsigned_or_none("max_episodes", max_episodes)?, unsigned_or_none("max_steps", max_steps)?);
         let Some(name) = self.builtin.clone() else {
             return Err(parameter_error(
                 "env",
@@ -368,8 +382,9 @@ impl AgentCore {
         let mut records = Records::new(None, progress, budget as u64, self.interrupt.clone());
         let (start, start_steps) = (self.trainer.episodes(), self.trainer.summary().total_steps);
         let interrupt = self.interrupt.clone();
-        // The trainer after its last whole episode: an interrupt inside an episode leaves the
-        // agent as it stood then, learning and count together.
+        // The trainer after its last whole episode: an interrupt or a failure (a numerical one
+        // may have left values that are not finite) inside an episode leaves the agent as it
+        // stood then, learning and count together, so that it can go on and be saved.
         let mut last_whole = self.trainer.clone();
         let trainer = &mut self.trainer;
         let (outcome, signal) = py.detach(|| {
@@ -396,7 +411,7 @@ impl AgentCore {
             })
         });
         records.finish();
-        if matches!(outcome, Err(LearnError::Interrupted { .. })) {
+        if outcome.is_err() {
             self.trainer = last_whole;
         }
         if let Some(e) = signal {
@@ -412,7 +427,7 @@ impl AgentCore {
         if let Some(action) = self.trainer.online_action() {
             return Ok(action);
         }
-        let obs = self.read(&observation)?;
+        let obs = self.read("observation", &observation)?;
         self.trainer.start_online_episode(&self.spec, &obs).map_err(learn_error)
     }
 
@@ -421,12 +436,13 @@ impl AgentCore {
     fn observe<'py>(
         &mut self,
         py: Python<'py>,
-        action: usize,
+        action: &Bound<'_, PyAny>,
         reward: f64,
         next_observation: Bound<'_, PyAny>,
         terminated: bool,
         truncated: bool,
     ) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let action: usize = unsigned("action", action)?;
         match self.trainer.online_action() {
             None => return Err(crate::errors::value_error("observe: no episode under way; call act first".into())),
             Some(expected) if expected != action => {
@@ -436,7 +452,7 @@ impl AgentCore {
             }
             Some(_) => {}
         }
-        let obs = self.read(&next_observation)?;
+        let obs = self.read("next_observation", &next_observation)?;
         self.interrupt.store(false, Ordering::Relaxed);
         let result = StepOutcome { reward, terminated, truncated };
         match self.trainer.online_step(&self.spec, result, &obs).map_err(learn_error)? {
@@ -447,13 +463,13 @@ impl AgentCore {
 
     /// The greedy action index at `observation` (learning off).
     fn predict(&mut self, observation: Bound<'_, PyAny>) -> PyResult<usize> {
-        let obs = self.read(&observation)?;
+        let obs = self.read("observation", &observation)?;
         Ok(self.trainer.greedy_action(&self.spec, &obs).map_err(learn_error)?.0)
     }
 
     /// The Q value of every action at `observation`.
     fn q_values(&mut self, observation: Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-        let obs = self.read(&observation)?;
+        let obs = self.read("observation", &observation)?;
         self.trainer.action_values(&self.spec, &obs).map_err(learn_error)
     }
 
@@ -507,9 +523,10 @@ impl AgentCore {
         max_episodes.unwrap_or_else(|| limit.saturating_sub(self.trainer.episodes()))
     }
 
-    fn read(&self, observation: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    /// The observation argument `name`.
+    fn read(&self, name: &str, observation: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         let mut obs = vec![0.0; self.spec.observation.len()];
-        read_observation(observation, &mut obs)?;
+        read_observation(name, observation, &mut obs)?;
         Ok(obs)
     }
 

@@ -4,6 +4,7 @@
 
 use hfriq::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 use hfriq::registry;
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Arc;
@@ -47,11 +48,13 @@ impl PyEnvironment {
     }
 }
 
-/// An observation (a numpy array or a sequence of numbers) into `out`.
-pub fn read_observation(obs: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<()> {
-    let values: Vec<f64> = match obs.call_method0("tolist") {
-        Ok(list) => list.extract()?,
-        Err(_) => obs.extract()?,
+/// An observation (a numpy array or a sequence of numbers), the argument `name`, into `out`.
+/// What is not one is a `TypeError` in Python's terms (PyO3's own speaks of `Vec`).
+pub fn read_observation(name: &str, obs: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<()> {
+    let list = obs.call_method0("tolist").unwrap_or_else(|_| obs.clone());
+    let values = match list.extract::<Vec<f64>>() {
+        Ok(values) => values,
+        Err(_) => return Err(not_numbers(name, obs, &list)),
     };
     if values.len() != out.len() {
         return Err(crate::errors::value_error(format!(
@@ -62,10 +65,24 @@ pub fn read_observation(obs: &Bound<'_, PyAny>, out: &mut [f64]) -> PyResult<()>
     }
     if let Some((k, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
         // A grid would snap it to an edge and answer as if it were a state.
-        return Err(crate::errors::value_error(format!("observation[{k}] is {x}: observations must be finite")));
+        return Err(crate::errors::value_error(format!("{name}[{k}] is {x}: observations must be finite")));
     }
     out.copy_from_slice(&values);
     Ok(())
+}
+
+/// Why `list` (the observation argument `name`, `obs`, as a list) is not a sequence of
+/// numbers: the first item that is no number, or what it is.
+fn not_numbers(name: &str, obs: &Bound<'_, PyAny>, list: &Bound<'_, PyAny>) -> PyErr {
+    use crate::errors::type_name;
+    // PyO3 refuses a `str` as a sequence.
+    match list.extract::<Vec<Bound<'_, PyAny>>>() {
+        Ok(items) => match items.iter().enumerate().find(|(_, x)| x.extract::<f64>().is_err()) {
+            Some((k, x)) => PyTypeError::new_err(format!("{name}[{k}]: expected a number, got {}", type_name(x))),
+            None => PyTypeError::new_err(format!("{name}: expected a sequence of numbers")),
+        },
+        Err(_) => PyTypeError::new_err(format!("{name}: expected a sequence of numbers, got {}", type_name(obs))),
+    }
 }
 
 impl Environment for PyEnvironment {
@@ -82,7 +99,7 @@ impl Environment for PyEnvironment {
             kwargs.set_item("seed", seed)?;
             let out = self.env.bind(py).call_method("reset", (), Some(&kwargs))?;
             let obs = out.cast::<PyTuple>().map_or_else(|_| Ok(out.clone()), |t| t.get_item(0))?;
-            read_observation(&obs, observation)
+            read_observation("observation", &obs, observation)
         });
         if let Err(e) = result {
             self.fail(e);
@@ -98,7 +115,7 @@ impl Environment for PyEnvironment {
             py.check_signals()?;
             let out = self.env.bind(py).call_method1("step", (self.actions[action].bind(py),))?;
             let t = out.cast::<PyTuple>()?;
-            read_observation(&t.get_item(0)?, observation)?;
+            read_observation("observation", &t.get_item(0)?, observation)?;
             Ok(StepOutcome {
                 reward: t.get_item(1)?.extract()?,
                 terminated: t.get_item(2)?.is_truthy()?,
@@ -148,9 +165,10 @@ impl PyEnvSpec {
         actions: Vec<f64>,
         action_name: String,
         continuous: Option<(f64, f64)>,
-        time_limit: Option<usize>,
+        time_limit: Option<&Bound<'_, PyAny>>,
         terminal: String,
     ) -> PyResult<Self> {
+        let time_limit = crate::errors::unsigned_or_none("time_limit", time_limit)?;
         let spec = Self { name, observation, action_name, actions, continuous, time_limit, terminal };
         spec.to_spec()?;
         Ok(spec)
@@ -226,6 +244,17 @@ fn custom_spec(
             ));
         }
     };
+    // The trainer hands these to the environment as they are.
+    for (i, &a) in actions.iter().enumerate() {
+        let outside = continuous.is_some_and(|(lo, hi)| !(lo..=hi).contains(&a));
+        if !a.is_finite() || outside {
+            let within = continuous.map_or(String::new(), |(lo, hi)| format!(" within the action space [{lo}, {hi}]"));
+            return Err(crate::errors::parameter_error(
+                "actions",
+                format!("actions[{i}]: {a} must be a finite number{within}"),
+            ));
+        }
+    }
     let reward_scale = time_limit.map_or(1000.0, |t| t as f64);
     Ok(EnvSpec {
         name,
@@ -262,18 +291,21 @@ impl BuiltinEnv {
 
     /// Start an episode; returns the observation.
     #[pyo3(signature = (seed=None))]
-    fn reset(&self, seed: Option<u64>) -> PyResult<Vec<f64>> {
+    fn reset(&self, seed: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
+        let seed = crate::errors::unsigned_or_none("seed", seed)?;
         let mut obs = vec![0.0; self.spec.observation.len()];
         self.lock()?.reset(seed, &mut obs);
         Ok(obs)
     }
 
     /// Apply action number `action`; returns (observation, reward, terminated, truncated).
-    fn step(&self, action: usize) -> PyResult<(Vec<f64>, f64, bool, bool)> {
+    fn step(&self, action: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, f64, bool, bool)> {
+        let action: usize = crate::errors::unsigned("action", action)?;
         if action >= self.spec.actions.len() {
             return Err(crate::errors::value_error(format!(
-                "action {action} is not one of the {} actions",
-                self.spec.actions.len()
+                "action: {action} is not one of the {} actions (0 to {})",
+                self.spec.actions.len(),
+                self.spec.actions.len().saturating_sub(1)
             )));
         }
         let mut obs = vec![0.0; self.spec.observation.len()];
@@ -281,8 +313,15 @@ impl BuiltinEnv {
         Ok((obs, out.reward, out.terminated, out.truncated))
     }
 
-    /// Apply a value of a continuous action space; returns what `step` returns.
+    /// Apply a value of a continuous action space; returns what `step` returns. A value
+    /// outside the space is refused: the environment would clamp it, and a NaN would make
+    /// its state NaN.
     fn step_continuous(&self, value: f64) -> PyResult<(Vec<f64>, f64, bool, bool)> {
+        if let ActionSpace::Continuous { lo, hi } = self.spec.action_space
+            && !(lo..=hi).contains(&value)
+        {
+            return Err(crate::errors::value_error(format!("action: {value} is not in the action space [{lo}, {hi}]")));
+        }
         let mut obs = vec![0.0; self.spec.observation.len()];
         match self.lock()?.step_continuous(value, &mut obs) {
             Some(out) => Ok((obs, out.reward, out.terminated, out.truncated)),

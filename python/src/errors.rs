@@ -5,7 +5,9 @@
 use hfriq::experiment::ExperimentError;
 use hfriq::rules::{ExpertFileError, RuleError};
 use hfriq::run::LearnError;
-use pyo3::exceptions::{PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyOverflowError, PyRuntimeError, PyTypeError, PyValueError,
+};
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
@@ -114,4 +116,35 @@ pub fn experiment_error(e: ExperimentError) -> PyErr {
 /// A ValueError for bad input that is not a parameter (a bad observation).
 pub fn value_error(message: String) -> PyErr {
     PyValueError::new_err(message)
+}
+
+/// The unsigned integer argument `name`. PyO3's own conversion names no argument and speaks
+/// of Rust types, so a negative or too large int is a `ParameterError` naming `name`, and
+/// what is no int a `TypeError`.
+pub fn unsigned<T: TryFrom<u64>>(name: &str, value: &Bound<'_, PyAny>) -> PyResult<T> {
+    let too_large = || parameter_error(name, format!("{name}: {value} is too large"));
+    match value.extract::<u64>() {
+        Ok(n) => T::try_from(n).map_err(|_| too_large()),
+        Err(e) if e.is_instance_of::<PyOverflowError>(value.py()) => {
+            if value.lt(0)? {
+                Err(parameter_error(name, format!("{name}: {value} must be 0 or more")))
+            } else {
+                Err(too_large())
+            }
+        }
+        Err(_) => Err(PyTypeError::new_err(format!("{name}: expected an integer, got {}", type_name(value)))),
+    }
+}
+
+/// [`unsigned`] for an argument that may be None.
+pub fn unsigned_or_none<T: TryFrom<u64>>(name: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<T>> {
+    value.filter(|v| !v.is_none()).map(|v| unsigned(name, v)).transpose()
+}
+
+/// The Python name of `value`'s type, for messages ("None" for None).
+pub fn type_name(value: &Bound<'_, PyAny>) -> String {
+    if value.is_none() {
+        return "None".into();
+    }
+    value.get_type().name().map_or_else(|_| "an object".into(), |n| n.to_string())
 }

@@ -1,7 +1,7 @@
 //! Experiments from Python: plans as JSON run specs (one per run), so that any executor (the
 //! local thread pool, or Ray tasks over shards) can run them, and the tables of their results.
 
-use crate::errors::{experiment_error, expert_error, learn_error, parameter_error};
+use crate::errors::{experiment_error, expert_error, learn_error, parameter_error, unsigned, unsigned_or_none};
 use hfriq::experiment::{
     self, COMPARISON_TITLE, CorrectBase, ExperimentError, PAPER_TABLE1, RunResult, RunSpec, SweepSpec, Table1Request,
     case_order, case_rows, comparison_markdown, comparison_rows, execute_until, table_markdown,
@@ -42,12 +42,12 @@ fn from_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> PyResult
 /// expert rules at `q_init`, and `settings` (`(key, JSON)`) in every case and
 /// `optimised_settings` in III.x, as `hfriq experiment table1` plans them.
 #[pyfunction]
-#[pyo3(signature = (seeds, base_seed=0, preset_name=None, correct=None, reference_preset=None, q_init=None,
+#[pyo3(signature = (seeds, base_seed=None, preset_name=None, correct=None, reference_preset=None, q_init=None,
     settings=Vec::new(), optimised_settings=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_table1(
-    seeds: usize,
-    base_seed: u64,
+    seeds: &Bound<'_, PyAny>,
+    base_seed: Option<&Bound<'_, PyAny>>,
     preset_name: Option<String>,
     correct: Option<String>,
     reference_preset: Option<String>,
@@ -56,8 +56,8 @@ pub fn plan_table1(
     optimised_settings: Vec<(String, String)>,
 ) -> PyResult<Vec<String>> {
     let request = Table1Request {
-        seeds,
-        base_seed,
+        seeds: unsigned("seeds", seeds)?,
+        base_seed: unsigned_or_none("base_seed", base_seed)?.unwrap_or(0),
         correct: correct.map_or(CorrectBase::BuiltIn, |text| CorrectBase::Text { text, name: "<correct>".into() }),
         preset: preset_name,
         reference_preset,
@@ -92,13 +92,14 @@ pub fn plan_sweep(spec: &str) -> PyResult<Vec<String>> {
 /// `experts/gym/`, the tile-coding baseline) on each task of `envs` (the four Gymnasium tasks
 /// without it), paired by seed, `settings` (`(key, JSON)`) in every FRIQ learner.
 #[pyfunction]
-#[pyo3(signature = (seeds, base_seed=0, envs=None, settings=Vec::new()))]
+#[pyo3(signature = (seeds, base_seed=None, envs=None, settings=Vec::new()))]
 pub fn plan_compare(
-    seeds: usize,
-    base_seed: u64,
+    seeds: &Bound<'_, PyAny>,
+    base_seed: Option<&Bound<'_, PyAny>>,
     envs: Option<Vec<String>>,
     settings: Vec<(String, String)>,
 ) -> PyResult<Vec<String>> {
+    let (seeds, base_seed) = (unsigned("seeds", seeds)?, unsigned_or_none("base_seed", base_seed)?.unwrap_or(0));
     let envs = envs.unwrap_or_else(|| registry::gymnasium_tasks().iter().map(|e| (*e).to_string()).collect());
     let specs =
         experiment::plan_compare(&envs, seeds, base_seed, &parse_settings(settings)?).map_err(experiment_error)?;
@@ -109,8 +110,9 @@ pub fn plan_compare(
 /// their results as JSON, in the order of the specs, whatever the thread count. Ctrl-C ends
 /// the runs under way at their next step and raises `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (specs, jobs=0))]
-pub fn run_specs(py: Python<'_>, specs: Vec<String>, jobs: usize) -> PyResult<Vec<String>> {
+#[pyo3(signature = (specs, jobs=None))]
+pub fn run_specs(py: Python<'_>, specs: Vec<String>, jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
+    let jobs: usize = unsigned_or_none("jobs", jobs)?.unwrap_or(0);
     let specs: Vec<RunSpec> = specs.iter().map(|s| from_json("run spec", s)).collect::<PyResult<_>>()?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let (execution, signal) = py.detach(|| {

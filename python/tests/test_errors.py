@@ -58,3 +58,169 @@ def test_errors_raised_by_the_environment_come_through():
         agent.fit(Broken(), max_episodes=1)
     with pytest.raises(ValueError, match="observation of 2 values"):
         agent.greedy_action([0.0, 1.0])
+
+
+class Overflowing:
+    """An environment of episodes of 20 steps whose rewards are ordinary in the first episode
+    and then 1e308, which overflows the Q values: learning fails inside the second episode."""
+
+    def __new__(cls):
+        import gymnasium
+        import numpy as np
+
+        class Env(gymnasium.Env):
+            observation_space = gymnasium.spaces.Box(-1.0, 1.0, (1,))
+            action_space = gymnasium.spaces.Discrete(2)
+            episode = 0
+
+            def reset(self, *, seed=None, options=None):
+                super().reset(seed=seed)
+                self.episode, self.t = self.episode + 1, 0
+                return np.array([0.0]), {}
+
+            def step(self, action):
+                self.t += 1
+                reward = -1.0 if self.episode == 1 else 1e308
+                return np.array([self.t / 20]), reward, self.t == 20, False, {}
+
+        return Env()
+
+
+def test_a_failing_fit_leaves_the_agent_after_its_last_whole_episode(tmp_path):
+    import numpy as np
+
+    agent = hfriq.Agent.for_env(Overflowing())
+    with pytest.raises(hfriq.RunError, match="numerical failure at episode 2"):
+        agent.fit(Overflowing(), max_episodes=3)
+    assert agent.episodes == 1
+    assert np.isfinite(agent.q_values([0.5])).all()
+    assert all(r["q"] is not None and np.isfinite(r["q"]) for r in agent.rules)
+    # As if it had run its first episode alone.
+    once = hfriq.Agent.for_env(Overflowing())
+    once.fit(Overflowing(), max_episodes=1)
+    assert agent.rules == once.rules and agent.summary() == once.summary()
+    agent.save(tmp_path / "after.json")
+    loaded = hfriq.Agent.load(tmp_path / "after.json", Overflowing())
+    assert loaded.rules == agent.rules
+
+
+def test_builtin_environments_refuse_actions_outside_their_space():
+    import numpy as np
+
+    pendulum = hfriq.make("gym-pendulum")
+    start, _ = pendulum.reset(seed=0)
+    for bad in (np.nan, np.inf, -np.inf, 2.5, -5.0):
+        with pytest.raises(ValueError, match=r"action: .* is not in the action space \[-2, 2\]"):
+            pendulum.step(np.array([bad], dtype=np.float32))
+    for bad in (np.array([0.0, 1.0]), np.array([]), "x"):
+        with pytest.raises(ValueError, match="action: .* is not a value of the action space"):
+            pendulum.step(bad)
+    # A refused action does not step: the episode goes on as it would have.
+    fresh = hfriq.make("gym-pendulum")
+    fresh.reset(seed=0)
+    a, b = pendulum.step(np.array([2.0], dtype=np.float32)), fresh.step(np.array([2.0], dtype=np.float32))
+    np.testing.assert_array_equal(a[0], b[0])
+    assert np.isfinite(a[0]).all() and np.isfinite(a[1])
+    cart = hfriq.make("mountain-car")
+    cart.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action: 3 is not one of the 3 actions \(0 to 2\)"):
+        cart.step(3)
+    with pytest.raises(ValueError, match="action: -1 must be 0 or more"):
+        cart.step(-1)
+    with pytest.raises(TypeError, match="action: expected an integer, got float"):
+        cart.step(1.5)
+    assert len(cart.step(np.int64(2))) == 5
+
+
+def _agent():
+    return hfriq.Agent.for_builtin("mountain-car")
+
+
+def _observed(action):
+    agent = _agent()
+    agent.act([-0.5, 0.0])
+    agent.observe(None, action, -1.0, [-0.5, 0.0], False, False)
+
+
+@pytest.mark.parametrize(
+    "name, call",
+    [
+        ("seed", lambda v: hfriq.Agent.for_builtin("mountain-car", seed=v)),
+        ("seed", lambda v: hfriq.train("mountain-car", seed=v)),
+        ("max_episodes", lambda v: _agent().train(max_episodes=v)),
+        ("max_episodes", lambda v: hfriq.Agent.for_env(Overflowing()).fit(Overflowing(), max_episodes=v)),
+        ("action", _observed),
+        ("jobs", lambda v: hfriq.experiment.table1(1, jobs=v)),
+        ("seeds", lambda v: hfriq.experiment.table1(v)),
+        ("base_seed", lambda v: hfriq.experiment.compare(1, base_seed=v)),
+        ("action", lambda v: hfriq.make("cart-pole").step(v)),
+        ("seed", lambda v: hfriq._core.BuiltinEnv("cart-pole").reset(v)),
+        ("time_limit", lambda v: hfriq._core.EnvSpec(name="x", observation=[("a", 0, 1)], actions=[0.0], time_limit=v)),
+    ],
+)
+def test_a_negative_count_or_seed_is_named(name, call):
+    with pytest.raises(hfriq.ParameterError, match=f"^{name}: -1 must be 0 or more$") as e:
+        call(-1)
+    assert e.value.field == name and isinstance(e.value, ValueError)
+    with pytest.raises(hfriq.ParameterError, match=f"^{name}: {2**64} is too large$"):
+        call(2**64)
+    with pytest.raises(TypeError, match=f"^{name}: expected an integer, got float$"):
+        call(1.5)
+
+
+def test_what_is_no_observation_or_environment_is_said_in_python_terms():
+    import gymnasium
+
+    agent = _agent()
+    for call in (agent.greedy_action, agent.act, agent.q_values, lambda o: agent.predict(o)):
+        with pytest.raises(TypeError, match="^observation: expected a sequence of numbers, got str$"):
+            call("ab")
+    with pytest.raises(TypeError, match=r"^observation\[1\]: expected a number, got None$"):
+        agent.q_values([0.0, None])
+
+    class Strings(gymnasium.Env):
+        observation_space = gymnasium.spaces.Box(-1.0, 1.0, (1,))
+        action_space = gymnasium.spaces.Discrete(2)
+
+        def reset(self, *, seed=None, options=None):
+            return "ab", {}
+
+    with pytest.raises(TypeError, match="^observation: expected a sequence of numbers, got str$"):
+        hfriq.Agent.for_env(Strings()).fit(Strings(), max_episodes=1)
+    with pytest.raises(TypeError, match=r"^env: expected the name of a built-in environment \(one of .*\), got None$"):
+        hfriq.Agent.for_builtin(None)
+
+
+def test_a_missing_file_is_not_read_as_its_text(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(FileNotFoundError, match="correct: no such file: 'nope.rules'"):
+        hfriq.experiment.table1(1, correct="nope.rules")
+    with pytest.raises(FileNotFoundError, match="correct: no such file"):
+        hfriq.experiment.table1(1, correct=tmp_path / "nope")
+    with pytest.raises(FileNotFoundError, match="spec: no such file: 'nope.toml'"):
+        hfriq.experiment.sweep("nope.toml")
+    # Text of one line is still text.
+    with pytest.raises(hfriq.ParameterError, match="<correct>:1"):
+        hfriq.experiment.table1(1, correct="if position is -0.5 and velocity is 0.0 then force is 7")
+    with pytest.raises(hfriq.ParameterError, match="sweep spec"):
+        hfriq.experiment.sweep('name = "x"')
+
+
+def test_bounds_and_action_values_are_checked():
+    import gymnasium
+
+    class Box(gymnasium.Env):
+        observation_space = gymnasium.spaces.Box(-1.0, 1.0, (1,))
+        action_space = gymnasium.spaces.Box(-1.0, 1.0, (1,))
+
+    for bad in ((0,), 1.0, (0, 1, 2), ("a", 1)):
+        with pytest.raises(ValueError, match=r"bounds\[0\]: expected a \(low, high\) pair of numbers"):
+            hfriq.Agent.for_env(Box(), bounds={0: bad}, action_values=[0.0])
+    with pytest.raises(ValueError, match=r"action_values\[1\]: 5.0 is not in the action space \[-1.0, 1.0\]"):
+        hfriq.Agent.for_env(Box(), action_values=[-1, 5])
+    with pytest.raises(ValueError, match=r"action_values\[0\]: nan is not in the action space"):
+        hfriq.Agent.for_env(Box(), action_values=[float("nan")])
+    assert len(hfriq.Agent.for_env(Box(), action_values=[-1, 0, 1]).rules) > 0
+    # An EnvSpec made by hand is checked as well.
+    with pytest.raises(hfriq.ParameterError, match=r"actions\[0\]: 3 must be a finite number within the action space"):
+        hfriq._core.EnvSpec(name="x", observation=[("a", 0.0, 1.0)], actions=[3.0], continuous=(-1.0, 1.0))
