@@ -78,6 +78,8 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
         Some(m) => m,
         None => default_min_margin(&base),
     };
+    let shown_margin = if margin >= 1e6 { format!("{margin:.4e}") } else { format!("{margin:.4}") };
+
     // On continuous observations the policy lives between the rules' states too, and advice
     // can follow it there (docs/results.md, *The distill workflow*).
     let p = config.params();
@@ -103,8 +105,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     };
     let how = match args.by.into() {
         DistillBy::Greedy if margin > 0.0 => format!(
-            "the greedy action of the interpolated Q-function,\nwhere it leads the next best by at least {}",
-            if margin >= 1e6 { format!("{margin:.4e}") } else { format!("{margin:.4}") }
+            "the greedy action of the interpolated Q-function,\nwhere it leads the next best by at least {shown_margin}"
         ),
         DistillBy::Greedy => "the greedy action of the interpolated Q-function".to_string(),
         DistillBy::RuleQ => "the action of the rule with the largest q".to_string(),
@@ -117,7 +118,7 @@ pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     if experts.rules.is_empty() {
         // A rule file holds at least one rule (the reader refuses an empty one).
         return Err(CliError::Run(format!(
-            "{}: no state gives an expert rule (the greedy action leads by {margin:.4} nowhere); nothing written",
+            "{}: no state gives an expert rule (the greedy action leads by {shown_margin} nowhere); nothing written",
             args.input.display()
         )));
     }

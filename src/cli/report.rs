@@ -23,7 +23,10 @@ pub fn run(args: ReportArgs) -> Result<(), CliError> {
     let spec = environment.spec();
     let config = params.check_for(spec)?;
     let title = format!("Expert validation report for {}", args.run.display());
-    write_report(&base, config.five(), &spec.actions, &spec.name, &args.out, &title)
+    write_report(&base, config.five(), &spec.actions, &spec.name, &args.out, &title).map_err(|e| match e {
+        CliError::Input(message) => CliError::Input(format!("{}: {message}", args.run.display())),
+        other => other,
+    })
 }
 
 /// Write the validation report of `base` to `out` (Markdown), with `.csv` and `.svg` beside

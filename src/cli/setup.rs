@@ -138,6 +138,10 @@ pub fn load_with_rule_base(
     setup: &Setup,
 ) -> Result<(Box<dyn Environment>, FriqParams, RuleBase), CliError> {
     let base = load_rule_base(path)?;
+    if base.is_empty() {
+        // Nothing can be concluded from no rules: every command that takes a base needs one.
+        return Err(CliError::Input(format!("{}: rules: the rule base holds no rules", path.display())));
+    }
     if let (None, Some(name)) = (&setup.env, base.env()) {
         registry::make(name).map_err(|e| CliError::Input(format!("{}: env: {e}", path.display())))?;
     }

@@ -387,8 +387,10 @@ fn open_run(args: &TrainArgs) -> Result<OpenRun, CliError> {
     let (environment, trainer, episodes, out, every) = match &args.resume {
         Some(dir) => {
             lock = Some(lock_run_folder(dir, "--resume", false)?);
-            let resumed =
-                RunFolder::resume(dir, args.max_episodes, |name| registry::make(name).map_err(CliError::from))?;
+            let checkpoint = dir.join(hfriq::learn::CHECKPOINT_FILE);
+            let resumed = RunFolder::resume(dir, args.max_episodes, |name| {
+                registry::make(name).map_err(|e| CliError::Input(format!("{}: env: {e}", checkpoint.display())))
+            })?;
             let ResumedRun { environment, trainer, episodes, checkpoint_every } = resumed;
             let base = trainer.learner().rule_base();
             let injected = (0..base.len()).any(|i| base.injected(i).is_some())

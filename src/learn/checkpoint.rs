@@ -215,8 +215,20 @@ impl Checkpoint {
             )
             .into());
         }
-        let config = self.params.clone().check(state_dims, actions)?;
+        let config = self.params.clone().check(state_dims, actions).map_err(|e| match e {
+            LearnError::InvalidParameter { field, reason } => content(format!("params.{field}"), reason),
+            other => content("params".into(), other.to_string()),
+        })?;
         let learner = FriqLearner::new(config, base)?;
+        // Between episodes the trainer's snapshot is the base's consequents (only a converged
+        // run prunes after it): another would fake the next episode's largest change.
+        if !self.trainer.converged && self.trainer.snapshot != crate::run::Learner::snapshot(&learner) {
+            return Err(content(
+                "trainer.snapshot".into(),
+                "is not the consequents of the rule base it holds, by rule id".into(),
+            )
+            .into());
+        }
         Ok(Trainer::resume(learner, self.trainer.clone()))
     }
 }

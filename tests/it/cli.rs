@@ -133,12 +133,11 @@ fn reduce_distill_and_draw_expert_bases() {
     assert!(o.status.success(), "{}", stderr(&o));
     let all = std::fs::read_to_string(path("all.rules")).unwrap();
     assert!(all.lines().filter(|l| l.starts_with("if ")).count() >= count, "{all}");
+    // A margin no state reaches gives no rules, and a rule file holds at least one.
     let o = hfriq(&["distill", &path("reduced.json"), "--min-margin", "1e9", "--out", &path("none.rules")]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read_to_string(path("none.rules")).unwrap().lines().filter(|l| l.starts_with("if ")).count(),
-        0
-    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("leads by 1.0000e9 nowhere); nothing written"), "{}", stderr(&o));
+    assert!(!Path::new(&path("none.rules")).exists());
     let o = hfriq(&["distill", &path("reduced.json"), "--min-margin", "nan", "--out", &path("bad.rules")]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--min-margin"), "{}", stderr(&o));

@@ -236,3 +236,37 @@ fn table1_runs_from_any_folder() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(dir.path().join("t/runs.jsonl")).unwrap().lines().count(), 10);
 }
+
+#[test]
+fn a_checkpoint_that_contradicts_itself_is_refused_with_the_file_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let r = run.to_str().unwrap();
+    assert!(hfriq(&["train", "-q", "--max-episodes", "3", "--out", r]).status.success());
+    let path = run.join("checkpoint.json");
+    // Edited as text: the checkpoint's random state is a 128-bit integer, which a JSON value
+    // would round to a float.
+    let original = std::fs::read_to_string(&path).unwrap();
+    let edited = |change: &dyn Fn(&str) -> String| {
+        std::fs::write(&path, change(&original)).unwrap();
+        hfriq(&["train", "-q", "--resume", r, "--max-episodes", "5"])
+    };
+    let checkpoint = path.to_str().unwrap();
+    let other_snapshot = |c: &str| {
+        let at = c.find("\"snapshot\":[").unwrap() + "\"snapshot\":".len();
+        let end = at + c[at..].find("]]").unwrap() + 2;
+        format!("{}[[999,0.0]]{}", &c[..at], &c[end..])
+    };
+    refused(&edited(&other_snapshot), &[checkpoint, "trainer.snapshot"]);
+    refused(&edited(&|c| c.replacen("\"alpha\":0.5", "\"alpha\":2.0", 1)), &[checkpoint, "params.update.alpha"]);
+    refused(
+        &edited(&|c| c.replacen("\"env\":\"mountain-car\"", "\"env\":\"moon\"", 1)),
+        &[checkpoint, "env: unknown environment 'moon'"],
+    );
+    let o = edited(&|c| c.to_string());
+    assert!(o.status.success(), "the checkpoint as written resumes: {}", stderr(&o));
+    let mut empty = base();
+    empty["rules"] = serde_json::json!([]);
+    let empty = write_json(dir.path(), "empty.json", &empty);
+    refused(&hfriq(&["evaluate", "--rules", &empty]), &[&empty, "holds no rules"]);
+}
