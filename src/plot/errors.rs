@@ -9,6 +9,11 @@ pub enum PlotError {
     /// A dimension name that the rule base does not have among its state dimensions.
     #[error("unknown dimension '{name}' (the state dimensions: {available})")]
     UnknownDimension { name: String, available: String },
+    /// An angle drawn from its cosine and sine, named for the y axis.
+    #[error(
+        "'{name}' is an angle drawn from its cosine and sine, along x only: pass --x {name} (and a --y such as {velocity})"
+    )]
+    AngleOnY { name: String, velocity: String },
     /// The action dimension named where a state dimension is needed.
     #[error("'{name}' is the action dimension; a plane is of two state dimensions ({available})")]
     ActionDimension { name: String, available: String },

@@ -97,8 +97,13 @@ impl Plane {
             Some((name, None)) => (Some(state_index(dimensions, name)?), None),
             None => (None, None),
         };
-        let y = y.map(|name| state_index(dimensions, name)).transpose()?;
         let in_pair = |k: usize| angles.iter().any(|&(c, s, _)| k == c || k == s);
+        if let Some(name) = y.filter(|&name| angle_named(name).is_some()) {
+            let velocity =
+                (0..states).find(|&k| !in_pair(k)).map_or_else(String::new, |k| dimensions[k].name.clone());
+            return Err(PlotError::AngleOnY { name: name.into(), velocity });
+        }
+        let y = y.map(|name| state_index(dimensions, name)).transpose()?;
         let (x, x_sine, y) = match (x, y) {
             (Some(x), Some(y)) => (x, x_sine, y),
             (Some(x), None) => (x, x_sine, (0..states).find(|&k| k != x && Some(k) != x_sine).unwrap_or(0)),
@@ -320,6 +325,11 @@ mod tests {
         // The other link straight (cos 1, sin 0), the other velocity at 0.
         assert_eq!(plane.fixed().collect::<Vec<_>>(), [(2, 1.0), (3, 0.0), (5, 0.0)]);
         assert!((plane.x_of(&[0.0, 1.0, 1.0, 0.0, 0.0, 0.0]) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        let on_y = Plane::new(dims, Some("velocity1"), Some("theta2"), &[]).unwrap_err().to_string();
+        assert!(
+            on_y.starts_with("'theta2' is an angle drawn from its cosine and sine, along x only: pass --x theta2"),
+            "{on_y}"
+        );
         let named = Plane::new(dims, Some("theta2"), Some("velocity2"), &[]).unwrap();
         assert_eq!((named.x(), named.y(), named.x_name(dims)), (2, 5, "theta2".to_string()));
         // The raw plane stays: cos against sin.
