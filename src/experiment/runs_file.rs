@@ -211,7 +211,15 @@ impl RunsAppender {
         use std::io::Write;
         let line = runs_jsonl(std::slice::from_ref(result))?;
         let mut file = self.file.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        file.write_all(line.as_bytes()).map_err(|source| ExperimentError::Write { path: self.path.clone(), source })
+        let whole = file.metadata().map(|m| m.len());
+        file.write_all(line.as_bytes()).map_err(|source| {
+            // A full disk can take part of the line: cut back to the last whole one, so that
+            // the file holds whole lines only, as a rerun into the folder expects.
+            if let Ok(len) = whole {
+                let _ = file.set_len(len);
+            }
+            ExperimentError::Write { path: self.path.clone(), source }
+        })
     }
 }
 
