@@ -212,19 +212,19 @@ impl QFunction {
         if let Some((slot, action)) = self.cache.held() {
             let m = self.base.len();
             self.weights.clear();
-            self.weights.resize(m, 0.0);
             let entry = self.cache.get(slot);
             match entry.share(action) {
                 Some(share) => {
+                    self.weights.resize(m, 0.0);
                     for &i in entry.exact(action) {
                         self.weights[i] = share;
                     }
                 }
                 None => {
+                    // Written once, not zeroed first: every rule has a weight here.
                     let inverse = entry.inverse_sum(action);
-                    for (w, &r) in self.weights.iter_mut().zip(entry.raw(action)) {
-                        *w = r * inverse;
-                    }
+                    self.weights.extend(entry.raw(action).iter().take(m).map(|&r| r * inverse));
+                    self.weights.resize(m, 0.0);
                 }
             }
         }
