@@ -99,8 +99,7 @@ impl Plane {
         };
         let in_pair = |k: usize| angles.iter().any(|&(c, s, _)| k == c || k == s);
         if let Some(name) = y.filter(|&name| angle_named(name).is_some()) {
-            let velocity =
-                (0..states).find(|&k| !in_pair(k)).map_or_else(String::new, |k| dimensions[k].name.clone());
+            let velocity = (0..states).find(|&k| !in_pair(k)).map_or_else(String::new, |k| dimensions[k].name.clone());
             return Err(PlotError::AngleOnY { name: name.into(), velocity });
         }
         let y = y.map(|name| state_index(dimensions, name)).transpose()?;

@@ -203,6 +203,16 @@ pub fn parse_rule_base(text: &str, path: &Path) -> Result<RuleBase, RuleError> {
                 format!("names a rule beyond next_id {} or holds a value that is not finite", file.next_id),
             ));
         }
+        // A merge joins two rules, and the one absorbed is gone from the base.
+        if m.survivor == m.absorbed.id {
+            return Err(content(&format!("merges[{i}]"), format!("merges rule id {} into itself", m.survivor.0)));
+        }
+        if base.index_of(m.absorbed.id).is_some() {
+            return Err(content(
+                &format!("merges[{i}].absorbed.id"),
+                format!("{} is a rule of the base, not one a merge took away", m.absorbed.id.0),
+            ));
+        }
         // The report reads the absorbed rule's points as the base's: of its length, in its ranges.
         let points = std::iter::once(("antecedent", &m.absorbed.antecedent))
             .chain(m.absorbed.injected.as_ref().map(|p| ("injected", p)));
@@ -357,5 +367,15 @@ mod tests {
             let e = parse_rule_base(&rule_base_to_json(&b), Path::new("m.json")).unwrap_err();
             assert!(e.to_string().contains(field), "{e}");
         }
+        let mut live = absorbed.clone();
+        live.id = b.id(4);
+        b.set_merges(vec![record(live)]);
+        let e = parse_rule_base(&rule_base_to_json(&b), Path::new("m.json")).unwrap_err().to_string();
+        assert!(e.contains("merges[0].absorbed.id") && e.contains("is a rule of the base"), "{e}");
+        let mut itself = absorbed;
+        itself.id = RuleId(1);
+        b.set_merges(vec![record(itself)]);
+        let e = parse_rule_base(&rule_base_to_json(&b), Path::new("m.json")).unwrap_err().to_string();
+        assert!(e.contains("merges[0]: merges rule id 1 into itself"), "{e}");
     }
 }
