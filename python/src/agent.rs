@@ -112,7 +112,7 @@ fn parameters(
         (None, name) => preset(name.unwrap_or(default_preset(spec, experts)), spec).map_err(learn_error)?,
     };
     if optimize {
-        params.optimize();
+        params.optimize_for(spec);
     }
     for (key, json) in crate::experiment::parse_settings(settings.to_vec())? {
         params.set(&key, json).map_err(|e| parameter_error(&key, e.to_string()))?;

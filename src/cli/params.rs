@@ -15,7 +15,7 @@ pub struct ParamsArgs {
 pub fn run(args: ParamsArgs) -> Result<(), CliError> {
     let (environment, mut params) = args.setup.load()?;
     if args.optimize {
-        params.optimize();
+        params.optimize_for(environment.spec());
     }
     let params = args.setup.settled(params, environment.as_ref())?;
     let text = serde_json::to_string_pretty(&params).map_err(|e| CliError::Run(e.to_string()))?;

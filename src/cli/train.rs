@@ -429,7 +429,7 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer<
         params.episode.max_steps = n;
     }
     if args.optimize {
-        params.optimize();
+        params.optimize_for(&spec);
     }
     let params = args.setup.settled(params, environment.as_ref())?;
     let mut run = RunBuilder::new(params, &spec).seed(args.seed);

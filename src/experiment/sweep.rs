@@ -88,7 +88,7 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
     let env_spec = environment.spec();
     let mut base = preset(spec.preset_name(env_spec), env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
     if spec.optimize {
-        base.optimize();
+        base.optimize_for(env_spec);
     }
     if spec.grid.values().any(Vec::is_empty) {
         return Err(ExperimentError::Invalid("sweep grid: every key needs at least one value".into()));

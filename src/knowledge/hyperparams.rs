@@ -268,6 +268,19 @@ impl Default for PruningParams {
 }
 
 impl PruningParams {
+    /// The default tolerances as shares of `reward_scale`, how far apart the returns of a bad
+    /// and a good episode lie: a two-hundredth of it for Q values, a thousandth on the path.
+    ///
+    /// # Examples
+    /// ```
+    /// use hfriq::knowledge::PruningParams;
+    /// assert_eq!(PruningParams::for_reward_scale(10_000.0), PruningParams::default());
+    /// assert_eq!(PruningParams::for_reward_scale(200.0).q_tolerance, 1.0);
+    /// ```
+    pub fn for_reward_scale(reward_scale: f64) -> Self {
+        Self { q_tolerance: reward_scale / 200.0, path_tolerance: reward_scale / 1000.0, converged_tolerance: None }
+    }
+
     /// Check the ranges.
     ///
     /// # Errors

@@ -480,6 +480,16 @@ impl FriqParams {
         self.update.trace_decay = 0.0;
     }
 
+    /// [`FriqParams::optimize`] for the environment `spec` describes: where the parameters
+    /// set no pruning of their own, its tolerances are shares of the environment's reward
+    /// scale ([`PruningParams::for_reward_scale`]; Mountain car's 10 000 gives the defaults),
+    /// so that a task whose returns are fifty times smaller is not pruned as if they were not.
+    pub fn optimize_for(&mut self, spec: &crate::env::EnvSpec) {
+        let groups = self.optimised.get_or_insert_with(OptimisedGroups::default);
+        groups.pruning.get_or_insert_with(|| PruningParams::for_reward_scale(spec.reward_scale));
+        self.optimize();
+    }
+
     /// Validate against the environment `spec` describes ([`FriqParams::check`] with its
     /// observation count and action set).
     ///
@@ -763,6 +773,27 @@ mod tests {
             "episode.observation_grid[0].points[0]: 7.5 lies outside the universe [-2, 2] (interpolation.universes[0])"
         );
         assert_eq!(error_of(|_| {}), "", "the preset itself checks");
+    }
+
+    #[test]
+    fn optimize_for_an_environment_prunes_on_the_scale_of_its_rewards() {
+        let env = MountainCar::new();
+        let mut plain = preset("friq-reference", env.spec()).unwrap_or_else(|_| unreachable!());
+        let mut scaled = plain.clone();
+        plain.optimize();
+        scaled.optimize_for(env.spec());
+        assert_eq!(scaled.pruning, plain.pruning, "Mountain car's scale gives the defaults");
+        let gym = crate::env::gym::GymMountainCar::new();
+        let mut params = preset("friq-dense", gym.spec()).unwrap_or_else(|_| unreachable!());
+        params.optimize_for(gym.spec());
+        let pruning = params.pruning.unwrap_or_else(|| unreachable!());
+        assert_eq!((pruning.q_tolerance, pruning.path_tolerance), (1.0, 0.2), "returns of -200, not -10 000");
+        // A preset's own pruning stays.
+        let mut own = preset("hfriq", env.spec()).unwrap_or_else(|_| unreachable!());
+        let mut again = own.clone();
+        own.optimize();
+        again.optimize_for(env.spec());
+        assert_eq!(own, again);
     }
 
     #[test]

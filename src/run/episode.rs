@@ -178,6 +178,12 @@ impl EpisodeRun {
     ) -> Result<bool, LearnError> {
         let (episode, step) = (self.episode, self.outcome.steps + 1);
         check_observation(observation, episode, step)?;
+        // Refused before anything learns from it: an optimistic start would raise the whole
+        // Q-function by it.
+        if !result.reward.is_finite() {
+            let what = format!("the environment's reward {}", result.reward);
+            return Err(LearnError::NotFinite { episode, step, what });
+        }
         self.next.copy_from_slice(observation);
         protocol.clip(&mut self.next);
         protocol.quantise(&mut self.next);

@@ -22,3 +22,53 @@ fn an_infinite_td_update_names_episode_step_and_values() {
     assert!(err.to_string().contains("episode 3, step 2"), "{err}");
     assert_eq!(learner.rule_base().consequents(), &before[..], "nothing was written");
 }
+
+/// Gymnasium's Mountain car, whose reward turns `reward` at step `at`.
+struct RewardAt<E> {
+    env: E,
+    at: usize,
+    reward: f64,
+    steps: usize,
+}
+
+impl<E: Environment> Environment for RewardAt<E> {
+    fn spec(&self) -> &hfriq::env::EnvSpec {
+        self.env.spec()
+    }
+    fn reset(&mut self, seed: Option<u64>, observation: &mut [f64]) {
+        self.steps = 0;
+        self.env.reset(seed, observation);
+    }
+    fn step(&mut self, action: usize, observation: &mut [f64]) -> hfriq::env::StepOutcome {
+        self.steps += 1;
+        let mut outcome = self.env.step(action, observation);
+        if self.steps == self.at {
+            outcome.reward = self.reward;
+        }
+        outcome
+    }
+}
+
+#[test]
+fn a_reward_that_is_not_finite_or_would_overflow_leaves_every_value_finite() {
+    use hfriq::env::gym::GymMountainCar;
+    // The generic dense preset starts optimistically: the largest reward raises every value.
+    let spec = GymMountainCar::new().spec().clone();
+    let params = hfriq::registry::generic_dense(&spec).unwrap();
+    assert!(params.rules.optimistic_start);
+    for reward in [f64::INFINITY, f64::NAN, 1e308] {
+        let mut env = RewardAt { env: GymMountainCar::new(), at: 3, reward, steps: 0 };
+        let mut trainer = hfriq::learn::RunBuilder::new(params.clone(), &spec).seed(1).build().unwrap();
+        // A huge finite reward may be learned from, or stop the run where a value would
+        // overflow; one that is not finite stops it, named.
+        match trainer.run_episode(&mut env) {
+            Err(err) => {
+                assert!(matches!(err, LearnError::NotFinite { episode: 1, .. }), "{reward}: {err}");
+                assert!(reward.is_finite() || err.to_string().contains("the environment's reward"), "{err}");
+            }
+            Ok(record) => assert!(reward.is_finite() && record.reward == reward, "{reward}: {record:?}"),
+        }
+        let base = trainer.learner().rule_base();
+        assert!(base.consequents().iter().all(|q| q.is_finite()), "{reward}: {:?}", base.consequents());
+    }
+}

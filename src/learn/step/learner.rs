@@ -211,7 +211,15 @@ impl FriqLearner {
     pub fn observe_reward(&mut self, reward: f64) {
         if self.config.params.rules.optimistic_start && self.largest_reward.is_none_or(|r| reward > r) {
             let before = self.optimistic_value();
-            self.largest_reward = Some(reward);
+            let previous = self.largest_reward.replace(reward);
+            // A rise that would take a consequent past f64 is not made: the TD update of this
+            // step then names the reward that would have caused it.
+            let rise = self.optimistic_value() - before;
+            let base = self.q.base();
+            if !(0..base.len()).all(|i| (base.q(i) + rise).is_finite()) {
+                self.largest_reward = previous;
+                return;
+            }
             self.raise_start_value(before);
         }
     }
