@@ -15,7 +15,7 @@ pub struct EvaluateArgs {
     #[arg(long, value_name = "FILE.rules")]
     expert: Option<PathBuf>,
     /// Initial consequent of expert rules (default: the environment's expert q, e.g. 1000 on Mountain car).
-    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    #[arg(long, value_name = "Q", allow_negative_numbers = true, value_parser = super::finite_number)]
     q_init: Option<f64>,
     /// Seed of the environment's reset.
     #[arg(long, default_value_t = 0)]

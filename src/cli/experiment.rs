@@ -113,7 +113,7 @@ struct Table1Plan {
     reference_preset: Option<String>,
     /// The expert rules' initial consequent, II.a to III.d (default: the environment's expert
     /// q, 1000).
-    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    #[arg(long, value_name = "Q", allow_negative_numbers = true, value_parser = super::finite_number)]
     q_init: Option<f64>,
     /// Set a parameter of every case (a dotted path as `hfriq params` prints it, and a JSON
     /// value), e.g. `--set injection.alternatives_q=-1000`; repeatable.
@@ -178,6 +178,10 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             } else {
                 envs
             };
+            // A task named twice would plan its runs twice, under the same seeds.
+            if let Some((i, e)) = envs.iter().enumerate().find(|(i, e)| envs[..*i].contains(e)) {
+                return Err(CliError::Input(format!("--env {e}: named twice (the {} --env)", ordinal(i + 1))));
+            }
             let specs =
                 plan_compare(&envs, seeds, base_seed, &super::parse_settings(&set)?).map_err(experiment_error)?;
             let manifest = Manifest::of("compare", &specs, None);
@@ -386,4 +390,16 @@ fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
     print_rows(&rows)?;
     outln!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());
     Ok(())
+}
+
+/// `1st`, `2nd`, `3rd`, `4th`, ….
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (1, 11) | (2, 12) | (3, 13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
 }

@@ -66,6 +66,7 @@ impl From<ByArg> for DistillBy {
 
 pub fn distill_run(args: DistillArgs) -> Result<(), CliError> {
     super::check_output(&args.out)?;
+    super::check_not_input(&args.out, &args.input)?;
     let (environment, params, base) = load_with_rule_base(&args.input, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
@@ -152,7 +153,7 @@ struct CheckArgs {
     /// The expert rules to judge.
     rules: PathBuf,
     /// Steps more than the best action's that an action may take and still be correct.
-    #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
+    #[arg(long, default_value_t = DEFAULT_TOLERANCE, value_parser = super::whole_number)]
     tolerance: usize,
     /// Write the base with each wrong rule's action replaced by the best action at its state.
     #[arg(long, value_name = "FILE.rules", conflicts_with = "keep")]
@@ -202,6 +203,14 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
     let params = draw.setup.settled(params, environment.as_ref())?;
     let from = load_experts(&draw.from, &params, environment.as_ref())?;
     let actions = &environment.spec().actions;
+    let drawn_from = matches!(args.kind, ExpertsKind::Fragment(_) | ExpertsKind::Partial(_));
+    if let Some(count) = draw.count.filter(|&c| drawn_from && c > from.rules.len()) {
+        return Err(CliError::Input(format!(
+            "--count {count}: {} holds {} rules",
+            draw.from.display(),
+            from.rules.len()
+        )));
+    }
     let mut rng = stream(draw.seed, &format!("experts-{name}"));
     let drawn = match &args.kind {
         ExpertsKind::Fragment(_) => fragment(&from, draw.count.unwrap_or(10), &mut rng),

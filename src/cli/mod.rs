@@ -111,6 +111,34 @@ fn check_output(path: &std::path::Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A flag's number that must be finite (it becomes a rule's value or a table's entry).
+fn finite_number(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("{text} must be a finite number")),
+        Err(_) => Err(format!("'{text}' is not a number")),
+    }
+}
+
+/// A flag's count: a whole number, 0 or more.
+fn whole_number(text: &str) -> Result<usize, String> {
+    text.trim().parse::<usize>().map_err(|_| format!("'{text}' must be a whole number, 0 or more"))
+}
+
+/// Check that `out` is not the file `input` the command reads: a figure, a report or rules
+/// in another format written there would replace what they were made from.
+fn check_not_input(out: &std::path::Path, input: &std::path::Path) -> Result<(), CliError> {
+    let same = out == input
+        || std::fs::canonicalize(out).ok().zip(std::fs::canonicalize(input).ok()).is_some_and(|(a, b)| a == b);
+    if same && !is_device(out) {
+        return Err(CliError::Input(format!(
+            "--out {}: is the input file; name another, or it would be overwritten",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Whether `path` is a device file (/dev/null, /dev/full): written in place, not beside, and
 /// shared by any number of outputs.
 fn is_device(path: &std::path::Path) -> bool {

@@ -103,6 +103,7 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         Figure::Policy(map) => draw_map(&map, true),
         Figure::Value(map) => draw_map(&map, false),
         Figure::Run { log, out } => {
+            super::check_not_input(&out, &log)?;
             let run = read_run_log(&log).map_err(|e| plot_error(&log, e))?;
             let title = format!("Training run: {}", file_name(&log));
             let svg = run_curves_svg(&run, &title).map_err(|e| plot_error(&log, e))?;
@@ -142,6 +143,7 @@ fn file_name(path: &Path) -> String {
 }
 
 fn draw_validation(args: &ValidationArgs) -> Result<(), CliError> {
+    super::check_not_input(&args.out, &args.rules)?;
     let (environment, params, base) = load_with_rule_base(&args.rules, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;
@@ -173,6 +175,7 @@ fn plot_error(context: &Path, e: PlotError) -> CliError {
 }
 
 fn draw_map(args: &MapArgs, policy: bool) -> Result<(), CliError> {
+    super::check_not_input(&args.out, &args.rules)?;
     let (environment, params, base) = load_with_rule_base(&args.rules, &args.setup)?;
     let spec = environment.spec();
     let config = params.check_for(spec)?;

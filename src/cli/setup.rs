@@ -110,7 +110,7 @@ impl Setup {
                 let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
                 let params: FriqParams = serde_json::from_str(text).map_err(|e| {
                     let message = e.to_string();
-                    let message = message.split(" at line ").next().unwrap_or_default();
+                    let message = hfriq::learn::in_json_terms(message.split(" at line ").next().unwrap_or_default());
                     CliError::Input(format!("{}:{}:{}: {message}", path.display(), e.line().max(1), e.column().max(1)))
                 })?;
                 params.clone().check_for(environment.spec()).map_err(|e| {

@@ -23,7 +23,7 @@ pub struct TrainArgs {
     #[arg(long)]
     optimize: bool,
     /// Initial consequent of expert rules (default: the environment's expert q, e.g. 1000 on Mountain car).
-    #[arg(long, value_name = "Q", allow_negative_numbers = true, requires = "expert")]
+    #[arg(long, value_name = "Q", allow_negative_numbers = true, value_parser = super::finite_number, requires = "expert")]
     q_init: Option<f64>,
     /// Seed of every random stream of the run.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
@@ -55,7 +55,7 @@ pub struct TrainArgs {
     #[arg(
         long,
         value_name = "DIR",
-        conflicts_with_all = ["out", "expert", "optimize", "q_init", "seed", "max_steps", "env", "preset", "params"]
+        conflicts_with_all = ["out", "expert", "optimize", "q_init", "seed", "max_steps", "env", "preset", "params", "set"]
     )]
     resume: Option<PathBuf>,
     /// Replace the run that --out already holds (without it, a folder with a run in it is
@@ -440,9 +440,6 @@ fn fresh(args: &TrainArgs) -> Result<(Box<dyn hfriq::env::Environment>, Trainer<
     let config = run.config()?;
     if let Some(path) = &args.expert {
         let experts = load_experts(path, config.params(), environment.as_ref())?;
-        if let Some(q) = args.q_init.filter(|q| !q.is_finite()) {
-            return Err(CliError::Input(format!("--q-init {q} must be a finite number")));
-        }
         run = run.experts(experts, args.q_init.unwrap_or_else(|| registry::expert_q(&spec)));
     }
     Ok((environment, run.build()?))

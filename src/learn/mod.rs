@@ -31,7 +31,7 @@ pub use hyperparams::{
 };
 pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run_folder::{CHECKPOINT_FILE, RUN_FILES, ResumedRun, RunFolder};
-pub use settings::parse_setting;
+pub use settings::{in_json_terms, parse_setting};
 pub use step::{
     ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,
     StepReport, TermsInsertion, UpdateLimit, snap_to_terms,

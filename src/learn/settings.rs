@@ -60,7 +60,13 @@ impl FriqParams {
 
 /// A serde message with the Rust types it names (`struct UpdateParams`, `f64`, `usize`) said as
 /// the JSON they stand for.
-fn in_json_terms(message: &str) -> String {
+///
+/// # Examples
+/// ```
+/// let m = hfriq::learn::in_json_terms("invalid type: string \"0.5\", expected f64");
+/// assert_eq!(m, "invalid type: string \"0.5\", expected a number");
+/// ```
+pub fn in_json_terms(message: &str) -> String {
     let mut out = message.to_string();
     while let Some(at) = out.find("expected struct ") {
         // "struct Name" or "struct Name with 7 elements": a group of parameters.

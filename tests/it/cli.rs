@@ -334,8 +334,9 @@ fn a_mistyped_environment_preset_or_parameter_is_answered_with_what_was_meant() 
 
 #[test]
 fn q_init_without_expert_rules_is_refused_as_it_would_change_nothing() {
+    // A value that is no finite number is refused as it is read.
     let o = hfriq(&["train", "--q-init", "NaN"]);
-    assert_bad_input(&o, &["--expert"]);
+    assert_bad_input(&o, &["--q-init", "must be a finite number"]);
     let o = hfriq(&["train", "--q-init", "5", "--max-episodes", "1"]);
     assert_bad_input(&o, &["--expert"]);
 }

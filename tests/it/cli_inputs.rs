@@ -270,3 +270,50 @@ fn a_checkpoint_that_contradicts_itself_is_refused_with_the_file_named() {
     let empty = write_json(dir.path(), "empty.json", &empty);
     refused(&hfriq(&["evaluate", "--rules", &empty]), &[&empty, "holds no rules"]);
 }
+
+#[test]
+fn an_output_is_never_the_input_and_flags_are_checked_as_they_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let b = write_json(dir.path(), "base.json", &base());
+    let before = std::fs::read(&b).unwrap();
+    for command in [vec!["distill", &b, "--out", &b], vec!["plot", "policy", &b, "--out", &b]] {
+        refused(&hfriq(&command), &["is the input file"]);
+    }
+    assert_eq!(std::fs::read(&b).unwrap(), before, "the input is as it was");
+    let csv = dir.path().join("r.csv");
+    refused(&hfriq(&["report", &b, "--out", csv.to_str().unwrap()]), &["--out and --out's CSV both name"]);
+    let correct = format!("{}/experts/mountain_car/correct.rules", env!("CARGO_MANIFEST_DIR"));
+    let x = dir.path().join("x.rules");
+    refused(
+        &hfriq(&[
+            "experts",
+            "partial",
+            "--from",
+            &correct,
+            "--count",
+            "17",
+            "--seed",
+            "1",
+            "--out",
+            x.to_str().unwrap(),
+        ]),
+        &["--count 17", "holds 16 rules"],
+    );
+    for (args, part) in [
+        (vec!["train", "--expert", &correct, "--q-init=NaN"], "NaN must be a finite number"),
+        (vec!["experts", "check", &correct, "--tolerance=-1"], "'-1' must be a whole number"),
+        (vec!["train", "--resume", "somewhere", "--set", "update.alpha=0.1"], "cannot be used with '--set"),
+        (vec!["experiment", "compare", "--env", "gym-cart-pole", "--env", "gym-cart-pole"], "named twice"),
+    ] {
+        let o = hfriq(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(part), "{args:?}: {}", stderr(&o));
+    }
+    let params = dir.path().join("p.json");
+    let text =
+        String::from_utf8(hfriq(&["params"]).stdout).unwrap().replacen("\"alpha\": 0.5", "\"alpha\": \"0.5\"", 1);
+    std::fs::write(&params, text).unwrap();
+    let o = hfriq(&["params", "--params", params.to_str().unwrap()]);
+    refused(&o, &["p.json:", "expected a number"]);
+    assert!(!stderr(&o).contains("f64"), "{}", stderr(&o));
+}
