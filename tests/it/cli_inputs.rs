@@ -113,15 +113,21 @@ fn allow_conflicts_with_a_word_after_it_names_that_word() {
     refused(&hfriq(&["train", "--expert", rules.to_str().unwrap()]), &["x.rules:1:17:", "found 'please'"]);
 }
 
+/// A run folder of `episodes` episodes in `dir`, and its checkpoint's text: edited as text,
+/// since the random streams' 128-bit states do not survive a JSON value.
+fn short_run(dir: &Path, episodes: usize) -> (std::path::PathBuf, String) {
+    let run = dir.join("run");
+    let o = hfriq(&["train", "-q", "--max-episodes", &episodes.to_string(), "--out", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(run.join("checkpoint.json")).unwrap();
+    (run, text)
+}
+
 #[test]
 fn a_bad_rule_base_inside_a_checkpoint_is_placed_in_it() {
     let dir = tempfile::tempdir().unwrap();
-    let run = dir.path().join("run");
-    let r = run.to_str().unwrap();
-    assert!(hfriq(&["train", "-q", "--max-episodes", "1", "--out", r]).status.success());
-    let path = run.join("checkpoint.json");
-    // Edited as text: the random streams' 128-bit states do not survive a JSON value.
-    let good = std::fs::read_to_string(&path).unwrap();
+    let (run, good) = short_run(dir.path(), 1);
+    let (r, path) = (run.to_str().unwrap(), run.join("checkpoint.json"));
     for (from, to, message) in [
         (r#"\"next_id\""#, r#"\"next_idx\""#, "checkpoint.json: rule_base: line "),
         (r#"\"hi\": 0.5"#, r#"\"hi\": 0.6"#, "checkpoint.json: rule_base: dimensions[0].hi"),
@@ -240,13 +246,8 @@ fn table1_runs_from_any_folder() {
 #[test]
 fn a_checkpoint_that_contradicts_itself_is_refused_with_the_file_named() {
     let dir = tempfile::tempdir().unwrap();
-    let run = dir.path().join("run");
-    let r = run.to_str().unwrap();
-    assert!(hfriq(&["train", "-q", "--max-episodes", "3", "--out", r]).status.success());
-    let path = run.join("checkpoint.json");
-    // Edited as text: the checkpoint's random state is a 128-bit integer, which a JSON value
-    // would round to a float.
-    let original = std::fs::read_to_string(&path).unwrap();
+    let (run, original) = short_run(dir.path(), 3);
+    let (r, path) = (run.to_str().unwrap(), run.join("checkpoint.json"));
     let edited = |change: &dyn Fn(&str) -> String| {
         std::fs::write(&path, change(&original)).unwrap();
         hfriq(&["train", "-q", "--resume", r, "--max-episodes", "5"])
