@@ -9,7 +9,7 @@ from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import AgentCore, EnvSpec, LearnerConfig
+from ._core import AgentCore, EnvSpec, LearnerConfig, ParameterError
 from ._core import environments as _environments
 from ._core import gymnasium_twins as _gymnasium_twins
 
@@ -26,8 +26,49 @@ def _settings(params: Optional[Mapping[str, Any]]) -> "tuple[Optional[str], list
     if not params:
         return None, []
     if "episode" in params and "update" in params:
-        return json.dumps(params), []
-    return None, [(key, json.dumps(value)) for key, value in params.items()]
+        return _json(None, params), []
+    return None, [(key, _json(key, value)) for key, value in params.items()]
+
+
+def _json(key: Optional[str], value: Any) -> str:
+    """The setting ``key`` (None: the full parameter set) as JSON: numpy scalars and arrays as
+    the Python values they hold. NaN and the infinities are refused by their dotted path, as
+    the core names fields: JSON has no such numbers, and the core would report a syntax error
+    at column 1."""
+    try:
+        return json.dumps(value, allow_nan=False, default=_plain)
+    except TypeError as e:
+        raise TypeError(f"{key or 'params'}: {e}") from None
+    except ValueError:
+        bad = _non_finite(key, value)
+        if bad is None:
+            raise
+        path, number = bad
+        error = ParameterError(f"{path}: {number} is not a finite number")
+        error.field = path
+        raise error from None
+
+
+def _plain(value: Any) -> Any:
+    """A numpy value as the Python one it holds, for ``json.dumps``."""
+    if isinstance(value, (np.generic, np.ndarray)):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} {value!r} is not a JSON value")
+
+
+def _non_finite(path: Optional[str], value: Any) -> "Optional[tuple[str, float]]":
+    """The dotted path (below ``path``) and value of the first NaN or infinity in ``value``."""
+    if isinstance(value, (np.generic, np.ndarray)):
+        value = value.tolist()
+    if isinstance(value, float):
+        return None if math.isfinite(value) else (path or "params", value)
+    if isinstance(value, Mapping):
+        items = [(f"{path}.{k}" if path else str(k), v) for k, v in value.items()]
+    elif isinstance(value, (list, tuple)):
+        items = [(f"{path}[{i}]", v) for i, v in enumerate(value)]
+    else:
+        return None
+    return next((found for p, v in items if (found := _non_finite(p, v)) is not None), None)
 
 
 def _experts(experts: Experts) -> "tuple[Optional[str], Optional[str]]":
@@ -133,8 +174,10 @@ class Agent:
             return cls(core, gym_actions, env)
         observation_space = env.observation_space
         if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
-            raise ValueError(f"observation space {observation_space}: hfriq needs a one-dimensional Box")
+            raise ValueError(f"observation_space: {observation_space}: hfriq needs a one-dimensional Box")
         size = observation_space.shape[0]
+        if size == 0:
+            raise ValueError(f"observation_space: {observation_space} has no dimensions; hfriq needs at least one")
         dims = list(names) if names is not None else [f"x{k}" for k in range(size)]
         if len(dims) != size:
             raise ValueError(f"names: {len(dims)} names for {size} observation dimensions")
@@ -254,20 +297,25 @@ class Agent:
         until the stop test passes or the episode budget is spent; stable-baselines3's name.
         The environment is ``env``, else the one the agent was made for (:meth:`for_env`),
         else its built-in one, wholly in Rust. ``callback`` gets each episode's record (with
-        a Python environment). Returns the agent."""
-        if total_timesteps < 0:
-            raise ValueError(f"total_timesteps: {total_timesteps} must be at least 0")
+        a Python environment). Returns the agent.
+
+        ``total_timesteps`` is an integer, 0 or more: a ``TypeError`` names it otherwise, a
+        :class:`ParameterError` when it is negative or too large."""
+        if total_timesteps is None:
+            # The core takes None for no limit; stable-baselines3's budget is required.
+            raise TypeError("total_timesteps: expected an integer, got None")
         env = env if env is not None else self._env
         if env is None:
-            self._core.train(None, bool(progress_bar), int(total_timesteps))
+            self._core.train(None, bool(progress_bar), total_timesteps=total_timesteps)
         else:
-            self._core.fit(env, self._gym_actions, None, callback, bool(progress_bar), int(total_timesteps))
+            self._core.fit(env, self._gym_actions, None, callback, bool(progress_bar), total_timesteps=total_timesteps)
         return self
 
     def act(self, observation: Any) -> int:
         """The action for ``observation`` in an episode of your own loop: at the episode's
         reset observation the first action; afterwards the one chosen for the last
-        ``next_observation`` given to :meth:`observe`."""
+        ``next_observation`` given to :meth:`observe`. ``observation`` is checked either way
+        (a sequence of finite numbers, one per dimension)."""
         return self._core.act(observation)
 
     def observe(
@@ -280,10 +328,12 @@ class Agent:
         truncated: bool,
     ) -> Optional[dict]:
         """Learn from one step of your own loop (``action`` must be the one :meth:`act`
-        gave); returns the episode's record when the episode has ended."""
+        gave); returns the episode's record when the episode has ended. ``terminated`` and
+        ``truncated`` are bools (numpy's, or 0 and 1, too)."""
         del observation  # the agent holds the state it chose ``action`` in
-        # The action as given: the core names a negative or non-integer one.
-        return self._core.observe(action, float(reward), next_observation, bool(terminated), bool(truncated))
+        # The action and flags as given: the core names a negative or non-integer action, and
+        # a flag that is no bool.
+        return self._core.observe(action, float(reward), next_observation, terminated, truncated)
 
     def gym_action(self, action: int) -> Any:
         """The Gymnasium action of hfriq's action index ``action``."""
@@ -291,22 +341,27 @@ class Agent:
 
     # ----------------------------------------------------------------------------- queries
     def greedy_action(self, observation: Any) -> int:
-        """The greedy action index at ``observation`` (learning off)."""
-        return self._core.predict(observation)
+        """The greedy action index at ``observation``, a single observation (learning off)."""
+        return self._core.greedy_action(observation)
 
     def predict(
         self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True
     ) -> "tuple[Any, None]":
         """stable-baselines3's ``predict``: the greedy Gymnasium action at ``observation``
-        and ``None`` for the state (the policy has none). hfriq's policy is greedy, so
-        ``deterministic=False`` is refused with ``ValueError``."""
+        and ``None`` for the state (the policy has none). For a batch (a 2-D array, or a
+        sequence of observations: one a row) the actions are a numpy array with one per
+        row, as in stable-baselines3. hfriq's policy is greedy, so ``deterministic=False`` is
+        refused with ``ValueError``."""
         del state, episode_start  # no recurrent state
         if not deterministic:
             raise ValueError("deterministic=False: hfriq's policy is greedy; its exploration is the learner's own")
-        return self.gym_action(self._core.predict(observation)), None
+        action = self._core.predict(observation)
+        if isinstance(action, list):
+            return np.asarray(self._gym_actions)[np.asarray(action, dtype=np.intp)], None
+        return self.gym_action(action), None
 
     def q_values(self, observation: Any) -> np.ndarray:
-        """The Q value of every action at ``observation``."""
+        """The Q value of every action at ``observation``, a single observation."""
         return np.asarray(self._core.q_values(observation), dtype=float)
 
     @property

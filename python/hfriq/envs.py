@@ -23,12 +23,19 @@ class HfriqEnv(gymnasium.Env):
 
     Observations are float64 arrays; the action space is ``Discrete`` (the index of one of
     hfriq's action values, ``action_values``) or, for Pendulum, Gymnasium's ``Box``.
+
+    hfriq's environments do not render: ``render_mode`` (which ``gymnasium.make`` passes) is
+    None, and any other is a ``ValueError``.
     """
 
     metadata = {"render_modes": []}
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, render_mode: Optional[str] = None):
         super().__init__()
+        if render_mode is not None:
+            supported = ", ".join(self.metadata["render_modes"]) or "none"
+            raise ValueError(f"render_mode: {render_mode!r} is not supported (render modes: {supported}); pass None")
+        self.render_mode = render_mode
         self._env = BuiltinEnv(name)
         spec = self._env.spec()
         observation, actions, continuous = spec.observation, spec.actions, spec.continuous

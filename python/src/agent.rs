@@ -1,9 +1,9 @@
 //! The agent: hfriq's trainer with its parameters, rule base and episode protocol, driven
 //! from Python by a Gymnasium environment, a built-in one, or the caller's own loop.
 
-use crate::env::{PyEnvSpec, PyEnvironment, read_observation};
+use crate::env::{PyEnvSpec, PyEnvironment, is_batch, read_observation};
 use crate::errors::{
-    expert_error, learn_error, parameter_error, parse_error, rule_error, type_name, unsigned, unsigned_or_none,
+    expert_error, flag, learn_error, parameter_error, parse_error, rule_error, type_name, unsigned, unsigned_or_none,
 };
 use hfriq::env::{EnvSpec, StepOutcome};
 use hfriq::knowledge::validation_report;
@@ -12,7 +12,7 @@ use hfriq::plot::{PlotError, ValidationReport};
 use hfriq::registry;
 use hfriq::registry::{default_preset, preset};
 use hfriq::rules::{
-    ExpertSchema, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
+    ExpertSchema, RuleBase, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
 };
 use hfriq::run::{EpisodeRecord, Flow, LearnError, Observer, RunSummary, Trainer};
 use pyo3::prelude::*;
@@ -236,7 +236,7 @@ impl AgentCore {
             run = run.experts(base, q_init.unwrap_or_else(|| registry::expert_q(&spec)));
         }
         if let Some(path) = &start_from {
-            let base = load_rule_base(path).map_err(rule_error)?;
+            let base = load_start(path)?;
             let found: Vec<&str> = base.dimensions().iter().map(|d| d.name.as_str()).collect();
             let expected: Vec<&str> = params.rules.dimensions.iter().map(|d| d.name.as_str()).collect();
             if found != expected {
@@ -297,7 +297,7 @@ impl AgentCore {
     /// The environment the rule base saved at `path` names, if any.
     #[staticmethod]
     fn environment_of(path: PathBuf) -> PyResult<Option<String>> {
-        Ok(load_rule_base(&path).map_err(rule_error)?.env().map(str::to_string))
+        Ok(load_start(&path)?.env().map(str::to_string))
     }
 
     /// The run's last greedy evaluation on fresh seeds (JSON), where the stop test made one.
@@ -307,9 +307,10 @@ impl AgentCore {
 
     /// Learn on the Python environment `env` (Gymnasium's `reset` and `step`), giving it
     /// `actions[i]` for action `i`, until the stop test passes, the episode budget is spent,
-    /// or `max_episodes` more have run, or the episode in which `max_steps` more environment
-    /// steps were reached has ended; returns the episodes' records.
-    #[pyo3(signature = (env, actions, max_episodes=None, callback=None, progress=false, max_steps=None))]
+    /// or `max_episodes` more have run, or the episode in which `total_timesteps` more
+    /// environment steps were reached has ended (the name `learn` gives it, so that its errors
+    /// name it); returns the episodes' records.
+    #[pyo3(signature = (env, actions, max_episodes=None, callback=None, progress=false, total_timesteps=None))]
     #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn fit<'py>(
         &mut self,
@@ -319,10 +320,10 @@ impl AgentCore {
         max_episodes: Option<&Bound<'_, PyAny>>,
         callback: Option<Py<PyAny>>,
         progress: bool,
-        max_steps: Option<&Bound<'_, PyAny>>,
+        total_timesteps: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let (max_episodes, max_steps) =
-            (unsigned_or_none("max_episodes", max_episodes)?, unsigned_or_none("max_steps", max_steps)?);
+            (unsigned_or_none("max_episodes", max_episodes)?, unsigned_or_none("total_timesteps", total_timesteps)?);
         if actions.len() != self.spec.actions.len() {
             return Err(parameter_error(
                 "actions",
@@ -356,17 +357,18 @@ impl AgentCore {
     }
 
     /// Learn on the built-in environment the agent was made for, wholly in Rust with the
-    /// interpreter released; Ctrl-C stops it within a tenth of a second.
-    #[pyo3(signature = (max_episodes=None, progress=false, max_steps=None))]
+    /// interpreter released; Ctrl-C stops it within a tenth of a second. `total_timesteps`
+    /// as for `fit`.
+    #[pyo3(signature = (max_episodes=None, progress=false, total_timesteps=None))]
     fn train<'py>(
         &mut self,
         py: Python<'py>,
         max_episodes: Option<&Bound<'_, PyAny>>,
         progress: bool,
-        max_steps: Option<&Bound<'_, PyAny>>,
+        total_timesteps: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let (max_episodes, max_steps) =
-            (unsigned_or_none("max_episodes", max_episodes)?, unsigned_or_none("max_steps", max_steps)?);
+            (unsigned_or_none("max_episodes", max_episodes)?, unsigned_or_none("total_timesteps", total_timesteps)?);
         let Some(name) = self.builtin.clone() else {
             return Err(parameter_error(
                 "env",
@@ -423,11 +425,13 @@ impl AgentCore {
 
     /// The action index for `observation` in an episode the caller drives: the first of a
     /// new episode (its reset observation), or the one chosen at the last `observe`.
+    /// The observation is checked either way: mid-episode it is not used, but one that is no
+    /// observation is a mistake in the caller's loop.
     fn act(&mut self, observation: Bound<'_, PyAny>) -> PyResult<usize> {
+        let obs = self.read("observation", &observation)?;
         if let Some(action) = self.trainer.online_action() {
             return Ok(action);
         }
-        let obs = self.read("observation", &observation)?;
         self.trainer.start_online_episode(&self.spec, &obs).map_err(learn_error)
     }
 
@@ -439,10 +443,11 @@ impl AgentCore {
         action: &Bound<'_, PyAny>,
         reward: f64,
         next_observation: Bound<'_, PyAny>,
-        terminated: bool,
-        truncated: bool,
+        terminated: &Bound<'_, PyAny>,
+        truncated: &Bound<'_, PyAny>,
     ) -> PyResult<Option<Bound<'py, PyDict>>> {
         let action: usize = unsigned("action", action)?;
+        let (terminated, truncated) = (flag("terminated", terminated)?, flag("truncated", truncated)?);
         match self.trainer.online_action() {
             None => return Err(crate::errors::value_error("observe: no episode under way; call act first".into())),
             Some(expected) if expected != action => {
@@ -462,9 +467,25 @@ impl AgentCore {
     }
 
     /// The greedy action index at `observation` (learning off).
-    fn predict(&mut self, observation: Bound<'_, PyAny>) -> PyResult<usize> {
+    fn greedy_action(&mut self, observation: Bound<'_, PyAny>) -> PyResult<usize> {
         let obs = self.read("observation", &observation)?;
         Ok(self.trainer.greedy_action(&self.spec, &obs).map_err(learn_error)?.0)
+    }
+
+    /// The greedy action index at `observation`, or the list of them for a batch (a 2-D
+    /// array or a sequence of observations, one a row), as stable-baselines3's `predict`.
+    fn predict<'py>(&mut self, py: Python<'py>, observation: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        if !is_batch(&observation) {
+            return Ok(self.greedy_action(observation)?.into_pyobject(py)?.into_any());
+        }
+        let rows = observation.call_method0("tolist").unwrap_or_else(|_| observation.clone());
+        let mut actions = Vec::new();
+        for (i, row) in rows.try_iter()?.enumerate() {
+            let mut obs = vec![0.0; self.spec.observation.len()];
+            read_observation(&format!("observation[{i}]"), &row?, &mut obs)?;
+            actions.push(self.trainer.greedy_action(&self.spec, &obs).map_err(learn_error)?.0);
+        }
+        actions.into_pyobject(py)
     }
 
     /// The Q value of every action at `observation`.
@@ -478,8 +499,16 @@ impl AgentCore {
         rule_base_to_json(self.trainer.learner().rule_base())
     }
 
-    /// Save the rule base (hfriq's rule-base JSON, written atomically).
+    /// Save the rule base (hfriq's rule-base JSON, written atomically). A missing folder is
+    /// said as the CLI says it.
     fn save(&self, path: PathBuf) -> PyResult<()> {
+        if let Some(folder) = path.parent().filter(|f| !f.as_os_str().is_empty() && !f.is_dir()) {
+            return Err(pyo3::exceptions::PyFileNotFoundError::new_err(format!(
+                "{}: the folder {} does not exist",
+                path.display(),
+                folder.display()
+            )));
+        }
         save_rule_base(self.trainer.learner().rule_base(), &path).map_err(rule_error)
     }
 
@@ -505,8 +534,21 @@ impl AgentCore {
             PlotError::NoData(message) => crate::errors::value_error(message),
             other => crate::errors::RunError::new_err(other.to_string()),
         })?;
-        report.write(&path).map_err(|(p, e)| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", p.display())))
+        report.write(&path).map_err(|(p, e)| {
+            pyo3::exceptions::PyOSError::new_err(format!("{}: {}", p.display(), crate::errors::io_reason(&e)))
+        })
     }
+}
+
+/// The rule base saved at `path`, to start from. One without rules is refused here, as the
+/// CLI does: nothing can be concluded from it, and `predict` or `train` would fail later.
+fn load_start(path: &Path) -> PyResult<RuleBase> {
+    let base = load_rule_base(path).map_err(rule_error)?;
+    if base.is_empty() {
+        let file = path.display().to_string();
+        return Err(parse_error(format!("{file}: rules: the rule base holds no rules"), file, None, None));
+    }
+    Ok(base)
 }
 
 /// Whether a call that began at episode `start` and step `start_steps` has spent its
@@ -523,10 +565,20 @@ impl AgentCore {
         max_episodes.unwrap_or_else(|| limit.saturating_sub(self.trainer.episodes()))
     }
 
-    /// The observation argument `name`.
+    /// The observation argument `name`: a single one (a batch is said to be one, where it
+    /// would read as an observation whose values are not numbers).
     fn read(&self, name: &str, observation: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         let mut obs = vec![0.0; self.spec.observation.len()];
-        read_observation(name, observation, &mut obs)?;
+        read_observation(name, observation, &mut obs).map_err(|e| {
+            if is_batch(observation) {
+                crate::errors::value_error(format!(
+                    "{name}: a single observation of {} values; predict takes a batch",
+                    obs.len()
+                ))
+            } else {
+                e
+            }
+        })?;
         Ok(obs)
     }
 

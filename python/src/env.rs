@@ -6,7 +6,7 @@ use hfriq::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome,
 use hfriq::registry;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyList, PyTuple};
 use std::sync::Arc;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -58,7 +58,7 @@ pub fn read_observation(name: &str, obs: &Bound<'_, PyAny>, out: &mut [f64]) -> 
     };
     if values.len() != out.len() {
         return Err(crate::errors::value_error(format!(
-            "an observation of {} values where the environment has {}",
+            "{name}: an observation of {} values where the environment has {}",
             values.len(),
             out.len()
         )));
@@ -69,6 +69,20 @@ pub fn read_observation(name: &str, obs: &Bound<'_, PyAny>, out: &mut [f64]) -> 
     }
     out.copy_from_slice(&values);
     Ok(())
+}
+
+/// Whether `obs` is a batch of observations, one a row: a 2-D array, or a non-empty
+/// sequence of sequences (stable-baselines3 tells a batch by its shape too).
+pub fn is_batch(obs: &Bound<'_, PyAny>) -> bool {
+    let ndim = |x: &Bound<'_, PyAny>| x.getattr("ndim").and_then(|n| n.extract::<usize>()).ok();
+    if let Some(n) = ndim(obs) {
+        return n == 2;
+    }
+    let is_sequence = |x: &Bound<'_, PyAny>| x.is_instance_of::<PyList>() || x.is_instance_of::<PyTuple>();
+    let is_row = |x: &Bound<'_, PyAny>| is_sequence(x) || ndim(x) == Some(1);
+    is_sequence(obs)
+        && obs.len().is_ok_and(|n| n > 0)
+        && obs.try_iter().is_ok_and(|mut items| items.all(|x| x.is_ok_and(|x| is_row(&x))))
 }
 
 /// Why `list` (the observation argument `name`, `obs`, as a list) is not a sequence of
@@ -244,6 +258,13 @@ fn custom_spec(
             ));
         }
     };
+    if observation.is_empty() {
+        // With no state to tell apart, the rule base would be the actions alone.
+        return Err(crate::errors::parameter_error(
+            "observation",
+            "observation: no dimensions; an environment needs at least one".into(),
+        ));
+    }
     // The trainer hands these to the environment as they are.
     for (i, &a) in actions.iter().enumerate() {
         let outside = continuous.is_some_and(|(lo, hi)| !(lo..=hi).contains(&a));

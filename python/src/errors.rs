@@ -9,21 +9,24 @@ use pyo3::exceptions::{
     PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyOverflowError, PyRuntimeError, PyTypeError, PyValueError,
 };
 use pyo3::prelude::*;
+use pyo3::types::PyBool;
 
+// Named for the package that exports them, `hfriq`: pickle (and so multiprocessing and Ray)
+// finds a class by its `__module__`, and tracebacks show `hfriq.ParseError`.
 pyo3::create_exception!(
-    _core,
+    hfriq,
     ParseError,
     PyValueError,
     "A file that does not read: `file`, `line` and `column` say where (line and column are None for an error about the whole file)."
 );
 pyo3::create_exception!(
-    _core,
+    hfriq,
     ParameterError,
     PyValueError,
     "A parameter out of range or unknown: `field` is its dotted path, as `hfriq params` prints it."
 );
 pyo3::create_exception!(
-    _core,
+    hfriq,
     RunError,
     PyRuntimeError,
     "A learning run that failed (a numerical failure, an observation outside the universes)."
@@ -67,11 +70,26 @@ pub fn rule_error(e: RuleError) -> PyErr {
             parse_error(message, path.display().to_string(), Some(line), Some(column))
         }
         RuleError::Content { path, .. } => parse_error(message, path.display().to_string(), None, None),
-        RuleError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
-            PyFileNotFoundError::new_err(message)
+        RuleError::Io { path, source } => {
+            let message = format!("{}: {}", path.display(), io_reason(&source));
+            if source.kind() == std::io::ErrorKind::NotFound {
+                PyFileNotFoundError::new_err(message)
+            } else {
+                PyOSError::new_err(message)
+            }
         }
-        RuleError::Io { .. } => PyOSError::new_err(message),
         RuleError::Invalid { field, .. } => parameter_error(&field, message),
+    }
+}
+
+/// Why `e` happened, without the temporary file an atomic write went through: tempfile ends
+/// its errors in ` at path "…/.NAME.tmp-…"`, which is no path the caller gave (and keeps the
+/// error it wraps private, so the text is all there is to go by).
+pub fn io_reason(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at path \"") {
+        Some(at) if text[at..].contains(".tmp-") => text[..at].to_string(),
+        _ => text,
     }
 }
 
@@ -120,8 +138,11 @@ pub fn value_error(message: String) -> PyErr {
 
 /// The unsigned integer argument `name`. PyO3's own conversion names no argument and speaks
 /// of Rust types, so a negative or too large int is a `ParameterError` naming `name`, and
-/// what is no int a `TypeError`.
+/// what is no int a `TypeError` (a bool too: `True` is no count).
 pub fn unsigned<T: TryFrom<u64>>(name: &str, value: &Bound<'_, PyAny>) -> PyResult<T> {
+    if value.is_instance_of::<PyBool>() {
+        return Err(PyTypeError::new_err(format!("{name}: expected an integer, got bool")));
+    }
     let too_large = || parameter_error(name, format!("{name}: {value} is too large"));
     match value.extract::<u64>() {
         Ok(n) => T::try_from(n).map_err(|_| too_large()),
@@ -139,6 +160,20 @@ pub fn unsigned<T: TryFrom<u64>>(name: &str, value: &Bound<'_, PyAny>) -> PyResu
 /// [`unsigned`] for an argument that may be None.
 pub fn unsigned_or_none<T: TryFrom<u64>>(name: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<T>> {
     value.filter(|v| !v.is_none()).map(|v| unsigned(name, v)).transpose()
+}
+
+/// The flag argument `name`: a bool, a numpy bool, or 0 or 1. Python's truth would take
+/// `"no"` or `[]` for an answer.
+pub fn flag(name: &str, value: &Bound<'_, PyAny>) -> PyResult<bool> {
+    // PyO3's `bool` takes numpy's too.
+    if let Ok(b) = value.extract::<bool>() {
+        return Ok(b);
+    }
+    match value.extract::<i64>() {
+        Ok(n @ (0 | 1)) => Ok(n == 1),
+        Ok(n) => Err(PyValueError::new_err(format!("{name}: {n} is no bool (True, False, 1 or 0)"))),
+        Err(_) => Err(PyTypeError::new_err(format!("{name}: expected a bool, got {}", type_name(value)))),
+    }
 }
 
 /// The Python name of `value`'s type, for messages ("None" for None).

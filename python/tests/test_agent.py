@@ -208,3 +208,97 @@ def test_advising_expert_rules_choose_and_are_kept_by_save_and_load(tmp_path, re
     assert loaded.greedy_action(leaning_right) == 1
     advised.train()
     assert advised.summary()["converged"] and advised.summary()["episodes"] <= 25
+
+
+def test_predict_takes_a_single_observation_or_a_batch():
+    env = gymnasium.make("CartPole-v1")
+    agent = hfriq.Agent.for_env(env, seed=2)
+    agent.learn(total_timesteps=300)
+    batch = np.stack([env.reset(seed=s)[0] for s in range(5)])
+    actions, state = agent.predict(batch)
+    single = [agent.predict(row)[0] for row in batch]
+    assert state is None and isinstance(actions, np.ndarray) and actions.shape == (5,)
+    assert actions.tolist() == single and all(isinstance(a, int) for a in single)
+    assert agent.predict(batch)[0].tolist() == single, "the same batch, the same actions"
+    assert agent.predict(batch.tolist())[0].tolist() == single, "a list of rows is a batch"
+    assert agent.predict(list(batch))[0].tolist() == single, "and a list of arrays"
+    one, _ = agent.predict(batch[:1])
+    assert one.shape == (1,) and one.tolist() == single[:1], "(1, 4) is a batch of one"
+    assert agent.predict(np.zeros((0, 4)))[0].shape == (0,)
+    # Rows are named by index.
+    bad = batch.copy()
+    bad[3, 2] = np.nan
+    with pytest.raises(ValueError, match=r"^observation\[3\]\[2\] is NaN: observations must be finite$"):
+        agent.predict(bad)
+    with pytest.raises(ValueError, match=r"^observation\[1\]: an observation of 3 values where the environment has 4$"):
+        agent.predict([[0.0] * 4, [0.0] * 3])
+    # Single-observation queries say so.
+    for call in (agent.greedy_action, agent.q_values):
+        with pytest.raises(ValueError, match="^observation: a single observation of 4 values; predict takes a batch$"):
+            call(batch)
+
+
+def test_predict_on_a_batch_gives_box_actions_row_by_row():
+    env = gymnasium.make("Pendulum-v1")
+    agent = hfriq.Agent.for_env(env)
+    batch = np.stack([env.reset(seed=s)[0] for s in range(3)])
+    actions, _ = agent.predict(batch)
+    assert actions.shape == (3, 1) and actions.dtype == env.action_space.dtype
+    for row, action in zip(batch, actions):
+        np.testing.assert_array_equal(action, agent.predict(row)[0])
+        assert action in env.action_space
+
+
+@pytest.mark.parametrize("bad, kind", [("10", "str"), (None, "None"), (float("nan"), "float"), (True, "bool")])
+def test_total_timesteps_is_a_count(bad, kind):
+    with pytest.raises(TypeError, match=f"^total_timesteps: expected an integer, got {kind}$"):
+        hfriq.Agent.for_builtin("mountain-car").learn(total_timesteps=bad)
+    with pytest.raises(hfriq.ParameterError, match="^total_timesteps: .* is too large$") as e:
+        hfriq.Agent.for_builtin("mountain-car").learn(total_timesteps=2**70)
+    assert e.value.field == "total_timesteps"
+
+
+def test_total_timesteps_takes_numpy_integers():
+    agent = hfriq.Agent.for_builtin("gym-mountain-car", seed=1)
+    agent.learn(total_timesteps=np.int64(300))
+    again = hfriq.Agent.for_builtin("gym-mountain-car", seed=1)
+    again.learn(total_timesteps=300)
+    assert agent.summary() == again.summary() and agent.summary()["total_steps"] >= 300
+
+
+def test_act_checks_its_observation_mid_episode_too():
+    agent = hfriq.Agent.for_builtin("mountain-car")
+    first = agent.act([-0.5, 0.0])
+    with pytest.raises(TypeError, match="^observation: expected a sequence of numbers, got str$"):
+        agent.act("zz")
+    with pytest.raises(ValueError, match=r"^observation\[0\] is NaN: observations must be finite$"):
+        agent.act([float("nan"), 0.0])
+    with pytest.raises(ValueError, match="^observation: an observation of 1 values where the environment has 2$"):
+        agent.act((0.3,))
+    assert agent.act([-0.5, 0.0]) == first, "a refused call leaves the episode as it was"
+
+
+def test_observe_takes_only_bool_like_flags():
+    agent = hfriq.Agent.for_builtin("mountain-car")
+    obs = [-0.5, 0.0]
+    action = agent.act(obs)
+    for name, bad, error, said in (
+        ("terminated", "yes", TypeError, "expected a bool, got str"),
+        ("truncated", [], TypeError, "expected a bool, got list"),
+        ("terminated", 0.0, TypeError, "expected a bool, got float"),
+        ("truncated", None, TypeError, "expected a bool, got None"),
+        ("terminated", 2, ValueError, r"2 is no bool \(True, False, 1 or 0\)"),
+    ):
+        flags = {"terminated": False, "truncated": False, name: bad}
+        with pytest.raises(error, match=f"^{name}: {said}$"):
+            agent.observe(obs, action, -1.0, obs, **flags)
+    assert agent.summary()["total_steps"] == 0, "a refused step is not taken"
+    # bools, numpy's, and 0 and 1 are flags.
+    for terminated, truncated in ((False, np.bool_(False)), (0, np.int64(0)), (np.False_, 0)):
+        assert agent.observe(obs, action, -1.0, obs, terminated, truncated) is None
+        action = agent.act(obs)
+    record = agent.observe(obs, action, -1.0, obs, np.True_, 0)
+    assert record["terminated"] is True and record["truncated"] is False
+    assert (record["episode"], record["steps"]) == (1, 4)
+    action = agent.act(obs)
+    assert agent.observe(obs, action, -1.0, obs, 0, 1)["truncated"] is True

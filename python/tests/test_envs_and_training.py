@@ -36,6 +36,22 @@ def test_every_builtin_environment_is_in_gymnasiums_registry(name):
     env.close()
 
 
+def test_render_mode_is_taken_and_only_none_supported():
+    import warnings
+
+    import gymnasium
+
+    assert hfriq.HfriqEnv.metadata["render_modes"] == []
+    env = gymnasium.make("hfriq/gym-cart-pole", render_mode=None)
+    assert env.unwrapped.render_mode is None and env.render_mode is None
+    assert hfriq.HfriqEnv("cart-pole", render_mode=None).render_mode is None
+    for mode in ("rgb_array", "human"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # Gymnasium's own, that the mode is not in render_modes
+            with pytest.raises(ValueError, match=f"^render_mode: '{mode}' is not supported \\(render modes: none\\); pass None$"):
+                gymnasium.make("hfriq/gym-cart-pole", render_mode=mode)
+
+
 def test_builtin_gym_environments_are_gymnasiums():
     import gymnasium
 

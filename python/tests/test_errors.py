@@ -156,6 +156,8 @@ def _observed(action):
         ("action", lambda v: hfriq.make("cart-pole").step(v)),
         ("seed", lambda v: hfriq._core.BuiltinEnv("cart-pole").reset(v)),
         ("time_limit", lambda v: hfriq._core.EnvSpec(name="x", observation=[("a", 0, 1)], actions=[0.0], time_limit=v)),
+        ("total_timesteps", lambda v: _agent().learn(total_timesteps=v)),
+        ("total_timesteps", lambda v: hfriq.Agent.for_env(Overflowing()).learn(total_timesteps=v)),
     ],
 )
 def test_a_negative_count_or_seed_is_named(name, call):
@@ -166,6 +168,9 @@ def test_a_negative_count_or_seed_is_named(name, call):
         call(2**64)
     with pytest.raises(TypeError, match=f"^{name}: expected an integer, got float$"):
         call(1.5)
+    # True is an int to Python, but no count.
+    with pytest.raises(TypeError, match=f"^{name}: expected an integer, got bool$"):
+        call(True)
 
 
 def test_what_is_no_observation_or_environment_is_said_in_python_terms():
@@ -224,3 +229,121 @@ def test_bounds_and_action_values_are_checked():
     # An EnvSpec made by hand is checked as well.
     with pytest.raises(hfriq.ParameterError, match=r"actions\[0\]: 3 must be a finite number within the action space"):
         hfriq._core.EnvSpec(name="x", observation=[("a", 0.0, 1.0)], actions=[3.0], continuous=(-1.0, 1.0))
+
+
+EXCEPTIONS = [getattr(hfriq, name) for name in hfriq.__all__ if isinstance(getattr(hfriq, name), type)
+              and issubclass(getattr(hfriq, name), BaseException)]
+
+
+def test_the_package_exports_its_three_exception_classes():
+    assert {e.__name__ for e in EXCEPTIONS} == {"ParameterError", "ParseError", "RunError"}
+
+
+@pytest.mark.parametrize("cls", EXCEPTIONS, ids=lambda c: c.__name__)
+def test_every_exception_class_pickles_by_its_module_path(cls):
+    """Pickle finds a class by `__module__`, so errors cross processes (multiprocessing, Ray)
+    and tracebacks name them `hfriq.ParseError`."""
+    import pickle
+    import traceback
+
+    assert cls.__module__ == "hfriq" and getattr(hfriq, cls.__name__) is cls
+    assert f"{cls.__module__}.{cls.__qualname__}" == f"hfriq.{cls.__name__}"
+    error = cls("a message")
+    error.field, error.file, error.line = "update.alpha", "f.rules", 3
+    copy = pickle.loads(pickle.dumps(error))
+    assert type(copy) is cls and copy.args == ("a message",)
+    assert (copy.field, copy.file, copy.line) == ("update.alpha", "f.rules", 3)
+    assert traceback.format_exception_only(cls, error)[-1] == f"hfriq.{cls.__name__}: a message\n"
+
+
+def test_raised_errors_pickle_with_their_fields():
+    import pickle
+
+    with pytest.raises(hfriq.ParameterError) as parameter:
+        hfriq.Agent.for_builtin("mountain-car", params={"update.alpha": 2.0})
+    with pytest.raises(hfriq.ParseError) as parse:
+        hfriq.Agent.for_builtin("mountain-car", experts="if position is -0.5 and speed is 0 then force is 1\n")
+    with pytest.raises(hfriq.RunError) as run:
+        hfriq.Agent.for_env(Overflowing()).fit(Overflowing(), max_episodes=3)
+    for e, fields in ((parameter, ("field",)), (parse, ("file", "line", "column")), (run, ())):
+        copy = pickle.loads(pickle.dumps(e.value))
+        assert type(copy) is e.type and str(copy) == str(e.value)
+        assert [getattr(copy, f) for f in fields] == [getattr(e.value, f) for f in fields]
+
+
+def _empty_rule_base(tmp_path):
+    import json
+
+    path = tmp_path / "mc.json"
+    hfriq.Agent.for_builtin("mountain-car").save(path)
+    base = json.loads(path.read_text())
+    base["rules"] = []
+    zero = tmp_path / "zero.json"
+    zero.write_text(json.dumps(base))
+    return zero
+
+
+def test_a_rule_base_without_rules_is_refused_at_load(tmp_path):
+    zero = _empty_rule_base(tmp_path)
+    for load in (
+        lambda: hfriq.Agent.load(zero),
+        lambda: hfriq.Agent.load(zero, "mountain-car"),
+        lambda: hfriq.Agent.for_builtin("mountain-car", start_from=zero),
+    ):
+        with pytest.raises(hfriq.ParseError, match="^" + str(zero) + ": rules: the rule base holds no rules$") as e:
+            load()
+        assert e.value.file == str(zero) and e.value.line is None
+
+
+def test_an_observation_space_without_dimensions_is_refused():
+    import gymnasium
+
+    class Empty(gymnasium.Env):
+        observation_space = gymnasium.spaces.Box(-1.0, 1.0, (0,))
+        action_space = gymnasium.spaces.Discrete(2)
+
+    with pytest.raises(ValueError, match=r"^observation_space: Box\(.*\) has no dimensions"):
+        hfriq.Agent.for_env(Empty())
+    # An EnvSpec made by hand too.
+    with pytest.raises(hfriq.ParameterError, match="^observation: no dimensions") as e:
+        hfriq._core.EnvSpec(name="x", observation=[], actions=[0.0, 1.0])
+    assert e.value.field == "observation"
+
+
+def test_a_failed_save_names_the_path_given_not_its_temporary_file(tmp_path):
+    import os
+
+    agent = _agent()
+    for name in ("m.zip", "m.json"):
+        path = tmp_path / "missing" / name
+        with pytest.raises(FileNotFoundError) as e:
+            agent.save(path)
+        assert str(e.value) == f"{path}: the folder {path.parent} does not exist"
+    # A folder that takes no new file (/proc): the error of the temporary file made there.
+    if os.path.isdir("/proc"):
+        with pytest.raises(OSError) as e:
+            agent.save("/proc/hfriq-m.zip")
+        assert str(e.value).startswith("/proc/hfriq-m.zip: ") and ".tmp-" not in str(e.value)
+
+
+def test_numpy_settings_are_taken_and_non_finite_ones_named():
+    import numpy as np
+
+    agent = hfriq.Agent.for_builtin(
+        "mountain-car", params={"update.alpha": np.float32(0.25), "episode.max_episodes": np.int64(7)}
+    )
+    assert agent.params["update"]["alpha"] == 0.25 and agent.params["episode"]["max_episodes"] == 7
+    full = agent.params
+    full["update"]["gamma"] = np.float64(0.5)
+    assert hfriq.Agent.for_builtin("mountain-car", params=full).params["update"]["gamma"] == 0.5
+    for bad, shown in ((float("nan"), "nan"), (np.float32("inf"), "inf"), (-np.inf, "-inf")):
+        with pytest.raises(hfriq.ParameterError, match=f"^update.alpha: {shown} is not a finite number$") as e:
+            hfriq.Agent.for_builtin("mountain-car", params={"update.alpha": bad})
+        assert e.value.field == "update.alpha"
+    # In a full parameter set, by the path the core names fields with.
+    full["update"]["gamma"] = float("nan")
+    with pytest.raises(hfriq.ParameterError, match="^update.gamma: nan is not a finite number$") as e:
+        hfriq.Agent.for_builtin("mountain-car", params=full)
+    assert e.value.field == "update.gamma"
+    with pytest.raises(TypeError, match="^update.alpha: set .* is not a JSON value$"):
+        hfriq.Agent.for_builtin("mountain-car", params={"update.alpha": {0.1}})
