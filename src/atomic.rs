@@ -40,11 +40,28 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let mut tmp = tempfile::Builder::new()
         .prefix(&format!(".{name}.tmp-{}-", std::process::id()))
         .permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666))
-        .tempfile_in(dir)?;
+        .tempfile_in(dir)
+        .map_err(without_temporary_path)?;
     tmp.write_all(bytes)?;
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+/// `e`, a failure to make a temporary file, without the temporary file's name that tempfile
+/// appends to the message (` at path "…"`): the caller names the file it meant to write.
+///
+/// # Examples
+/// ```
+/// let e = tempfile::Builder::new().tempfile_in("/no/such/folder").unwrap_err();
+/// let plain = hfriq::without_temporary_path(e);
+/// assert_eq!(plain.kind(), std::io::ErrorKind::NotFound);
+/// assert!(!plain.to_string().contains("at path"), "{plain}");
+/// ```
+pub fn without_temporary_path(e: std::io::Error) -> std::io::Error {
+    let message = e.to_string();
+    let plain = message.split(" at path \"").next().unwrap_or_default().to_string();
+    std::io::Error::new(e.kind(), plain)
 }
 
 /// Remove what writes of `name` into `dir` by processes that no longer run left behind (a

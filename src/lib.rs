@@ -53,5 +53,5 @@ pub mod suggest;
 mod atomic;
 mod csv_table;
 mod input;
-pub use atomic::{remove_stale_temporaries, write_atomic};
+pub use atomic::{remove_stale_temporaries, without_temporary_path, write_atomic};
 pub use input::{MAX_INPUT_BYTES, read_bounded, read_text_bounded};

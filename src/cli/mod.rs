@@ -106,6 +106,7 @@ fn check_output(path: &std::path::Path) -> Result<(), CliError> {
         tempfile::Builder::new()
             .prefix(".hfriq-probe")
             .tempfile_in(folder)
+            .map_err(hfriq::without_temporary_path)
             .map_err(|e| io_error(&e, format!("{}: cannot write in {}: {e}", path.display(), folder.display())))?;
     }
     Ok(())
