@@ -71,6 +71,14 @@ impl VagueDimension {
             }
         }
         let primitive_lo = scaling.primitive(lo);
+        // Distances are squared and summed over the dimensions: a universe whose scaled length
+        // does not square to a finite number would make every conclusion NaN.
+        let length = grid_v.last().copied().unwrap_or(0.0).max(scaling.primitive(hi) - primitive_lo);
+        if !(length * length * 1e3).is_finite() {
+            return Err(invalid(format!(
+                "the scaling makes the universe {length} long: too large to measure distances in"
+            )));
+        }
         Ok(Self { index, lo, hi, scaling, mode, grid, grid_v, primitive_lo })
     }
 

@@ -772,6 +772,8 @@ mod tests {
             error_of(|p| p.episode.observation_grid.as_mut().unwrap()[0].points.iter_mut().for_each(|x| *x += 9.0)),
             "episode.observation_grid[0].points[0]: 7.5 lies outside the universe [-2, 2] (interpolation.universes[0])"
         );
+        let huge = error_of(|p| p.interpolation.universes[0].scaling = vec![(-2.0, 1e308)]);
+        assert!(huge.starts_with("interpolation.universes[0]:") && huge.contains("too large"), "{huge}");
         assert_eq!(error_of(|_| {}), "", "the preset itself checks");
     }
 

@@ -83,6 +83,7 @@ impl RuleBase {
                     format!("range [{}, {}] must be finite with lo < hi", d.lo, d.hi),
                 ));
             }
+            let mut names = std::collections::HashMap::with_capacity(d.terms.len());
             for (t, term) in d.terms.iter().enumerate() {
                 let field = || format!("dimensions[{k}].terms[{t}] ({})", d.name);
                 if term.name.trim().is_empty() || term.name.chars().any(|c| c.is_whitespace() || c == '#') {
@@ -104,9 +105,10 @@ impl RuleBase {
                     ));
                 }
                 // Expert rules name a value by its term: one name, one value.
-                if let Some(j) = d.terms[..t].iter().position(|other| other.name == term.name) {
+                if let Some(&j) = names.get(term.name.as_str()) {
                     return Err(RuleError::invalid(field(), format!("'{}' is also the name of terms[{j}]", term.name)));
                 }
+                names.insert(term.name.as_str(), t);
             }
         }
         let n = dimensions.len();
