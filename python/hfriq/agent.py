@@ -161,6 +161,9 @@ class Agent:
         """
         import gymnasium.spaces as spaces
 
+        if not (hasattr(env, "observation_space") and hasattr(env, "action_space")):
+            # Named here rather than as an AttributeError from deep inside.
+            raise TypeError(f"env: expected a Gymnasium environment, got {type(env).__name__}")
         twin = GYMNASIUM_TWINS.get(_env_id(env) or "")
         common = _learner_args(preset, params, experts, q_init, seed, optimize, start_from)
         if twin is not None and bounds is None and action_values is None:

@@ -194,6 +194,17 @@ def test_what_is_no_observation_or_environment_is_said_in_python_terms():
         hfriq.Agent.for_env(Strings()).fit(Strings(), max_episodes=1)
     with pytest.raises(TypeError, match=r"^env: expected the name of a built-in environment \(one of .*\), got None$"):
         hfriq.Agent.for_builtin(None)
+    with pytest.raises(TypeError, match="^env: expected a Gymnasium environment, got NoneType$"):
+        hfriq.Agent.for_env(None)
+
+
+def test_a_report_is_not_written_where_its_csv_or_svg_goes(tmp_path, repo):
+    agent = hfriq.Agent.for_builtin("mountain-car", experts=repo / "experts/mountain_car/correct.rules")
+    agent.train(max_episodes=2)
+    for name in ("r.csv", "r.svg"):
+        with pytest.raises(OSError, match="name a .md file"):
+            agent.write_report(tmp_path / name)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_a_missing_file_is_not_read_as_its_text(tmp_path, monkeypatch):

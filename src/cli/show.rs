@@ -13,6 +13,13 @@ pub struct ShowArgs {
 }
 
 pub fn run(args: ShowArgs) -> Result<(), CliError> {
+    if args.path.extension().is_some_and(|e| e == "rules") {
+        // An expert file is text, not a rule base: say which command reads it.
+        return Err(CliError::Input(format!(
+            "{}: an expert rules file; show reads rule bases (.json, .zip), and `hfriq experts check` judges expert rules",
+            args.path.display()
+        )));
+    }
     let base = load_rule_base(&args.path)?;
     crate::cli::print_out(&if args.csv { render_csv(&base) } else { render_table(&base) })?;
     Ok(())

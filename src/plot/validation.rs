@@ -343,8 +343,15 @@ impl ValidationReport {
     /// atomically.
     ///
     /// # Errors
-    /// The first write that fails, naming its file.
+    /// The first write that fails, naming its file; an `out` ending in `.csv` or `.svg`
+    /// (`InvalidInput`).
     pub fn write(&self, out: &std::path::Path) -> Result<(), (std::path::PathBuf, std::io::Error)> {
+        // The CSV and SVG go beside the Markdown: an `out` of either extension would be
+        // written over by its sibling.
+        if ["csv", "svg"].iter().any(|e| out.extension().is_some_and(|x| x == *e)) {
+            let reason = "the report's Markdown goes here, its CSV and SVG beside it: name a .md file";
+            return Err((out.to_path_buf(), std::io::Error::new(std::io::ErrorKind::InvalidInput, reason)));
+        }
         for (path, text) in [
             (out.to_path_buf(), &self.markdown),
             (out.with_extension("csv"), &self.csv),

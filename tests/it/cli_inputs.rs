@@ -310,6 +310,7 @@ fn an_output_is_never_the_input_and_flags_are_checked_as_they_are_read() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(part), "{args:?}: {}", stderr(&o));
     }
+    refused(&hfriq(&["show", &correct]), &["an expert rules file", "hfriq experts check"]);
     let params = dir.path().join("p.json");
     let text =
         String::from_utf8(hfriq(&["params"]).stdout).unwrap().replacen("\"alpha\": 0.5", "\"alpha\": \"0.5\"", 1);
