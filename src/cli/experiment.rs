@@ -4,7 +4,7 @@ use clap::{Args, Subcommand};
 use hfriq::experiment::{
     CaseRow, ComparisonRow, CorrectBase, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
     Table1Request, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare, plan_sweep,
-    prepare_folder, read_jsonl, read_runs, utc_timestamp, write_finished, write_outputs,
+    prepare_folder, read_jsonl_checked, read_runs, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::registry;
 use hfriq::registry::preset;
@@ -157,13 +157,10 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
             Ok(())
         }
         ExperimentCommand::Run { plan, shard, run } => {
-            let all: Vec<RunSpec> = read_jsonl(&plan).map_err(experiment_error)?;
             // Every run is checked before any starts: a bad value is bad input, named by its line.
-            let lines = std::fs::read_to_string(&plan).unwrap_or_default();
-            let numbered = lines.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()).map(|(i, _)| i + 1);
-            for (spec, line) in all.iter().zip(numbered) {
-                spec.check().map_err(|e| CliError::Input(format!("{}:{line}: {e}", plan.display())))?;
-            }
+            let all: Vec<RunSpec> =
+                read_jsonl_checked(&plan, |spec: &RunSpec| spec.check().err().map(|e| e.to_string()))
+                    .map_err(experiment_error)?;
             let specs = match shard.as_deref() {
                 None => all.clone(),
                 Some(text) => Shard::parse(text).map_err(experiment_error)?.of(&all),
@@ -179,8 +176,8 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
                 envs
             };
             // A task named twice would plan its runs twice, under the same seeds.
-            if let Some((i, e)) = envs.iter().enumerate().find(|(i, e)| envs[..*i].contains(e)) {
-                return Err(CliError::Input(format!("--env {e}: named twice (the {} --env)", ordinal(i + 1))));
+            if let Some((_, e)) = envs.iter().enumerate().find(|(i, e)| envs[..*i].contains(e)) {
+                return Err(CliError::Input(format!("--env {e}: named twice; each task runs once")));
             }
             let specs =
                 plan_compare(&envs, seeds, base_seed, &super::parse_settings(&set)?).map_err(experiment_error)?;
@@ -390,16 +387,4 @@ fn collect(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
     print_rows(&rows)?;
     outln!("{} of {} planned runs collected into {}", results.len(), manifest.runs.len(), out.display());
     Ok(())
-}
-
-/// `1st`, `2nd`, `3rd`, `4th`, ….
-fn ordinal(n: usize) -> String {
-    let suffix = match (n % 10, n % 100) {
-        (1, 11) | (2, 12) | (3, 13) => "th",
-        (1, _) => "st",
-        (2, _) => "nd",
-        (3, _) => "rd",
-        _ => "th",
-    };
-    format!("{n}{suffix}")
 }

@@ -129,15 +129,18 @@ fn whole_number(text: &str) -> Result<usize, String> {
 /// Check that `out` is not the file `input` the command reads: a figure, a report or rules
 /// in another format written there would replace what they were made from.
 fn check_not_input(out: &std::path::Path, input: &std::path::Path) -> Result<(), CliError> {
-    let same = out == input
-        || std::fs::canonicalize(out).ok().zip(std::fs::canonicalize(input).ok()).is_some_and(|(a, b)| a == b);
-    if same && !is_device(out) {
+    if same_file(out, input) && !is_device(out) {
         return Err(CliError::Input(format!(
             "--out {}: is the input file; name another, or it would be overwritten",
             out.display()
         )));
     }
     Ok(())
+}
+
+/// Whether `a` and `b` name one file: the same path, or two that resolve to one.
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    a == b || std::fs::canonicalize(a).ok().zip(std::fs::canonicalize(b).ok()).is_some_and(|(a, b)| a == b)
 }
 
 /// Whether `path` is a device file (/dev/null, /dev/full): written in place, not beside, and
@@ -152,11 +155,7 @@ fn check_outputs(outputs: &[(&str, Option<&std::path::Path>)]) -> Result<(), Cli
     let given: Vec<(&str, &std::path::Path)> = outputs.iter().filter_map(|&(flag, p)| Some((flag, p?))).collect();
     for (i, &(flag, path)) in given.iter().enumerate() {
         check_output(path)?;
-        let same = |other: &std::path::Path| {
-            other == path
-                || std::fs::canonicalize(other).ok().zip(std::fs::canonicalize(path).ok()).is_some_and(|(a, b)| a == b)
-        };
-        if let Some((other_flag, _)) = given[..i].iter().find(|(_, other)| same(other))
+        if let Some((other_flag, _)) = given[..i].iter().find(|(_, other)| same_file(other, path))
             && !is_device(path)
         {
             return Err(CliError::Input(format!(

@@ -19,9 +19,9 @@ pub struct ReportArgs {
 
 pub fn run(args: ReportArgs) -> Result<(), CliError> {
     // The Markdown at --out, its CSV and SVG beside it: three files, none the input.
-    let (csv, svg) = (args.out.with_extension("csv"), args.out.with_extension("svg"));
-    super::check_outputs(&[("--out", Some(&args.out)), ("--out's CSV", Some(&csv)), ("--out's SVG", Some(&svg))])?;
-    for out in [&args.out, &csv, &svg] {
+    let [markdown, csv, svg] = ValidationReport::files(&args.out);
+    super::check_outputs(&[("--out", Some(&markdown)), ("--out's CSV", Some(&csv)), ("--out's SVG", Some(&svg))])?;
+    for out in [&markdown, &csv, &svg] {
         super::check_not_input(out, &args.run)?;
     }
     let (environment, params, base) = load_with_rule_base(&args.run, &args.setup)?;

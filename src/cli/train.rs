@@ -94,13 +94,13 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         ));
     }
     // An output that cannot be written fails now, not after the run.
-    let beside = |extension: &str| args.report.as_ref().map(|p| p.with_extension(extension));
-    let (report_csv, report_svg) = (beside("csv"), beside("svg"));
+    let report = args.report.as_deref().map(hfriq::plot::ValidationReport::files);
+    let report_file = |k: usize| report.as_ref().map(|files| files[k].as_path());
     let outputs = [
         ("--save", args.save.as_deref()),
-        ("--report", args.report.as_deref()),
-        ("--report's CSV", report_csv.as_deref()),
-        ("--report's SVG", report_svg.as_deref()),
+        ("--report", report_file(0)),
+        ("--report's CSV", report_file(1)),
+        ("--report's SVG", report_file(2)),
         ("--jsonl", args.jsonl.as_deref().filter(|p| p.as_os_str() != "-")),
     ];
     super::check_outputs(&outputs)?;

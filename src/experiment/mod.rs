@@ -28,7 +28,9 @@ pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };
 pub use outputs::write_outputs;
-pub use runs_file::{RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_runs, write_finished};
+pub use runs_file::{
+    RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_jsonl_checked, read_runs, write_finished,
+};
 pub(crate) use spec::settle;
 pub use spec::{LearnerParams, PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};
 pub use sweep::{SweepSpec, plan_sweep};

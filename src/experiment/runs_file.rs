@@ -10,17 +10,8 @@ use std::path::Path;
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] naming the line that is not a run.
 pub fn read_runs(path: &Path) -> Result<Vec<RunResult>, ExperimentError> {
-    let text = crate::read_text_bounded(path)
-        .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
-    let runs: Vec<RunResult> = parse_jsonl(&text, path)?;
     // An edited line whose counts disagree would be tabulated as it stands.
-    let lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()).map(|(i, _)| i + 1);
-    for (run, line) in runs.iter().zip(lines) {
-        if let Some(message) = inconsistency(run) {
-            return Err(ExperimentError::Line { path: path.into(), line, message });
-        }
-    }
-    Ok(runs)
+    read_jsonl_checked(path, inconsistency)
 }
 
 /// What in a run's line contradicts the rest of it, if anything.
@@ -46,21 +37,34 @@ fn inconsistency(run: &RunResult) -> Option<String> {
 /// # Errors
 /// [`ExperimentError::File`] or [`ExperimentError::Line`] naming the line that is not a `T`.
 pub fn read_jsonl<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, ExperimentError> {
-    let text = crate::read_text_bounded(path)
-        .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
-    parse_jsonl(&text, path)
+    read_jsonl_checked(path, |_: &T| None)
 }
 
-fn parse_jsonl<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<Vec<T>, ExperimentError> {
+/// [`read_jsonl`], each `T` judged by `check` as well (what is wrong with it, if anything).
+///
+/// # Errors
+/// As [`read_jsonl`], and [`ExperimentError::Line`] naming the first line `check` refuses.
+pub fn read_jsonl_checked<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    check: impl Fn(&T) -> Option<String>,
+) -> Result<Vec<T>, ExperimentError> {
+    let text = crate::read_text_bounded(path)
+        .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
+    parse_jsonl(&text, path, check)
+}
+
+fn parse_jsonl<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &Path,
+    check: impl Fn(&T) -> Option<String>,
+) -> Result<Vec<T>, ExperimentError> {
+    let at = |line: usize, message: String| ExperimentError::Line { path: path.into(), line, message };
     text.lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, l)| {
-            serde_json::from_str(l).map_err(|e| ExperimentError::Line {
-                path: path.into(),
-                line: i + 1,
-                message: e.to_string(),
-            })
+            let item = serde_json::from_str(l).map_err(|e| at(i + 1, e.to_string()))?;
+            check(&item).map_or(Ok(item), |message| Err(at(i + 1, message)))
         })
         .collect()
 }
@@ -151,7 +155,7 @@ fn read_finished(path: &Path, config: &Manifest) -> Result<Vec<RunResult>, Exper
         Err(e) => return Err(ExperimentError::File { path: path.into(), message: e.to_string() }),
     };
     let whole = text.rfind('\n').map_or("", |end| &text[..=end]);
-    let runs: Vec<RunResult> = parse_jsonl(whole, path)?;
+    let runs: Vec<RunResult> = parse_jsonl(whole, path, |_: &RunResult| None)?;
     let planned: std::collections::HashSet<(&str, usize, u64)> =
         config.runs.iter().map(|r| (r.case.as_str(), r.index, r.seed)).collect();
     let mut kept: Vec<RunResult> = Vec::new();

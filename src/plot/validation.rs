@@ -339,24 +339,26 @@ impl ValidationReport {
         Ok(Self { rows, markdown, csv, svg })
     }
 
-    /// Write the Markdown to `out` and the CSV and SVG beside it (`.csv`, `.svg`), each
-    /// atomically.
+    /// The files a report written to `out` takes: the Markdown there, and its CSV and SVG
+    /// beside it (`.csv`, `.svg`).
+    pub fn files(out: &std::path::Path) -> [std::path::PathBuf; 3] {
+        [out.to_path_buf(), out.with_extension("csv"), out.with_extension("svg")]
+    }
+
+    /// Write the Markdown to `out` and the CSV and SVG beside it ([`ValidationReport::files`]),
+    /// each atomically.
     ///
     /// # Errors
-    /// The first write that fails, naming its file; an `out` ending in `.csv` or `.svg`
-    /// (`InvalidInput`).
+    /// The first write that fails, naming its file; an `out` that is one of its own siblings,
+    /// ending in `.csv` or `.svg` (`InvalidInput`).
     pub fn write(&self, out: &std::path::Path) -> Result<(), (std::path::PathBuf, std::io::Error)> {
-        // The CSV and SVG go beside the Markdown: an `out` of either extension would be
-        // written over by its sibling.
-        if ["csv", "svg"].iter().any(|e| out.extension().is_some_and(|x| x == *e)) {
+        let [markdown, csv, svg] = Self::files(out);
+        // The CSV or SVG would be written over the Markdown.
+        if csv == markdown || svg == markdown {
             let reason = "the report's Markdown goes here, its CSV and SVG beside it: name a .md file";
-            return Err((out.to_path_buf(), std::io::Error::new(std::io::ErrorKind::InvalidInput, reason)));
+            return Err((markdown, std::io::Error::new(std::io::ErrorKind::InvalidInput, reason)));
         }
-        for (path, text) in [
-            (out.to_path_buf(), &self.markdown),
-            (out.with_extension("csv"), &self.csv),
-            (out.with_extension("svg"), &self.svg),
-        ] {
+        for (path, text) in [(markdown, &self.markdown), (csv, &self.csv), (svg, &self.svg)] {
             crate::write_atomic(&path, text.as_bytes()).map_err(|e| (path, e))?;
         }
         Ok(())
