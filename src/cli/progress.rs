@@ -77,16 +77,22 @@ impl Observer for ProgressObserver {
 
     fn on_end(&mut self, s: &RunSummary) {
         self.bar.finish_and_clear();
-        let greedy = s.evaluation.as_ref().map_or(String::new(), |e| {
-            format!(
-                "; greedy on {} fresh seeds: reward {:.1} ± {:.1}, {} of {} succeed",
-                e.episodes, e.mean_reward, e.sd_reward, e.successes, e.episodes
-            )
+        let greedy = s.evaluation.as_ref().map_or(String::new(), |e| match e.episodes {
+            1 => format!(
+                "; the greedy episode: reward {:.1}, {}",
+                e.mean_reward,
+                if e.successes == 1 { "succeeded" } else { "failed" }
+            ),
+            n => format!(
+                "; greedy on {n} fresh seeds: reward {:.1} ± {:.1}, {} of {n} succeed",
+                e.mean_reward, e.sd_reward, e.successes
+            ),
         });
         self.tell(&format!(
-            "{} after {} episodes with {} rules; last episode {} steps, reward {} ({} steps in all){greedy}",
+            "{} after {} episode{} with {} rules; last episode {} steps, reward {} ({} steps in all){greedy}",
             if s.converged { "converged" } else { "did not converge" },
             s.episodes,
+            if s.episodes == 1 { "" } else { "s" },
             s.rules,
             s.final_steps,
             s.final_reward,

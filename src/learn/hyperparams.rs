@@ -228,6 +228,12 @@ pub struct OptimisedGroups {
     /// Pruning, on an observation grid (default: [`PruningParams::default`]).
     #[serde(default)]
     pub pruning: Option<PruningParams>,
+    /// Whether an episode's start state is quantised too, on an observation grid (default:
+    /// yes, so that the distance test puts the first rules on the grid). `false` keeps the
+    /// start state the unoptimised learner sees, so that the optimised run solves the same
+    /// task and differs from it by the optimisation alone.
+    #[serde(default)]
+    pub quantise_start: Option<bool>,
 }
 
 /// Validated parameters with the interpolator, quantisers and range data built.
@@ -468,7 +474,7 @@ impl FriqParams {
         self.merging.get_or_insert_with(|| groups.merging.unwrap_or_else(|| MergingParams::paper(n)));
         if self.episode.observation_grid.is_some() {
             self.pruning.get_or_insert_with(|| groups.pruning.unwrap_or_default());
-            self.episode.quantise_start = true;
+            self.episode.quantise_start = groups.quantise_start.unwrap_or(true);
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
         // close to this point" (dR_S = dR_U = 40); on the grid the two agree.

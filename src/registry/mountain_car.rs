@@ -71,10 +71,18 @@ fn mountain_car_hfriq() -> FriqParams {
     let mut params = mountain_car_reference(true);
     params.interpolation.universes = reference_universes(true, [1.0, HFRIQ_VELOCITY_SCALING, 1.0]);
     params.update.zero_terminal_value = true;
+    // Converged means solved: the episode above the reward floor, and the greedy policy after
+    // it too (one greedy episode: the start is fixed). The reference's test waits for two
+    // identical episodes, which a policy that already reaches the goal takes tens of episodes
+    // of optimistic exploration to give (docs/results.md, *A calmer finish*).
+    params.convergence = Convergence::MeanReward { window: 1, min_reward: -5000.0, greedy_episodes: 1 };
     // `--optimize` prunes so that the next episode does not relearn what went (path tolerance
-    // 1), and once the stop test passes keeps only what the policy needs (docs/results.md).
+    // 1), and once the stop test passes keeps only what the policy needs; it starts where the
+    // unoptimised learner starts, so III differs from II by the optimisation alone
+    // (docs/results.md).
     let pruning = PruningParams { path_tolerance: 1.0, converged_tolerance: Some(50.0), ..PruningParams::default() };
-    params.optimised = Some(OptimisedGroups { pruning: Some(pruning), ..OptimisedGroups::default() });
+    params.optimised =
+        Some(OptimisedGroups { pruning: Some(pruning), quantise_start: Some(false), ..OptimisedGroups::default() });
     params
 }
 

@@ -270,18 +270,21 @@ fn the_checked_base_is_correct_rule_by_rule_and_with_the_hfriq_preset_solves_the
     assert_eq!(checked.rules.len(), 16);
     let judged = hfriq::knowledge::judge_mountain_car(&checked, &[-1.0, 0.0, 1.0], [0.1025, 0.014], 2);
     assert!(judged.iter().all(|j| j.correct), "{judged:?}");
-    // Case II.a of docs/results.md: stable from the first episode.
+    // Case II.a of docs/results.md: solved after the first episode, greedily too.
     let mut trainer = hfriq::learn::RunBuilder::new(p, env.spec())
         .experts(checked, hfriq::registry::expert_q(env.spec()))
         .build()
         .unwrap();
     let summary = trainer.run(&mut MountainCar::new(), &mut []).unwrap();
-    assert!(summary.converged && summary.episodes == 2, "{summary:?}");
+    assert!(summary.converged && summary.episodes == 1, "{summary:?}");
     assert_eq!(summary.rules, 66);
+    let greedy = summary.evaluation.as_ref().expect("the stop test's greedy episode");
+    assert_eq!((greedy.episodes, greedy.successes), (1, 1), "{greedy:?}");
 }
 
 #[test]
-fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_and_no_bootstrap_through_the_goal() {
+fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_no_bootstrap_through_the_goal_and_a_greedy_stop_test()
+ {
     let env = MountainCar::new();
     let (reference, hfriq) = (preset("friq-reference", env.spec()).unwrap(), preset("hfriq", env.spec()).unwrap());
     assert_eq!(hfriq.interpolation.universes[1].scaling, vec![(-0.1, 0.205 / 0.028)]);
@@ -289,6 +292,12 @@ fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_and_no_bo
     let mut same = hfriq.clone();
     same.interpolation = reference.interpolation.clone();
     same.update.zero_terminal_value = false;
+    assert_eq!(
+        same.convergence,
+        hfriq::run::Convergence::MeanReward { window: 1, min_reward: -5000.0, greedy_episodes: 1 },
+        "converged means that the episode and the greedy policy after it both solve the task"
+    );
+    same.convergence = reference.convergence.clone();
     same.optimised = None;
     assert_eq!(same, reference, "nothing else differs, but what --optimize turns on");
     // Optimised, it prunes at path tolerance 1 and once more at convergence; the reference
@@ -300,4 +309,6 @@ fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_and_no_bo
     assert_eq!((pruning(&reference).path_tolerance, pruning(&reference).converged_tolerance), (10.0, None));
     assert_eq!((pruning(&hfriq).path_tolerance, pruning(&hfriq).converged_tolerance), (1.0, Some(50.0)));
     assert_eq!((hfriq.tuning, hfriq.merging), (reference.tuning, reference.merging));
+    // It starts where the unoptimised learner starts; the reference quantises the start.
+    assert!(!hfriq.episode.quantise_start && reference.episode.quantise_start);
 }

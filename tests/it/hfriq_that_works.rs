@@ -100,21 +100,27 @@ fn the_continuous_protocol_converges_optimised_with_fewer_rules() {
 
 /// Under `hfriq`, Mountain car's expert preset, the correct base pays on its own and
 /// optimised; `--optimize` then prunes, and once the stop test passes keeps only what the
-/// policy needs: the same greedy episode from fewer rules.
+/// policy needs: the same greedy episode from fewer rules. Converged means solved: after the
+/// first episode, the greedy policy reaches the goal.
 #[test]
 fn under_hfriq_the_correct_base_pays_and_the_optimised_base_is_smaller_with_the_same_policy() {
     let correct = Some("experts/mountain_car/correct.rules");
     let (ii, _) = run("hfriq", correct, false);
     let (iii, base) = run("hfriq", correct, true);
-    assert_eq!((ii.episodes, ii.rules), (2, 66), "II.a");
-    assert_eq!((iii.episodes, iii.rules), (2, 56), "III.a");
+    assert_eq!((ii.episodes, ii.rules), (1, 66), "II.a");
+    assert_eq!((iii.episodes, iii.rules), (1, 54), "III.a");
     let mut env = MountainCar::new();
     let mut params = preset("hfriq", env.spec()).unwrap();
     params.optimize();
     let config = params.check_for(env.spec()).unwrap();
     let mut q = hfriq::learn::QFunction::new(base, config.five().clone()).unwrap();
     let greedy = hfriq::learn::evaluate_greedy(&mut env, &config, &mut q, 0).unwrap();
-    assert_eq!(greedy.steps, iii.final_steps, "the pruned base drives the last episode's path");
+    let tested = iii.evaluation.as_ref().expect("the stop test's greedy episode");
+    assert_eq!(
+        (greedy.steps as f64, greedy.reward),
+        (tested.mean_steps, tested.mean_reward),
+        "the pruned base drives the path the stop test passed"
+    );
 }
 
 /// The paper's Table 2 base under `hfriq --optimize`: a rule that no update reached, or whose
@@ -125,7 +131,7 @@ fn a_rule_confirmed_on_its_own_word_is_unverified() {
     let (_, base) = run("hfriq", Some("experts/mountain_car/random.rules"), true);
     let rows = report_under("hfriq", &base);
     let counts = fate_counts(&rows);
-    assert_eq!((counts.confirmed, counts.unverified, counts.corrected, counts.merged), (4, 5, 5, 3));
+    assert_eq!((counts.confirmed, counts.unverified, counts.corrected, counts.merged), (5, 3, 6, 3));
     let mut untouched = 0;
     for r in &rows {
         let never_updated = r.final_q == 1000.0;
@@ -139,5 +145,5 @@ fn a_rule_confirmed_on_its_own_word_is_unverified() {
             _ => {}
         }
     }
-    assert!(untouched >= 3, "the rules that kept their injected q: {rows:?}");
+    assert!(untouched >= 2, "the rules that kept their injected q: {rows:?}");
 }

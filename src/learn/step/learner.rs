@@ -13,6 +13,7 @@ use crate::run::{
 };
 use rand::RngExt;
 use rand_pcg::Pcg64;
+use std::borrow::Cow;
 
 /// What one learner update did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +44,13 @@ pub struct FriqLearner {
     pruning: Option<(PruningParams, Vec<Vec<f64>>)>,
     /// Which grid states the episode visited (for pruning).
     visited: Vec<bool>,
+    /// The states off the grid that the episode updated from, with quantised observations:
+    /// an unquantised start state (`episode.quantise_start = false`). Pruning keeps the
+    /// values there as it keeps those on the episode's path, and the pass at convergence
+    /// keeps the greedy action there, so that the episode still starts as it did.
+    off_grid: Vec<Vec<f64>>,
+    /// `off_grid` of the episode that ended last (what the pass at convergence judges on).
+    last_off_grid: Vec<Vec<f64>>,
     /// Eligibility traces over the rules, when `update.trace_decay` is not 0.
     traces: Option<EligibilityTraces>,
     /// (s, a) of the current update (scratch).
@@ -76,6 +84,8 @@ impl FriqLearner {
             tuning: config.params.tuning.clone().map(GradientTuning::new),
             merging: config.params.merging.clone().map(DistanceMerging::new),
             visited: vec![false; pruning.as_ref().map_or(0, |(_, states)| states.len())],
+            off_grid: Vec::new(),
+            last_off_grid: Vec::new(),
             traces: (config.params.update.trace_decay > 0.0).then(|| {
                 let u = &config.params.update;
                 // With no weight threshold every rule is traced at every step: one dense pass.
@@ -196,11 +206,19 @@ impl FriqLearner {
         }
         if let Some((params, states)) = &self.pruning {
             let five = self.config.five();
-            for removed in prune_redundant(&mut self.q, five, states, &self.visited, actions, params)? {
+            let (states, visited) = if self.off_grid.is_empty() {
+                (Cow::Borrowed(states), Cow::Borrowed(&self.visited))
+            } else {
+                let all = states.iter().chain(&self.off_grid).cloned().collect();
+                let flags = self.visited.iter().copied().chain(self.off_grid.iter().map(|_| true)).collect();
+                (Cow::Owned(all), Cow::Owned(flags))
+            };
+            for removed in prune_redundant(&mut self.q, five, &states, &visited, actions, params)? {
                 self.consequents.limit_mut().on_removed(removed);
             }
         }
         self.visited.fill(false);
+        self.last_off_grid = std::mem::take(&mut self.off_grid);
         Ok(())
     }
 
@@ -253,7 +271,8 @@ impl FriqLearner {
     pub fn prune_converged(&mut self, actions: &[f64]) -> Result<usize, LearnError> {
         let Some((params, states)) = &self.pruning else { return Ok(0) };
         let Some(tolerance) = params.converged_tolerance else { return Ok(0) };
-        let removed = prune_to_policy(&mut self.q, self.config.five(), states, actions, tolerance)?;
+        let states: Vec<Vec<f64>> = states.iter().chain(&self.last_off_grid).cloned().collect();
+        let removed = prune_to_policy(&mut self.q, self.config.five(), &states, actions, tolerance)?;
         for &i in &removed {
             self.consequents.limit_mut().on_removed(i);
         }
@@ -277,10 +296,17 @@ impl FriqLearner {
     /// rule cannot be built.
     pub fn update(&mut self, state: &[f64], action: f64, reward: f64, q_next: f64) -> Result<StepReport, LearnError> {
         self.step += 1;
-        if self.pruning.is_some()
+        if let Some((_, states)) = &self.pruning
             && let Some(grid) = self.config.observation_grid()
         {
-            self.visited[grid.state_index(state)] = true;
+            let index = grid.state_index(state);
+            self.visited[index] = true;
+            if self.config.params.episode.quantise_observations
+                && states[index] != state
+                && !self.off_grid.iter().any(|s| s == state)
+            {
+                self.off_grid.push(state.to_vec());
+            }
         }
         let n = self.point.len();
         self.point[..n - 1].copy_from_slice(state);
