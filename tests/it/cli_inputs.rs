@@ -152,12 +152,20 @@ fn outputs_are_checked_before_the_work_and_a_full_disk_is_exit_1() {
     assert!(stderr(&o).contains("/dev/full") && stderr(&o).lines().count() == 1, "{}", stderr(&o));
 }
 
-#[test]
-fn train_does_not_overwrite_a_run_folder_without_force() {
+/// A run folder that `train --out` made with two episodes of the default run, in a
+/// temporary folder that lasts as long as the first value.
+fn trained_run_folder() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run");
+    let o = hfriq(&["train", "-q", "--max-episodes", "2", "--out", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (dir, run)
+}
+
+#[test]
+fn train_does_not_overwrite_a_run_folder_without_force() {
+    let (_dir, run) = trained_run_folder();
     let r = run.to_str().unwrap();
-    assert!(hfriq(&["train", "-q", "--max-episodes", "2", "--out", r]).status.success());
     let before = std::fs::read(run.join("rules.json")).unwrap();
     refused(
         &hfriq(&["train", "-q", "--max-episodes", "3", "--seed", "4", "--out", r]),
@@ -172,10 +180,8 @@ fn train_does_not_overwrite_a_run_folder_without_force() {
 
 #[test]
 fn an_output_flag_may_not_name_a_file_the_run_folder_writes_itself() {
-    let dir = tempfile::tempdir().unwrap();
-    let run = dir.path().join("run");
+    let (_dir, run) = trained_run_folder();
     let r = run.to_str().unwrap();
-    assert!(hfriq(&["train", "-q", "--max-episodes", "2", "--out", r]).status.success());
     let checkpoint = std::fs::read(run.join("checkpoint.json")).unwrap();
     let inside = run.join("checkpoint.json");
     refused(

@@ -47,10 +47,9 @@ pub struct FriqLearner {
     /// The states off the grid that the episode updated from, with quantised observations:
     /// an unquantised start state (`episode.quantise_start = false`). Pruning keeps the
     /// values there as it keeps those on the episode's path, and the pass at convergence
-    /// keeps the greedy action there, so that the episode still starts as it did.
+    /// keeps the greedy action there, so that the episode still starts as it did. Kept from
+    /// the end of an episode, where both passes judge on it, to the start of the next.
     off_grid: Vec<Vec<f64>>,
-    /// `off_grid` of the episode that ended last (what the pass at convergence judges on).
-    last_off_grid: Vec<Vec<f64>>,
     /// Eligibility traces over the rules, when `update.trace_decay` is not 0.
     traces: Option<EligibilityTraces>,
     /// (s, a) of the current update (scratch).
@@ -85,7 +84,6 @@ impl FriqLearner {
             merging: config.params.merging.clone().map(DistanceMerging::new),
             visited: vec![false; pruning.as_ref().map_or(0, |(_, states)| states.len())],
             off_grid: Vec::new(),
-            last_off_grid: Vec::new(),
             traces: (config.params.update.trace_decay > 0.0).then(|| {
                 let u = &config.params.update;
                 // With no weight threshold every rule is traced at every step: one dense pass.
@@ -168,6 +166,7 @@ impl FriqLearner {
     pub fn begin_episode(&mut self, episode: usize) {
         self.episode = episode;
         self.step = 0;
+        self.off_grid.clear();
         if let Some(traces) = &mut self.traces {
             traces.clear();
         }
@@ -206,19 +205,13 @@ impl FriqLearner {
         }
         if let Some((params, states)) = &self.pruning {
             let five = self.config.five();
-            let (states, visited) = if self.off_grid.is_empty() {
-                (Cow::Borrowed(states), Cow::Borrowed(&self.visited))
-            } else {
-                let all = states.iter().chain(&self.off_grid).cloned().collect();
-                let flags = self.visited.iter().copied().chain(self.off_grid.iter().map(|_| true)).collect();
-                (Cow::Owned(all), Cow::Owned(flags))
-            };
+            let states = with_off_grid(states, &self.off_grid);
+            let visited = with_off_grid(&self.visited, &vec![true; self.off_grid.len()]);
             for removed in prune_redundant(&mut self.q, five, &states, &visited, actions, params)? {
                 self.consequents.limit_mut().on_removed(removed);
             }
         }
         self.visited.fill(false);
-        self.last_off_grid = std::mem::take(&mut self.off_grid);
         Ok(())
     }
 
@@ -271,7 +264,7 @@ impl FriqLearner {
     pub fn prune_converged(&mut self, actions: &[f64]) -> Result<usize, LearnError> {
         let Some((params, states)) = &self.pruning else { return Ok(0) };
         let Some(tolerance) = params.converged_tolerance else { return Ok(0) };
-        let states: Vec<Vec<f64>> = states.iter().chain(&self.last_off_grid).cloned().collect();
+        let states = with_off_grid(states, &self.off_grid);
         let removed = prune_to_policy(&mut self.q, self.config.five(), &states, actions, tolerance)?;
         for &i in &removed {
             self.consequents.limit_mut().on_removed(i);
@@ -390,6 +383,12 @@ impl FriqLearner {
     fn overflow(&self, index: usize, value: f64) -> LearnError {
         self.not_finite(format!("the consequent of rule {} would become {value}", self.q.base().id(index)))
     }
+}
+
+/// `grid` (the grid states, or what pruning records for each) followed by `off_grid` (the
+/// episode's states off the grid, or theirs), borrowed as it is when there are none.
+fn with_off_grid<'a, T: Clone>(grid: &'a [T], off_grid: &[T]) -> Cow<'a, [T]> {
+    if off_grid.is_empty() { Cow::Borrowed(grid) } else { Cow::Owned([grid, off_grid].concat()) }
 }
 
 /// FRIQ under the [`crate::run::Trainer`]: ε-greedy actions from its `exploration` stream,
