@@ -12,7 +12,8 @@ use hfriq::plot::{PlotError, ValidationReport};
 use hfriq::registry;
 use hfriq::registry::{default_preset, preset};
 use hfriq::rules::{
-    ExpertSchema, RuleBase, load_expert_rules, load_rule_base, parse_expert_rules, rule_base_to_json, save_rule_base,
+    ExpertSchema, RuleBase, load_expert_rules, load_rule_base_with_rules, parse_expert_rules, rule_base_to_json,
+    save_rule_base,
 };
 use hfriq::run::{EpisodeRecord, Flow, LearnError, Observer, RunSummary, Trainer};
 use pyo3::prelude::*;
@@ -543,12 +544,7 @@ impl AgentCore {
 /// The rule base saved at `path`, to start from. One without rules is refused here, as the
 /// CLI does: nothing can be concluded from it, and `predict` or `train` would fail later.
 fn load_start(path: &Path) -> PyResult<RuleBase> {
-    let base = load_rule_base(path).map_err(rule_error)?;
-    if base.is_empty() {
-        let file = path.display().to_string();
-        return Err(parse_error(format!("{file}: rules: the rule base holds no rules"), file, None, None));
-    }
-    Ok(base)
+    load_rule_base_with_rules(path).map_err(rule_error)
 }
 
 /// Whether a call that began at episode `start` and step `start_steps` has spent its

@@ -6,7 +6,7 @@ use hfriq::env::Environment;
 use hfriq::learn::FriqParams;
 use hfriq::registry;
 use hfriq::registry::{default_preset, preset};
-use hfriq::rules::{ExpertBase, ExpertSchema, RuleBase, load_expert_rules, load_rule_base};
+use hfriq::rules::{ExpertBase, ExpertSchema, RuleBase, load_expert_rules, load_rule_base_with_rules};
 use std::path::Path;
 
 /// `--env` and `--preset`.
@@ -137,11 +137,8 @@ pub fn load_with_rule_base(
     path: &Path,
     setup: &Setup,
 ) -> Result<(Box<dyn Environment>, FriqParams, RuleBase), CliError> {
-    let base = load_rule_base(path)?;
-    if base.is_empty() {
-        // Nothing can be concluded from no rules: every command that takes a base needs one.
-        return Err(CliError::Input(format!("{}: rules: the rule base holds no rules", path.display())));
-    }
+    // Nothing can be concluded from no rules: every command that takes a base needs one.
+    let base = load_rule_base_with_rules(path)?;
     if let (None, Some(name)) = (&setup.env, base.env()) {
         registry::make(name).map_err(|e| CliError::Input(format!("{}: env: {e}", path.display())))?;
     }

@@ -130,6 +130,23 @@ pub fn load_rule_base(path: &Path) -> Result<RuleBase, RuleError> {
     read_rule_base(&json, path)
 }
 
+/// [`load_rule_base`] of a base to learn or conclude from, which needs at least one rule:
+/// every command that takes a rule base but `show` reads it so.
+///
+/// # Errors
+/// As [`load_rule_base`], and [`RuleError::Content`] naming `rules` for a base without rules.
+pub fn load_rule_base_with_rules(path: &Path) -> Result<RuleBase, RuleError> {
+    let base = load_rule_base(path)?;
+    if base.is_empty() {
+        return Err(RuleError::Content {
+            path: path.to_path_buf(),
+            field: "rules".into(),
+            reason: "the rule base holds no rules".into(),
+        });
+    }
+    Ok(base)
+}
+
 /// Parse the bytes of a rule-base file; `path` names the source in errors.
 ///
 /// # Errors

@@ -21,8 +21,8 @@ pub use expert_file::{
     render_expert_rules,
 };
 pub use format::{
-    FORMAT_NAME, FORMAT_VERSION, ZIP_ENTRY, load_rule_base, parse_rule_base, read_rule_base, rule_base_to_json,
-    save_rule_base,
+    FORMAT_NAME, FORMAT_VERSION, ZIP_ENTRY, load_rule_base, load_rule_base_with_rules, parse_rule_base, read_rule_base,
+    rule_base_to_json, save_rule_base,
 };
 pub use lineage::{MergeRecord, TaughtExpert};
 pub use rule::{Rule, RuleId, RuleKind};
