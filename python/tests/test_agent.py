@@ -135,14 +135,14 @@ def test_experts_optimisation_and_the_validation_report(tmp_path, repo):
     )
     agent.train()
     # With expert rules, Mountain car learns with its expert preset, hfriq.
-    assert agent.summary()["episodes"] == 11 and agent.summary()["rules"] == 73
+    assert agent.summary()["episodes"] == 18 and agent.summary()["rules"] == 104
     fates = agent.validation()
     assert len(fates) == 17
     kinds = [f["fate"]["fate"] for f in fates]
     counts = tuple(kinds.count(k) for k in ("confirmed", "unverified", "corrected", "merged"))
-    assert counts == (5, 3, 6, 3)
+    assert counts == (3, 4, 7, 3)
     agent.write_report(tmp_path / "r.md")
-    assert "5 of 17 expert rules confirmed, 3 unverified, 6 corrected, 3 merged." in (tmp_path / "r.md").read_text()
+    assert "3 of 17 expert rules confirmed, 4 unverified, 7 corrected, 3 merged." in (tmp_path / "r.md").read_text()
     assert (tmp_path / "r.csv").exists() and (tmp_path / "r.svg").read_text().startswith("<svg")
     text = "if position is -0.5 and velocity is 0.0 then force is 1\n"
     assert len(hfriq.Agent.for_builtin("mountain-car", experts=text).rules) > 8

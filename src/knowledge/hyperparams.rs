@@ -248,6 +248,11 @@ impl InjectionParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PruningParams {
+    /// Whether the pass runs at the end of every episode. Off, pruning is the pass at
+    /// convergence alone (`converged_tolerance`): learning then meets the rules the
+    /// unoptimised learner has, and no episode relearns what a removal took.
+    #[serde(default = "during_learning_default")]
+    pub during_learning: bool,
     /// The largest change of a Q value at a grid state that a removal may cause.
     pub q_tolerance: f64,
     /// The largest change at the grid states the episode visited (any action): below the TD
@@ -263,8 +268,13 @@ pub struct PruningParams {
 
 impl Default for PruningParams {
     fn default() -> Self {
-        Self { q_tolerance: 50.0, path_tolerance: 10.0, converged_tolerance: None }
+        Self { during_learning: true, q_tolerance: 50.0, path_tolerance: 10.0, converged_tolerance: None }
     }
+}
+
+/// Parameters written before `during_learning` pruned at every episode.
+const fn during_learning_default() -> bool {
+    true
 }
 
 impl PruningParams {
@@ -278,7 +288,12 @@ impl PruningParams {
     /// assert_eq!(PruningParams::for_reward_scale(200.0).q_tolerance, 1.0);
     /// ```
     pub fn for_reward_scale(reward_scale: f64) -> Self {
-        Self { q_tolerance: reward_scale / 200.0, path_tolerance: reward_scale / 1000.0, converged_tolerance: None }
+        Self {
+            during_learning: true,
+            q_tolerance: reward_scale / 200.0,
+            path_tolerance: reward_scale / 1000.0,
+            converged_tolerance: None,
+        }
     }
 
     /// Check the ranges.
@@ -294,6 +309,9 @@ impl PruningParams {
                 return Err(param_error(field, format!("{t} must be a non-negative number")));
             }
         }
+        if !self.during_learning && self.converged_tolerance.is_none() {
+            return Err(param_error("during_learning", "false with no converged_tolerance would prune nothing"));
+        }
         Ok(())
     }
 }
@@ -301,6 +319,16 @@ impl PruningParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pruning_that_would_prune_nothing_is_refused_and_older_files_prune_during_learning() {
+        let none = PruningParams { during_learning: false, ..PruningParams::default() };
+        assert!(none.check().unwrap_err().to_string().contains("during_learning"));
+        let at_the_end = PruningParams { converged_tolerance: Some(50.0), ..none };
+        assert!(at_the_end.check().is_ok());
+        let old: PruningParams = serde_json::from_str(r#"{"q_tolerance": 50, "path_tolerance": 10}"#).unwrap();
+        assert_eq!(old, PruningParams::default());
+    }
 
     #[test]
     fn advice_that_reached_the_goal_fades_by_its_own_factor_when_it_has_one() {

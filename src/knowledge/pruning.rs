@@ -112,7 +112,7 @@ pub(super) fn argmax(values: &[f64]) -> usize {
 /// let mut q = QFunction::new(base, five.clone()).unwrap();
 /// let states = vec![vec![0.0], vec![0.5], vec![1.0]];
 /// // Without the first, Q(0.5, 0) is about 9.4 instead of 0; the second holds a value of its own.
-/// let params = PruningParams { q_tolerance: 20.0, path_tolerance: 1.0, converged_tolerance: None };
+/// let params = PruningParams { q_tolerance: 20.0, path_tolerance: 1.0, ..PruningParams::default() };
 /// let removed = prune_redundant(&mut q, &five, &states, &[false; 3], &[0.0, 1.0], &params).unwrap();
 /// assert_eq!(removed, vec![4], "the rule at (0.5, 0) goes; the one at (0.5, 1) stays");
 /// ```
@@ -154,7 +154,7 @@ pub fn prune_redundant<E: RuleEditor + ?Sized>(
 /// base.push(RuleKind::Learned, &[0.5, 0.0], -100.0, None).unwrap();
 /// let (states, actions) = (vec![vec![0.0], vec![0.5], vec![1.0]], [0.0, 1.0]);
 /// let mut q = QFunction::new(base.clone(), five.clone()).unwrap();
-/// let params = PruningParams { q_tolerance: 20.0, path_tolerance: 1.0, converged_tolerance: None };
+/// let params = PruningParams { q_tolerance: 20.0, path_tolerance: 1.0, ..PruningParams::default() };
 /// assert!(prune_redundant(&mut q, &five, &states, &[false; 3], &actions, &params).unwrap().is_empty());
 /// let mut q = QFunction::new(base, five.clone()).unwrap();
 /// assert_eq!(prune_to_policy(&mut q, &five, &states, &actions, 20.0).unwrap(), vec![5]);

@@ -43,6 +43,15 @@ pub enum Insertion {
         /// `dR` per antecedent dimension (paper: 40).
         rates: Vec<f64>,
     },
+    /// The paper's rule on an observation grid: at the grid point nearest to (s, a), as
+    /// [`Insertion::Grid`], unless some rule is close to that point (within `length_k /
+    /// rates[k]` in every dimension `k`), as [`Insertion::Distance`]. What `--optimize` uses
+    /// on a grid: a tuned rule near the point counts as there, and an observation off the
+    /// grid (an unquantised start state) puts its rule where the unoptimised learner does.
+    NearGrid {
+        /// `dR` per antecedent dimension (paper: 40).
+        rates: Vec<f64>,
+    },
 }
 
 /// How consequents take a TD update (the rules whose normalised weight exceeds the threshold).
@@ -348,7 +357,7 @@ impl InsertionParams {
                 )),
                 None => Ok(InsertionTest::terms(dimensions)),
             },
-            Insertion::Distance { rates } => {
+            Insertion::Distance { rates } | Insertion::NearGrid { rates } => {
                 if rates.len() != n {
                     return Err(LearnError::param(
                         "insertion.test.rates",
@@ -361,7 +370,15 @@ impl InsertionParams {
                         format!("{r} must be positive"),
                     ));
                 }
-                Ok(InsertionTest::distance(dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect()))
+                let closeness = dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect();
+                match (&self.test, grid) {
+                    (Insertion::Distance { .. }, _) => Ok(InsertionTest::distance(closeness)),
+                    (_, Some(grid)) => Ok(InsertionTest::near_grid(grid.clone(), closeness)),
+                    (_, None) => Err(LearnError::param(
+                        "insertion.test",
+                        "near-grid insertion needs an episode.observation_grid",
+                    )),
+                }
             }
         }
     }
@@ -477,9 +494,12 @@ impl FriqParams {
             self.episode.quantise_start = groups.quantise_start.unwrap_or(true);
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
-        // close to this point" (dR_S = dR_U = 40); on the grid the two agree.
-        if matches!(self.insertion.test, Insertion::Grid | Insertion::Terms) {
-            self.insertion.test = Insertion::Distance { rates: vec![40.0; n] };
+        // close to this grid point" (dR_S = dR_U = 40); the point stays the grid point, so an
+        // observation off the grid (the start) adds its rule where the unoptimised learner does.
+        match self.insertion.test {
+            Insertion::Grid => self.insertion.test = Insertion::NearGrid { rates: vec![40.0; n] },
+            Insertion::Terms => self.insertion.test = Insertion::Distance { rates: vec![40.0; n] },
+            Insertion::Distance { .. } | Insertion::NearGrid { .. } => {}
         }
         // Traces follow rules by index, and the optimisation moves and removes rules: it learns
         // without them (`friq-dense`, the Gymnasium tasks' default, has them).

@@ -33,7 +33,7 @@ pub use qfunction::{Evaluation, QFunction, Shift, Weights};
 pub use run_folder::{CHECKPOINT_FILE, RUN_FILES, ResumedRun, RunFolder};
 pub use settings::{in_json_terms, parse_setting};
 pub use step::{
-    ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NewRule,
-    StepReport, TermsInsertion, UpdateLimit, snap_to_terms,
+    ConsequentStep, DistanceInsertion, EligibilityTraces, FriqLearner, GridInsertion, InsertionTest, NearGridInsertion,
+    NewRule, StepReport, TermsInsertion, UpdateLimit, snap_to_terms,
 };
 pub use trainer::TrainerState;

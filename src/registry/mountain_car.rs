@@ -76,11 +76,16 @@ fn mountain_car_hfriq() -> FriqParams {
     // identical episodes, which a policy that already reaches the goal takes tens of episodes
     // of optimistic exploration to give (docs/results.md, *A calmer finish*).
     params.convergence = Convergence::MeanReward { window: 1, min_reward: -5000.0, greedy_episodes: 1 };
-    // `--optimize` prunes so that the next episode does not relearn what went (path tolerance
-    // 1), and once the stop test passes keeps only what the policy needs; it starts where the
+    // `--optimize` prunes once the stop test passes, to what the policy needs, and not during
+    // learning, where a removal cost the episodes that relearnt it; it starts where the
     // unoptimised learner starts, so III differs from II by the optimisation alone
-    // (docs/results.md).
-    let pruning = PruningParams { path_tolerance: 1.0, converged_tolerance: Some(50.0), ..PruningParams::default() };
+    // (docs/results.md, *Optimisation that never costs an episode*).
+    let pruning = PruningParams {
+        during_learning: false,
+        path_tolerance: 1.0,
+        converged_tolerance: Some(50.0),
+        ..PruningParams::default()
+    };
     params.optimised =
         Some(OptimisedGroups { pruning: Some(pruning), quantise_start: Some(false), ..OptimisedGroups::default() });
     params

@@ -108,7 +108,7 @@ fn under_hfriq_the_correct_base_pays_and_the_optimised_base_is_smaller_with_the_
     let (ii, _) = run("hfriq", correct, false);
     let (iii, base) = run("hfriq", correct, true);
     assert_eq!((ii.episodes, ii.rules), (1, 66), "II.a");
-    assert_eq!((iii.episodes, iii.rules), (1, 54), "III.a");
+    assert_eq!((iii.episodes, iii.rules), (1, 53), "III.a");
     let mut env = MountainCar::new();
     let mut params = preset("hfriq", env.spec()).unwrap();
     params.optimize();
@@ -123,6 +123,24 @@ fn under_hfriq_the_correct_base_pays_and_the_optimised_base_is_smaller_with_the_
     );
 }
 
+/// Under `hfriq`, the optimisation never costs an episode on the grid: rules stay on their grid
+/// points, a large update off the grid (the unquantised start) goes to its grid point as in
+/// II, and pruning waits for the stop test. So III takes II's episodes on any base without a
+/// rule given twice, wrong ones included, and ends smaller.
+#[test]
+fn under_hfriq_the_optimisation_takes_the_episodes_of_the_unoptimised_run_and_fewer_rules() {
+    for path in [
+        "tests/fixtures/experts/energy-pumping-reversed.rules",
+        "tests/fixtures/experts/energy-pumping.rules",
+        "experts/mountain_car/distilled.rules",
+    ] {
+        let (ii, _) = run("hfriq", Some(path), false);
+        let (iii, _) = run("hfriq", Some(path), true);
+        assert_eq!(iii.episodes, ii.episodes, "{path}: III {iii:?} vs II {ii:?}");
+        assert!(iii.rules < ii.rules, "{path}: III {iii:?} vs II {ii:?}");
+    }
+}
+
 /// The paper's Table 2 base under `hfriq --optimize`: a rule that no update reached, or whose
 /// action only its own vote holds, agrees with the policy on its own word and is reported as
 /// unverified, never confirmed.
@@ -131,7 +149,7 @@ fn a_rule_confirmed_on_its_own_word_is_unverified() {
     let (_, base) = run("hfriq", Some("experts/mountain_car/random.rules"), true);
     let rows = report_under("hfriq", &base);
     let counts = fate_counts(&rows);
-    assert_eq!((counts.confirmed, counts.unverified, counts.corrected, counts.merged), (5, 3, 6, 3));
+    assert_eq!((counts.confirmed, counts.unverified, counts.corrected, counts.merged), (3, 4, 7, 3));
     let mut untouched = 0;
     for r in &rows {
         let never_updated = r.final_q == 1000.0;

@@ -361,7 +361,7 @@ fn the_validation_plot_has_a_legend_the_fates_and_units() {
     f.assert_has(&["merged (where it was merged)"]);
     f.assert_has(&["position (m)", "velocity (m/step)", "R#", "largest move"]);
     f.starting("merged into R#1 (id ");
-    f.starting("position × velocity, the dimensions in which the rules moved most; 5 of 17 expert rules confirmed");
+    f.starting("position × velocity, the dimensions in which the rules moved most; 3 of 17 expert rules confirmed");
     // Every one of the 17 rules has its row in the table, and a label on the plot.
     let table_x = f.labels.iter().find(|l| l.text == "R#").unwrap().x;
     let mut rows: Vec<usize> = f.labels.iter().filter(|l| l.x == table_x).filter_map(|l| l.text.parse().ok()).collect();

@@ -13,6 +13,9 @@ pub enum InsertionTest {
     Terms(TermsInsertion),
     /// The paper's test: at (s, a) unless a rule is close in every dimension.
     Distance(DistanceInsertion),
+    /// The paper's test on the grid: at the grid point nearest to (s, a) unless a rule is
+    /// close to it in every dimension.
+    NearGrid(NearGridInsertion),
 }
 
 impl InsertionTest {
@@ -32,6 +35,13 @@ impl InsertionTest {
         Self::Distance(DistanceInsertion { closeness, near: Vec::new() })
     }
 
+    /// The paper's distance test at the nearest point of `grid`: close means within
+    /// `closeness[k]` of the grid point in every dimension `k`.
+    pub fn near_grid(grid: ObservationGrid, closeness: Vec<f64>) -> Self {
+        let dims = closeness.len();
+        Self::NearGrid(NearGridInsertion { grid, grid_point: vec![0.0; dims], closeness, near: Vec::new() })
+    }
+
     /// The rule a large update `dq` at the evaluated point `point` = (s, a) would add;
     /// `None` when a rule is already there (or close).
     ///
@@ -42,6 +52,19 @@ impl InsertionTest {
             Self::Grid(grid) => grid.propose(at, point, dq),
             Self::Terms(terms) => terms.propose(at, point, dq),
             Self::Distance(distance) => distance.propose(at, point, dq),
+            Self::NearGrid(near_grid) => near_grid.propose(at, point, dq),
+        }
+    }
+
+    /// Where the rules near a large update that added no rule are tuned: the point the test
+    /// judged, which is the grid point for [`InsertionTest::NearGrid`] (as the
+    /// [`InsertionTest::propose`] before found it) and `point` itself otherwise. Tuning at an
+    /// observation off the grid would pull the grid's rules off it, and the grid's
+    /// observations would go on tuning them.
+    pub fn judged_point<'p>(&'p self, point: &'p [f64]) -> &'p [f64] {
+        match self {
+            Self::NearGrid(near_grid) => &near_grid.grid_point,
+            _ => point,
         }
     }
 }
@@ -142,5 +165,75 @@ impl DistanceInsertion {
         let antecedent: Vec<f64> = point.iter().zip(base.dimensions()).map(|(&x, d)| x.clamp(d.lo, d.hi)).collect();
         let q = if antecedent == point { at.value() } else { at.value_elsewhere(&antecedent)? } + dq;
         Ok(Some(NewRule { antecedent, q }))
+    }
+}
+
+/// The paper's insertion test on an observation grid: a new rule at the grid point nearest to
+/// (s, a), with `q = Q(grid point) + dQ`, unless some rule lies within `length_k / dR_k` of
+/// that grid point in every dimension `k`. With every rule on the grid it is
+/// [`GridInsertion`]; a rule tuned a little off its grid point still counts as there.
+#[derive(Debug, Clone)]
+pub struct NearGridInsertion {
+    grid: ObservationGrid,
+    grid_point: Vec<f64>,
+    closeness: Vec<f64>,
+    /// Which rules are close to the grid point (scratch).
+    near: Vec<bool>,
+}
+
+impl NearGridInsertion {
+    fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
+        self.grid_point.copy_from_slice(point);
+        self.grid.quantise(&mut self.grid_point);
+        if within_box(at.rules().columns(), &self.grid_point, &self.closeness, &mut self.near) {
+            return Ok(None);
+        }
+        let q = at.value_elsewhere(&self.grid_point)? + dq;
+        Ok(Some(NewRule { antecedent: self.grid_point.clone(), q }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fri::{Five, ScalingFunction, VagueDimension, VagueMode};
+    use crate::learn::QFunction;
+    use crate::run::GridParams;
+
+    /// A 1-D state on the grid {0, 0.5, 1} and actions {0, 1}, its corner rules and one rule
+    /// at (0.5, 1) moved a little off its grid point.
+    fn setup() -> (QFunction, ObservationGrid) {
+        let unit = ScalingFunction::constant(1.0).unwrap();
+        let dim = |k| VagueDimension::new(k, 0.0, 1.0, unit.clone(), VagueMode::Exact).unwrap();
+        let five = Five::new(vec![dim(0), dim(1)], 2.0).unwrap();
+        let mut base =
+            crate::rules::RuleBase::with_corners(vec![Dimension::new("x", 0.0, 1.0), Dimension::new("a", 0.0, 1.0)])
+                .unwrap();
+        base.push(crate::rules::RuleKind::Learned, &[0.51, 1.0], 10.0, None).unwrap();
+        let grid = ObservationGrid::new(&[GridParams::nearest(vec![0.0, 0.5, 1.0], 0.5)]).unwrap();
+        (QFunction::new(base, five).unwrap(), grid)
+    }
+
+    #[test]
+    fn near_grid_insertion_puts_an_off_grid_update_at_its_grid_point_unless_a_rule_is_close() {
+        let (mut q, grid) = setup();
+        let mut test = InsertionTest::near_grid(grid.clone(), vec![0.05, 0.05]);
+        // Off the grid at 0.45, action 0: no rule near (0.5, 0), so one goes there.
+        let point = [0.45, 0.0];
+        let rule = test.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().unwrap();
+        assert_eq!(rule.antecedent, vec![0.5, 0.0]);
+        assert_eq!(test.judged_point(&point), &[0.5, 0.0], "tuning goes where the test judged");
+        let value = q.evaluate(&[0.5, 0.0]).unwrap().value();
+        assert_eq!(rule.q, value - 5.0, "Q at the grid point plus the update");
+        // At action 1 the tuned rule at 0.51 is close to (0.5, 1): no new rule.
+        let point = [0.45, 1.0];
+        assert!(test.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().is_none());
+        // The grid test wants the exact point, and the distance test the observation.
+        let mut exact = InsertionTest::grid(grid, 2);
+        let on_grid = exact.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().unwrap();
+        assert_eq!(on_grid.antecedent, vec![0.5, 1.0]);
+        let mut distance = InsertionTest::distance(vec![0.05, 0.05]);
+        let there = distance.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().unwrap();
+        assert_eq!((there.antecedent, distance.judged_point(&point)), (vec![0.45, 1.0], &point[..]));
     }
 }

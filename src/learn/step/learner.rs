@@ -203,7 +203,9 @@ impl FriqLearner {
         {
             self.q.fade_advice(advice.fade(outcome.succeeded));
         }
-        if let Some((params, states)) = &self.pruning {
+        if let Some((params, states)) = &self.pruning
+            && params.during_learning
+        {
             let five = self.config.five();
             let states = with_off_grid(states, &self.off_grid);
             let visited = with_off_grid(&self.visited, &vec![true; self.off_grid.len()]);
@@ -356,7 +358,7 @@ impl FriqLearner {
     /// tuning leaves it to the learner, and merge the moved rules with close ones.
     fn tune_and_merge(&mut self, weights: Option<Weights>, q_sa: f64, td: f64, dq: f64) -> Result<(), LearnError> {
         let Some(tuning) = &self.tuning else { return Ok(()) };
-        let moved = tuning.step(&mut self.q, &self.point, td).map_err(|e| match e {
+        let moved = tuning.step(&mut self.q, self.insertion.judged_point(&self.point), td).map_err(|e| match e {
             FriError::NotFiniteGradient { index, value } => {
                 self.not_finite(format!("the gradient with respect to rule {} is {value}", self.q.base().id(index)))
             }

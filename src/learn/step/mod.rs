@@ -10,6 +10,8 @@ mod learner;
 mod traces;
 
 pub use consequents::{ConsequentStep, UpdateLimit};
-pub use insertion::{DistanceInsertion, GridInsertion, InsertionTest, NewRule, TermsInsertion, snap_to_terms};
+pub use insertion::{
+    DistanceInsertion, GridInsertion, InsertionTest, NearGridInsertion, NewRule, TermsInsertion, snap_to_terms,
+};
 pub use learner::{FriqLearner, StepReport};
 pub use traces::EligibilityTraces;
