@@ -7,7 +7,7 @@
 #   TASK=cart-pole (the default): the distilled base at the rules' states, and a two-rule base
 #     ("push toward the pole's lean"); the preset's bonus 50 and decay 0.5 (from the fifth episode).
 #   TASK=pendulum: the distilled base on the lattice of `distill --refine 2`, and eight sparse
-#     rules (docs/results.md); the preset's bonus 300, decay 0.7 and 0.98 after an episode
+#     rules (docs/results.md); the preset's bonus 300, decay 0.5 and 0.98 after an episode
 #     that ends balanced.
 # Usage: [TASK=pendulum] experiments/gym-advice.sh [BONUS DECAY [AT_GOAL [HFRIQ]]]
 #   (default: the preset's; AT_GOAL null for none; target/release/hfriq)
@@ -16,7 +16,7 @@ cd "$(dirname "$0")/.."
 task=${TASK:-cart-pole}
 case "$task" in
   cart-pole) preset_advice=(50 0.5 null) refine=() ;;
-  pendulum) preset_advice=(300 0.7 0.98) refine=(--refine 2) ;;
+  pendulum) preset_advice=(300 0.5 0.98) refine=(--refine 2) ;;
   *) echo "TASK must be cart-pole or pendulum" >&2; exit 2 ;;
 esac
 bonus=${1:-${preset_advice[0]}}

@@ -48,17 +48,21 @@ fn pendulum() -> FriqParams {
     })
 }
 
-/// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque. Expert rules advise: their torque
-/// counts 300 more in the greedy choice near their state (a third of the range of the values,
-/// 16.3 / (1 − 0.98) at most), fading by 0.7 after every episode that fails the stop test's
-/// reward, and by 0.98 when it ends balanced all the same (docs/design.md §5.8;
-/// docs/results.md measures bonuses of 100 to 300 and decays of 0.3 to 0.9).
+/// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque, alpha 1 and gamma 0.95 (the
+/// median steps to the stop test below the tile-coding baseline's on eight sets of 10 seeds,
+/// where alpha 0.8 and gamma 0.98 were above it on five; docs/results.md). Expert rules
+/// advise: their torque counts 300 more in the greedy choice near their state (about the
+/// range of the values, 16.3 / (1 − 0.95) at most), fading by 0.5 after every episode that
+/// fails the stop test's reward, and by 0.98 when it ends balanced all the same
+/// (docs/design.md §5.8; docs/results.md measures bonuses of 100 to 300 and decays of 0.3 to
+/// 0.9: under this learner 0.7 let a reversed base cost 1.5 times the learner alone, 0.3 held
+/// a distilled base and eight sparse rules back).
 fn pendulum_dense() -> FriqParams {
-    dense(
+    let mut params = dense(
         pendulum(),
         Dense {
             counts: vec![5, 5, 9],
-            alpha: 0.8,
+            alpha: 1.0,
             trace_decay: 0.9,
             weight_threshold: 0.0,
             initial_q: 0.0,
@@ -66,11 +70,14 @@ fn pendulum_dense() -> FriqParams {
             lambda: None,
             injection: advised(AdviceParams {
                 bonus: 300.0,
-                decay: 0.7,
+                decay: 0.5,
                 decay_at_goal: Some(0.98),
                 bootstrap: AdviceBootstrap::Chosen,
                 grace_episodes: 0,
             }),
         },
-    )
+    );
+    // A shorter horizon: the swing-up's value is what the next few dozen steps bring.
+    params.update.gamma = 0.95;
+    params
 }

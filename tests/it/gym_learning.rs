@@ -284,8 +284,8 @@ fn advising_expert_rules_pay_on_gym_cart_pole_and_reversed_ones_fade_and_are_fla
     assert!(wrong > right * 4 && wrong * 4 > flagged.len(), "{wrong} of the reversed rules corrected, {right} shipped");
 }
 
-/// gym-pendulum's expert preset lets its expert rules advise with a bonus of about a third of
-/// the range of its values: the shipped base (energy pumping and balancing) passes the stop
+/// gym-pendulum's expert preset lets its expert rules advise with a bonus of about the range
+/// of its values: the shipped base (energy pumping and balancing) passes the stop
 /// test in under half the steps of the learner alone; reversed, its advice fades, the run
 /// converges, and the report keeps at most a third of the rules. Most of the shipped rules
 /// are not found wrong: where the values prefer another torque that was never tried, the
@@ -295,7 +295,7 @@ fn advising_expert_rules_pay_on_gym_pendulum_and_reversed_ones_fade_and_are_flag
     use hfriq::knowledge::{ExpertPlacement, Fate};
     let [(alone, _), (with, rows), (against, flagged)] = shipped_and_reversed("gym-pendulum", ExpertPlacement::Advised);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
-    // Seed 31: 21 200 steps alone, 4 000 with the shipped base (20 episodes), 19 800 reversed.
+    // Seed 31: 24 000 steps alone, 4 000 with the shipped base (20 episodes), 9 000 reversed.
     assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
     let corrected = |rows: &[hfriq::knowledge::ExpertFate]| {
@@ -425,7 +425,7 @@ fn advising_learner(env: &str, file: &str) -> (hfriq::env::EnvSpec, FriqLearner)
 }
 
 /// On gym-pendulum, which has no goal, advice whose episode falls short of the stop test's
-/// reward fades by `decay` (0.7) when the pendulum hangs at the end, and only by
+/// reward fades by `decay` (0.5) when the pendulum hangs at the end, and only by
 /// `decay_at_goal` (0.98) when it ends balanced: the episode succeeded, only slowly.
 #[test]
 fn pendulum_advice_fades_slowly_after_an_episode_that_ends_balanced() {
@@ -443,9 +443,9 @@ fn pendulum_advice_fades_slowly_after_an_episode_that_ends_balanced() {
     learner.end_episode(&spec.actions, &outcome(-400.0, true)).unwrap();
     assert!((bonus(&learner) - 300.0 * 0.98).abs() < 1e-9, "{}", bonus(&learner));
     learner.end_episode(&spec.actions, &outcome(-1200.0, false)).unwrap();
-    assert!((bonus(&learner) - 300.0 * 0.98 * 0.7).abs() < 1e-9, "{}", bonus(&learner));
+    assert!((bonus(&learner) - 300.0 * 0.98 * 0.5).abs() < 1e-9, "{}", bonus(&learner));
     learner.end_episode(&spec.actions, &outcome(-150.0, false)).unwrap();
-    assert!((bonus(&learner) - 300.0 * 0.98 * 0.7).abs() < 1e-9, "an episode above the floor keeps the bonus");
+    assert!((bonus(&learner) - 300.0 * 0.98 * 0.5).abs() < 1e-9, "an episode above the floor keeps the bonus");
 }
 
 /// gym-cart-pole's advice does not fade in a run's first four episodes (`grace_episodes`):
