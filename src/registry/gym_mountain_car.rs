@@ -48,15 +48,17 @@ fn mountain_car() -> FriqParams {
 
 /// `gym-mountain-car`'s `friq-dense`: a 10 × 9 grid (the `friq` positions, velocities
 /// 0.0175 apart), rules from q = −40 (the value of a state some 40 steps from the goal),
-/// forces 5 apart. Expert rules are taught: their force at the grid's −40 (the environment's
-/// `expert_q`), the other forces at −100 at their states.
+/// forces 5 apart, alpha 1 and trace decay 0.97 (the median steps to the stop test below
+/// 8 526, the best tile coder's, on 12 of 12 sets of 10 seeds, where alpha 0.8 and 0.95 were
+/// above it on 6; docs/results.md). Expert rules are taught: their force at the grid's −40
+/// (the environment's `expert_q`), the other forces at −100 at their states.
 fn mountain_car_dense() -> FriqParams {
     dense(
         mountain_car(),
         Dense {
             counts: vec![10, 9],
-            alpha: 0.8,
-            trace_decay: 0.95,
+            alpha: 1.0,
+            trace_decay: 0.97,
             weight_threshold: 0.0,
             initial_q: -40.0,
             action_scaling: Some(5.0),

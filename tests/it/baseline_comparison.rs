@@ -159,8 +159,9 @@ fn friq_dense_starts_from_its_grid_and_sees_observations_unquantised() {
         let summary = trainer.run(env, &mut []).unwrap();
         (summary.converged, summary.episodes, summary.rules)
     };
-    // The window passes at episodes 33 and 57, the greedy check of ten fresh seeds one later.
-    assert_eq!(run(&mut GymMountainCar::new()), (true, 34, 270));
+    // Mountain car's window passes at episode 40 and its greedy check of ten fresh seeds at
+    // 49; Pendulum's window at 57, its check one later.
+    assert_eq!(run(&mut GymMountainCar::new()), (true, 49, 270));
     assert_eq!(run(&mut GymPendulum::new()), (true, 58, 675));
     // Acrobot's step size halves after 60 episodes (66 episodes at a constant alpha).
     assert_eq!(run(&mut GymAcrobot::new()), (true, 67, 384));

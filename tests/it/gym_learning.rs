@@ -247,7 +247,7 @@ fn taught_expert_rules_pay_on_gym_mountain_car_and_reversed_ones_are_flagged() {
     let [(alone, _), (with, rows), (against, flagged)] =
         shipped_and_reversed("gym-mountain-car", ExpertPlacement::Taught);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
-    // Seed 31: 10 354, 2 929 and 7 576 steps.
+    // Seed 31: 5 970, 2 463 and 7 131 steps.
     assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     // Seed 31: 3 of the 4 confirmed; at the fourth (the valley, moving left: push left) the
     // values barely prefer its push over coasting.
