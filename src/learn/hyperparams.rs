@@ -494,10 +494,15 @@ impl FriqParams {
             self.episode.quantise_start = groups.quantise_start.unwrap_or(true);
         }
         // Tuned rules leave the grid, so "a rule at this grid point" becomes the paper's "a rule
-        // close to this grid point" (dR_S = dR_U = 40); the point stays the grid point, so an
-        // observation off the grid (the start) adds its rule where the unoptimised learner does.
+        // close to this grid point" (dR_S = dR_U = 40). Where observations are quantised the
+        // point stays the grid point, so an observation off the grid (the start) adds its rule
+        // where the unoptimised learner does; a learner that sees observations as they are
+        // tests, and tunes, at the observation.
         match self.insertion.test {
-            Insertion::Grid => self.insertion.test = Insertion::NearGrid { rates: vec![40.0; n] },
+            Insertion::Grid if self.episode.quantise_observations => {
+                self.insertion.test = Insertion::NearGrid { rates: vec![40.0; n] };
+            }
+            Insertion::Grid => self.insertion.test = Insertion::Distance { rates: vec![40.0; n] },
             Insertion::Terms => self.insertion.test = Insertion::Distance { rates: vec![40.0; n] },
             Insertion::Distance { .. } | Insertion::NearGrid { .. } => {}
         }
@@ -801,6 +806,19 @@ mod tests {
         let huge = error_of(|p| p.interpolation.universes[0].scaling = vec![(-2.0, 1e308)]);
         assert!(huge.starts_with("interpolation.universes[0]:") && huge.contains("too large"), "{huge}");
         assert_eq!(error_of(|_| {}), "", "the preset itself checks");
+    }
+
+    #[test]
+    fn optimize_tests_insertion_at_the_grid_point_only_where_observations_are_quantised() {
+        let car = MountainCar::new();
+        let mut quantised = preset("hfriq", car.spec()).unwrap_or_else(|_| unreachable!());
+        quantised.optimize();
+        assert_eq!(quantised.insertion.test, super::Insertion::NearGrid { rates: vec![40.0; 3] });
+        let gym = crate::env::gym::GymMountainCar::new();
+        let mut dense = preset("friq-dense", gym.spec()).unwrap_or_else(|_| unreachable!());
+        assert!(!dense.episode.quantise_observations && dense.insertion.test == super::Insertion::Grid);
+        dense.optimize();
+        assert_eq!(dense.insertion.test, super::Insertion::Distance { rates: vec![40.0; 3] });
     }
 
     #[test]
