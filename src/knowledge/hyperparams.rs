@@ -239,8 +239,9 @@ impl InjectionParams {
     }
 }
 
-/// Removal of redundant learned rules at the end of each episode (the grid protocol's form of
-/// the paper's rule-base reduction during learning, 3.2): a learned rule goes when, without
+/// Removal of redundant learned rules at the end of each episode (`during_learning`) and, with
+/// `converged_tolerance`, once the stop test passes (the grid protocol's form of the paper's
+/// rule-base reduction during learning, 3.2): a learned rule goes when, without
 /// it, the greedy action at every observation-grid state is the same and no Q value there
 /// moves by more than `q_tolerance`. On the grid the greedy actions decide the trajectory, so
 /// the policy is kept; grid neighbours are farther apart than the merging distance, so
@@ -272,7 +273,7 @@ impl Default for PruningParams {
     }
 }
 
-/// Parameters written before `during_learning` pruned at every episode.
+/// Parameter files without `during_learning` prune at every episode.
 const fn during_learning_default() -> bool {
     true
 }

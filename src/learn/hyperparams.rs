@@ -238,7 +238,8 @@ pub struct OptimisedGroups {
     #[serde(default)]
     pub pruning: Option<PruningParams>,
     /// Whether an episode's start state is quantised too, on an observation grid (default:
-    /// yes, so that the distance test puts the first rules on the grid). `false` keeps the
+    /// yes, so that every observation is on the grid, as `friq-reference --optimize` has it
+    /// since 58d73ed). `false` keeps the
     /// start state the unoptimised learner sees, so that the optimised run solves the same
     /// task and differs from it by the optimisation alone.
     #[serde(default)]
@@ -476,11 +477,12 @@ impl RuleBaseParams {
 impl FriqParams {
     /// Turn on the knowledge-base optimisation with the paper's values: gradient tuning
     /// (eta 0.01) and merging (dR_S = dR_U = 15, dR_q = 100); grid insertion becomes the
-    /// paper's distance test (dR = 40). With an observation grid, redundant learned rules are
-    /// also removed at the end of each episode ([`PruningParams`]), since grid neighbours never
-    /// come close enough to merge, and the start state is quantised too, so that every
-    /// observation is on the grid (the reference uses it as it is, and the distance test would
-    /// put the first rules off the grid). A group that is already on keeps its values; one
+    /// paper's distance test (dR = 40), at the nearest grid point where observations are
+    /// quantised ([`Insertion::NearGrid`]) and at the observation where they are not. With an
+    /// observation grid, redundant learned rules are also removed ([`PruningParams`]: at the
+    /// end of each episode, or once the stop test passes), since grid neighbours never come
+    /// close enough to merge, and the start state is quantised too, so that every observation
+    /// is on the grid (the reference uses it as it is). A group that is already on keeps its values; one
     /// that [`FriqParams::optimised`] sets takes its values from there. Eligibility traces
     /// are turned off: they follow rules by index, which the optimisation moves and removes.
     pub fn optimize(&mut self) {
@@ -608,10 +610,7 @@ impl FriqParams {
             if grid.state_count() > MAX_GRID_START_RULES {
                 return Err(LearnError::param(
                     "pruning",
-                    format!(
-                        "judges every grid state after each episode: {} states; at most {MAX_GRID_START_RULES}",
-                        grid.state_count()
-                    ),
+                    format!("judges every grid state: {} states; at most {MAX_GRID_START_RULES}", grid.state_count()),
                 ));
             }
         }
@@ -753,7 +752,7 @@ mod tests {
         params.update.trace_decay = 0.0;
         params.pruning = Some(crate::knowledge::PruningParams::default());
         let e = params.check_for(env.spec()).err().map(|e| e.to_string()).unwrap_or_default();
-        assert!(e.starts_with("pruning: judges every grid state after each episode: 100000000 states"), "{e}");
+        assert!(e.starts_with("pruning: judges every grid state: 100000000 states"), "{e}");
         // Building 10^8 states would take minutes and gigabytes; counting them, microseconds.
         assert!(started.elapsed().as_secs_f64() < 5.0, "counted, not built");
     }

@@ -50,7 +50,7 @@ fn pendulum() -> FriqParams {
 
 /// `gym-pendulum`'s `friq-dense`: 5 × 5 × 9 rules a torque, alpha 1 and gamma 0.95 (the
 /// median steps to the stop test below the tile-coding baseline's on eight sets of 10 seeds,
-/// where alpha 0.8 and gamma 0.98 were above it on five; docs/results.md). Expert rules
+/// where alpha 0.8 and gamma 0.98 were not below it on five; docs/results.md). Expert rules
 /// advise: their torque counts 300 more in the greedy choice near their state (about the
 /// range of the values, 16.3 / (1 − 0.95) at most), fading by 0.5 after every episode that
 /// fails the stop test's reward, and by 0.98 when it ends balanced all the same

@@ -82,6 +82,7 @@ fn mountain_car_hfriq() -> FriqParams {
     // (docs/results.md, *Optimisation that never costs an episode*).
     let pruning = PruningParams {
         during_learning: false,
+        // What pruning during learning would use (`--set-optimised pruning.during_learning=true`).
         path_tolerance: 1.0,
         converged_tolerance: Some(50.0),
         ..PruningParams::default()

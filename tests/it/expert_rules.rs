@@ -300,14 +300,15 @@ fn the_hfriq_preset_is_the_reference_with_velocity_weighed_as_position_no_bootst
     same.convergence = reference.convergence.clone();
     same.optimised = None;
     assert_eq!(same, reference, "nothing else differs, but what --optimize turns on");
-    // Optimised, it prunes at path tolerance 1 and once more at convergence; the reference
-    // keeps the defaults.
+    // Optimised, it prunes only at convergence; the reference prunes after every episode, at
+    // the defaults.
     let (mut reference, mut hfriq) = (reference, hfriq);
     reference.optimize();
     hfriq.optimize();
     let pruning = |p: &hfriq::learn::FriqParams| p.pruning.clone().unwrap();
     assert_eq!((pruning(&reference).path_tolerance, pruning(&reference).converged_tolerance), (10.0, None));
-    assert_eq!((pruning(&hfriq).path_tolerance, pruning(&hfriq).converged_tolerance), (1.0, Some(50.0)));
+    assert_eq!((pruning(&hfriq).during_learning, pruning(&hfriq).converged_tolerance), (false, Some(50.0)));
+    assert!(pruning(&reference).during_learning);
     assert_eq!((hfriq.tuning, hfriq.merging), (reference.tuning, reference.merging));
     // It starts where the unoptimised learner starts; the reference quantises the start.
     assert!(!hfriq.episode.quantise_start && reference.episode.quantise_start);

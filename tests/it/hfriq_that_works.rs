@@ -99,8 +99,8 @@ fn the_continuous_protocol_converges_optimised_with_fewer_rules() {
 }
 
 /// Under `hfriq`, Mountain car's expert preset, the correct base pays on its own and
-/// optimised; `--optimize` then prunes, and once the stop test passes keeps only what the
-/// policy needs: the same greedy episode from fewer rules. Converged means solved: after the
+/// optimised; `--optimize` learns as the unoptimised run does, and once the stop test passes
+/// keeps only what the policy needs: the same greedy episode from fewer rules. Converged means solved: after the
 /// first episode, the greedy policy reaches the goal.
 #[test]
 fn under_hfriq_the_correct_base_pays_and_the_optimised_base_is_smaller_with_the_same_policy() {

@@ -57,13 +57,16 @@ impl InsertionTest {
     }
 
     /// Where the rules near a large update that added no rule are tuned: the point the test
-    /// judged, which is the grid point for [`InsertionTest::NearGrid`] (as the
-    /// [`InsertionTest::propose`] before found it) and `point` itself otherwise. Tuning at an
-    /// observation off the grid would pull the grid's rules off it, and the grid's
-    /// observations would go on tuning them.
-    pub fn judged_point<'p>(&'p self, point: &'p [f64]) -> &'p [f64] {
+    /// judges, which is the grid point nearest to `point` for [`InsertionTest::NearGrid`] and
+    /// `point` itself otherwise. Tuning at an observation off the grid would pull the grid's
+    /// rules off it, and the grid's observations would go on tuning them.
+    pub fn judged_point<'p>(&'p mut self, point: &'p [f64]) -> &'p [f64] {
         match self {
-            Self::NearGrid(near_grid) => &near_grid.grid_point,
+            Self::NearGrid(near_grid) => {
+                near_grid.grid_point.copy_from_slice(point);
+                near_grid.grid.quantise(&mut near_grid.grid_point);
+                &near_grid.grid_point
+            }
             _ => point,
         }
     }

@@ -190,8 +190,8 @@ impl FriqLearner {
     /// End the current episode, which ended as `outcome` says: fade the experts' advice if its
     /// reward fell short of the stop test's, more slowly if it succeeded all the same
     /// (docs/design.md §5.8), and remove the redundant
-    /// learned rules, if pruning is on, keeping the quirk's update limit pointing at the same
-    /// rules.
+    /// learned rules, if pruning is on during learning (`pruning.during_learning`), keeping
+    /// the quirk's update limit pointing at the same rules.
     ///
     /// # Errors
     /// [`LearnError::Five`] when a grid state lies outside the universes (cannot happen for a
