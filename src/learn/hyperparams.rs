@@ -346,6 +346,19 @@ impl InsertionParams {
             return Err(LearnError::param("insertion.max_rules", "must be at least 1"));
         }
         let n = dimensions.len();
+        // The distance tests' closeness per dimension, length_k / rates[k].
+        let closeness = |rates: &[f64]| -> Result<Vec<f64>, LearnError> {
+            if rates.len() != n {
+                return Err(LearnError::param(
+                    "insertion.test.rates",
+                    format!("has {} rates for {n} dimensions", rates.len()),
+                ));
+            }
+            if let Some((k, r)) = rates.iter().enumerate().find(|(_, r)| !(r.is_finite() && **r > 0.0)) {
+                return Err(LearnError::param(format!("insertion.test.rates[{k}]"), format!("{r} must be positive")));
+            }
+            Ok(dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect())
+        };
         match &self.test {
             Insertion::Grid => match grid {
                 None => Err(LearnError::param("insertion.test", "grid insertion needs an episode.observation_grid")),
@@ -358,24 +371,12 @@ impl InsertionParams {
                 )),
                 None => Ok(InsertionTest::terms(dimensions)),
             },
-            Insertion::Distance { rates } | Insertion::NearGrid { rates } => {
-                if rates.len() != n {
-                    return Err(LearnError::param(
-                        "insertion.test.rates",
-                        format!("has {} rates for {n} dimensions", rates.len()),
-                    ));
-                }
-                if let Some((k, r)) = rates.iter().enumerate().find(|(_, r)| !(r.is_finite() && **r > 0.0)) {
-                    return Err(LearnError::param(
-                        format!("insertion.test.rates[{k}]"),
-                        format!("{r} must be positive"),
-                    ));
-                }
-                let closeness = dimensions.iter().zip(rates).map(|(d, r)| d.length() / r).collect();
-                match (&self.test, grid) {
-                    (Insertion::Distance { .. }, _) => Ok(InsertionTest::distance(closeness)),
-                    (_, Some(grid)) => Ok(InsertionTest::near_grid(grid.clone(), closeness)),
-                    (_, None) => Err(LearnError::param(
+            Insertion::Distance { rates } => Ok(InsertionTest::distance(closeness(rates)?)),
+            Insertion::NearGrid { rates } => {
+                let closeness = closeness(rates)?;
+                match grid {
+                    Some(grid) => Ok(InsertionTest::near_grid(grid.clone(), closeness)),
+                    None => Err(LearnError::param(
                         "insertion.test",
                         "near-grid insertion needs an episode.observation_grid",
                     )),
@@ -504,8 +505,7 @@ impl FriqParams {
             Insertion::Grid if self.episode.quantise_observations => {
                 self.insertion.test = Insertion::NearGrid { rates: vec![40.0; n] };
             }
-            Insertion::Grid => self.insertion.test = Insertion::Distance { rates: vec![40.0; n] },
-            Insertion::Terms => self.insertion.test = Insertion::Distance { rates: vec![40.0; n] },
+            Insertion::Grid | Insertion::Terms => self.insertion.test = Insertion::Distance { rates: vec![40.0; n] },
             Insertion::Distance { .. } | Insertion::NearGrid { .. } => {}
         }
         // Traces follow rules by index, and the optimisation moves and removes rules: it learns

@@ -62,11 +62,7 @@ impl InsertionTest {
     /// rules off it, and the grid's observations would go on tuning them.
     pub fn judged_point<'p>(&'p mut self, point: &'p [f64]) -> &'p [f64] {
         match self {
-            Self::NearGrid(near_grid) => {
-                near_grid.grid_point.copy_from_slice(point);
-                near_grid.grid.quantise(&mut near_grid.grid_point);
-                &near_grid.grid_point
-            }
+            Self::NearGrid(near_grid) => near_grid.snap(point),
             _ => point,
         }
     }
@@ -185,9 +181,15 @@ pub struct NearGridInsertion {
 }
 
 impl NearGridInsertion {
-    fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
+    /// The grid point nearest to `point` (the action as it is).
+    fn snap(&mut self, point: &[f64]) -> &[f64] {
         self.grid_point.copy_from_slice(point);
         self.grid.quantise(&mut self.grid_point);
+        &self.grid_point
+    }
+
+    fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
+        self.snap(point);
         if within_box(at.rules().columns(), &self.grid_point, &self.closeness, &mut self.near) {
             return Ok(None);
         }
