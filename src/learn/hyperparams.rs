@@ -169,6 +169,13 @@ pub struct UpdateParams {
     /// `alpha` throughout.
     #[serde(default)]
     pub alpha_halved_after: Option<f64>,
+    /// The largest TD error an update takes, in either direction (the error is clipped to
+    /// `±max_td_error` before it is scaled by `alpha`): with a large `alpha`, one failure
+    /// after a run of successes then lowers the values it passes through by a bounded step
+    /// instead of undoing what they learned (docs/results.md, *Cart-pole below the
+    /// baseline*). `None`: no bound.
+    #[serde(default)]
+    pub max_td_error: Option<f64>,
 }
 
 /// When a TD update is large, and where it then puts a new rule.
@@ -306,7 +313,28 @@ impl UpdateParams {
                 format!("{k} must be a positive number of episodes"),
             )),
             _ => Ok(()),
+        }?;
+        match self.max_td_error {
+            Some(m) if !(m.is_finite() && m > 0.0) => {
+                Err(LearnError::param("update.max_td_error", format!("{m} must be positive and finite")))
+            }
+            _ => Ok(()),
         }
+    }
+
+    /// The TD error an update takes: `td`, clipped to `±max_td_error` if that is set.
+    ///
+    /// # Examples
+    /// ```
+    /// let spec = hfriq::registry::make("gym-cart-pole").unwrap().spec().clone();
+    /// let mut update = hfriq::registry::preset("friq-dense", &spec).unwrap().update;
+    /// update.max_td_error = Some(50.0);
+    /// assert_eq!((update.bounded_td(-100.0), update.bounded_td(20.0)), (-50.0, 20.0));
+    /// update.max_td_error = None;
+    /// assert_eq!(update.bounded_td(-100.0), -100.0);
+    /// ```
+    pub fn bounded_td(&self, td: f64) -> f64 {
+        self.max_td_error.map_or(td, |m| td.clamp(-m, m))
     }
 
     /// The step size in episode `episode` (counted from 1): `alpha`, or with
@@ -760,6 +788,10 @@ mod tests {
     #[test]
     fn errors_name_the_dotted_path_of_the_field() {
         assert_eq!(error_of(|p| p.update.alpha = 2.0), "update.alpha: 2 must lie in [0, 1]");
+        assert_eq!(
+            error_of(|p| p.update.max_td_error = Some(0.0)),
+            "update.max_td_error: 0 must be positive and finite"
+        );
         assert_eq!(error_of(|p| p.episode.max_steps = 0), "episode.max_steps: must be at least 1");
         assert_eq!(
             error_of(

@@ -111,6 +111,7 @@ pub fn generic(spec: &EnvSpec) -> Result<FriqParams, LearnError> {
             trace_decay: 0.0,
             max_target: None,
             alpha_halved_after: None,
+            max_td_error: None,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

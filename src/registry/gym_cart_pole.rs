@@ -64,17 +64,20 @@ fn cart_pole() -> FriqParams {
 }
 
 /// `gym-cart-pole`'s `friq-dense`: 3 × 3 × 5 × 5 rules a push, from q = 150 (above the
-/// `friq` corners' 100), alpha 0.5 and trace decay 0.6 (docs/design.md §13). Expert rules
+/// `friq` corners' 100), alpha 0.8 and trace decay 0.6 (docs/design.md §13), with the TD
+/// error bounded at ±50, half the largest return `1 / (1 − γ)`: a large step learns to
+/// balance sooner, and the bound keeps one fall from undoing it (docs/results.md, *Cart-pole
+/// below the baseline*). Expert rules
 /// advise: their push counts 50 more in the greedy choice near their state (a third of the
 /// grid's optimism), fading by half after every episode that fails the stop test's reward
 /// from the fifth episode on: in the first four the values learn around sparse advice before
 /// it balances (docs/design.md §5.8).
 fn cart_pole_dense() -> FriqParams {
-    dense(
+    let mut params = dense(
         cart_pole(),
         Dense {
             counts: vec![3, 3, 5, 5],
-            alpha: 0.5,
+            alpha: 0.8,
             trace_decay: 0.6,
             weight_threshold: 0.05,
             initial_q: 150.0,
@@ -88,7 +91,9 @@ fn cart_pole_dense() -> FriqParams {
                 grace_episodes: 4,
             }),
         },
-    )
+    );
+    params.update.max_td_error = Some(50.0);
+    params
 }
 
 /// The tile-coding baseline's settings.

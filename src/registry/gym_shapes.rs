@@ -100,6 +100,7 @@ pub(super) fn build(shape: Shape) -> FriqParams {
             trace_decay: 0.0,
             max_target: None,
             alpha_halved_after: None,
+            max_td_error: None,
         },
         insertion: InsertionParams { dq_upper: shape.dq.1, dq_lower: shape.dq.0, test: insertion, max_rules: None },
         tuning: None,

@@ -159,6 +159,7 @@ fn mountain_car_reference(quirk: bool) -> FriqParams {
             trace_decay: 0.0,
             max_target: None,
             alpha_halved_after: None,
+            max_td_error: None,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -4.0, test: Insertion::Grid, max_rules: None },
         tuning: None,
@@ -205,6 +206,7 @@ fn mountain_car_paper(normalised: bool) -> FriqParams {
             trace_decay: 0.0,
             max_target: None,
             alpha_halved_after: None,
+            max_td_error: None,
         },
         insertion: InsertionParams {
             dq_upper: 1.0,

@@ -66,6 +66,7 @@ pub(super) fn reference(
             trace_decay: 0.0,
             max_target: None,
             alpha_halved_after: None,
+            max_td_error: None,
         },
         insertion: InsertionParams { dq_upper: 1.0, dq_lower: -200.0, test: Insertion::Terms, max_rules: None },
         tuning: None,

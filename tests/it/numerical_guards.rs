@@ -23,6 +23,33 @@ fn an_infinite_td_update_names_episode_step_and_values() {
     assert_eq!(learner.rule_base().consequents(), &before[..], "nothing was written");
 }
 
+#[test]
+fn a_bounded_td_error_bounds_the_step_a_fall_takes() {
+    let env = hfriq::registry::make("gym-cart-pole").unwrap();
+    let spec = env.spec().clone();
+    let params = preset("friq-dense", &spec).unwrap();
+    assert_eq!((params.update.alpha, params.update.max_td_error), (0.8, Some(50.0)), "the preset's bound");
+    let state = [0.1, 0.2, 0.05, -0.3];
+    let fall = |bound: Option<f64>| {
+        let mut params = params.clone();
+        params.update.max_td_error = bound;
+        let config = params.check_for(&spec).unwrap();
+        let base = config.corner_rule_base();
+        let mut learner = FriqLearner::new(config, base).unwrap();
+        learner.begin_episode(1);
+        let before = learner.q_function_mut().value(&[0.1, 0.2, 0.05, -0.3, 1.0]).unwrap();
+        // A terminal step from the start value 150: the TD error is 0 - 150.
+        let report = learner.update(&state, 1.0, 0.0, 0.0).unwrap();
+        let after = learner.q_function_mut().value(&[0.1, 0.2, 0.05, -0.3, 1.0]).unwrap();
+        (before, report.dq, after)
+    };
+    let (start, unbounded, _) = fall(None);
+    assert!((start - 150.0).abs() < 1e-9 && (unbounded + 0.8 * start).abs() < 1e-9, "{start} {unbounded}");
+    let (_, bounded, after) = fall(Some(50.0));
+    assert_eq!(bounded, -40.0, "alpha times the bound");
+    assert!(after < start && after >= start - 40.0, "{after}");
+}
+
 /// Gymnasium's Mountain car, whose reward turns `reward` at step `at`.
 struct RewardAt<E> {
     env: E,

@@ -18,7 +18,8 @@ use std::borrow::Cow;
 /// What one learner update did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
-    /// The TD update `dQ = alpha (r + gamma Q(s', a') - Q(s, a))`.
+    /// The TD update `dQ = alpha (r + gamma Q(s', a') - Q(s, a))`, its TD error clipped to
+    /// `±update.max_td_error` if that is set.
     pub dq: f64,
     /// The rule inserted, if one was.
     pub inserted: Option<RuleId>,
@@ -310,7 +311,7 @@ impl FriqLearner {
         let mut at = self.q.evaluate(&self.point)?;
         let q_sa = at.value();
         let target = reward + p.update.gamma * q_next;
-        let td = p.update.max_target.map_or(target, |max| target.min(max)) - q_sa;
+        let td = p.update.bounded_td(p.update.max_target.map_or(target, |max| target.min(max)) - q_sa);
         let dq = p.update.alpha_at(self.episode) * td;
         if !dq.is_finite() {
             let what = format!("TD update dQ = {dq} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q_sa})");
