@@ -117,6 +117,12 @@ impl QFunction {
         &self.base
     }
 
+    /// The consequents, in rule order, to change in place: the state cache keeps weights,
+    /// which consequents do not change.
+    pub(crate) fn consequents_mut(&mut self) -> &mut [f64] {
+        self.base.consequents_mut()
+    }
+
     /// Give up the rule base.
     pub fn into_base(self) -> RuleBase {
         self.base

@@ -62,7 +62,9 @@ impl EligibilityTraces {
             let (head, tail) = self.traces.split_at_mut(n);
             for (t, &w) in head.iter_mut().zip(weights) {
                 let v = decayed(*t, decay);
-                *t = if w > threshold { v.max(w) } else { v };
+                // `v.max(w)` for the finite, non-negative traces and weights here, as a
+                // select the compiler vectorises.
+                *t = if w > threshold && w > v { w } else { v };
             }
             tail.iter_mut().for_each(|t| *t = decayed(*t, decay));
             return;
@@ -117,6 +119,25 @@ impl EligibilityTraces {
     /// # Errors
     /// The first rule whose consequent would not be finite, and that value (it keeps its old one).
     pub fn apply(&self, q: &mut QFunction, dq: f64, skip: Option<usize>) -> Result<(), (usize, f64)> {
+        if self.dense {
+            let consequents = q.consequents_mut();
+            let n = consequents.len().min(self.traces.len());
+            let (consequents, traces) = (&mut consequents[..n], &self.traces[..n]);
+            // Branch-free passes the compiler vectorises: the check, then the moves. A rule
+            // with no trace keeps its bits (a −0 too); a non-finite move anywhere falls to the
+            // ordered loop below, which reports the first.
+            let finite = consequents.iter().zip(traces).all(|(&c, &t)| (c + dq * t).is_finite());
+            if finite {
+                let kept = skip.filter(|&i| i < n).map(|i| (i, consequents[i]));
+                for (c, &t) in consequents.iter_mut().zip(traces) {
+                    *c = if t != 0.0 { *c + dq * t } else { *c };
+                }
+                if let Some((i, c)) = kept {
+                    consequents[i] = c;
+                }
+                return Ok(());
+            }
+        }
         for (i, trace) in self.active().filter(|&(i, _)| Some(i) != skip) {
             let v = q.base().q(i) + dq * trace;
             if !v.is_finite() {
@@ -167,6 +188,34 @@ mod tests {
         sparse.clear();
         dense.clear();
         assert_eq!(sparse.traces, dense.traces);
+    }
+
+    #[test]
+    fn dense_and_sparse_traces_move_the_consequents_alike() {
+        use rand::RngExt;
+        let spec = crate::registry::make("gym-mountain-car").unwrap().spec().clone();
+        let config = crate::registry::preset("friq-dense", &spec).unwrap().check_for(&spec).unwrap();
+        let mut q_sparse = QFunction::new(config.corner_rule_base(), config.five().clone()).unwrap();
+        let mut q_dense = q_sparse.clone();
+        let n = q_sparse.base().len();
+        let mut rng = crate::seeds::stream(4, "test/traces-apply");
+        let (mut sparse, mut dense) = (EligibilityTraces::new(1.0, 0.9, n), EligibilityTraces::dense(1.0, 0.9, n));
+        for step in 0..200 {
+            let weights: Vec<f64> =
+                (0..n).map(|_| if rng.random::<f64>() < 0.3 { rng.random::<f64>() } else { 0.0 }).collect();
+            sparse.visit(&weights, 0.0);
+            dense.visit(&weights, 0.0);
+            let dq = rng.random::<f64>() * 2.0 - 1.0;
+            let skip = (step % 50 == 7).then_some(step % n);
+            sparse.apply(&mut q_sparse, dq, skip).unwrap();
+            dense.apply(&mut q_dense, dq, skip).unwrap();
+            assert_eq!(q_sparse.base().consequents(), q_dense.base().consequents(), "step {step}");
+        }
+        // A move that is not finite names the first traced rule and writes nothing before it.
+        let before = q_dense.base().consequents().to_vec();
+        let first = dense.active().next().unwrap().0;
+        assert_eq!(dense.apply(&mut q_dense, f64::INFINITY, None), Err((first, f64::INFINITY)));
+        assert_eq!(q_dense.base().consequents(), &before[..]);
     }
 
     #[test]
