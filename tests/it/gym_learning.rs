@@ -269,12 +269,12 @@ fn advising_expert_rules_pay_on_gym_cart_pole_and_reversed_ones_fade_and_are_fla
     let [(alone, _), (with, rows), (against, flagged)] =
         shipped_and_reversed("gym-cart-pole", ExpertPlacement::Advised);
     assert!(alone.converged && with.converged && against.converged, "{alone:?} {with:?} {against:?}");
-    // Seed 31: 23 705 steps alone, 10 000 with the shipped base (20 episodes), 12 579 reversed.
+    // Seed 31: 22 781 steps alone, 10 000 with the shipped base (20 episodes), 21 694 reversed.
     assert!(with.total_steps * 2 < alone.total_steps, "{} against {}", with.total_steps, alone.total_steps);
     assert_eq!((with.episodes, with.total_steps), (20, 10_000), "{with:?}");
     assert!(against.total_steps * 2 < alone.total_steps * 3, "{} against {}", against.total_steps, alone.total_steps);
     assert_eq!((rows.len(), flagged.len()), (222, 222));
-    // Seed 31: 14 of the shipped rules corrected, 71 of the reversed. Most lattice states are
+    // Seed 31: 16 of the shipped rules corrected, 84 of the reversed. Most lattice states are
     // ones a balancing pole never visits, where either push will do.
     let corrected = |rows: &[hfriq::knowledge::ExpertFate]| {
         rows.iter().filter(|r| matches!(r.fate, Fate::Corrected { .. })).count()

@@ -121,12 +121,13 @@ impl EligibilityTraces {
     pub fn apply(&self, q: &mut QFunction, dq: f64, skip: Option<usize>) -> Result<(), (usize, f64)> {
         if self.dense {
             let consequents = q.consequents_mut();
+            debug_assert_eq!(consequents.len(), self.traces.len(), "a trace for every rule");
             let n = consequents.len().min(self.traces.len());
             let (consequents, traces) = (&mut consequents[..n], &self.traces[..n]);
             // Branch-free passes the compiler vectorises: the check, then the moves. A rule
             // with no trace keeps its bits (a −0 too); a non-finite move anywhere falls to the
             // ordered loop below, which reports the first.
-            let finite = consequents.iter().zip(traces).all(|(&c, &t)| (c + dq * t).is_finite());
+            let finite = consequents.iter().zip(traces).fold(true, |ok, (&c, &t)| ok & (c + dq * t).is_finite());
             if finite {
                 let kept = skip.filter(|&i| i < n).map(|i| (i, consequents[i]));
                 for (c, &t) in consequents.iter_mut().zip(traces) {
@@ -216,6 +217,25 @@ mod tests {
         let first = dense.active().next().unwrap().0;
         assert_eq!(dense.apply(&mut q_dense, f64::INFINITY, None), Err((first, f64::INFINITY)));
         assert_eq!(q_dense.base().consequents(), &before[..]);
+        // One that overflows at a later rule: the traced rules before it move, it and the
+        // rest keep their values, as in index order.
+        let traced: Vec<(usize, f64)> = dense.active().collect();
+        let (late, trace) = traced[traced.len() / 2];
+        q_dense.set_q(late, f64::MAX);
+        let dq = 1e300 / trace;
+        let v = f64::MAX + dq * trace;
+        assert_eq!(dense.apply(&mut q_dense, dq, None), Err((late, v)));
+        let after = q_dense.base().consequents();
+        for &(i, t) in &traced {
+            let expected = if i < late {
+                before[i] + dq * t
+            } else if i == late {
+                f64::MAX
+            } else {
+                before[i]
+            };
+            assert_eq!(after[i], expected, "rule {i}");
+        }
     }
 
     #[test]
