@@ -127,9 +127,7 @@ impl TileSarsa {
             return Err(LearnError::NotFinite { episode: 0, step: 0, what });
         }
         self.traces.visit_features(self.coder.tiles_of(state, action));
-        for (i, trace) in self.traces.active() {
-            self.weights[i] += step * td * trace;
-        }
+        self.traces.apply_to(&mut self.weights, step * td);
         Ok(td)
     }
 }

@@ -154,7 +154,10 @@ impl TileCoder {
         let (tiles, width) = (&self.tiles, self.width);
         let is_tile = |&i: &u32| {
             let stored = &tiles[i as usize * width..(i as usize + 1) * width];
-            stored[0] == tiling as i64 && stored[width - 1] == action as i64 && stored[1..width - 1] == *tile
+            // Word by word: a slice `==` on `i64`s calls `memcmp`, dearer for a few words.
+            stored[0] == tiling as i64
+                && stored[width - 1] == action as i64
+                && stored[1..width - 1].iter().zip(tile).all(|(a, b)| a == b)
         };
         if let Some(&i) = self.table.find(hash, is_tile) {
             return i as usize;

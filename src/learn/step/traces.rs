@@ -149,6 +149,21 @@ impl EligibilityTraces {
         Ok(())
     }
 
+    /// Move each traced parameter of `values` by `step` times its trace (sparse traces, in
+    /// the order they were traced; dense, in index order): the tile-coding baseline's
+    /// weight update, in one tight loop.
+    pub fn apply_to(&self, values: &mut [f64], step: f64) {
+        if self.dense {
+            for (v, &t) in values.iter_mut().zip(&self.traces) {
+                *v = if t != 0.0 { *v + step * t } else { *v };
+            }
+            return;
+        }
+        for &i in &self.active {
+            values[i] += step * self.traces[i];
+        }
+    }
+
     /// The trace of parameter `i`.
     pub fn trace(&self, i: usize) -> f64 {
         self.traces[i]
@@ -236,6 +251,21 @@ mod tests {
             };
             assert_eq!(after[i], expected, "rule {i}");
         }
+    }
+
+    #[test]
+    fn apply_to_moves_each_traced_value_by_the_step_times_its_trace() {
+        let (mut sparse, mut dense) = (EligibilityTraces::new(1.0, 0.5, 4), EligibilityTraces::dense(1.0, 0.5, 4));
+        for t in [&mut sparse, &mut dense] {
+            t.visit_features(&[2, 0]);
+            t.visit_features(&[2]);
+        }
+        let (mut a, mut b) = ([1.0, -0.0, 3.0, 4.0], [1.0, -0.0, 3.0, 4.0]);
+        sparse.apply_to(&mut a, 2.0);
+        dense.apply_to(&mut b, 2.0);
+        // Rule 0 traced at 0.5, rule 2 at 1; the others keep their bits.
+        assert_eq!(a, [2.0, -0.0, 5.0, 4.0]);
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
     }
 
     #[test]
