@@ -130,9 +130,7 @@ impl EligibilityTraces {
             let finite = consequents.iter().zip(traces).fold(true, |ok, (&c, &t)| ok & (c + dq * t).is_finite());
             if finite {
                 let kept = skip.filter(|&i| i < n).map(|i| (i, consequents[i]));
-                for (c, &t) in consequents.iter_mut().zip(traces) {
-                    *c = if t != 0.0 { *c + dq * t } else { *c };
-                }
+                self.apply_to(consequents, dq);
                 if let Some((i, c)) = kept {
                     consequents[i] = c;
                 }
@@ -150,8 +148,10 @@ impl EligibilityTraces {
     }
 
     /// Move each traced parameter of `values` by `step` times its trace (sparse traces, in
-    /// the order they were traced; dense, in index order): the tile-coding baseline's
-    /// weight update, in one tight loop.
+    /// the order they were traced; dense, in index order, as a select the compiler
+    /// vectorises, so that a parameter with no trace keeps its bits, a −0 too): the
+    /// tile-coding baseline's weight update, and the moves of [`EligibilityTraces::apply`]
+    /// once it has found them all finite.
     pub fn apply_to(&self, values: &mut [f64], step: f64) {
         if self.dense {
             for (v, &t) in values.iter_mut().zip(&self.traces) {
