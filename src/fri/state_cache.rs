@@ -70,6 +70,8 @@ pub(crate) struct CachedState {
     sum: Vec<f64>,
     /// Indices of the rules at distance zero.
     exact: Vec<Vec<usize>>,
+    /// Indices of the rules at distance zero from the state alone (scratch of a filling).
+    at_state: Vec<usize>,
 }
 
 /// The rules as a filling needs them: the interpolator, the rules' scaled coordinates (one
@@ -151,13 +153,22 @@ impl CachedState {
         self.raw.resize(m * actions.len(), 0.0);
         self.exact.resize_with(actions.len(), Vec::new);
         self.sum.resize(actions.len(), 0.0);
+        // A rule at distance zero from `(state, a)` is at distance zero from the state too
+        // (both parts are at least 0), so the state's zeros, found once, are the candidates of
+        // every action.
+        self.at_state.clear();
+        let mut searched = false;
         for (j, &sa) in scaled_actions.iter().enumerate() {
             let d2 = &mut self.d2[j * m..(j + 1) * m];
             let exact = &mut self.exact[j];
             exact.clear();
             if squared_offsets_from(state_d2, action_column, sa, d2) {
                 // A rule at this point decides it: its action's weights go unused.
-                zero_positions(d2, exact);
+                if !searched {
+                    zero_positions(state_d2, &mut self.at_state);
+                    searched = true;
+                }
+                exact.extend(self.at_state.iter().copied().filter(|&i| d2[i] == 0.0));
             }
         }
         rules.five.raw_weights(&self.d2, &mut self.raw);
@@ -236,7 +247,7 @@ impl CachedState {
     }
 
     fn bytes(&self) -> usize {
-        8 * (self.d2.len() + self.raw.len() + self.exact.iter().map(Vec::len).sum::<usize>())
+        8 * (self.d2.len() + self.raw.len() + self.at_state.len() + self.exact.iter().map(Vec::len).sum::<usize>())
     }
 }
 

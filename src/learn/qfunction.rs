@@ -719,6 +719,32 @@ mod tests {
     }
 
     #[test]
+    fn every_action_s_cached_value_is_the_uncached_one_where_some_actions_have_rules_at_the_state() {
+        // At state 0.5 the middle action has two rules and the last none; at 1.0 the middle none.
+        let rules = [
+            ([0.0, 0.0], 1.0),
+            ([0.0, 0.5], 2.0),
+            ([0.0, 1.0], 3.0),
+            ([0.5, 0.0], -1.0),
+            ([0.5, 0.5], 4.0),
+            ([0.5, 0.5], 6.0),
+            ([1.0, 1.0], 0.5),
+            ([1.0, 0.0], 2.5),
+        ];
+        let mut q = q_function(&rules);
+        let actions = [0.0, 0.5, 1.0];
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for state in [0.0, 0.5, 1.0, 0.25, 0.7] {
+            q.best_action(&[state], &actions).unwrap();
+            let cached = q.scratch.clone();
+            let uncached: Vec<f64> = actions.iter().map(|&a| q.value(&[state, a]).unwrap()).collect();
+            assert_eq!(bits(&cached), bits(&uncached), "state {state}: {cached:?} against {uncached:?}");
+        }
+        q.best_action(&[0.5], &actions).unwrap();
+        assert_eq!(q.scratch[1], 5.0, "the mean of the two rules at the point");
+    }
+
+    #[test]
     fn the_rule_at_a_point_is_found_through_the_cache_as_by_a_scan() {
         let rules = [([0.0, 0.0], 1.0), ([0.4, 1.0], -2.0), ([0.4, 0.0], 5.0), ([0.4, 1.0], 0.5)];
         let mut q = q_function(&rules);
