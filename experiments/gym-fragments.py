@@ -8,8 +8,8 @@ seeds FIRST to FIRST + N - 1, alone, with the whole base and with each fragment.
 per base, the converged runs and the median environment steps to the stop test (a run that
 never converges counts as the largest), and the ratio to the learner alone.
 
-Usage: experiments/gym-fragments.py [--first S] [--seeds N] [--out DIR] [--set KEY=JSON ...] TASK...
-       (TASK: cart-pole, mountain-car, pendulum, acrobot; --set goes to the runs with experts)
+Usage: experiments/gym-fragments.py [--first S] [--seeds N] [--out DIR] [--set KEY=JSON ...] [--q-init Q] TASK...
+       (TASK: cart-pole, mountain-car, pendulum, acrobot; --set and --q-init go to the runs with experts)
 
 The hfriq binary is target/release/hfriq, or $HFRIQ_BIN.
 """
@@ -30,7 +30,7 @@ DRAWS = 3
 def steps(task, seed, expert, settings):
     command = [HFRIQ, "train", "--env", f"gym-{task}", "--seed", str(seed), "-q", "--jsonl", "-"]
     if expert:
-        command += ["--expert", expert] + [x for s in settings for x in ("--set", s)]
+        command += ["--expert", expert] + settings
     out = subprocess.run(command, capture_output=True, text=True, check=True).stdout
     summary = json.loads(out.strip().splitlines()[-1])["summary"]
     return summary["total_steps"] if summary["converged"] else None
@@ -54,9 +54,11 @@ def main():
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--out", default="fragments")
     parser.add_argument("--set", action="append", default=[], dest="settings")
+    parser.add_argument("--q-init", help="the expert rules' initial consequent (hfriq train --q-init)")
     parser.add_argument("tasks", nargs="+")
     args = parser.parse_args()
     seeds = range(args.first, args.first + args.seeds)
+    settings = [x for s in args.settings for x in ("--set", s)] + (["--q-init", args.q_init] if args.q_init else [])
     os.makedirs(args.out, exist_ok=True)
     print("| task | base | rules | converged | median steps | ratio |")
     print("|---|---|---|---|---|---|")
@@ -75,7 +77,7 @@ def main():
                     f.write("\n".join(part) + "\n")
                 bases.append((f"{fraction:g}, draw {k}", path, len(part)))
         for name, path, count in bases:
-            converged, median = measure(task, seeds, path, args.settings)
+            converged, median = measure(task, seeds, path, settings)
             print(f"| gym-{task} | {name} | {count} | {converged} | {median:.0f} | {median / alone:.2f} |", flush=True)
 
 
