@@ -545,6 +545,11 @@ impl Evaluation<'_> {
         self.q.find_rule_at(point)
     }
 
+    /// The rule-base version: it changes whenever a rule appears, goes or moves.
+    pub(crate) fn rules_version(&self) -> u64 {
+        self.q.version
+    }
+
     /// Move the consequents of the rules `i < limit` whose normalised weight `w_i` here
     /// exceeds `threshold`, as `shift` says.
     ///

@@ -2,6 +2,7 @@ use crate::fri::within_box;
 use crate::learn::Evaluation;
 use crate::rules::Dimension;
 use crate::run::{LearnError, ObservationGrid};
+use rustc_hash::FxHashSet;
 
 /// The insertion test of a learning step: where a large TD update puts a new rule, if
 /// anywhere. Built once from a validated configuration.
@@ -21,7 +22,12 @@ pub enum InsertionTest {
 impl InsertionTest {
     /// The reference's grid test on `grid`, for antecedents of `dims` dimensions.
     pub fn grid(grid: ObservationGrid, dims: usize) -> Self {
-        Self::Grid(GridInsertion { grid, grid_point: vec![0.0; dims] })
+        Self::Grid(GridInsertion {
+            grid,
+            grid_point: vec![0.0; dims],
+            known: FxHashSet::default(),
+            known_version: None,
+        })
     }
 
     /// The reference C port's test on the term values of `dimensions` (each with terms).
@@ -84,13 +90,28 @@ pub struct NewRule {
 pub struct GridInsertion {
     grid: ObservationGrid,
     grid_point: Vec<f64>,
+    /// The grid points found to have a rule (grid state index, action bits), for the rule-base
+    /// version `known_version`: a dense grid has a rule at every one, and finding it again at
+    /// each large update scanned the base.
+    known: FxHashSet<(usize, u64)>,
+    known_version: Option<u64>,
 }
 
 impl GridInsertion {
     fn propose(&mut self, at: &mut Evaluation<'_>, point: &[f64], dq: f64) -> Result<Option<NewRule>, LearnError> {
         self.grid_point.copy_from_slice(point);
         self.grid.quantise(&mut self.grid_point);
+        let version = at.rules_version();
+        if self.known_version != Some(version) {
+            self.known.clear();
+            self.known_version = Some(version);
+        }
+        let key = (self.grid.state_index(&self.grid_point), self.grid_point.last().map_or(0, |a| a.to_bits()));
+        if self.known.contains(&key) {
+            return Ok(None);
+        }
         if at.find_rule_at(&self.grid_point).is_some() {
+            self.known.insert(key);
             return Ok(None);
         }
         let q = at.value_elsewhere(&self.grid_point)? + dq;
@@ -240,5 +261,22 @@ mod tests {
         let mut distance = InsertionTest::distance(vec![0.05, 0.05]);
         let there = distance.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().unwrap();
         assert_eq!((there.antecedent, distance.judged_point(&point)), (vec![0.45, 1.0], &point[..]));
+    }
+
+    #[test]
+    fn the_grid_test_forgets_a_rule_it_found_once_the_rule_goes() {
+        use crate::knowledge::RuleEditor;
+        let (mut q, grid) = setup();
+        let mut test = InsertionTest::grid(grid, 2);
+        // The corner (1, 0) is a grid point with a rule, found twice: once by a search, then
+        // as known.
+        let point = [0.9, 0.0];
+        for _ in 0..2 {
+            assert!(test.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().is_none());
+        }
+        let corner = q.base().find_exact(&[1.0, 0.0]).unwrap();
+        RuleEditor::remove(&mut q, corner);
+        let rule = test.propose(&mut q.evaluate(&point).unwrap(), &point, -5.0).unwrap().unwrap();
+        assert_eq!(rule.antecedent, vec![1.0, 0.0], "the rule there went, so one goes in");
     }
 }
