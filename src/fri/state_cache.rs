@@ -70,8 +70,6 @@ pub(crate) struct CachedState {
     sum: Vec<f64>,
     /// Indices of the rules at distance zero.
     exact: Vec<Vec<usize>>,
-    /// Indices of the rules at distance zero from the state alone (scratch of a filling).
-    at_state: Vec<usize>,
 }
 
 /// The rules as a filling needs them: the interpolator, the rules' scaled coordinates (one
@@ -82,6 +80,14 @@ pub(crate) struct Rules<'a> {
     pub version: u64,
     /// The rule base, for the rules' reach.
     pub base: &'a crate::rules::RuleBase,
+}
+
+/// What a filling works in: the squared distances of the state part, and the rules at
+/// distance zero from the state alone.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FillScratch {
+    state_d2: Vec<f64>,
+    at_state: Vec<usize>,
 }
 
 /// The actions of a query and their coordinates in the vague environment, scaled once for
@@ -122,7 +128,8 @@ impl CachedState {
     }
 
     /// Squared distances and raw weights of every rule from `(state, a)` for each action: the
-    /// state part once (into `state_d2`, scratch), shared by the actions.
+    /// state part once, shared by the actions, and the rules at distance zero from the state
+    /// alone once (both in `scratch`).
     ///
     /// # Errors
     /// A coordinate of `state` or an action outside its universe.
@@ -133,8 +140,9 @@ impl CachedState {
         actions: &[f64],
         scaled_actions: &[f64],
         scaled_state: &mut [f64],
-        state_d2: &mut Vec<f64>,
+        scratch: &mut FillScratch,
     ) -> Result<(), FriError> {
+        let FillScratch { state_d2, at_state } = scratch;
         self.version = None;
         let dims = rules.five.dims();
         let n = dims.len();
@@ -155,20 +163,19 @@ impl CachedState {
         self.sum.resize(actions.len(), 0.0);
         // A rule at distance zero from `(state, a)` is at distance zero from the state too
         // (both parts are at least 0), so the state's zeros, found once, are the candidates of
-        // every action.
-        self.at_state.clear();
-        let mut searched = false;
+        // every action. There is one wherever an action has one, so the search is made at most
+        // once.
+        at_state.clear();
         for (j, &sa) in scaled_actions.iter().enumerate() {
             let d2 = &mut self.d2[j * m..(j + 1) * m];
             let exact = &mut self.exact[j];
             exact.clear();
             if squared_offsets_from(state_d2, action_column, sa, d2) {
                 // A rule at this point decides it: its action's weights go unused.
-                if !searched {
-                    zero_positions(state_d2, &mut self.at_state);
-                    searched = true;
+                if at_state.is_empty() {
+                    zero_positions(state_d2, at_state);
                 }
-                exact.extend(self.at_state.iter().copied().filter(|&i| d2[i] == 0.0));
+                exact.extend(at_state.iter().copied().filter(|&i| d2[i] == 0.0));
             }
         }
         rules.five.raw_weights(&self.d2, &mut self.raw);
@@ -247,7 +254,7 @@ impl CachedState {
     }
 
     fn bytes(&self) -> usize {
-        8 * (self.d2.len() + self.raw.len() + self.at_state.len() + self.exact.iter().map(Vec::len).sum::<usize>())
+        8 * (self.d2.len() + self.raw.len() + self.exact.iter().map(Vec::len).sum::<usize>())
     }
 }
 

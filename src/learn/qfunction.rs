@@ -1,4 +1,4 @@
-use crate::fri::state_cache::{Rules, ScaledActions, StateCache, StateKey};
+use crate::fri::state_cache::{FillScratch, Rules, ScaledActions, StateCache, StateKey};
 use crate::fri::{Five, FriError, Gradient, shift_by_weight};
 use crate::knowledge::RuleEditor;
 use crate::rules::{MergeRecord, Rule, RuleBase, RuleError, RuleId, RuleKind};
@@ -24,7 +24,8 @@ pub struct QFunction {
     scaled: Vec<Vec<f64>>,
     point: Vec<f64>,
     d2: Vec<f64>,
-    state_d2: Vec<f64>,
+    /// What the cache's fillings work in.
+    fill_scratch: FillScratch,
     /// The normalised weights of the last [`QFunction::value_and_weights`], unless the cache
     /// holds them (its held slot and action: raw weights and their sum, or the rules at the
     /// point).
@@ -92,7 +93,7 @@ impl QFunction {
             scaled,
             point: vec![0.0; n],
             d2: Vec::new(),
-            state_d2: Vec::new(),
+            fill_scratch: FillScratch::default(),
             weights: Vec::new(),
             scratch: Vec::new(),
             version: 0,
@@ -355,7 +356,7 @@ impl QFunction {
         if !entry.is_fresh(self.version, actions) {
             let scaled_actions = self.scaled_actions.of(actions, &self.five.dims()[n - 1])?;
             let rules = Rules { five: &self.five, scaled: &self.scaled, version: self.version, base: &self.base };
-            entry.fill(&rules, state, actions, scaled_actions, &mut self.point, &mut self.state_d2)?;
+            entry.fill(&rules, state, actions, scaled_actions, &mut self.point, &mut self.fill_scratch)?;
         }
         entry.conclude_all(&self.five, self.base.consequents(), &mut self.scratch)?;
         self.cache.set_last(slot);
