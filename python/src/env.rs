@@ -2,6 +2,7 @@
 //! [`Environment`], so hfriq's own training loop runs on it; and hfriq's built-in
 //! environments as Python objects, which `hfriq.make` wraps as `gymnasium.Env`s.
 
+use crate::errors::type_name;
 use hfriq::env::{ActionSpace, EnvSpec, Environment, ObservationDim, StepOutcome, Terminal};
 use hfriq::registry;
 use pyo3::exceptions::PyTypeError;
@@ -88,7 +89,6 @@ pub fn is_batch(obs: &Bound<'_, PyAny>) -> bool {
 /// Why `list` (the observation argument `name`, `obs`, as a list) is not a sequence of
 /// numbers: the first item that is no number, or what it is.
 fn not_numbers(name: &str, obs: &Bound<'_, PyAny>, list: &Bound<'_, PyAny>) -> PyErr {
-    use crate::errors::type_name;
     // PyO3 refuses a `str` as a sequence.
     match list.extract::<Vec<Bound<'_, PyAny>>>() {
         Ok(items) => match items.iter().enumerate().find(|(_, x)| x.extract::<f64>().is_err()) {
@@ -128,12 +128,23 @@ impl Environment for PyEnvironment {
         let result = Python::attach(|py| -> PyResult<StepOutcome> {
             py.check_signals()?;
             let out = self.env.bind(py).call_method1("step", (self.actions[action].bind(py),))?;
-            let t = out.cast::<PyTuple>()?;
+            // Gymnasium's five values: an old four-value `step` would have its `done` read
+            // as `terminated` and its info dict as `truncated`.
+            let expected = "expected Gymnasium's five values (observation, reward, terminated, truncated, info)";
+            let t = out
+                .cast::<PyTuple>()
+                .map_err(|_| PyTypeError::new_err(format!("step() returned a {}: {expected}", type_name(&out))))?;
+            if t.len() != 5 {
+                return Err(PyTypeError::new_err(format!("step() returned {} values: {expected}", t.len())));
+            }
             read_observation("observation", &t.get_item(0)?, observation)?;
+            let reward = t.get_item(1)?;
             Ok(StepOutcome {
-                reward: t.get_item(1)?.extract()?,
-                terminated: t.get_item(2)?.is_truthy()?,
-                truncated: t.get_item(3)?.is_truthy()?,
+                reward: reward.extract().map_err(|_| {
+                    PyTypeError::new_err(format!("step()'s reward: expected a number, got {}", type_name(&reward)))
+                })?,
+                terminated: crate::errors::flag("step()'s terminated", &t.get_item(2)?)?,
+                truncated: crate::errors::flag("step()'s truncated", &t.get_item(3)?)?,
             })
         });
         result.unwrap_or_else(|e| {

@@ -56,6 +56,26 @@ def test_errors_raised_by_the_environment_come_through():
     agent = hfriq.Agent.for_env(Broken())
     with pytest.raises(RuntimeError, match="the environment broke"):
         agent.fit(Broken(), max_episodes=1)
+
+    class Returning(Broken):
+        # What step returns, in place of Gymnasium's five values.
+        returns = ()
+
+        def step(self, action):
+            return self.returns
+
+    # An old four-value step: its info dict must not be read as `truncated`.
+    for returns, message in [
+        (([0.0], -1.0, False, {"x": 1}), "step\\(\\) returned 4 values: expected Gymnasium's five"),
+        (([0.0], -1.0, False, False, {}, None), "returned 6 values"),
+        ([[0.0], -1.0, False, False, {}], "returned a list"),
+        (([0.0], -1.0, False, "no", {}), "step\\(\\)'s truncated: expected a bool, got str"),
+        (([0.0], "much", False, False, {}), "step\\(\\)'s reward: expected a number, got str"),
+    ]:
+        env = Returning()
+        env.returns = returns
+        with pytest.raises(TypeError, match=message):
+            hfriq.Agent.for_env(env).fit(env, max_episodes=1)
     with pytest.raises(ValueError, match="observation of 2 values"):
         agent.greedy_action([0.0, 1.0])
 

@@ -6,7 +6,7 @@ use clap::{Args, Subcommand};
 use hfriq::env::{ActionSpace, Environment, StepOutcome};
 use hfriq::registry;
 use serde::Serialize;
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -30,7 +30,7 @@ struct RolloutArgs {
     #[arg(long)]
     env: String,
     /// The seed of the reset (Gymnasium's `env.reset(seed=S)`).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
     seed: u64,
     /// One action a line: a discrete index, or a value of a continuous action space; blank lines
     /// and lines starting with `#` are skipped.
@@ -98,11 +98,11 @@ fn parse_action(text: &str, environment: &dyn Environment, at: &str) -> Result<A
 }
 
 fn read_actions(path: &Path, environment: &dyn Environment) -> Result<Vec<Action>, CliError> {
-    let file = std::fs::File::open(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    // Bounded, so that an endless file (`/dev/zero`, one line without end) is refused.
+    let text = hfriq::read_text_bounded(path).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
     let mut actions = Vec::new();
-    for (index, line) in std::io::BufReader::new(file).lines().enumerate() {
+    for (index, line) in text.lines().enumerate() {
         let at = format!("{}:{}", path.display(), index + 1);
-        let line = line.map_err(|e| CliError::Input(format!("{at}: {e}")))?;
         let text = line.trim();
         if text.is_empty() || text.starts_with('#') {
             continue;

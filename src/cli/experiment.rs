@@ -4,7 +4,7 @@ use clap::{Args, Subcommand};
 use hfriq::experiment::{
     CaseRow, ComparisonRow, CorrectBase, ExperimentError, Manifest, RunSpec, RunsAppender, Shard, SweepSpec,
     Table1Request, Table1Settings, collect_results, comparison_rows, execute_until, plan_compare, plan_sweep,
-    prepare_folder, read_jsonl_checked, read_runs, utc_timestamp, write_finished, write_outputs,
+    prepare_folder, read_jsonl_numbered, read_runs, repeated_run, utc_timestamp, write_finished, write_outputs,
 };
 use hfriq::registry;
 use hfriq::registry::preset;
@@ -62,7 +62,7 @@ enum ExperimentCommand {
         #[arg(long, default_value_t = 10)]
         seeds: usize,
         /// Base seed; run i of a task has the same seed for every learner.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
         base_seed: u64,
         /// A task (repeatable; default: gym-cart-pole, gym-mountain-car, gym-pendulum, gym-acrobot).
         #[arg(long = "env", value_name = "ENV")]
@@ -98,7 +98,7 @@ struct Table1Plan {
     #[arg(long, default_value_t = 30)]
     seeds: usize,
     /// Base seed; each run's seed derives from it, the case and the run's index.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
     base_seed: u64,
     /// The correct expert base (a); fragment, partial and random bases are drawn per run
     /// (default: experts/mountain_car/correct.rules, built into hfriq; the base of earlier
@@ -158,9 +158,20 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
         }
         ExperimentCommand::Run { plan, shard, run } => {
             // Every run is checked before any starts: a bad value is bad input, named by its line.
-            let all: Vec<RunSpec> =
-                read_jsonl_checked(&plan, |spec: &RunSpec| spec.check().err().map(|e| e.to_string()))
+            let numbered: Vec<(usize, RunSpec)> =
+                read_jsonl_numbered(&plan, |spec: &RunSpec| spec.check().err().map(|e| e.to_string()))
                     .map_err(experiment_error)?;
+            let all: Vec<RunSpec> = numbered.iter().map(|(_, spec)| spec.clone()).collect();
+            if let Some((first, again)) = repeated_run(&all) {
+                let (line, spec) = &numbered[again];
+                return Err(CliError::Input(format!(
+                    "{}:{line}: run {} #{} is planned on line {} as well: each case and index names one run",
+                    plan.display(),
+                    spec.case,
+                    spec.index,
+                    numbered[first].0
+                )));
+            }
             let specs = match shard.as_deref() {
                 None => all.clone(),
                 Some(text) => Shard::parse(text).map_err(experiment_error)?.of(&all),

@@ -171,7 +171,7 @@ struct DrawArgs {
     #[arg(long, value_name = "FILE.rules")]
     from: PathBuf,
     /// Seed of the draw.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
     seed: u64,
     /// How many rules to draw or change (defaults: fragment 10, partial 6, random the size of --from).
     #[arg(long)]
@@ -196,6 +196,7 @@ pub fn experts_run(args: ExpertsArgs) -> Result<(), CliError> {
             hfriq::knowledge::MAX_DRAWN_RULES
         )));
     }
+    super::check_not_input(&draw.out, &draw.from)?;
     let (environment, params) = draw.setup.load()?;
     if draw.count == Some(0) {
         return Err(CliError::Input("--count 0: a rule file holds at least one rule".into()));
@@ -247,8 +248,10 @@ fn check_run(args: &CheckArgs) -> Result<(), CliError> {
             spec.name
         )));
     };
+    let flag = if args.fix.is_some() { "--fix" } else { "--keep" };
     if let Some(out) = args.fix.as_ref().or(args.keep.as_ref()) {
         super::check_output(out)?;
+        super::check_flag_not_input(flag, out, &args.rules)?;
     }
     let experts = load_experts(&args.rules, &params, environment.as_ref())?;
     let half_widths =

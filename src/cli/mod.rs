@@ -121,6 +121,11 @@ fn finite_number(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A flag's seed: a whole number from 0 to 2⁶⁴ − 1.
+fn seed_number(text: &str) -> Result<u64, String> {
+    text.trim().parse::<u64>().map_err(|_| format!("'{text}' must be a whole number from 0 to {}", u64::MAX))
+}
+
 /// A flag's count: a whole number, 0 or more.
 fn whole_number(text: &str) -> Result<usize, String> {
     text.trim().parse::<usize>().map_err(|_| format!("'{text}' must be a whole number, 0 or more"))
@@ -129,9 +134,14 @@ fn whole_number(text: &str) -> Result<usize, String> {
 /// Check that `out` is not the file `input` the command reads: a figure, a report or rules
 /// in another format written there would replace what they were made from.
 fn check_not_input(out: &std::path::Path, input: &std::path::Path) -> Result<(), CliError> {
+    check_flag_not_input("--out", out, input)
+}
+
+/// [`check_not_input`] for the output flag `flag`.
+fn check_flag_not_input(flag: &str, out: &std::path::Path, input: &std::path::Path) -> Result<(), CliError> {
     if same_file(out, input) && !is_device(out) {
         return Err(CliError::Input(format!(
-            "--out {}: is the input file; name another, or it would be overwritten",
+            "{flag} {}: is the input file; name another, or it would be overwritten",
             out.display()
         )));
     }
@@ -176,12 +186,13 @@ fn parse_settings(items: &[String]) -> Result<Vec<(String, serde_json::Value)>, 
 
 fn io_error(e: &std::io::Error, message: String) -> CliError {
     use std::io::ErrorKind::{
-        AlreadyExists, InvalidFilename, InvalidInput, IsADirectory, NotADirectory, NotFound, PermissionDenied,
-        ReadOnlyFilesystem,
+        AlreadyExists, FileTooLarge, InvalidData, InvalidFilename, InvalidInput, IsADirectory, NotADirectory, NotFound,
+        PermissionDenied, ReadOnlyFilesystem,
     };
     match e.kind() {
+        // An input beyond the bound hfriq reads, or not text, is bad input.
         NotFound | PermissionDenied | NotADirectory | IsADirectory | ReadOnlyFilesystem | InvalidInput
-        | InvalidFilename | AlreadyExists => CliError::Input(message),
+        | InvalidFilename | AlreadyExists | FileTooLarge | InvalidData => CliError::Input(message),
         _ => CliError::Run(message),
     }
 }
@@ -210,8 +221,14 @@ pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            let _ = e.print();
-            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+            // Help and version go to stdout: a full disk there is a failure, a closed pipe not.
+            return match e.print() {
+                Err(io) if !e.use_stderr() && io.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln!("hfriq: error: writing to stdout: {io}");
+                    ExitCode::from(1)
+                }
+                _ => ExitCode::from(if e.use_stderr() { 2 } else { 0 }),
+            };
         }
     };
     let result = match cli.command {

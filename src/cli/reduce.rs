@@ -57,6 +57,7 @@ pub struct ReduceArgs {
 
 pub fn run(args: ReduceArgs) -> Result<(), CliError> {
     super::check_output(&args.out)?;
+    super::check_not_input(&args.out, &args.input)?;
     let (mut environment, params, base) = load_with_rule_base(&args.input, &args.setup)?;
     let spec = environment.spec().clone();
     let tolerance = args.tolerance.unwrap_or(DEFAULT_TOLERANCE_SHARE * spec.reward_scale);

@@ -3,7 +3,7 @@ use super::setup::{Setup, load_experts};
 use super::{CliError, write_file};
 use clap::Args;
 use hfriq::baseline::TileSarsa;
-use hfriq::learn::{FriqLearner, RUN_FILES, ResumedRun, RunBuilder, RunFolder};
+use hfriq::learn::{CHECKPOINT_FILE, FriqLearner, RUN_FILES, ResumedRun, RunBuilder, RunFolder};
 use hfriq::registry;
 use hfriq::rules::save_rule_base;
 use hfriq::run::{EndReason, Flow, JsonlObserver, Observer, Trainer};
@@ -26,7 +26,7 @@ pub struct TrainArgs {
     #[arg(long, value_name = "Q", allow_negative_numbers = true, value_parser = super::finite_number, requires = "expert")]
     q_init: Option<f64>,
     /// Seed of every random stream of the run.
-    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::seed_number)]
     seed: u64,
     /// Episodes at most (overrides the preset).
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
@@ -357,11 +357,17 @@ fn claim_run_folder(dir: &std::path::Path, force: bool) -> Result<(), CliError> 
         return Ok(());
     }
     if !force {
+        // Only a checkpoint can be resumed: a run stopped before its first one (a failed
+        // write, say) leaves files that --resume cannot continue.
+        let resume = if held.contains(&CHECKPOINT_FILE) {
+            format!("continue it with --resume {}, ", dir.display())
+        } else {
+            format!("it has no {CHECKPOINT_FILE} to resume from; ")
+        };
         return Err(CliError::Input(format!(
-            "--out {}: holds a run ({}); continue it with --resume {}, pass --force to replace it, or choose another --out",
+            "--out {}: holds a run ({}); {resume}pass --force to replace it, or choose another --out",
             dir.display(),
             held.join(", "),
-            dir.display()
         )));
     }
     for file in held {

@@ -58,6 +58,16 @@ pub fn execute_until(
     interrupt: &Arc<AtomicBool>,
     finished: &(dyn Fn(&RunResult, usize) -> Result<(), ExperimentError> + Sync),
 ) -> Result<Execution, ExperimentError> {
+    if let Some((first, again)) = repeated_run(specs) {
+        let s = &specs[again];
+        return Err(ExperimentError::Invalid(format!(
+            "run {} #{} is planned twice (runs {} and {} of the plan): each case and index names one run",
+            s.case,
+            s.index,
+            first + 1,
+            again + 1
+        )));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(useful_jobs(jobs, specs.len()))
         .build()
@@ -84,4 +94,11 @@ pub fn execute_until(
     let results: Vec<RunResult> = results.into_iter().collect::<Result<Vec<_>, _>>()?.into_iter().flatten().collect();
     let interrupted = results.len() < specs.len();
     Ok(Execution { results, interrupted })
+}
+
+/// The positions of the first two specs of `specs` with the same case and index, if any: the
+/// results file keeps one result a run, so a repeated run would be counted once and then lost.
+pub fn repeated_run(specs: &[RunSpec]) -> Option<(usize, usize)> {
+    let mut seen = std::collections::HashMap::with_capacity(specs.len());
+    specs.iter().enumerate().find_map(|(i, s)| seen.insert((s.case.as_str(), s.index), i).map(|first| (first, i)))
 }

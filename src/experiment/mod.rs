@@ -23,13 +23,14 @@ pub use compare::{
 };
 pub use curves::{COMPARISON_CURVES, COMPARISON_TITLE, comparison_curves_of, learning_curves_of, learning_curves_svg};
 pub use errors::ExperimentError;
-pub use executor::{Execution, MAX_RUNS, execute, execute_until, useful_jobs};
+pub use executor::{Execution, MAX_RUNS, execute, execute_until, repeated_run, useful_jobs};
 pub use manifest::{
     Manifest, PlannedRun, Shard, TABLE1_SEED_DERIVATION, Table1Settings, case_order, collect_results, utc_timestamp,
 };
 pub use outputs::write_outputs;
 pub use runs_file::{
-    RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_jsonl_checked, read_runs, write_finished,
+    RUNS_FILE, RunsAppender, prepare_folder, read_jsonl, read_jsonl_checked, read_jsonl_numbered, read_runs,
+    write_finished,
 };
 pub(crate) use spec::settle;
 pub use spec::{LearnerParams, PlannedExpert, RunResult, RunSpec, run_spec, run_spec_until};

@@ -48,6 +48,17 @@ pub fn read_jsonl_checked<T: serde::de::DeserializeOwned>(
     path: &Path,
     check: impl Fn(&T) -> Option<String>,
 ) -> Result<Vec<T>, ExperimentError> {
+    Ok(read_jsonl_numbered(path, check)?.into_iter().map(|(_, item)| item).collect())
+}
+
+/// [`read_jsonl_checked`], each item with its line number (from 1).
+///
+/// # Errors
+/// As [`read_jsonl_checked`].
+pub fn read_jsonl_numbered<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    check: impl Fn(&T) -> Option<String>,
+) -> Result<Vec<(usize, T)>, ExperimentError> {
     let text = crate::read_text_bounded(path)
         .map_err(|e| ExperimentError::File { path: path.into(), message: e.to_string() })?;
     parse_jsonl(&text, path, check)
@@ -57,14 +68,14 @@ fn parse_jsonl<T: serde::de::DeserializeOwned>(
     text: &str,
     path: &Path,
     check: impl Fn(&T) -> Option<String>,
-) -> Result<Vec<T>, ExperimentError> {
+) -> Result<Vec<(usize, T)>, ExperimentError> {
     let at = |line: usize, message: String| ExperimentError::Line { path: path.into(), line, message };
     text.lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, l)| {
             let item = serde_json::from_str(l).map_err(|e| at(i + 1, e.to_string()))?;
-            check(&item).map_or(Ok(item), |message| Err(at(i + 1, message)))
+            check(&item).map_or(Ok((i + 1, item)), |message| Err(at(i + 1, message)))
         })
         .collect()
 }
@@ -155,7 +166,7 @@ fn read_finished(path: &Path, config: &Manifest) -> Result<Vec<RunResult>, Exper
         Err(e) => return Err(ExperimentError::File { path: path.into(), message: e.to_string() }),
     };
     let whole = text.rfind('\n').map_or("", |end| &text[..=end]);
-    let runs: Vec<RunResult> = parse_jsonl(whole, path, |_: &RunResult| None)?;
+    let runs: Vec<RunResult> = parse_jsonl(whole, path, |_: &RunResult| None)?.into_iter().map(|(_, r)| r).collect();
     let planned: std::collections::HashSet<(&str, usize, u64)> =
         config.runs.iter().map(|r| (r.case.as_str(), r.index, r.seed)).collect();
     let mut kept: Vec<RunResult> = Vec::new();

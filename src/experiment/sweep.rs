@@ -77,6 +77,18 @@ fn finite(value: &toml::Value) -> bool {
     }
 }
 
+/// Whether two grid values set a parameter alike: numbers by their value (`1` and `1.0`),
+/// arrays and tables item by item.
+fn same_value(a: &toml::Value, b: &toml::Value) -> bool {
+    use toml::Value::{Array, Float, Integer, Table};
+    match (a, b) {
+        (Integer(x), Float(y)) | (Float(y), Integer(x)) => *x as f64 == *y,
+        (Array(x), Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(a, b)| same_value(a, b)),
+        (Table(x), Table(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same_value(v, w))),
+        _ => a == b,
+    }
+}
+
 /// Plan a sweep: the cartesian product of the grid (keys in sorted order), each point a case
 /// labelled `key=value,…`, each run seeded by `derive_seed(base_seed, "sweep/<case>/<index>")`.
 ///
@@ -118,6 +130,22 @@ pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<
         if let Some(v) = values.iter().find(|v| !finite(v)) {
             return Err(ExperimentError::Invalid(format!("grid.\"{key}\": {v} is not a finite number")));
         }
+    }
+    for (key, values) in &spec.grid {
+        for (j, v) in values.iter().enumerate() {
+            if let Some(i) = values[..j].iter().position(|w| same_value(v, w)) {
+                return Err(ExperimentError::Invalid(format!(
+                    "grid.\"{key}\": values {} and {} are both {v}: each value is a case, so a repeated one would plan its runs twice",
+                    i + 1,
+                    j + 1
+                )));
+            }
+        }
+    }
+    if spec.grid.contains_key("q_init") && spec.expert.is_none() {
+        return Err(ExperimentError::Invalid(
+            "grid.\"q_init\": the expert rules' initial value needs expert rules: give `expert = \"FILE\"`".into(),
+        ));
     }
     let keys: Vec<&String> = spec.grid.keys().collect();
     let mut points: Vec<Vec<&toml::Value>> = vec![Vec::new()];

@@ -102,10 +102,16 @@ pub fn in_json_terms(message: &str) -> String {
 /// let (key, value) = hfriq::learn::parse_setting("update.alpha=0.2").unwrap();
 /// assert_eq!((key.as_str(), value), ("update.alpha", serde_json::json!(0.2)));
 /// assert!(hfriq::learn::parse_setting("update.alpha").is_err());
+/// let nan = hfriq::learn::parse_setting("update.alpha=NaN").unwrap_err().to_string();
+/// assert!(nan.contains("NaN is not a finite number"), "{nan}");
 /// ```
 pub fn parse_setting(item: &str) -> Result<(String, Value), LearnError> {
     let (key, value) =
         item.split_once('=').ok_or_else(|| LearnError::param(format!("--set '{item}'"), "expected KEY=JSON"))?;
+    // JSON has no NaN or infinity, and no parameter takes them.
+    if value.trim().parse::<f64>().is_ok_and(|x| !x.is_finite()) {
+        return Err(LearnError::param(format!("--set '{item}'"), format!("{} is not a finite number", value.trim())));
+    }
     let value = serde_json::from_str(value).map_err(|e| LearnError::param(format!("--set '{item}'"), e.to_string()))?;
     Ok((key.trim().to_string(), value))
 }
@@ -141,10 +147,43 @@ fn not_a_parameter(params: &FriqParams, key: &str) -> LearnError {
                 "; '{near}' is one of the optimised parameters (`--optimize`; in `hfriq experiment table1`, \
                  `--set-optimised`)"
             ),
-            None => " (see `hfriq params`)".into(),
+            None => same_name_or_choices(key, &mine),
         }
     };
     LearnError::UnknownSetting { key: key.into(), hint }
+}
+
+/// The hint for `key` far from every path of `paths`: the paths whose last part is its own
+/// (`alpha` for `update.alpha`), or else the choices below the longest group of `key` that
+/// is a parameter group (the groups themselves when none is).
+fn same_name_or_choices(key: &str, paths: &[String]) -> String {
+    let last = key.rsplit('.').next().unwrap_or(key);
+    let named: Vec<&str> =
+        paths.iter().map(String::as_str).filter(|p| p.rsplit('.').next() == Some(last) && *p != key).collect();
+    if let [one] = named[..] {
+        return format!("; did you mean '{one}'? (see `hfriq params`)");
+    }
+    if !named.is_empty() {
+        return format!("; did you mean one of {}? (see `hfriq params`)", quoted(&named));
+    }
+    let parts: Vec<&str> = key.split('.').collect();
+    let group = (1..parts.len()).rev().map(|n| parts[..n].join(".")).find(|g| paths.iter().any(|p| p == g));
+    let prefix = group.as_ref().map_or(String::new(), |g| format!("{g}."));
+    let choices: Vec<&str> =
+        paths.iter().filter_map(|p| p.strip_prefix(prefix.as_str())).filter(|rest| !rest.contains('.')).collect();
+    match &group {
+        Some(g) => format!("; the parameters of '{g}' are {} (see `hfriq params`)", quoted(&choices)),
+        None => format!("; the parameter groups are {} (see `hfriq params`)", quoted(&choices)),
+    }
+}
+
+/// `'a', 'b' and 'c'`.
+fn quoted(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("'{n}'")).collect();
+    match quoted.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => quoted.concat(),
+    }
 }
 
 /// Every dotted path of `value` (groups and their fields, list items by index), below `prefix`.
@@ -165,6 +204,20 @@ fn dotted_paths(value: &Value, prefix: &str, out: &mut Vec<String>) {
 mod tests {
     use crate::env::{Environment, gym::GymAcrobot};
     use serde_json::json;
+
+    #[test]
+    fn a_key_far_from_every_parameter_is_told_the_parameters_of_its_name_or_the_choices() {
+        let spec = GymAcrobot::new().spec().clone();
+        let params = crate::registry::preset("friq-dense", &spec).unwrap();
+        let error = |key: &str| params.with_settings(&[(key.to_string(), json!(1.0))]).unwrap_err().to_string();
+        assert!(error("alpha").contains("did you mean 'update.alpha'?"), "{}", error("alpha"));
+        let groups = error("foo");
+        assert!(groups.contains("the parameter groups are ") && groups.contains("'update'"), "{groups}");
+        assert!(!groups.contains("update.alpha"), "groups only: {groups}");
+        let fields = error("update.stepsize");
+        assert!(fields.contains("the parameters of 'update' are ") && fields.contains("'alpha'"), "{fields}");
+        assert!(fields.contains("'gamma'") && !fields.contains("'episode'"), "{fields}");
+    }
 
     #[test]
     fn a_number_in_a_path_indexes_a_list() {

@@ -17,7 +17,7 @@ mod training_loop;
 pub use convergence::Convergence;
 pub(crate) use episode::{Agent, play_episode};
 pub use episode::{EpisodeOutcome, EpisodeProtocol};
-pub use errors::{LearnError, check_interrupt};
+pub use errors::{LearnError, check_interrupt, short_numbers};
 pub(crate) use evaluation::evaluate_on_fresh_seeds;
 pub use evaluation::{GreedyEvaluation, evaluation_seed};
 pub use grid::{GridParams, GridQuantiser, ObservationGrid, Quantisation};

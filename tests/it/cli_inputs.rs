@@ -176,6 +176,12 @@ fn train_does_not_overwrite_a_run_folder_without_force() {
     assert!(o.status.success(), "{}", stderr(&o));
     let log = std::fs::read_to_string(run.join("episodes.jsonl")).unwrap();
     assert_eq!(log.lines().count(), 4, "the new run's three episodes and its summary");
+    // Without its checkpoint (a run whose last writes failed) the folder cannot be resumed,
+    // and the refusal does not send the user to --resume.
+    std::fs::remove_file(run.join("checkpoint.json")).unwrap();
+    let o = hfriq(&["train", "-q", "--max-episodes", "3", "--out", r]);
+    refused(&o, &["holds a run", "no checkpoint.json to resume from", "--force"]);
+    assert!(!stderr(&o).contains("--resume"), "{}", stderr(&o));
 }
 
 #[test]
@@ -283,10 +289,26 @@ fn an_output_is_never_the_input_and_flags_are_checked_as_they_are_read() {
     let dir = tempfile::tempdir().unwrap();
     let b = write_json(dir.path(), "base.json", &base());
     let before = std::fs::read(&b).unwrap();
-    for command in [vec!["distill", &b, "--out", &b], vec!["plot", "policy", &b, "--out", &b]] {
+    for command in
+        [vec!["distill", &b, "--out", &b], vec!["plot", "policy", &b, "--out", &b], vec!["reduce", &b, "--out", &b]]
+    {
         refused(&hfriq(&command), &["is the input file"]);
     }
     assert_eq!(std::fs::read(&b).unwrap(), before, "the input is as it was");
+    let rules = dir.path().join("mine.rules");
+    std::fs::copy(format!("{}/experts/mountain_car/partial.rules", env!("CARGO_MANIFEST_DIR")), &rules).unwrap();
+    let r = rules.to_str().unwrap();
+    let written = std::fs::read(&rules).unwrap();
+    for command in [
+        vec!["experts", "fragment", "--from", r, "--count", "2", "--out", r],
+        vec!["experts", "random", "--from", r, "--out", r],
+        vec!["experts", "check", r, "--fix", r],
+        vec!["experts", "check", r, "--keep", r],
+    ] {
+        let flag = command[command.len() - 2];
+        refused(&hfriq(&command), &[&format!("{flag} {r}: is the input file")]);
+    }
+    assert_eq!(std::fs::read(&rules).unwrap(), written, "the expert file is as it was");
     let csv = dir.path().join("r.csv");
     refused(&hfriq(&["report", &b, "--out", csv.to_str().unwrap()]), &["--out and --out's CSV both name"]);
     let correct = format!("{}/experts/mountain_car/correct.rules", env!("CARGO_MANIFEST_DIR"));

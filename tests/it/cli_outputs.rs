@@ -36,7 +36,13 @@ fn a_closed_pipe_ends_a_command_quietly() {
 #[test]
 fn a_full_disk_is_exit_1_with_one_line() {
     let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
-    for args in [vec!["params"], vec!["show", &base()], vec!["experiment", "plan", "table1", "--seeds", "1"]] {
+    for args in [
+        vec!["params"],
+        vec!["show", &base()],
+        vec!["experiment", "plan", "table1", "--seeds", "1"],
+        vec!["--help"],
+        vec!["--version"],
+    ] {
         let out = hfriq().current_dir(env!("CARGO_MANIFEST_DIR")).args(&args).stdout(full()).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");

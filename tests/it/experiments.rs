@@ -331,6 +331,33 @@ fn what_has_no_runs_or_contradicts_itself_is_refused_and_leaves_no_folder() {
         &format!("bad.jsonl:{line}: experts[0].state[0] (position): 9 lies outside [-1.5, 0.5]"),
     );
     assert!(!d("b").exists());
+    // A run planned twice would be counted once and collected as missing: refused by its lines.
+    let twice = format!("{plan}\n{}", plan.lines().next().unwrap());
+    std::fs::write(d("twice.jsonl"), twice).unwrap();
+    let again = plan.lines().count() + 2;
+    refused(
+        &["experiment", "run", d("twice.jsonl").to_str().unwrap(), "--out", d("t").to_str().unwrap()],
+        &format!("twice.jsonl:{again}: run {} #0 is planned on line 1 as well", specs[0].case),
+    );
+    assert!(!d("t").exists());
+    let repeated = d("repeated.toml");
+    std::fs::write(&repeated, "name = \"r\"\nseeds = 1\n[grid]\n\"update.alpha\" = [0.5, 0.25, 0.5]\n").unwrap();
+    refused(
+        &["experiment", "sweep", repeated.to_str().unwrap(), "--out", d("r").to_str().unwrap()],
+        "grid.\"update.alpha\": values 1 and 3 are both 0.5",
+    );
+    std::fs::write(&repeated, "name = \"r\"\nseeds = 1\n[grid]\n\"episode.max_episodes\" = [2, 2.0]\n").unwrap();
+    refused(&["experiment", "sweep", repeated.to_str().unwrap(), "--out", d("r").to_str().unwrap()], "are both");
+    std::fs::write(&repeated, "name = \"r\"\nseeds = 1\n[grid]\nq_init = [0.0, 10.0]\n").unwrap();
+    refused(
+        &["experiment", "sweep", repeated.to_str().unwrap(), "--out", d("r").to_str().unwrap()],
+        "needs expert rules",
+    );
+    assert!(!d("r").exists());
+    let mut doubled = specs.clone();
+    doubled.push(specs[0].clone());
+    let e = hfriq::experiment::execute(&doubled, 1, &|_| ()).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("is planned twice"), "{e}");
     // A finished folder whose runs file was edited so that its counts disagree.
     hfriq(&["experiment", "run", &plan_path, "--out", d("whole").to_str().unwrap()]);
     let runs = std::fs::read_to_string(d("whole").join("runs.jsonl")).unwrap();
