@@ -1,8 +1,9 @@
 //! "Did you mean": the closest of the valid names to a mistyped one.
 
-/// The candidate closest to `name` by edit distance (transpositions count one), if it is
-/// close enough to be what was meant: at most a third of the name's length, and at least 1,
-/// edits away. Ties go to the first candidate.
+/// The candidate closest to `name` by edit distance (transpositions count one, case none), if
+/// it is close enough to be what was meant: at most a third of the name's length, and at least
+/// 1, edits away; else the shortest candidate that `name` (three letters or more) begins, if
+/// only one is that short. Ties go to the first candidate.
 ///
 /// # Examples
 /// ```
@@ -10,15 +11,32 @@
 /// assert_eq!(closest("gym-cartpole", ["gym-cart-pole", "gym-acrobot"]), Some("gym-cart-pole"));
 /// assert_eq!(closest("prunning.q_tolerance", ["pruning.q_tolerance"]), Some("pruning.q_tolerance"));
 /// assert_eq!(closest("walker", ["gym-cart-pole", "gym-acrobot"]), None);
+/// assert_eq!(closest("FRIQ-REFERENCE", ["friq", "friq-reference"]), Some("friq-reference"));
+/// assert_eq!(closest("friq-ref", ["friq", "friq-dense", "friq-reference"]), Some("friq-reference"));
+/// assert_eq!(closest("fri", ["friq", "friq-dense"]), Some("friq"), "the nearer wins over a prefix");
 /// ```
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let candidates: Vec<&str> = candidates.into_iter().collect();
     let bound = (name.chars().count() / 3).max(1);
-    candidates
-        .into_iter()
-        .map(|c| (strsim::damerau_levenshtein(name, c), c))
+    // Case does not count (`FRIQ-REFERENCE`), and a name that begins only one candidate
+    // (`friq-ref`) means it, however much shorter.
+    let lower = name.to_lowercase();
+    let near = candidates
+        .iter()
+        .map(|c| (strsim::damerau_levenshtein(&lower, &c.to_lowercase()), *c))
         .filter(|&(d, _)| d <= bound)
         .min_by_key(|&(d, _)| d)
-        .map(|(_, c)| c)
+        .map(|(_, c)| c);
+    near.or_else(|| {
+        let mut starting: Vec<&str> =
+            candidates.iter().copied().filter(|c| lower.len() >= 3 && c.to_lowercase().starts_with(&lower)).collect();
+        starting.sort_by_key(|c| c.len());
+        match starting[..] {
+            [one] => Some(one),
+            [shortest, next, ..] if shortest.len() < next.len() => Some(shortest),
+            _ => None,
+        }
+    })
 }
 
 /// `"; did you mean 'x'?"` when a candidate is close to `name`, else nothing: the tail of an

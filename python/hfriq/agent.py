@@ -339,7 +339,11 @@ class Agent:
         return self._core.observe(action, float(reward), next_observation, terminated, truncated)
 
     def gym_action(self, action: int) -> Any:
-        """The Gymnasium action of hfriq's action index ``action``."""
+        """The Gymnasium action of hfriq's action index ``action`` (0 to the number of actions
+        less 1; an ``IndexError`` names it otherwise)."""
+        n = len(self._gym_actions)
+        if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or not 0 <= action < n:
+            raise IndexError(f"action: {action!r} is not an action index 0..{n - 1}")
         return self._gym_actions[action]
 
     # ----------------------------------------------------------------------------- queries

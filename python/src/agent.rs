@@ -333,7 +333,8 @@ impl AgentCore {
         }
         self.interrupt.store(false, Ordering::Relaxed);
         let budget = self.budget(max_episodes);
-        if budget == 0 || self.trainer.is_done() {
+        // No steps asked for: no episode (stable-baselines3's learn(0) learns nothing).
+        if budget == 0 || self.trainer.is_done() || max_steps == Some(0) {
             return Ok(Vec::new());
         }
         let mut python_env = PyEnvironment::new(self.spec.clone(), env, actions, self.interrupt.clone());
@@ -379,7 +380,7 @@ impl AgentCore {
         let mut environment = registry::make(&name).map_err(|e| parameter_error("env", e.to_string()))?;
         self.interrupt.store(false, Ordering::Relaxed);
         let budget = self.budget(max_episodes);
-        if budget == 0 || self.trainer.is_done() {
+        if budget == 0 || self.trainer.is_done() || max_steps == Some(0) {
             return Ok(Vec::new());
         }
         let mut records = Records::new(None, progress, budget as u64, self.interrupt.clone());

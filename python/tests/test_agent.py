@@ -163,6 +163,11 @@ def test_stable_baselines3_names(tmp_path):
         agent.predict(observation, deterministic=False)
     with pytest.raises(ValueError, match="total_timesteps"):
         agent.learn(total_timesteps=-1)
+    agent.learn(total_timesteps=0)
+    assert agent.summary()["total_steps"] == steps, "no steps asked for, none taken"
+    for bad in (-1, 2, 1.0, True):
+        with pytest.raises(IndexError, match="is not an action index 0..1"):
+            agent.gym_action(bad)
     # A .zip is a zip archive, and loads without naming the environment.
     path = tmp_path / "model.zip"
     agent.save(path)

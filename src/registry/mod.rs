@@ -138,10 +138,17 @@ pub const DEFAULT_ENVIRONMENT: &str = mountain_car::ID;
 /// # Errors
 /// [`EnvError::Unknown`] with the closest name and the list of them.
 pub fn entry(name: &str) -> Result<&'static Entry, EnvError> {
-    entries().find(|e| e.id == name).ok_or_else(|| EnvError::Unknown {
-        name: name.to_string(),
-        suggestion: crate::suggest::did_you_mean(name, ENVIRONMENTS.iter().copied()),
-        available: ENVIRONMENTS.join(", "),
+    entries().find(|e| e.id == name).ok_or_else(|| {
+        // A Gymnasium id (`MountainCar-v0`) names hfriq's twin of it.
+        let twin = entries().find(|e| e.gymnasium_id.is_some_and(|g| g.eq_ignore_ascii_case(name)));
+        EnvError::Unknown {
+            name: name.to_string(),
+            suggestion: match twin {
+                Some(e) => format!("; Gymnasium's {} is '{}' here", e.gymnasium_id.unwrap_or_default(), e.id),
+                None => crate::suggest::did_you_mean(name, ENVIRONMENTS.iter().copied()),
+            },
+            available: ENVIRONMENTS.join(", "),
+        }
     })
 }
 
@@ -367,5 +374,7 @@ mod tests {
     fn an_unknown_environment_is_named_with_the_closest() {
         let e = make("gym-cartpole").err().map(|e| e.to_string()).unwrap_or_default();
         assert!(e.contains("did you mean 'gym-cart-pole'?") && e.contains("available: mountain-car, "), "{e}");
+        let e = make("acrobot-v1").err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("Gymnasium's Acrobot-v1 is 'gym-acrobot' here"), "{e}");
     }
 }

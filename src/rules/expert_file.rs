@@ -60,10 +60,17 @@ pub struct ExpertFileError {
 
 impl ExpertFileError {
     fn located(&self) -> String {
+        // What the file holds is quoted with its control characters escaped (`\0`, `\u{1b}`),
+        // so that a NUL or a terminal escape in it prints as what it is.
+        let message: String = self
+            .message
+            .chars()
+            .map(|c| if c.is_control() { c.escape_debug().to_string() } else { c.to_string() })
+            .collect();
         if self.line == 0 {
-            format!("{}: {}", self.path.display(), self.message)
+            format!("{}: {message}", self.path.display())
         } else {
-            format!("{}:{}:{}: {}", self.path.display(), self.line, self.column, self.message)
+            format!("{}:{}:{}: {message}", self.path.display(), self.line, self.column)
         }
     }
 }

@@ -72,4 +72,12 @@ fn malformed_expert_files() {
     rejects("comments_only.rules", b"# nothing\n# here\n", &train, 2);
     rejects("binary.rules", &[0x69, 0x66, 0x0a, 0xff, 0xfe, 0x00], &train, 2);
     rejects("huge_line.rules", format!("{ok}if {}", "position ".repeat(100_000)).as_bytes(), &train, 2);
+    // A NUL or a terminal escape in the file is quoted escaped, not written to the terminal.
+    rejects("control.rules", b"if \x1b[31mRED\0 is 1 and velocity is 0 then force is 1\n", &train, 1);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("control.rules");
+    std::fs::write(&path, b"if \x1b[31mRED\0 is 1 and velocity is 0 then force is 1\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_hfriq")).args(["train", "-q", "--expert"]).arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains('\u{1b}') && !err.contains('\0') && err.contains("\\u{1b}[31mRED\\0"), "{err}");
 }
