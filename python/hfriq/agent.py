@@ -23,6 +23,10 @@ Experts = Union[str, "os.PathLike[str]", None]
 def _settings(params: Optional[Mapping[str, Any]]) -> "tuple[Optional[str], list[tuple[str, str]]]":
     """A full parameter set (a mapping with every group, as ``hfriq params`` prints it) or
     dotted settings such as ``{"update.alpha": 0.2}``."""
+    if params is None:
+        return None, []
+    if not isinstance(params, Mapping):
+        raise TypeError(f"params: expected a mapping of settings such as {{'update.alpha': 0.2}}, got {type(params).__name__}")
     if not params:
         return None, []
     if "episode" in params and "update" in params:
@@ -75,9 +79,15 @@ def _experts(experts: Experts) -> "tuple[Optional[str], Optional[str]]":
     """Expert rules as the text of a ``.rules`` file, or a path to one."""
     if experts is None:
         return None, None
-    if isinstance(experts, os.PathLike) or (isinstance(experts, str) and "\n" not in experts and experts.endswith(".rules")):
+    if isinstance(experts, os.PathLike):
         return None, os.fspath(experts)
-    return str(experts), None
+    if not isinstance(experts, str):
+        raise TypeError(f"experts: expected the text of a .rules file or a path to one, got {type(experts).__name__}")
+    # One line that is no rule and no comment names a file (`x.rules`, `my_rules.txt`).
+    first = experts.strip().lower()
+    if "\n" not in experts.strip() and (experts.endswith(".rules") or not first.startswith(("if ", "#"))):
+        return None, experts
+    return experts, None
 
 
 def _learner_args(
@@ -90,6 +100,8 @@ def _learner_args(
     start_from: Union[str, "os.PathLike[str]", None],
 ) -> LearnerConfig:
     """How the agent learns, as ``AgentCore.create`` takes it."""
+    if q_init is not None and (isinstance(q_init, bool) or not isinstance(q_init, (int, float, np.integer, np.floating))):
+        raise TypeError(f"q_init: expected a number, got {type(q_init).__name__}")
     params_json, settings = _settings(params)
     text, path = _experts(experts)
     return LearnerConfig(

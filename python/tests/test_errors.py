@@ -30,6 +30,16 @@ def test_bad_expert_rules_are_located(tmp_path):
     assert e.value.file == str(bad) and e.value.line == 2
     with pytest.raises(FileNotFoundError):
         hfriq.Agent.for_builtin("mountain-car", experts=tmp_path / "missing.rules")
+    # One line that is no rule names a file, whatever its extension; other types are named.
+    with pytest.raises(FileNotFoundError):
+        hfriq.Agent.for_builtin("mountain-car", experts=str(tmp_path / "missing.txt"))
+    for experts in (b"if", 3):
+        with pytest.raises(TypeError, match="experts: expected the text of a .rules file or a path"):
+            hfriq.Agent.for_builtin("mountain-car", experts=experts)
+    with pytest.raises(TypeError, match="params: expected a mapping"):
+        hfriq.Agent.for_builtin("mountain-car", params=[("update.alpha", 0.2)])
+    with pytest.raises(TypeError, match="q_init: expected a number, got str"):
+        hfriq.Agent.for_builtin("mountain-car", experts=bad, q_init="1")
 
 
 def test_a_bad_rule_base_file_is_located(tmp_path):

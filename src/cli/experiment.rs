@@ -200,12 +200,18 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
                 hfriq::read_text_bounded(&spec).map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
             let sweep: SweepSpec =
                 toml::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", spec.display())))?;
+            let in_spec = |field: &str, e: CliError| CliError::Input(format!("{}: {field}: {e}", spec.display()));
             let experts = match &sweep.expert {
                 None => None,
                 Some(path) => {
-                    let environment = registry::make(&sweep.env)?;
-                    let params = preset(sweep.preset_name(environment.spec()), environment.spec())?;
-                    Some(load_experts(Path::new(path), &params, environment.as_ref())?)
+                    let environment = registry::make(&sweep.env).map_err(|e| in_spec("env", e.into()))?;
+                    let params = preset(sweep.preset_name(environment.spec()), environment.spec())
+                        .map_err(|e| in_spec("preset", e.into()))?;
+                    let relative = if Path::new(path).is_relative() { " (read from the current folder)" } else { "" };
+                    Some(
+                        load_experts(Path::new(path), &params, environment.as_ref())
+                            .map_err(|e| in_spec("expert", CliError::Input(format!("{e}{relative}"))))?,
+                    )
                 }
             };
             let specs = plan_sweep(&sweep, experts.as_ref())

@@ -29,7 +29,7 @@ enum Figure {
     /// Steps, total reward and rules per episode of a run's log (`train --jsonl`, or a run
     /// folder's episodes.jsonl).
     Run {
-        /// The JSONL log.
+        /// The JSONL log, or a run folder (its episodes.jsonl).
         log: PathBuf,
         /// The SVG file to write.
         #[arg(long, value_name = "FILE.svg")]
@@ -103,8 +103,19 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         Figure::Policy(map) => draw_map(&map, true),
         Figure::Value(map) => draw_map(&map, false),
         Figure::Run { log, out } => {
+            // A run folder stands for its log.
+            let log = if log.is_dir() { log.join("episodes.jsonl") } else { log };
             super::check_not_input(&out, &log)?;
-            let run = read_run_log(&log).map_err(|e| plot_error(&log, e))?;
+            let run = read_run_log(&log).map_err(|e| match hfriq::read_text_bounded(&log) {
+                // A rule base is not a log: say so, rather than where its JSON stops being JSONL.
+                Ok(text) if text.trim_start().starts_with('{') && text.contains("\"hfriq-rule-base\"") => {
+                    CliError::Input(format!(
+                        "{}: is a rule base, not a run's log (train --jsonl, or a run folder's episodes.jsonl); draw it with `hfriq plot policy`",
+                        log.display()
+                    ))
+                }
+                _ => plot_error(&log, e),
+            })?;
             let title = format!("Training run: {}", file_name(&log));
             let svg = run_curves_svg(&run, &title).map_err(|e| plot_error(&log, e))?;
             write_file(&out, svg.as_bytes())

@@ -310,6 +310,15 @@ fn plot_run_reads_a_train_log_and_says_when_it_has_no_summary() {
     bad_input(&["plot", "run", cut.to_str().unwrap(), "--out", out.to_str().unwrap()], &["cut.jsonl:2:"]);
     bad_input(&["plot", "run", "no/such.jsonl", "--out", out.to_str().unwrap()], &["no/such.jsonl"]);
     assert!(!dir.path().join("no").exists());
+    // A run folder stands for its episodes.jsonl; its rule base is named as one.
+    let folder = dir.path().join("case-one");
+    ok(&["plot", "run", folder.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    read(&out).assert_title("Training run: episodes.jsonl");
+    let rules = folder.join("rules.json");
+    bad_input(
+        &["plot", "run", rules.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        &["is a rule base, not a run's log"],
+    );
 }
 
 #[test]
