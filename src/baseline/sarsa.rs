@@ -126,8 +126,9 @@ impl TileSarsa {
             let what = format!("TD error {td} (reward {reward}, Q(s', a') = {q_next}, Q(s, a) = {q})");
             return Err(LearnError::NotFinite { episode: 0, step: 0, what });
         }
-        self.traces.visit_features(self.coder.tiles_of(state, action));
-        self.traces.apply_to(&mut self.weights, step * td);
+        // The traces were decayed for this step at the end of the one before.
+        self.traces.mark_features(self.coder.tiles_of(state, action));
+        self.traces.apply_to_and_decay(&mut self.weights, step * td);
         Ok(td)
     }
 }

@@ -85,6 +85,14 @@ impl EligibilityTraces {
         }
     }
 
+    /// Trace each of the binary features `features` at 1, the traces already decayed for this
+    /// step ([`EligibilityTraces::apply_to_and_decay`] of the step before, or a new episode's).
+    pub fn mark_features(&mut self, features: &[usize]) {
+        for &i in features {
+            self.mark(i, 1.0);
+        }
+    }
+
     /// Decay every trace, dropping the ones that fall below the floor.
     fn decay_all(&mut self) {
         let (decay, traces) = (self.decay, &mut self.traces);
@@ -162,6 +170,25 @@ impl EligibilityTraces {
         for &i in &self.active {
             values[i] += step * self.traces[i];
         }
+    }
+
+    /// [`EligibilityTraces::apply_to`], then the decay of every trace that the next step's
+    /// [`EligibilityTraces::visit_features`] would make, in the same pass over the traced
+    /// parameters (sparse traces; for [`EligibilityTraces::mark_features`] next). The same bits
+    /// as the two passes: each value moves by the trace it has now, and each trace decays by
+    /// the same product, only a step sooner.
+    pub fn apply_to_and_decay(&mut self, values: &mut [f64], step: f64) {
+        if self.dense {
+            self.apply_to(values, step);
+            self.decay_all();
+            return;
+        }
+        let (decay, traces) = (self.decay, &mut self.traces);
+        self.active.retain(|&i| {
+            values[i] += step * traces[i];
+            traces[i] = decayed(traces[i], decay);
+            traces[i] != 0.0
+        });
     }
 
     /// The trace of parameter `i`.
@@ -266,6 +293,31 @@ mod tests {
         // Rule 0 traced at 0.5, rule 2 at 1; the others keep their bits.
         assert_eq!(a, [2.0, -0.0, 5.0, 4.0]);
         assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+    }
+
+    #[test]
+    fn applying_then_decaying_in_one_pass_gives_the_bits_of_the_two_passes() {
+        use rand::RngExt;
+        let mut rng = crate::seeds::stream(5, "test/fused-traces");
+        let (mut two, mut fused) = (EligibilityTraces::new(0.99, 0.9, 64), EligibilityTraces::new(0.99, 0.9, 64));
+        let (mut a, mut b) = (vec![0.0; 64], vec![0.0; 64]);
+        for step in 0..400 {
+            if step % 97 == 0 {
+                two.clear();
+                fused.clear();
+            }
+            let features: Vec<usize> = (0..4).map(|_| rng.random_range(0..64)).collect();
+            let td = rng.random::<f64>() - 0.5;
+            two.visit_features(&features);
+            two.apply_to(&mut a, td);
+            fused.mark_features(&features);
+            fused.apply_to_and_decay(&mut b, td);
+            assert_eq!(
+                a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                b.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            );
+        }
+        assert!(a.iter().filter(|x| **x != 0.0).count() > 32, "most values moved");
     }
 
     #[test]
