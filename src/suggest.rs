@@ -3,7 +3,7 @@
 /// The candidate closest to `name` by edit distance (transpositions count one, case none), if
 /// it is close enough to be what was meant: at most a third of the name's length, and at least
 /// 1, edits away; else the shortest candidate that `name` (three letters or more) begins, if
-/// only one is that short. Ties go to the first candidate.
+/// every other candidate it begins extends that one. Ties go to the first candidate.
 ///
 /// # Examples
 /// ```
@@ -13,7 +13,7 @@
 /// assert_eq!(closest("walker", ["gym-cart-pole", "gym-acrobot"]), None);
 /// assert_eq!(closest("FRIQ-REFERENCE", ["friq", "friq-reference"]), Some("friq-reference"));
 /// assert_eq!(closest("friq-ref", ["friq", "friq-dense", "friq-reference"]), Some("friq-reference"));
-/// assert_eq!(closest("fri", ["friq", "friq-dense"]), Some("friq"), "the nearer wins over a prefix");
+/// assert_eq!(closest("gym", ["gym-acrobot", "gym-cart-pole"]), None, "no one of them is meant");
 /// ```
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let candidates: Vec<&str> = candidates.into_iter().collect();
@@ -28,14 +28,12 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .min_by_key(|&(d, _)| d)
         .map(|(_, c)| c);
     near.or_else(|| {
-        let mut starting: Vec<&str> =
+        let starting: Vec<&str> =
             candidates.iter().copied().filter(|c| lower.len() >= 3 && c.to_lowercase().starts_with(&lower)).collect();
-        starting.sort_by_key(|c| c.len());
-        match starting[..] {
-            [one] => Some(one),
-            [shortest, next, ..] if shortest.len() < next.len() => Some(shortest),
-            _ => None,
-        }
+        // The shortest, where every other one extends it (`friq-reference`, not `gym-acrobot`
+        // of all `gym-…`).
+        let shortest = starting.iter().copied().min_by_key(|c| c.len())?;
+        starting.iter().all(|c| c.starts_with(shortest)).then_some(shortest)
     })
 }
 

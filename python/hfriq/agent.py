@@ -76,16 +76,23 @@ def _non_finite(path: Optional[str], value: Any) -> "Optional[tuple[str, float]]
 
 
 def _experts(experts: Experts) -> "tuple[Optional[str], Optional[str]]":
-    """Expert rules as the text of a ``.rules`` file, or a path to one."""
+    """Expert rules as the text of a ``.rules`` file, or a path to one: a path-like, or a
+    string of one line that does not begin a rule and is one word, ends in ``.rules`` or names
+    a file (``"my.rules"``, ``"experts/x.txt"``)."""
     if experts is None:
         return None, None
     if isinstance(experts, os.PathLike):
         return None, os.fspath(experts)
     if not isinstance(experts, str):
         raise TypeError(f"experts: expected the text of a .rules file or a path to one, got {type(experts).__name__}")
-    # One line that is no rule and no comment names a file (`x.rules`, `my_rules.txt`).
-    first = experts.strip().lower()
-    if "\n" not in experts.strip() and (experts.endswith(".rules") or not first.startswith(("if ", "#"))):
+    # Rule text starts as a rule, a comment or `allow conflicts` does; a single word that
+    # does not names a file (`x.rules`, `my_rules.txt`); anything else is parsed as text, so
+    # that its error points at the line.
+    first = experts.strip()
+    words = first.split(None, 1)
+    if not first or first.startswith("#") or (words and words[0].lower() in ("if", "allow")):
+        return experts, None
+    if len(words) == 1 or ("\n" not in first and (first.endswith(".rules") or os.path.isfile(experts))):
         return None, experts
     return experts, None
 

@@ -30,9 +30,17 @@ def test_bad_expert_rules_are_located(tmp_path):
     assert e.value.file == str(bad) and e.value.line == 2
     with pytest.raises(FileNotFoundError):
         hfriq.Agent.for_builtin("mountain-car", experts=tmp_path / "missing.rules")
-    # One line that is no rule names a file, whatever its extension; other types are named.
+    # One word that is no rule names a file, whatever its extension; other types are named.
     with pytest.raises(FileNotFoundError):
         hfriq.Agent.for_builtin("mountain-car", experts=str(tmp_path / "missing.txt"))
+    # One line of rule text is text, a comment naming a file or a tab in it notwithstanding,
+    # and text that is no rule is located as text.
+    for text in ("if position is -0.5 and velocity is 0.0 then force is 1  # from correct.rules",
+                 "if\tposition is -0.5 and velocity is 0.0 then force is 1"):
+        assert hfriq.Agent.for_builtin("mountain-car", experts=text).rules
+    with pytest.raises(hfriq.ParseError) as e:
+        hfriq.Agent.for_builtin("mountain-car", experts="iff position is -0.5 and velocity is 0 then force is 1")
+    assert (e.value.file, e.value.line) == ("<experts>", 1)
     for experts in (b"if", 3):
         with pytest.raises(TypeError, match="experts: expected the text of a .rules file or a path"):
             hfriq.Agent.for_builtin("mountain-car", experts=experts)

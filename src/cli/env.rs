@@ -30,7 +30,7 @@ struct RolloutArgs {
     #[arg(long)]
     env: String,
     /// The seed of the reset (Gymnasium's `env.reset(seed=S)`).
-    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::seed_number)]
     seed: u64,
     /// One action a line: a discrete index, or a value of a continuous action space; blank lines
     /// and lines starting with `#` are skipped.

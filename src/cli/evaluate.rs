@@ -18,7 +18,7 @@ pub struct EvaluateArgs {
     #[arg(long, value_name = "Q", allow_negative_numbers = true, value_parser = super::finite_number)]
     q_init: Option<f64>,
     /// Seed of the environment's reset.
-    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::seed_number)]
     seed: u64,
     #[command(flatten)]
     setup: Setup,

@@ -62,7 +62,7 @@ enum ExperimentCommand {
         #[arg(long, default_value_t = 10)]
         seeds: usize,
         /// Base seed; run i of a task has the same seed for every learner.
-        #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
+        #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::seed_number)]
         base_seed: u64,
         /// A task (repeatable; default: gym-cart-pole, gym-mountain-car, gym-pendulum, gym-acrobot).
         #[arg(long = "env", value_name = "ENV")]
@@ -98,7 +98,7 @@ struct Table1Plan {
     #[arg(long, default_value_t = 30)]
     seeds: usize,
     /// Base seed; each run's seed derives from it, the case and the run's index.
-    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::seed_number)]
     base_seed: u64,
     /// The correct expert base (a); fragment, partial and random bases are drawn per run
     /// (default: experts/mountain_car/correct.rules, built into hfriq; the base of earlier
@@ -207,7 +207,8 @@ pub fn run(args: ExperimentArgs) -> Result<(), CliError> {
                     let environment = registry::make(&sweep.env).map_err(|e| in_spec("env", e.into()))?;
                     let params = preset(sweep.preset_name(environment.spec()), environment.spec())
                         .map_err(|e| in_spec("preset", e.into()))?;
-                    let relative = if Path::new(path).is_relative() { " (read from the current folder)" } else { "" };
+                    let missing = Path::new(path).is_relative() && !Path::new(path).exists();
+                    let relative = if missing { " (read from the current folder)" } else { "" };
                     Some(
                         load_experts(Path::new(path), &params, environment.as_ref())
                             .map_err(|e| in_spec("expert", CliError::Input(format!("{e}{relative}"))))?,

@@ -171,7 +171,7 @@ struct DrawArgs {
     #[arg(long, value_name = "FILE.rules")]
     from: PathBuf,
     /// Seed of the draw.
-    #[arg(long, default_value_t = 0, value_parser = super::seed_number)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::seed_number)]
     seed: u64,
     /// How many rules to draw or change (defaults: fragment 10, partial 6, random the size of --from).
     #[arg(long)]

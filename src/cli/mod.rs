@@ -224,7 +224,7 @@ pub fn main() -> ExitCode {
             // Help and version go to stdout: a full disk there is a failure, a closed pipe not.
             return match e.print() {
                 Err(io) if !e.use_stderr() && io.kind() != std::io::ErrorKind::BrokenPipe => {
-                    eprintln!("hfriq: error: writing to stdout: {io}");
+                    eprintln!("hfriq: error: standard output: {io}");
                     ExitCode::from(1)
                 }
                 _ => ExitCode::from(if e.use_stderr() { 2 } else { 0 }),

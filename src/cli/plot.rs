@@ -104,7 +104,12 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         Figure::Value(map) => draw_map(&map, false),
         Figure::Run { log, out } => {
             // A run folder stands for its log.
-            let log = if log.is_dir() { log.join("episodes.jsonl") } else { log };
+            let (log, title) = if log.is_dir() {
+                (log.join("episodes.jsonl"), format!("Training run: {}", file_name(&log)))
+            } else {
+                let title = format!("Training run: {}", file_name(&log));
+                (log, title)
+            };
             super::check_not_input(&out, &log)?;
             let run = read_run_log(&log).map_err(|e| match hfriq::read_text_bounded(&log) {
                 // A rule base is not a log: say so, rather than where its JSON stops being JSONL.
@@ -116,7 +121,6 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
                 }
                 _ => plot_error(&log, e),
             })?;
-            let title = format!("Training run: {}", file_name(&log));
             let svg = run_curves_svg(&run, &title).map_err(|e| plot_error(&log, e))?;
             write_file(&out, svg.as_bytes())
         }

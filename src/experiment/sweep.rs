@@ -96,9 +96,10 @@ fn same_value(a: &toml::Value, b: &toml::Value) -> bool {
 /// [`ExperimentError::Invalid`] naming a grid key that is not a parameter, or a value the
 /// parameter does not take.
 pub fn plan_sweep(spec: &SweepSpec, experts: Option<&ExpertBase>) -> Result<Vec<RunSpec>, ExperimentError> {
-    let environment = registry::make(&spec.env).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let environment = registry::make(&spec.env).map_err(|e| ExperimentError::Invalid(format!("env: {e}")))?;
     let env_spec = environment.spec();
-    let mut base = preset(spec.preset_name(env_spec), env_spec).map_err(|e| ExperimentError::Invalid(e.to_string()))?;
+    let mut base =
+        preset(spec.preset_name(env_spec), env_spec).map_err(|e| ExperimentError::Invalid(format!("preset: {e}")))?;
     if spec.optimize {
         base.optimize_for(env_spec);
     }

@@ -40,29 +40,63 @@ pub enum LearnError {
 }
 
 /// `text` with every number of more than 17 digits (an f64 printed in full, such as 1e308's 309
-/// digits) in scientific notation.
+/// digits) in scientific notation: a number standing alone (not part of a word, an id or a
+/// quoted string) whose value is finite; everything else is left as it is.
 ///
 /// # Examples
 /// ```
 /// let long = format!("{} must lie in [0, 1]", 1e300);
 /// assert_eq!(hfriq::run::short_numbers(&long), "1e300 must lie in [0, 1]");
-/// assert_eq!(hfriq::run::short_numbers("-2.5e3 and 1234.5"), "-2.5e3 and 1234.5");
+/// assert_eq!(hfriq::run::short_numbers(&format!("Q = -{}.", 1e20)), "Q = -1e20.");
+/// for kept in ["-2.5e3 and 1234.5", "\"run-000000000000000000001\"", "abc123456789012345678901", "v1.2.3"] {
+///     assert_eq!(hfriq::run::short_numbers(kept), kept);
+/// }
+/// let huge = "9".repeat(400);
+/// assert_eq!(hfriq::run::short_numbers(&huge), huge, "a value beyond f64 is left as written");
 /// ```
 pub fn short_numbers(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
     let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
-        out.push_str(&rest[..start]);
-        let number = &rest[start..];
-        let end = number.find(|c: char| !(c.is_ascii_digit() || c == '.')).unwrap_or(number.len());
-        let digits = number[..end].chars().filter(char::is_ascii_digit).count();
-        match number[..end].parse::<f64>() {
-            Ok(x) if digits > 17 => out.push_str(&format!("{x:e}")),
-            _ => out.push_str(&number[..end]),
+    let (mut i, mut quoted) = (0, false);
+    let part_of_word = |c: char| c.is_alphanumeric() || matches!(c, '_' | '-' | '.' | '/' | '"');
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '"' {
+            quoted = !quoted;
         }
-        rest = &number[end..];
+        let starts = c.is_ascii_digit()
+            && !quoted
+            && match i.checked_sub(1).map(|j| chars[j]) {
+                None => true,
+                // A sign belongs to the number where nothing of a word stands before it.
+                Some('-') => i < 2 || !part_of_word(chars[i - 2]),
+                Some(p) => !part_of_word(p),
+            };
+        if !starts {
+            out.push(c);
+            i += 1;
+            continue;
+        }
+        let mut end = i;
+        while end < chars.len() && chars[end].is_ascii_digit() {
+            end += 1;
+        }
+        // A fraction, but not the full stop that ends a sentence.
+        if end + 1 < chars.len() && chars[end] == '.' && chars[end + 1].is_ascii_digit() {
+            end += 1;
+            while end < chars.len() && chars[end].is_ascii_digit() {
+                end += 1;
+            }
+        }
+        let token: String = chars[i..end].iter().collect();
+        let alone = end == chars.len() || !(chars[end].is_alphanumeric() || matches!(chars[end], '_' | '"'));
+        let digits = token.chars().filter(char::is_ascii_digit).count();
+        match token.parse::<f64>() {
+            Ok(x) if alone && digits > 17 && x.is_finite() => out.push_str(&format!("{x:e}")),
+            _ => out.push_str(&token),
+        }
+        i = end;
     }
-    out.push_str(rest);
     out
 }
 

@@ -313,7 +313,7 @@ fn plot_run_reads_a_train_log_and_says_when_it_has_no_summary() {
     // A run folder stands for its episodes.jsonl; its rule base is named as one.
     let folder = dir.path().join("case-one");
     ok(&["plot", "run", folder.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    read(&out).assert_title("Training run: episodes.jsonl");
+    read(&out).assert_title("Training run: case-one");
     let rules = folder.join("rules.json");
     bad_input(
         &["plot", "run", rules.to_str().unwrap(), "--out", out.to_str().unwrap()],
