@@ -109,6 +109,11 @@ def _learner_args(
     """How the agent learns, as ``AgentCore.create`` takes it."""
     if q_init is not None and (isinstance(q_init, bool) or not isinstance(q_init, (int, float, np.integer, np.floating))):
         raise TypeError(f"q_init: expected a number, got {type(q_init).__name__}")
+    if q_init is not None and experts is None:
+        # As `hfriq train --q-init` without `--expert`: a value for rules that are not there.
+        error = ParameterError("q_init: the expert rules' initial value needs expert rules (experts=)")
+        error.field = "q_init"
+        raise error
     params_json, settings = _settings(params)
     text, path = _experts(experts)
     return LearnerConfig(

@@ -48,6 +48,9 @@ def test_bad_expert_rules_are_located(tmp_path):
         hfriq.Agent.for_builtin("mountain-car", params=[("update.alpha", 0.2)])
     with pytest.raises(TypeError, match="q_init: expected a number, got str"):
         hfriq.Agent.for_builtin("mountain-car", experts=bad, q_init="1")
+    with pytest.raises(hfriq.ParameterError, match="needs expert rules") as e:
+        hfriq.Agent.for_builtin("mountain-car", q_init=10.0)
+    assert e.value.field == "q_init"
 
 
 def test_a_bad_rule_base_file_is_located(tmp_path):
