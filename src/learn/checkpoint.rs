@@ -139,6 +139,10 @@ impl Checkpoint {
     fn agrees_with_itself(&self) -> Result<(), (&'static str, String)> {
         let t = &self.trainer;
         let n = self.episodes.len();
+        // As `--checkpoint-every` takes it: a checkpoint every 0 episodes is none.
+        if self.checkpoint_every == Some(0) {
+            return Err(("checkpoint_every", "0: a checkpoint interval is at least 1 episode".into()));
+        }
         if t.episode != n {
             return Err(("trainer.episode", format!("{} but {n} episodes are recorded", t.episode)));
         }

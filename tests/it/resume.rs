@@ -114,6 +114,7 @@ fn a_checkpoint_that_disagrees_with_itself_is_refused() {
         (text.replace("\"total_steps\":1200,", "\"total_steps\":1000,"), "trainer.total_steps"),
         (without_random, "env_random"),
         (without_last_episode(&text), "trainer.episode"),
+        (text.replace("\"checkpoint_every\":null", "\"checkpoint_every\":0"), "checkpoint_every"),
     ] {
         assert_ne!(tampered, text, "the edit for {field} took");
         std::fs::write(out.join("checkpoint.json"), &tampered).unwrap();
