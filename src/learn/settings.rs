@@ -137,7 +137,13 @@ fn not_a_parameter(params: &FriqParams, key: &str) -> LearnError {
     };
     let mine = paths_of(params);
     let hint = if let Some(near) = crate::suggest::closest(key, mine.iter().map(String::as_str)) {
-        format!("; did you mean '{near}'? (see `hfriq params`)")
+        // A group is set field by field: name its fields too.
+        match children(near, &mine)[..] {
+            [] => format!("; did you mean '{near}'? (see `hfriq params`)"),
+            ref fields => {
+                format!("; did you mean '{near}'? Its parameters are {} (see `hfriq params`)", quoted(fields))
+            }
+        }
     } else {
         let mut optimised = params.clone();
         optimised.optimize();
@@ -168,13 +174,17 @@ fn same_name_or_choices(key: &str, paths: &[String]) -> String {
     }
     let parts: Vec<&str> = key.split('.').collect();
     let group = (1..parts.len()).rev().map(|n| parts[..n].join(".")).find(|g| paths.iter().any(|p| p == g));
-    let prefix = group.as_ref().map_or(String::new(), |g| format!("{g}."));
-    let choices: Vec<&str> =
-        paths.iter().filter_map(|p| p.strip_prefix(prefix.as_str())).filter(|rest| !rest.contains('.')).collect();
+    let choices = children(group.as_deref().unwrap_or(""), paths);
     match &group {
         Some(g) => format!("; the parameters of '{g}' are {} (see `hfriq params`)", quoted(&choices)),
         None => format!("; the parameter groups are {} (see `hfriq params`)", quoted(&choices)),
     }
+}
+
+/// The last parts of the paths of `paths` one level below `group` (the top level for "").
+fn children<'a>(group: &str, paths: &'a [String]) -> Vec<&'a str> {
+    let prefix = if group.is_empty() { String::new() } else { format!("{group}.") };
+    paths.iter().filter_map(|p| p.strip_prefix(prefix.as_str())).filter(|rest| !rest.contains('.')).collect()
 }
 
 /// `'a', 'b' and 'c'`.
@@ -217,6 +227,9 @@ mod tests {
         let fields = error("update.stepsize");
         assert!(fields.contains("the parameters of 'update' are ") && fields.contains("'alpha'"), "{fields}");
         assert!(fields.contains("'gamma'") && !fields.contains("'episode'"), "{fields}");
+        let group = error("updat");
+        assert!(group.contains("did you mean 'update'? Its parameters are 'alpha', "), "{group}");
+        assert!(error("update.alhpa").ends_with("did you mean 'update.alpha'? (see `hfriq params`)"));
     }
 
     #[test]
