@@ -90,7 +90,7 @@ def _experts(experts: Experts) -> "tuple[Optional[str], Optional[str]]":
     # that its error points at the line.
     first = experts.strip()
     words = first.split(None, 1)
-    if not first or first.startswith("#") or (words and words[0].lower() in ("if", "allow")):
+    if not first or first.startswith("#") or words[0].lower() in ("if", "allow"):
         return experts, None
     if len(words) == 1 or ("\n" not in first and (first.endswith(".rules") or os.path.isfile(experts))):
         return None, experts

@@ -103,13 +103,9 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         Figure::Policy(map) => draw_map(&map, true),
         Figure::Value(map) => draw_map(&map, false),
         Figure::Run { log, out } => {
-            // A run folder stands for its log.
-            let (log, title) = if log.is_dir() {
-                (log.join("episodes.jsonl"), format!("Training run: {}", file_name(&log)))
-            } else {
-                let title = format!("Training run: {}", file_name(&log));
-                (log, title)
-            };
+            // Titled by what was named; a run folder stands for its log.
+            let title = format!("Training run: {}", file_name(&log));
+            let log = if log.is_dir() { log.join("episodes.jsonl") } else { log };
             super::check_not_input(&out, &log)?;
             let run = read_run_log(&log).map_err(|e| match hfriq::read_text_bounded(&log) {
                 // A rule base is not a log: say so, rather than where its JSON stops being JSONL.
